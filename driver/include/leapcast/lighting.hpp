@@ -1,0 +1,56 @@
+// Lighting and the per-scene effect set.
+#pragma once
+
+#include <string>
+
+namespace leapcast {
+
+// A headlight at the eye shining along each ray, as an endoscope lights. With the light at the
+// eye, the half vector equals the light vector, so Blinn-Phong specular is ks*|N.L|^shininess.
+struct Lighting {
+  double ambient = 0.15;
+  double diffuse = 0.75;
+  double specular = 0.25;
+  double shininess = 24.0;
+};
+
+enum class Shading { kNone, kDiffuse, kPhong };
+enum class Gradient {
+  kCentral,  // central differences of the interpolated value at p +/- one voxel per axis
+  kCell,     // analytic derivative of the trilinear cell (uses only the 8 corner voxels)
+};
+enum class LeapMode {
+  kPure,      // regular sampling from the eye
+  kLossless,  // leap by whole steps with the safety margin: same image as pure, bit for bit
+  kPaper,     // the paper's aggressive leap: the full interpolated distance, off the grid
+};
+enum class InvalidLeapPolicy {
+  kFallback,  // render pure and say so in the stats
+  kRebuild,   // rebuild a transparent-space field for the TF and keep leaping
+};
+
+// The effects a scene asks for. Backends specialise on this set: a disabled effect costs no
+// sample operations, simulated cycles or instantiated units.
+struct Effects {
+  Shading shading = Shading::kPhong;
+  Gradient gradient = Gradient::kCentral;
+  LeapMode leap = LeapMode::kLossless;
+  double step_mm = 0.25;
+  double early_termination = 0.95;  // stop a ray once its opacity reaches this; >= 1 disables
+  InvalidLeapPolicy invalid_leap = InvalidLeapPolicy::kFallback;
+  bool biopsy_reuse = false;  // start rays at the previous frame's first hit while only the TF changes
+
+  // Throws InputError naming the bad field (step not finite or outside [0.01, 10] mm,
+  // termination threshold outside (0, 1]).
+  void validate() const;
+};
+
+std::string to_string(Shading s);
+std::string to_string(Gradient g);
+std::string to_string(LeapMode m);
+// Parsers throw InputError listing the valid names.
+Shading parse_shading(const std::string& s);
+Gradient parse_gradient(const std::string& s);
+LeapMode parse_leap_mode(const std::string& s);
+
+}  // namespace leapcast

@@ -1,0 +1,72 @@
+// The Renderer API: the one interface every backend implements and every host program uses.
+#pragma once
+
+#include <map>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "leapcast/camera.hpp"
+#include "leapcast/fields.hpp"
+#include "leapcast/image.hpp"
+#include "leapcast/lighting.hpp"
+#include "leapcast/stats.hpp"
+#include "leapcast/transfer_function.hpp"
+#include "leapcast/volume.hpp"
+
+namespace leapcast {
+
+struct Frame {
+  Image image;
+  FrameStats stats;
+};
+
+// Options a backend is created with. params carries backend-specific settings as text
+// ("pipelines" = "4", "mem_latency" = "20", ...); a backend rejects names it does not know.
+struct RendererOptions {
+  int threads = 0;  // 0: all hardware threads
+  std::map<std::string, std::string> params;
+};
+
+// Implemented by each backend; called by host programs. State is set once and kept until it is
+// set again, so a fly-through only sends a new camera per frame. Calls are not thread-safe: one
+// host thread drives one Renderer (backends parallelise inside render()).
+class Renderer {
+ public:
+  virtual ~Renderer() = default;
+  virtual std::string name() const = 0;
+
+  // The volume to render. Required before render().
+  virtual void set_volume(std::shared_ptr<const Volume> volume) = 0;
+  // The lumen distance field Ds for leaping; optional (without one, leap scenes render pure and
+  // say so, or rebuild a field if the effects ask for that).
+  virtual void set_distance_field(std::shared_ptr<const DistanceField> field) = 0;
+  virtual void set_transfer_function(const TransferFunction& tf) = 0;
+  virtual void set_lighting(const Lighting& lighting) = 0;
+  virtual void set_effects(const Effects& effects) = 0;
+
+  // Renders one frame. Throws InputError for an invalid camera or size, std::logic_error if no
+  // volume was set.
+  virtual Frame render(const Camera& camera, int width, int height) = 0;
+};
+
+// Creates a backend by name. An unknown name throws InputError listing the valid ones.
+std::unique_ptr<Renderer> make_renderer(const std::string& name, const RendererOptions& options = {});
+std::vector<std::string> renderer_names();
+
+// How a frame will leap, decided from the scene's effects, the field and the TF. Shared by all
+// backends so they agree on when leaping is valid and what they report.
+struct LeapPlan {
+  LeapMode mode = LeapMode::kPure;  // the mode actually rendered
+  std::shared_ptr<const DistanceField> field;
+  std::string status;  // "off", "valid", "fallback-pure", "rebuilt", "unchecked" (paper mode)
+};
+// Lossless leaping needs a field whose lumen_max_hu the TF keeps transparent. When it does not,
+// policy kFallback renders pure, kRebuild builds transparent_space_field() for the TF (cached by
+// the caller through `cache`, keyed by the TF's transparent_up_to()).
+LeapPlan plan_leap(const Effects& effects, const TransferFunction& tf, const Volume& volume,
+                   const std::shared_ptr<const DistanceField>& field,
+                   std::shared_ptr<const DistanceField>* cache);
+
+}  // namespace leapcast

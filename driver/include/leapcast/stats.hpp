@@ -1,0 +1,32 @@
+// What a frame reports besides its pixels.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <string>
+
+namespace leapcast {
+
+struct FrameStats {
+  std::string backend;
+  std::string method;       // the leap mode actually used ("pure", "leap", "paper")
+  std::string leap_status;  // "valid", "fallback-pure" or "rebuilt" (and "off" for pure scenes)
+  uint64_t rays = 0;
+  uint64_t iterations = 0;  // loop trips over all rays: each is one leap or one sample position
+  uint64_t samples = 0;     // classified samples (LUT look-ups)
+  uint64_t shaded = 0;      // samples that were non-transparent and went through gradient/shading
+  uint64_t leaps = 0;
+  uint64_t terminated_early = 0;
+  uint64_t rays_hit = 0;       // rays that met a non-transparent sample
+  double empty_vox_sum = 0.0;  // empty-space distance before the first non-transparent sample,
+                               // in voxels (of the mean spacing), summed over rays that hit
+  double ms = 0.0;             // wall-clock time of render()
+  // Backend-specific counters, for example the accelerator's cycle and stall counts.
+  std::map<std::string, double> counters;
+
+  double mean_leaps_per_ray() const { return rays ? double(leaps) / double(rays) : 0.0; }
+  double mean_empty_vox() const { return rays_hit ? empty_vox_sum / double(rays_hit) : 0.0; }
+  double mean_iterations_per_ray() const { return rays ? double(iterations) / double(rays) : 0.0; }
+};
+
+}  // namespace leapcast

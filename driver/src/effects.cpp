@@ -1,0 +1,54 @@
+#include <cmath>
+
+#include "leapcast/lighting.hpp"
+#include "leapcast/volume.hpp"
+
+namespace leapcast {
+
+void Effects::validate() const {
+  if (!std::isfinite(step_mm) || step_mm < 0.01 || step_mm > 10.0) {
+    throw InputError("effects: step_mm must be in [0.01, 10] mm, got " + std::to_string(step_mm));
+  }
+  if (!std::isfinite(early_termination) || early_termination <= 0.0 || early_termination > 1.0) {
+    throw InputError("effects: early_termination must be in (0, 1], got " +
+                     std::to_string(early_termination));
+  }
+}
+
+std::string to_string(Shading s) {
+  switch (s) {
+    case Shading::kNone: return "none";
+    case Shading::kDiffuse: return "diffuse";
+    case Shading::kPhong: return "phong";
+  }
+  return "?";
+}
+std::string to_string(Gradient g) { return g == Gradient::kCentral ? "central" : "cell"; }
+std::string to_string(LeapMode m) {
+  switch (m) {
+    case LeapMode::kPure: return "pure";
+    case LeapMode::kLossless: return "leap";
+    case LeapMode::kPaper: return "paper";
+  }
+  return "?";
+}
+
+Shading parse_shading(const std::string& s) {
+  if (s == "none") return Shading::kNone;
+  if (s == "diffuse") return Shading::kDiffuse;
+  if (s == "phong") return Shading::kPhong;
+  throw InputError("unknown shading '" + s + "' (valid: none, diffuse, phong)");
+}
+Gradient parse_gradient(const std::string& s) {
+  if (s == "central") return Gradient::kCentral;
+  if (s == "cell") return Gradient::kCell;
+  throw InputError("unknown gradient '" + s + "' (valid: central, cell)");
+}
+LeapMode parse_leap_mode(const std::string& s) {
+  if (s == "pure") return LeapMode::kPure;
+  if (s == "leap") return LeapMode::kLossless;
+  if (s == "paper") return LeapMode::kPaper;
+  throw InputError("unknown method '" + s + "' (valid: pure, leap, paper)");
+}
+
+}  // namespace leapcast
