@@ -1,6 +1,7 @@
 // The frame buffer every backend returns.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
