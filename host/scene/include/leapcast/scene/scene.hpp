@@ -1,0 +1,50 @@
+// The scene file: everything one frame needs, as JSON. The schema is documented in docs/scene.md.
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include <nlohmann/json_fwd.hpp>
+
+#include "leapcast/camera.hpp"
+#include "leapcast/lighting.hpp"
+#include "leapcast/transfer_function.hpp"
+
+namespace leapcast::scene {
+
+// Where the volume comes from: a file (DICOM folder, NIfTI, NRRD, MetaImage) or a generated
+// phantom.
+struct VolumeSource {
+  std::string path;                // resolved against the scene file's folder; empty for a phantom
+  std::string phantom;             // "pipe" or "colon"; empty for a file
+  std::optional<glm::ivec3> size;  // phantom size in voxels (default: the paper's size)
+  uint64_t seed = 1;
+};
+
+struct Scene {
+  VolumeSource volume;
+  std::string distance_field;  // optional explicit Ds file; empty: prep's cache beside the volume
+  Camera camera;
+  TransferFunction transfer_function = transfer_function_preset("wall");
+  Lighting lighting;
+  Effects effects;  // includes method (effects.leap) and step (effects.step_mm)
+  int width = 512;
+  int height = 512;
+  std::string backend = "software";
+};
+
+// Parses and validates; every problem is an InputError "FILE: field: what is wrong". Unknown keys
+// are errors (a typo must not silently fall back to a default).
+Scene load_scene(const std::string& path);
+Scene scene_from_json(const nlohmann::json& j, const std::string& base_dir,
+                      const std::string& what);
+
+// Writes the scene with paths made relative to the scene file's folder where possible. Atomic.
+void save_scene(const Scene& scene, const std::string& path);
+nlohmann::json scene_to_json(const Scene& scene, const std::string& base_dir);
+
+// A TF from JSON: a preset name, or {"name": ..., "points": [[hu, r, g, b, alpha], ...]}.
+TransferFunction transfer_function_from_json(const nlohmann::json& j, const std::string& what);
+nlohmann::json transfer_function_to_json(const TransferFunction& tf);
+
+}  // namespace leapcast::scene

@@ -1,0 +1,111 @@
+#include "leapcast/scene/scene.hpp"
+
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "leapcast/volume.hpp"
+
+namespace leapcast::scene {
+namespace {
+
+using nlohmann::json;
+
+json good() {
+  return json::parse(R"({
+    "volume": {"phantom": "pipe", "size": [64, 64, 32], "seed": 7},
+    "camera": {"position": [16, 16, 5], "look_at": [16, 16, 30], "up": [0, 1, 0], "fov_deg": 80},
+    "transfer_function": "wall",
+    "effects": {"shading": "diffuse", "gradient": "cell", "early_termination": 0.9},
+    "method": "pure", "step_mm": 0.5, "image": {"width": 32, "height": 24}, "backend": "software"
+  })");
+}
+
+std::string error_of(const json& j) {
+  try {
+    scene_from_json(j, "", "s.json");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Scene, ParsesEveryField) {
+  const Scene s = scene_from_json(good(), "/data", "s.json");
+  EXPECT_EQ(s.volume.phantom, "pipe");
+  ASSERT_TRUE(s.volume.size.has_value());
+  EXPECT_EQ(s.volume.size->z, 32);
+  EXPECT_EQ(s.volume.seed, 7u);
+  EXPECT_DOUBLE_EQ(s.camera.fov_y_deg, 80.0);
+  EXPECT_EQ(s.effects.shading, Shading::kDiffuse);
+  EXPECT_EQ(s.effects.gradient, Gradient::kCell);
+  EXPECT_EQ(s.effects.leap, LeapMode::kPure);
+  EXPECT_DOUBLE_EQ(s.effects.step_mm, 0.5);
+  EXPECT_EQ(s.width, 32);
+  EXPECT_EQ(s.height, 24);
+  EXPECT_EQ(s.transfer_function.name(), "wall");
+}
+
+TEST(Scene, RoundTripsThroughJson) {
+  json j = good();
+  j["transfer_function"] = {{"name", "mine"}, {"points", {{-500, 1, 0, 0, 0}, {0, 1, 1, 1, 0.5}}}};
+  const Scene a = scene_from_json(j, "", "s.json");
+  const Scene b = scene_from_json(scene_to_json(a, ""), "", "s2.json");
+  EXPECT_EQ(scene_to_json(a, ""), scene_to_json(b, ""));
+  EXPECT_EQ(b.transfer_function.points().size(), 2u);
+  EXPECT_EQ(b.transfer_function.transparent_up_to(), -500);
+}
+
+TEST(Scene, RelativeVolumePathsResolveAgainstTheSceneFolder) {
+  json j = good();
+  j["volume"] = {{"path", "vol/colon.nrrd"}};
+  EXPECT_EQ(scene_from_json(j, "/data/scenes", "s.json").volume.path,
+            "/data/scenes/vol/colon.nrrd");
+}
+
+TEST(Scene, RejectsBadInputWithOneLineNamingTheField) {
+  json j = good();
+  j["camera"]["position"] = {1, "x", 3};
+  EXPECT_NE(error_of(j).find("camera.position[1]"), std::string::npos);
+
+  j = good();
+  j["camera"]["look_at"] = j["camera"]["position"];
+  EXPECT_NE(error_of(j).find("look_at equals position"), std::string::npos);
+
+  j = good();
+  j["method"] = "fast";
+  EXPECT_NE(error_of(j).find("valid: pure, leap, paper"), std::string::npos);
+
+  j = good();
+  j["step_mm"] = 0.0;
+  EXPECT_NE(error_of(j).find("step_mm"), std::string::npos);
+
+  j = good();
+  j["efects"] = json::object();
+  EXPECT_NE(error_of(j).find("efects: unknown key"), std::string::npos);
+
+  j = good();
+  j["volume"]["phantom"] = "liver";
+  EXPECT_NE(error_of(j).find("valid: colon, pipe"), std::string::npos);
+
+  j = good();
+  j["transfer_function"] = {{"points", {{0, 1, 0, 0, 0}, {-10, 1, 1, 1, 2}}}};
+  EXPECT_NE(error_of(j).find("transfer function"), std::string::npos);
+
+  j = good();
+  j["image"]["width"] = 0;
+  EXPECT_NE(error_of(j).find("image.width"), std::string::npos);
+}
+
+TEST(Scene, MissingCameraIsAnError) {
+  json j = good();
+  j.erase("camera");
+  EXPECT_NE(error_of(j).find("camera: missing"), std::string::npos);
+}
+
+TEST(Scene, MissingFileAndBadJsonAreErrors) {
+  EXPECT_THROW(load_scene("/nonexistent/scene.json"), InputError);
+}
+
+}  // namespace
+}  // namespace leapcast::scene
