@@ -28,9 +28,9 @@ struct AddressIn {
   Vec3i32 dims{0, 0, 0};
 };
 struct AddressOut {
-  Vec3i32 base{0, 0, 0};              // floor(pos): corner (0,0,0) of the cell, in [-1, n-1]
-  std::array<uint16_t, 3> w{0, 0, 0}; // weights: top W bits of the position fraction
-  uint8_t parity = 0;                 // bank_of(base); bank b serves corner b ^ parity
+  Vec3i32 base{0, 0, 0};                // floor(pos): corner (0,0,0) of the cell, in [-1, n-1]
+  std::array<uint16_t, 3> w{0, 0, 0};   // weights: top W bits of the position fraction
+  uint8_t parity = 0;                   // bank_of(base); bank b serves corner b ^ parity
   std::array<uint32_t, 8> bank_addr{};  // word address per bank
   std::array<bool, 8> bank_valid{};     // false: corner outside the volume, the bank reads 0
 };

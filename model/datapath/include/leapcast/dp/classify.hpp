@@ -21,8 +21,9 @@ uint16_t lut_index(uint32_t value, const DatapathConfig& cfg);
 uint64_t pack_lut_word(uint32_t r, uint32_t g, uint32_t b, uint32_t a);
 
 struct ClassifyOut {
-  Rgba rgba;                // widened to AF bits by bit replication
-  bool transparent = true;  // the LUT opacity is 0: the sample ends here (no gradient/shade/composite)
+  Rgba rgba;  // widened to AF bits by bit replication
+  bool transparent =
+      true;  // the LUT opacity is 0: the sample ends here (no gradient/shade/composite)
 };
 ClassifyOut classify(uint64_t lut_word, const DatapathConfig& cfg);
 

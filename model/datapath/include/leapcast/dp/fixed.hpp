@@ -22,13 +22,17 @@ constexpr int64_t div_round(int64_t a, int64_t b) {
   return a < 0 ? -int64_t(q) : int64_t(q);
 }
 // x / 2^s rounded to nearest, halves up (s in [1, 62], x >= 0).
-constexpr uint64_t round_shift(uint64_t x, int s) { return (x + (uint64_t(1) << (s - 1))) >> s; }
+constexpr uint64_t round_shift(uint64_t x, int s) {
+  return (x + (uint64_t(1) << (s - 1))) >> s;
+}
 // x / 2^s truncated toward zero (symmetric in the sign of x), s in [0, 62].
 constexpr int64_t trunc_shift(int64_t x, int s) {
   return x < 0 ? -int64_t((uint64_t(0) - uint64_t(x)) >> s) : int64_t(uint64_t(x) >> s);
 }
 // floor(x / 2^s) for signed x (an arithmetic shift right), s in [0, 62].
-constexpr int64_t floor_shift(int64_t x, int s) { return floor_div(x, int64_t(1) << s); }
+constexpr int64_t floor_shift(int64_t x, int s) {
+  return floor_div(x, int64_t(1) << s);
+}
 
 // floor(sqrt(x)), exact for every 64-bit x (bit-serial restoring square root).
 constexpr uint64_t isqrt64(uint64_t x) {

@@ -27,16 +27,16 @@ using Vec3i64 = std::array<int64_t, 3>;
 struct FrameRegs {
   FrameFlags flags;
   uint16_t img_w = 0, img_h = 0;
-  Vec3i32 dims{0, 0, 0};       // volume size in voxels, each in [1, max_dim]
-  Vec3i32 eye{0, 0, 0};        // eye in index space, signed Q15.16
-  Vec3i32 dir_base{0, 0, 0};   // s * forward (world), signed Q1.30
-  Vec3i32 dir_du{0, 0, 0};     // s * (tan(fov/2)/H) * right: direction change per half pixel
-  Vec3i32 dir_dv{0, 0, 0};     // s * (tan(fov/2)/H) * up
-  Vec3u32 step_idx{0, 0, 0};   // step_mm / spacing_a, unsigned Q8.24
-  Vec3u32 grad_scale{0, 0, 0}; // min(spacing) / spacing_a, unsigned Q1.16 (<= 65536)
-  uint32_t margin = 0;         // lossless leap margin in mm, Q10.6
-  uint32_t inv_step = 0;       // floor(2^16 / step_eff_mm)
-  uint32_t ert_threshold = 0;  // ceil(threshold * 2^AF), <= 2^AF
+  Vec3i32 dims{0, 0, 0};            // volume size in voxels, each in [1, max_dim]
+  Vec3i32 eye{0, 0, 0};             // eye in index space, signed Q15.16
+  Vec3i32 dir_base{0, 0, 0};        // s * forward (world), signed Q1.30
+  Vec3i32 dir_du{0, 0, 0};          // s * (tan(fov/2)/H) * right: direction change per half pixel
+  Vec3i32 dir_dv{0, 0, 0};          // s * (tan(fov/2)/H) * up
+  Vec3u32 step_idx{0, 0, 0};        // step_mm / spacing_a, unsigned Q8.24
+  Vec3u32 grad_scale{0, 0, 0};      // min(spacing) / spacing_a, unsigned Q1.16 (<= 65536)
+  uint32_t margin = 0;              // lossless leap margin in mm, Q10.6
+  uint32_t inv_step = 0;            // floor(2^16 / step_eff_mm)
+  uint32_t ert_threshold = 0;       // ceil(threshold * 2^AF), <= 2^AF
   uint32_t ka = 0, kd = 0, ks = 0;  // Q4.12
   bool operator==(const FrameRegs&) const = default;
 };

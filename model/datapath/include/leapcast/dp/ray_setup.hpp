@@ -9,24 +9,24 @@
 namespace leapcast::dp {
 
 struct RaySetupIn {
-  uint16_t px = 0, py = 0;      // pixel, row 0 at the top
+  uint16_t px = 0, py = 0;  // pixel, row 0 at the top
   uint16_t img_w = 0, img_h = 0;
   Vec3i32 dims{0, 0, 0};
-  Vec3i32 eye{0, 0, 0};         // Q15.16
-  Vec3i32 dir_base{0, 0, 0};    // Q1.30
-  Vec3i32 dir_du{0, 0, 0};      // Q1.30
-  Vec3i32 dir_dv{0, 0, 0};      // Q1.30
-  Vec3u32 step_idx{0, 0, 0};    // Q8.24
+  Vec3i32 eye{0, 0, 0};       // Q15.16
+  Vec3i32 dir_base{0, 0, 0};  // Q1.30
+  Vec3i32 dir_du{0, 0, 0};    // Q1.30
+  Vec3i32 dir_dv{0, 0, 0};    // Q1.30
+  Vec3u32 step_idx{0, 0, 0};  // Q8.24
 };
 RaySetupIn ray_setup_in(const FrameRegs& regs, uint16_t px, uint16_t py);
 
 struct RayState {
-  bool valid = false;           // the clipped sample range is not empty
-  Vec3i64 origin{0, 0, 0};      // eye in index space, Q.24 (41 bits signed)
-  Vec3i32 inc{0, 0, 0};         // index-space increment per step, signed Q7.24
-  Vec3i32 light{0, 0, 0};       // unit world direction of the ray, signed Q1.16 (|.| <= 65536)
-  uint32_t i_begin = 0;         // first and last sample index strictly inside the support box
-  uint32_t i_end = 0;           // (-1, n_a) on every axis; i_end < 2^sample_index_bits
+  bool valid = false;       // the clipped sample range is not empty
+  Vec3i64 origin{0, 0, 0};  // eye in index space, Q.24 (41 bits signed)
+  Vec3i32 inc{0, 0, 0};     // index-space increment per step, signed Q7.24
+  Vec3i32 light{0, 0, 0};   // unit world direction of the ray, signed Q1.16 (|.| <= 65536)
+  uint32_t i_begin = 0;     // first and last sample index strictly inside the support box
+  uint32_t i_end = 0;       // (-1, n_a) on every axis; i_end < 2^sample_index_bits
 };
 
 // D = dir_base + (2px+1-W) dir_du + (H-2py-1) dir_dv (64-bit, exact); N = isqrt(|D|^2) (Q.30);

@@ -23,7 +23,7 @@ SkipAddressOut skip_address(const SkipAddressIn& in, const DatapathConfig& cfg);
 struct SkipIn {
   LeapMode mode = LeapMode::kPure;
   bool ds_valid = false;  // lossless: the nearest voxel is inside; paper: always true
-  uint16_t ds = 0;        // Q10.6 mm: the nearest voxel's word (lossless) or the interpolated Ds (paper)
+  uint16_t ds = 0;  // Q10.6 mm: the nearest voxel's word (lossless) or the interpolated Ds (paper)
   uint32_t margin = 0;    // Q10.6 mm (lossless only)
   uint32_t inv_step = 0;  // floor(2^16 / step_eff_mm)
 };

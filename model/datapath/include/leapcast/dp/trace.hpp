@@ -28,9 +28,9 @@ struct RayResult {
   uint32_t samples = 0;     // classified samples
   uint32_t shaded = 0;      // non-transparent samples
   uint32_t leaps = 0;
-  bool terminated = false;  // stopped by early termination
-  bool hit = false;         // met a non-transparent sample
-  uint32_t first_hit_t = 0; // ray parameter of the first non-transparent sample, Q.8 steps
+  bool terminated = false;   // stopped by early termination
+  bool hit = false;          // met a non-transparent sample
+  uint32_t first_hit_t = 0;  // ray parameter of the first non-transparent sample, Q.8 steps
   bool operator==(const RayResult&) const = default;
 };
 

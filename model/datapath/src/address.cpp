@@ -1,0 +1,76 @@
+#include "leapcast/dp/address.hpp"
+
+#include "leapcast/dp/fixed.hpp"
+
+namespace leapcast::dp {
+
+uint32_t bank_words(const Vec3i32& dims) {
+  return uint32_t((dims[0] + 1) >> 1) * uint32_t((dims[1] + 1) >> 1) * uint32_t((dims[2] + 1) >> 1);
+}
+
+uint8_t bank_of(int32_t x, int32_t y, int32_t z) {
+  return uint8_t((x & 1) | ((y & 1) << 1) | ((z & 1) << 2));
+}
+
+uint32_t bank_address(int32_t x, int32_t y, int32_t z, const Vec3i32& dims) {
+  const uint32_t hx = uint32_t(dims[0] + 1) >> 1;
+  const uint32_t hy = uint32_t(dims[1] + 1) >> 1;
+  return uint32_t(x >> 1) + hx * (uint32_t(y >> 1) + hy * uint32_t(z >> 1));
+}
+
+std::array<std::vector<uint16_t>, 8> split_banks(std::span<const uint16_t> linear,
+                                                 const Vec3i32& dims) {
+  std::array<std::vector<uint16_t>, 8> banks;
+  for (auto& b : banks) b.assign(bank_words(dims), 0);
+  size_t i = 0;
+  for (int32_t z = 0; z < dims[2]; ++z) {
+    for (int32_t y = 0; y < dims[1]; ++y) {
+      for (int32_t x = 0; x < dims[0]; ++x, ++i) {
+        banks[bank_of(x, y, z)][bank_address(x, y, z, dims)] = linear[i];
+      }
+    }
+  }
+  return banks;
+}
+
+AddressOut sample_address(const AddressIn& in, const DatapathConfig& cfg) {
+  AddressOut out;
+  const int f = cfg.pos_frac_bits;
+  const uint32_t frac_mask = (uint32_t(1) << f) - 1;
+  std::array<bool, 3> lo_ok{}, hi_ok{};
+  for (int a = 0; a < 3; ++a) {
+    out.base[a] = int32_t(floor_shift(in.pos[a], f));
+    out.w[a] = uint16_t((uint32_t(in.pos[a]) & frac_mask) >> (f - cfg.weight_bits));
+    lo_ok[a] = out.base[a] >= 0 && out.base[a] < in.dims[a];
+    hi_ok[a] = out.base[a] + 1 >= 0 && out.base[a] + 1 < in.dims[a];
+  }
+  out.parity = bank_of(out.base[0], out.base[1], out.base[2]);
+  for (uint8_t c = 0; c < 8; ++c) {
+    const int dx = c & 1, dy = (c >> 1) & 1, dz = (c >> 2) & 1;
+    const uint8_t bank = c ^ out.parity;
+    const bool valid =
+        (dx ? hi_ok[0] : lo_ok[0]) && (dy ? hi_ok[1] : lo_ok[1]) && (dz ? hi_ok[2] : lo_ok[2]);
+    out.bank_valid[bank] = valid;
+    out.bank_addr[bank] =
+        valid ? bank_address(out.base[0] + dx, out.base[1] + dy, out.base[2] + dz, in.dims) : 0;
+  }
+  return out;
+}
+
+std::array<uint16_t, 8> gather_corners(const AddressOut& addr,
+                                       const std::array<uint16_t, 8>& bank_data) {
+  std::array<uint16_t, 8> corners{};
+  for (uint8_t c = 0; c < 8; ++c) {
+    const uint8_t bank = c ^ addr.parity;
+    corners[c] = addr.bank_valid[bank] ? bank_data[bank] : 0;
+  }
+  return corners;
+}
+
+Vec3i32 neighbour_position(const Vec3i32& pos, int axis, int sign, const DatapathConfig& cfg) {
+  Vec3i32 p = pos;
+  p[axis] += sign * (int32_t(1) << cfg.pos_frac_bits);
+  return p;
+}
+
+}  // namespace leapcast::dp
