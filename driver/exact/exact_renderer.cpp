@@ -1,0 +1,193 @@
+#include "exact_renderer.hpp"
+
+#include <chrono>
+#include <stdexcept>
+#include <string>
+
+#include <tbb/blocked_range2d.h>
+#include <tbb/combinable.h>
+#include <tbb/parallel_for.h>
+
+#include "backends.hpp"
+
+namespace leapcast::exact {
+
+namespace {
+
+constexpr int kTile = 16;
+
+int parse_width(const std::string& name, const std::string& value) {
+  try {
+    size_t used = 0;
+    const int v = std::stoi(value, &used);
+    if (used == value.size()) return v;
+  } catch (const std::exception&) {
+  }
+  throw InputError("exact: option " + name + " needs an integer, got '" + value + "'");
+}
+
+dp::DatapathConfig config_from(const RendererOptions& options) {
+  dp::DatapathConfig cfg;
+  for (const auto& [name, value] : options.params) {
+    int* field = name == "pos_frac_bits"     ? &cfg.pos_frac_bits
+                 : name == "weight_bits"     ? &cfg.weight_bits
+                 : name == "value_frac_bits" ? &cfg.value_frac_bits
+                 : name == "lut_color_bits"  ? &cfg.lut_color_bits
+                 : name == "lut_alpha_bits"  ? &cfg.lut_alpha_bits
+                 : name == "acc_frac_bits"   ? &cfg.acc_frac_bits
+                                             : nullptr;
+    if (!field) {
+      throw InputError("exact: unknown option '" + name +
+                       "' (valid: pos_frac_bits, weight_bits, value_frac_bits, lut_color_bits, "
+                       "lut_alpha_bits, acc_frac_bits)");
+    }
+    *field = parse_width(name, value);
+  }
+  try {
+    cfg.validate();
+  } catch (const std::invalid_argument& e) {
+    throw InputError(std::string("exact: ") + e.what());
+  }
+  return cfg;
+}
+
+struct Totals {
+  uint64_t iterations = 0, samples = 0, shaded = 0, leaps = 0, terminated = 0, hit = 0;
+  uint64_t hit_t_sum = 0;
+};
+
+}  // namespace
+
+ExactRenderer::ExactRenderer(const RendererOptions& options)
+    : cfg_(config_from(options)),
+      arena_(options.threads > 0 ? options.threads : tbb::task_arena::automatic) {
+  spec_ = program::compile_spec_lut(lighting_);
+}
+
+void ExactRenderer::set_volume(std::shared_ptr<const Volume> volume) {
+  if (!volume) throw InputError("exact: set_volume() needs a volume");
+  voxels_ = program::compile_volume(*volume);
+  volume_ = std::move(volume);
+  plan_dirty_ = true;
+}
+
+void ExactRenderer::set_distance_field(std::shared_ptr<const DistanceField> field) {
+  field_ = std::move(field);
+  plan_dirty_ = true;
+}
+
+void ExactRenderer::set_transfer_function(const TransferFunction& tf) {
+  tf.validate();
+  tf_ = tf;
+  lut_dirty_ = true;
+  plan_dirty_ = true;
+}
+
+void ExactRenderer::set_lighting(const Lighting& lighting) {
+  spec_ = program::compile_spec_lut(lighting);
+  lighting_ = lighting;
+}
+
+void ExactRenderer::set_effects(const Effects& effects) {
+  effects.validate();
+  if (effects.step_mm != effects_.step_mm) lut_dirty_ = true;
+  effects_ = effects;
+  plan_dirty_ = true;
+}
+
+void ExactRenderer::prepare() {
+  if (lut_dirty_) {
+    lut_ = program::compile_lut(tf_, effects_.step_mm, cfg_);
+    lut_dirty_ = false;
+  }
+  if (plan_dirty_) {
+    plan_ = plan_leap(effects_, tf_, *volume_, field_, &rebuilt_cache_);
+    if (plan_.mode != LeapMode::kPure && plan_.field.get() != ds_source_) {
+      ds_ = program::compile_distance_field(*plan_.field);
+      ds_source_ = plan_.field.get();
+    }
+    plan_dirty_ = false;
+  }
+}
+
+Frame ExactRenderer::render(const Camera& camera, int width, int height) {
+  return render_rays(camera, width, height, nullptr);
+}
+
+Frame ExactRenderer::render_rays(const Camera& camera, int width, int height,
+                                 std::vector<dp::RayResult>* rays) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (!volume_) throw std::logic_error("exact: render() called before set_volume()");
+  prepare();
+  const program::FrameProgram fp =
+      program::compile_frame(*volume_, camera, width, height, effects_, lighting_, plan_, cfg_);
+  const dp::DeviceMemory mem =
+      program::device_memory(voxels_, plan_.mode != LeapMode::kPure ? &ds_ : nullptr, lut_, spec_);
+
+  Frame frame;
+  frame.image = Image(width, height);
+  if (rays) rays->assign(size_t(width) * size_t(height), {});
+  tbb::combinable<Totals> partial;
+  arena_.execute([&] {
+    tbb::parallel_for(
+        tbb::blocked_range2d<int>(0, height, kTile, 0, width, kTile),
+        [&](const tbb::blocked_range2d<int>& r) {
+          Totals& t = partial.local();
+          for (int y = r.rows().begin(); y < r.rows().end(); ++y) {
+            for (int x = r.cols().begin(); x < r.cols().end(); ++x) {
+              const dp::RayResult ray = dp::trace_ray(fp.regs, cfg_, mem, uint16_t(x), uint16_t(y));
+              uint8_t* px = frame.image.pixel(x, y);
+              for (int c = 0; c < 4; ++c) px[c] = ray.rgba[c];
+              t.iterations += ray.iterations;
+              t.samples += ray.samples;
+              t.shaded += ray.shaded;
+              t.leaps += ray.leaps;
+              t.terminated += ray.terminated;
+              t.hit += ray.hit;
+              if (ray.hit) t.hit_t_sum += ray.first_hit_t;
+              if (rays) (*rays)[size_t(y) * size_t(width) + size_t(x)] = ray;
+            }
+          }
+        },
+        tbb::simple_partitioner());
+  });
+  Totals total;
+  partial.combine_each([&](const Totals& t) {
+    total.iterations += t.iterations;
+    total.samples += t.samples;
+    total.shaded += t.shaded;
+    total.leaps += t.leaps;
+    total.terminated += t.terminated;
+    total.hit += t.hit;
+    total.hit_t_sum += t.hit_t_sum;
+  });
+
+  FrameStats& st = frame.stats;
+  st.backend = name();
+  st.method = to_string(plan_.mode);
+  st.leap_status = plan_.status;
+  st.rays = uint64_t(width) * uint64_t(height);
+  st.iterations = total.iterations;
+  st.samples = total.samples;
+  st.shaded = total.shaded;
+  st.leaps = total.leaps;
+  st.terminated_early = total.terminated;
+  st.rays_hit = total.hit;
+  // Summed as integers first so the figure does not depend on the tiling or thread count.
+  st.empty_vox_sum = double(total.hit_t_sum) / 256.0 * fp.step_mm / fp.mean_spacing_mm;
+  st.counters["pos_frac_bits"] = cfg_.pos_frac_bits;
+  st.counters["weight_bits"] = cfg_.weight_bits;
+  st.counters["acc_frac_bits"] = cfg_.acc_frac_bits;
+  st.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return frame;
+}
+
+}  // namespace leapcast::exact
+
+namespace leapcast {
+
+std::unique_ptr<Renderer> make_exact_renderer(const RendererOptions& options) {
+  return std::make_unique<exact::ExactRenderer>(options);
+}
+
+}  // namespace leapcast

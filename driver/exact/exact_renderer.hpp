@@ -1,0 +1,60 @@
+// The `exact` backend: the bit-exact fixed-point datapath (model/datapath) run as fast C++,
+// threaded over image tiles with oneTBB.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include <tbb/task_arena.h>
+
+#include "leapcast/dp/config.hpp"
+#include "leapcast/dp/trace.hpp"
+#include "leapcast/program/frame_program.hpp"
+#include "leapcast/program/memories.hpp"
+#include "leapcast/renderer.hpp"
+
+namespace leapcast::exact {
+
+// RendererOptions::params it accepts: the DatapathConfig widths by field name
+// ("pos_frac_bits", "weight_bits", "value_frac_bits", "lut_color_bits", "lut_alpha_bits",
+// "acc_frac_bits"), for accuracy sweeps. Anything else is an InputError.
+class ExactRenderer final : public Renderer {
+ public:
+  explicit ExactRenderer(const RendererOptions& options);
+
+  std::string name() const override { return "exact"; }
+  void set_volume(std::shared_ptr<const Volume> volume) override;
+  void set_distance_field(std::shared_ptr<const DistanceField> field) override;
+  void set_transfer_function(const TransferFunction& tf) override;
+  void set_lighting(const Lighting& lighting) override;
+  void set_effects(const Effects& effects) override;
+  Frame render(const Camera& camera, int width, int height) override;
+
+  // As render(), also returning every ray's result (row-major), for tests and studies.
+  Frame render_rays(const Camera& camera, int width, int height, std::vector<dp::RayResult>* rays);
+
+  const dp::DatapathConfig& config() const { return cfg_; }
+
+ private:
+  void prepare();
+
+  dp::DatapathConfig cfg_;
+  tbb::task_arena arena_;
+  std::shared_ptr<const Volume> volume_;
+  std::shared_ptr<const DistanceField> field_;
+  TransferFunction tf_ = transfer_function_preset("wall");
+  Lighting lighting_;
+  Effects effects_;
+
+  program::BankedImage voxels_;
+  program::BankedImage ds_;
+  const DistanceField* ds_source_ = nullptr;
+  std::vector<uint64_t> lut_;
+  bool lut_dirty_ = true;
+  std::array<uint32_t, (1u << hw::kSpecLutLog2) + 1> spec_{};
+  LeapPlan plan_;
+  bool plan_dirty_ = true;
+  std::shared_ptr<const DistanceField> rebuilt_cache_;
+};
+
+}  // namespace leapcast::exact
