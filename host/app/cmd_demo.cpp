@@ -1,0 +1,171 @@
+// The demo: phantoms generated on the spot, views rendered inside them, pure against leap.
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+
+#include <glm/geometric.hpp>
+
+#include "commands.hpp"
+#include "leapcast/imageio/image_file.hpp"
+#include "leapcast/prep/phantom.hpp"
+#include "leapcast/prep/prep.hpp"
+#include "leapcast/renderer.hpp"
+#include "leapcast/scene/scene.hpp"
+#include "progress.hpp"
+#include "stats_json.hpp"
+
+namespace leapcast::app {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct View {
+  std::string name;
+  Camera camera;
+  std::string tf = "wall";
+};
+
+// A camera on the phantom's centre line at fraction f of its length, looking ahead along it.
+Camera camera_on_path(const std::vector<glm::dvec3>& path, double f, double ahead_mm) {
+  const size_t n = path.size();
+  size_t i = std::min(n - 2, size_t(f * double(n - 1)));
+  Camera c;
+  c.position = path[i];
+  double walked = 0.0;
+  size_t j = i;
+  while (j + 1 < n && walked < ahead_mm) {
+    walked += glm::length(path[j + 1] - path[j]);
+    ++j;
+  }
+  c.look_at = path[j];
+  const glm::dvec3 fwd = glm::normalize(c.look_at - c.position);
+  c.up = std::abs(fwd.y) < 0.9 ? glm::dvec3(0, 1, 0) : glm::dvec3(1, 0, 0);
+  c.fov_y_deg = 90.0;
+  return c;
+}
+
+struct Row {
+  std::string view, method;
+  FrameStats stats;
+  bool identical = true;
+};
+
+}  // namespace
+
+int run_demo(const DemoArgs& a) {
+  Progress progress;
+  std::error_code ec;
+  fs::create_directories(a.out_dir, ec);
+  if (ec) throw InputError(a.out_dir + ": cannot create folder: " + ec.message());
+  const int size = a.small ? 256 : 512;
+  std::vector<Row> rows;
+  RendererOptions ro;
+  ro.threads = a.threads;
+  auto software = make_renderer("software", ro);
+
+  for (const std::string kind : {"pipe", "colon"}) {
+    prep::PhantomOptions po;
+    po.kind = kind;
+    po.threads = a.threads;
+    if (a.small) {
+      const glm::ivec3 d = prep::default_phantom_dims(kind);
+      po.dims = {d.x / 2, d.y / 2, d.z / 2};
+    }
+    progress.update("phantom " + kind, 0.0);
+    const prep::Phantom ph = prep::make_phantom(po);
+    progress.finish("phantom " + kind);
+    const prep::PrepResult prep = prep::prepare(
+        ph.volume, {}, [&](const std::string& s, double f) { progress.update(kind + " " + s, f); });
+    progress.finish(kind + " prep");
+    std::printf("%s: %dx%dx%d, lumen %zu voxels, max Ds %.1f mm\n", kind.c_str(), ph.volume.dims.x,
+                ph.volume.dims.y, ph.volume.dims.z, prep.lumen.voxels,
+                double(*std::max_element(prep.field.ds_mm.begin(), prep.field.ds_mm.end())));
+
+    auto volume = std::make_shared<const Volume>(ph.volume);
+    auto field = std::make_shared<const DistanceField>(prep.field);
+    software->set_volume(volume);
+    software->set_distance_field(field);
+    software->set_lighting(Lighting{});
+
+    std::vector<View> views;
+    if (kind == "pipe") {
+      views.push_back({"pipe_down", ph.camera, "wall"});
+      views.push_back({"pipe_biopsy", ph.camera, "biopsy"});
+    } else {
+      views.push_back({"colon_a", camera_on_path(ph.lumen_path_mm, 0.15, 25.0), "wall"});
+      views.push_back({"colon_b", camera_on_path(ph.lumen_path_mm, 0.5, 25.0), "wall"});
+      views.push_back({"colon_c", camera_on_path(ph.lumen_path_mm, 0.8, 25.0), "wall"});
+      views.push_back({"colon_b_biopsy", camera_on_path(ph.lumen_path_mm, 0.5, 25.0), "biopsy"});
+    }
+    for (const View& v : views) {
+      software->set_transfer_function(transfer_function_preset(v.tf));
+      Frame frames[2];
+      const LeapMode modes[2] = {LeapMode::kPure, LeapMode::kLossless};
+      for (int m = 0; m < 2; ++m) {
+        Effects e;
+        e.leap = modes[m];
+        software->set_effects(e);
+        frames[m] = software->render(v.camera, size, size);
+      }
+      const bool same = frames[0].image.rgba == frames[1].image.rgba;
+      const std::string png = (fs::path(a.out_dir) / (v.name + ".png")).string();
+      imageio::write_image(frames[1].image, png);
+      nlohmann::json js = {{"view", v.name},
+                           {"tf", v.tf},
+                           {"pure", stats_to_json(frames[0].stats)},
+                           {"leap", stats_to_json(frames[1].stats)},
+                           {"leap_identical_to_pure", same}};
+      imageio::write_text_file((fs::path(a.out_dir) / (v.name + ".stats.json")).string(),
+                               js.dump(2) + "\n");
+      rows.push_back({v.name, "pure", frames[0].stats, true});
+      rows.push_back({v.name, "leap", frames[1].stats, same});
+
+      // A ready scene for each view, so `leapcast render` can reproduce it.
+      scene::Scene sc;
+      sc.volume.phantom = kind;
+      if (a.small) sc.volume.size = po.dims;
+      sc.camera = v.camera;
+      sc.transfer_function = transfer_function_preset(v.tf);
+      sc.width = sc.height = size;
+      scene::save_scene(sc, (fs::path(a.out_dir) / (v.name + ".scene.json")).string());
+      std::printf(
+          "  %-16s pure %7.1f ms  leap %7.1f ms  (%.2fx)  %5.1f -> %5.1f iter/ray  "
+          "%.2f leaps/ray  empty %.1f vox  %s\n",
+          v.name.c_str(), frames[0].stats.ms, frames[1].stats.ms,
+          frames[0].stats.ms / std::max(frames[1].stats.ms, 1e-9),
+          frames[0].stats.mean_iterations_per_ray(), frames[1].stats.mean_iterations_per_ray(),
+          frames[1].stats.mean_leaps_per_ray(), frames[1].stats.mean_empty_vox(),
+          same ? "identical" : "DIFFERENT");
+    }
+  }
+
+  std::ostringstream md;
+  md << "# leapcast demo\n\nSoftware backend, " << size << "x" << size
+     << ", step 0.25 mm, Phong headlight. Leap is the lossless potential-field leap.\n\n"
+     << "| view | method | ms | iterations/ray | samples/ray | leaps/ray | empty vox | leap == "
+        "pure |\n"
+     << "|---|---|---|---|---|---|---|---|\n";
+  bool all_same = true;
+  for (const Row& r : rows) {
+    char line[256];
+    std::snprintf(line, sizeof line, "| %s | %s | %.1f | %.1f | %.1f | %.2f | %.1f | %s |\n",
+                  r.view.c_str(), r.method.c_str(), r.stats.ms, r.stats.mean_iterations_per_ray(),
+                  r.stats.rays ? double(r.stats.samples) / double(r.stats.rays) : 0.0,
+                  r.stats.mean_leaps_per_ray(), r.stats.mean_empty_vox(),
+                  r.method == "pure" ? "" : (r.identical ? "yes" : "NO"));
+    md << line;
+    all_same = all_same && r.identical;
+  }
+  imageio::write_text_file((fs::path(a.out_dir) / "summary.md").string(), md.str());
+  std::printf("wrote %zu views to %s (summary.md, *.png, *.stats.json, *.scene.json)\n",
+              rows.size() / 2, a.out_dir.c_str());
+  if (!all_same) {
+    std::fprintf(stderr, "leapcast: error: a leap image differs from its pure twin\n");
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace leapcast::app

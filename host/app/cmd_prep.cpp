@@ -1,0 +1,62 @@
+#include <cstdio>
+#include <filesystem>
+
+#include "commands.hpp"
+#include "leapcast/io/volume_io.hpp"
+#include "leapcast/prep/prep.hpp"
+#include "leapcast/scene/scene.hpp"
+#include "progress.hpp"
+
+namespace leapcast::app {
+
+namespace fs = std::filesystem;
+
+int run_prep(const PrepArgs& a) {
+  Progress progress;
+  progress.update("read volume", 0.0);
+  const Volume v = io::read_volume(a.volume);
+  progress.finish("read volume");
+
+  prep::PrepOptions opt;
+  if (a.threshold_hu) opt.lumen.threshold_hu = *a.threshold_hu;
+  if (!a.seed_voxel.empty()) {
+    opt.lumen.seed = glm::ivec3(a.seed_voxel[0], a.seed_voxel[1], a.seed_voxel[2]);
+  }
+  const prep::CachePaths paths = prep::cache_paths(a.volume, a.out_dir);
+  if (a.force) {
+    std::error_code ec;
+    fs::remove(paths.manifest, ec);
+  }
+  if (!a.out_dir.empty()) {
+    std::error_code ec;
+    fs::create_directories(a.out_dir, ec);
+    if (ec) throw InputError(a.out_dir + ": cannot create folder: " + ec.message());
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  const prep::PrepResult r = prep::prepare_cached(
+      a.volume, v, opt, a.out_dir, [&](const std::string& s, double f) { progress.update(s, f); });
+  progress.finish("prep");
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  scene::Scene s;
+  s.volume.path = fs::absolute(a.volume).string();
+  s.distance_field = fs::absolute(paths.distance_field).string();
+  s.camera = r.camera;
+  const fs::path ds(paths.distance_field);
+  std::string stem = ds.filename().string();
+  stem = stem.substr(0, stem.size() - std::string(".ds.nrrd").size());
+  const std::string scene_path = (ds.parent_path() / (stem + ".scene.json")).string();
+  scene::save_scene(s, scene_path);
+
+  std::printf(
+      "%s: %dx%dx%d, lumen %zu voxels (threshold %d HU, max %d HU), bbox %d..%d, %d..%d, %d..%d\n",
+      a.volume.c_str(), v.dims.x, v.dims.y, v.dims.z, r.lumen.voxels, r.lumen.threshold_hu,
+      r.lumen.max_hu, r.lumen.bbox_min.x, r.lumen.bbox_max.x, r.lumen.bbox_min.y,
+      r.lumen.bbox_max.y, r.lumen.bbox_min.z, r.lumen.bbox_max.z);
+  std::printf("prep %s in %.2f s: %s, %s\n", r.from_cache ? "reused from cache" : "computed", secs,
+              paths.distance_field.c_str(), paths.lumen_mask.c_str());
+  std::printf("scene: %s\n", scene_path.c_str());
+  return 0;
+}
+
+}  // namespace leapcast::app

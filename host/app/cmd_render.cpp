@@ -1,0 +1,83 @@
+#include <cstdio>
+#include <filesystem>
+
+#include "commands.hpp"
+#include "leapcast/imageio/image_file.hpp"
+#include "session.hpp"
+#include "stats_json.hpp"
+
+namespace leapcast::app {
+
+std::vector<int> parse_dims(const std::string& text, size_t count, const std::string& what) {
+  std::vector<int> out;
+  size_t pos = 0;
+  while (pos <= text.size()) {
+    const size_t x = text.find('x', pos);
+    const std::string part = text.substr(pos, x == std::string::npos ? std::string::npos : x - pos);
+    size_t used = 0;
+    int v = 0;
+    try {
+      v = std::stoi(part, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (part.empty() || used != part.size() || v <= 0) {
+      throw InputError(what + ": expected " + std::to_string(count) +
+                       " positive integers separated by 'x', got '" + text + "'");
+    }
+    out.push_back(v);
+    if (x == std::string::npos) break;
+    pos = x + 1;
+  }
+  if (out.size() != count) {
+    throw InputError(what + ": expected " + std::to_string(count) + " sizes, got '" + text + "'");
+  }
+  return out;
+}
+
+RendererOptions renderer_options(int threads, const std::vector<std::string>& params) {
+  RendererOptions o;
+  o.threads = threads;
+  for (const std::string& p : params) {
+    const size_t eq = p.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      throw InputError("--param: expected NAME=VALUE, got '" + p + "'");
+    }
+    o.params[p.substr(0, eq)] = p.substr(eq + 1);
+  }
+  return o;
+}
+
+int run_render(const RenderArgs& a) {
+  scene::Scene s = scene::load_scene(a.scene);
+  if (!a.backend.empty()) s.backend = a.backend;
+  if (!a.method.empty()) s.effects.leap = parse_leap_mode(a.method);
+  if (!a.size.empty()) {
+    const auto wh = parse_dims(a.size, 2, "--size");
+    s.width = wh[0];
+    s.height = wh[1];
+  }
+  if (!a.tf.empty()) s.transfer_function = transfer_function_preset(a.tf);
+  if (a.step_mm) s.effects.step_mm = *a.step_mm;
+  if (!a.shading.empty()) s.effects.shading = parse_shading(a.shading);
+  s.effects.validate();
+  if (s.width > 8192 || s.height > 8192) throw InputError("--size: at most 8192x8192");
+
+  // Create the backend before loading data so a wrong name fails fast.
+  auto renderer = make_renderer(s.backend, renderer_options(a.threads, a.params));
+  Progress progress;
+  const LoadedScene loaded = load_scene_data(s, progress, a.threads);
+  configure_renderer(*renderer, loaded);
+  const Frame frame = renderer->render(s.camera, s.width, s.height);
+  imageio::write_image(frame.image, a.out);
+  const auto j = stats_to_json(frame.stats);
+  if (!a.stats.empty()) imageio::write_text_file(a.stats, j.dump(2) + "\n");
+  std::printf("%s: %dx%d %s/%s (%s) %.1f ms, %.2f leaps/ray, %.1f iterations/ray, empty %.1f vox\n",
+              a.out.c_str(), s.width, s.height, frame.stats.backend.c_str(),
+              frame.stats.method.c_str(), frame.stats.leap_status.c_str(), frame.stats.ms,
+              frame.stats.mean_leaps_per_ray(), frame.stats.mean_iterations_per_ray(),
+              frame.stats.mean_empty_vox());
+  return 0;
+}
+
+}  // namespace leapcast::app

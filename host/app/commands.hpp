@@ -1,0 +1,58 @@
+// The subcommands of the leapcast CLI. main.cpp parses options (CLI11 lives only there) and calls
+// these; each returns the process exit code and throws InputError for bad input.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace leapcast::app {
+
+struct PhantomArgs {
+  std::string kind;
+  std::string out_dir;
+  std::string size;  // "XxYxZ"
+  uint64_t seed = 1;
+  int threads = 0;
+  bool prep = false;
+};
+int run_phantom(const PhantomArgs& a);
+
+int run_info(const std::string& path);
+
+struct PrepArgs {
+  std::string volume;
+  std::string out_dir;
+  std::optional<int> threshold_hu;
+  std::vector<int> seed_voxel;
+  int threads = 0;
+  bool force = false;
+};
+int run_prep(const PrepArgs& a);
+
+struct RenderArgs {
+  std::string scene;
+  std::string out;
+  std::string backend;
+  std::string method;
+  std::string size;  // "WxH"
+  int threads = 0;
+  std::string stats;
+  std::string tf;
+  std::optional<double> step_mm;
+  std::string shading;
+  std::vector<std::string> params;
+};
+int run_render(const RenderArgs& a);
+
+struct DemoArgs {
+  std::string out_dir = "out";
+  int threads = 0;
+  bool small = false;
+};
+int run_demo(const DemoArgs& a);
+
+// "512x256" -> {512, 256}; "64x64x32" -> 3 values. Throws InputError naming `what`.
+std::vector<int> parse_dims(const std::string& text, size_t count, const std::string& what);
+
+}  // namespace leapcast::app

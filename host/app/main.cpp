@@ -1,0 +1,90 @@
+// leapcast: the command-line front end. Every subcommand goes through the Renderer API.
+#include <cstdio>
+#include <exception>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "commands.hpp"
+#include "leapcast/volume.hpp"
+
+namespace {
+
+void add_render_options(CLI::App& c, leapcast::app::RenderArgs& a) {
+  c.add_option("--backend", a.backend, "Backend (software, exact, systemc, rtl)");
+  c.add_option("--method", a.method, "pure, leap or paper");
+  c.add_option("--size", a.size, "Image size WxH");
+  c.add_option("--threads", a.threads, "Threads (0: all)");
+  c.add_option("--stats", a.stats, "Write frame stats as JSON");
+  c.add_option("--tf", a.tf, "Transfer function preset (overrides the scene)");
+  c.add_option("--step", a.step_mm, "Sampling step in mm (overrides the scene)");
+  c.add_option("--shading", a.shading, "none, diffuse or phong (overrides the scene)");
+  c.add_option("--param", a.params, "Backend parameter NAME=VALUE (repeatable)");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace leapcast::app;
+  CLI::App app{"leapcast: potential-field-assisted volume rendering for virtual endoscopy"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "leapcast 0.1.0");
+
+  PhantomArgs phantom;
+  auto* ph = app.add_subcommand("phantom", "Generate a phantom volume with its sidecar and scene");
+  ph->add_option("kind", phantom.kind, "pipe or colon")->required();
+  ph->add_option("-o,--out", phantom.out_dir, "Output folder")->required();
+  ph->add_option("--size", phantom.size, "Grid size XxYxZ (default: the paper's size)");
+  ph->add_option("--seed", phantom.seed, "Random seed");
+  ph->add_option("--threads", phantom.threads, "Threads (0: all)");
+  ph->add_flag("--prep", phantom.prep, "Also build the lumen fields now");
+
+  std::string info_path;
+  auto* info = app.add_subcommand("info", "Describe a volume file or DICOM folder");
+  info->add_option("volume", info_path, "Volume file or DICOM folder")->required();
+
+  PrepArgs prep;
+  auto* pr = app.add_subcommand("prep", "Segment the lumen, build Ds and write a starting scene");
+  pr->add_option("volume", prep.volume, "Volume file or DICOM folder")->required();
+  pr->add_option("-o,--out", prep.out_dir,
+                 "Folder for the fields and scene (default: beside the volume)");
+  pr->add_option("--threshold", prep.threshold_hu, "Air threshold in HU");
+  pr->add_option("--seed-voxel", prep.seed_voxel, "Lumen seed voxel x,y,z (default: automatic)")
+      ->delimiter(',')
+      ->expected(3);
+  pr->add_option("--threads", prep.threads, "Threads (0: all)");
+  pr->add_flag("--force", prep.force, "Rebuild even if cached fields match");
+
+  RenderArgs render;
+  auto* re = app.add_subcommand("render", "Render a scene to an image");
+  re->add_option("scene", render.scene, "Scene JSON")->required();
+  re->add_option("-o,--out", render.out, "Image (.png, .exr, ...)")->required();
+  add_render_options(*re, render);
+
+  DemoArgs demo;
+  auto* de =
+      app.add_subcommand("demo", "Generate phantoms and render views inside them into a folder");
+  de->add_option("-o,--out", demo.out_dir, "Output folder");
+  de->add_option("--threads", demo.threads, "Threads (0: all)");
+  de->add_flag("--small", demo.small, "Small phantoms (quick check)");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    if (*ph) return run_phantom(phantom);
+    if (*info) return run_info(info_path);
+    if (*pr) return run_prep(prep);
+    if (*re) return run_render(render);
+    if (*de) return run_demo(demo);
+  } catch (const leapcast::InputError& e) {
+    std::fprintf(stderr, "leapcast: error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "leapcast: internal error: %s\n", e.what());
+    return 3;
+  }
+  return 0;
+}

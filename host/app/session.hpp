@@ -1,0 +1,29 @@
+// Turning a scene into a ready Renderer: load or generate the volume, find or build its fields,
+// and hand everything to the backend. Shared by every subcommand that renders.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "leapcast/renderer.hpp"
+#include "leapcast/scene/scene.hpp"
+#include "progress.hpp"
+
+namespace leapcast::app {
+
+struct LoadedScene {
+  scene::Scene scene;
+  std::shared_ptr<const Volume> volume;
+  std::shared_ptr<const DistanceField> field;
+  std::string field_source;  // "file", "cache", "computed" or "none"
+};
+
+// Loads the scene's volume (reading the file or generating the phantom) and its Ds: the scene's
+// explicit field, else the prep cache beside the volume, else computed now (and cached when the
+// volume is a file). Phantoms are cached too, in `cache_dir` when it is given.
+LoadedScene load_scene_data(const scene::Scene& scene, Progress& progress, int threads);
+
+// Sends volume, field, TF, lighting and effects to a renderer.
+void configure_renderer(Renderer& r, const LoadedScene& s);
+
+}  // namespace leapcast::app
