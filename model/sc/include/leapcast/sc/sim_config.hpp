@@ -1,0 +1,40 @@
+// The knobs of the accelerator model. Defaults come from the generated hardware configuration
+// (rtl/config/leapcast_hw.json), so the model, the RTL and the driver start from one source.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "leapcast/hw/config.hpp"
+
+namespace leapcast::sc {
+
+// Which implementation the datapath stages call: the plain C++ unit functions of
+// model/datapath, or the Verilated SystemVerilog units of model/rtl_bridge.
+enum class UnitImpl : uint8_t { kCpp, kRtl };
+
+inline constexpr int kMaxPipelines = 16;
+inline constexpr int kMaxRaysInFlight = 255;
+
+struct SimConfig {
+  int pipelines = hw::kPipelines;
+  int rays_in_flight = hw::kRaysInFlight;  // per pipeline
+  int voxel_mem_latency = hw::kVoxelMemLatency;
+  int ds_mem_latency = hw::kDsMemLatency;
+  int lut_latency = hw::kLutLatency;
+  // Physical banks of the voxel and distance memories. The data layout is always the 8 logical
+  // banks of dp::bank_of; with fewer physical banks, logical bank b lives in b % banks and a
+  // 2x2x2 fetch needs 8 / banks reads of each.
+  int banks = hw::kBankCount;
+  int mem_ports = hw::kVoxelMemPorts;  // reads per cycle per physical bank, shared by pipelines
+  double clock_mhz = hw::kClockMhz;
+  bool skip_unit = true;  // the device has a skip unit (without it, leap frames are rejected)
+  // Cycles a pipeline model runs per SystemC wake-up (temporal decoupling). 1 when tracing.
+  int quantum = 256;
+
+  // Throws std::invalid_argument naming the first knob outside its range (the driver turns it
+  // into an InputError).
+  void validate() const;
+};
+
+}  // namespace leapcast::sc

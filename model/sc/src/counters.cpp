@@ -1,0 +1,84 @@
+#include "leapcast/sc/counters.hpp"
+
+namespace leapcast::sc {
+
+const char* stage_name(Stage s) {
+  switch (s) {
+    case Stage::kRaySetup:
+      return "ray_setup";
+    case Stage::kPosition:
+      return "position";
+    case Stage::kSkip:
+      return "skip";
+    case Stage::kDsMem:
+      return "ds_mem";
+    case Stage::kAddress:
+      return "address";
+    case Stage::kVoxMem:
+      return "vox_mem";
+    case Stage::kInterp:
+      return "interp";
+    case Stage::kClassify:
+      return "classify";
+    case Stage::kGradient:
+      return "gradient";
+    case Stage::kShadeCos:
+      return "shade_cos";
+    case Stage::kSpecLut:
+      return "spec_lut";
+    case Stage::kShade:
+      return "shade";
+    case Stage::kComposite:
+      return "composite";
+    case Stage::kPixel:
+      return "pixel";
+    case Stage::kCount:
+      break;
+  }
+  return "?";
+}
+
+std::vector<std::pair<std::string, uint64_t>> counter_list(const FrameCounters& c) {
+  std::vector<std::pair<std::string, uint64_t>> v = {
+      {"cycles", c.cycles},
+      {"rays", c.rays},
+      {"rays_hit", c.rays_hit},
+      {"rays_terminated", c.terminated},
+      {"iterations", c.iterations},
+      {"samples", c.samples},
+      {"shaded", c.shaded},
+      {"leaps", c.leaps},
+      {"hit_steps", c.hit_steps},
+      {"mem.voxel_reads", c.voxel_reads},
+      {"mem.gradient_reads", c.gradient_reads},
+      {"mem.distance_reads", c.distance_reads},
+      {"mem.lut_reads", c.lut_reads},
+      {"mem.spec_reads", c.spec_reads},
+      {"mem.fb_writes", c.fb_writes},
+      {"mem.bank_conflict_cycles", c.bank_conflict_cycles},
+      {"sched.ray_slot_idle", c.ray_slot_idle},
+  };
+  for (int s = 0; s < kStageCount; ++s) {
+    const std::string n = std::string("unit.") + stage_name(Stage(s));
+    v.emplace_back(n + ".built", c.stage[s].built);
+    v.emplace_back(n + ".busy", c.stage[s].busy);
+    v.emplace_back(n + ".stall", c.stage[s].stall);
+    v.emplace_back(n + ".ops", c.stage[s].ops);
+  }
+  for (int p = 0; p < kMaxPipelines; ++p) {
+    const std::string n = "pipe" + std::to_string(p);
+    v.emplace_back(n + ".rays", c.pipe_rays[p]);
+    v.emplace_back(n + ".done_cycle", c.pipe_done_cycle[p]);
+  }
+  v.emplace_back("sim.activations", c.activations);
+  v.emplace_back("sim.unit_calls", c.unit_calls);
+  return v;
+}
+
+std::vector<std::string> counter_names() {
+  std::vector<std::string> names;
+  for (auto& [n, v] : counter_list(FrameCounters{})) names.push_back(n);
+  return names;
+}
+
+}  // namespace leapcast::sc

@@ -1,0 +1,519 @@
+#include "leapcast/sc/pipeline.hpp"
+
+#include <algorithm>
+#include <limits>
+
+namespace leapcast::sc {
+
+namespace {
+constexpr int kTFrac = hw::kPaperTFracBits;
+constexpr uint32_t kSpecLast = 1u << hw::kSpecLutLog2;
+}  // namespace
+
+// The operations of a ray, in trace_ray order. Each runs on one stage (stage_of).
+enum class Pipeline::Op : uint8_t {
+  kSetup,        // ray_setup
+  kPosition,     // loop test, ++iterations, position_at
+  kSkipAddress,  // lossless: skip_address
+  kDsRead,       // lossless: the nearest voxel's distance word
+  kSkipDecide,   // skip: leap or sample
+  kDsAddress,    // paper: sample_address of the Ds cell
+  kDsFetch,      // paper: the Ds cell, gather_corners
+  kDsInterp,     // paper: trilinear Ds
+  kAddress,      // ++samples, sample_address
+  kVoxFetch,     // the sample's cell, gather_corners
+  kInterp,       // trilinear value
+  kClassify,     // lut_index, LUT read, classify
+  kGradAddress,  // central: neighbour_position, sample_address
+  kGradFetch,    // central: the neighbour's cell
+  kGradInterp,   // central: trilinear neighbour value
+  kGradient,     // gradient_central / gradient_cell
+  kShadeCos,     // shade_cosine
+  kSpecRead,     // Phong: two specular LUT words
+  kShade,        // shade
+  kComposite,    // composite, early termination
+  kPixel,        // pixel_of, frame-buffer write
+};
+
+struct Pipeline::Ray {
+  Op op = Op::kSetup;
+  bool active = false;
+  uint16_t px = 0, py = 0;
+  dp::RayState state;
+  dp::RayResult res;
+  dp::Acc acc{};
+  uint64_t idx = 0;  // sample index i, or t in Q.8 steps in paper mode
+  uint64_t end = 0;
+  uint32_t t = 0;  // the current position's ray parameter, Q.8 steps
+  dp::Vec3i32 pos{0, 0, 0};
+  dp::AddressOut addr;  // the sample's cell
+  std::array<uint16_t, 8> corners{};
+  dp::AddressOut aux_addr;  // a neighbour's or the Ds cell
+  std::array<uint16_t, 8> aux_corners{};
+  dp::SkipAddressOut sa;
+  uint16_t ds = 0;
+  bool ds_valid = false;
+  uint32_t value = 0;
+  dp::Rgba colour;
+  dp::GradCentralIn grad_in;
+  int grad_n = 0;
+  dp::Grad3 g{0, 0, 0};
+  dp::ShadeCosOut cos;
+  uint32_t spec_lo = 0, spec_hi = 0;
+  BankPorts::Need need{};
+  bool need_set = false;
+};
+
+struct Pipeline::StageUnit {
+  Stage stage;
+  bool memory = false;
+  std::vector<uint16_t> ring;  // FIFO of waiting ray slots
+  size_t head = 0, size = 0;
+  StageCounters* cnt = nullptr;
+
+  void push(uint16_t slot) {
+    ring[(head + size) % ring.size()] = slot;
+    ++size;
+  }
+  uint16_t front() const { return ring[head]; }
+  void pop() {
+    head = (head + 1) % ring.size();
+    --size;
+  }
+};
+
+std::array<int, kStageCount> stage_latencies(const SimConfig& sim) {
+  std::array<int, kStageCount> l{};
+  l[int(Stage::kRaySetup)] = 12;  // 64-bit squared norm, isqrt and two dividers, pipelined
+  l[int(Stage::kPosition)] = 2;   // 64-bit multiply-add
+  l[int(Stage::kSkip)] = 2;       // subtract, multiply by inv_step, compare
+  l[int(Stage::kDsMem)] = sim.ds_mem_latency;
+  l[int(Stage::kAddress)] = 1;
+  l[int(Stage::kVoxMem)] = sim.voxel_mem_latency;
+  l[int(Stage::kInterp)] = 3;  // three lerp levels
+  l[int(Stage::kClassify)] = sim.lut_latency + 1;
+  l[int(Stage::kGradient)] = 2;
+  l[int(Stage::kShadeCos)] = 4;  // dot product, isqrt, divide
+  l[int(Stage::kSpecLut)] = sim.lut_latency;
+  l[int(Stage::kShade)] = 2;
+  l[int(Stage::kComposite)] = 2;
+  l[int(Stage::kPixel)] = 1;
+  return l;
+}
+
+bool stage_needed(Stage s, const dp::FrameFlags& f) {
+  switch (s) {
+    case Stage::kSkip:
+    case Stage::kDsMem:
+      return f.leap != dp::LeapMode::kPure;
+    case Stage::kGradient:
+    case Stage::kShadeCos:
+    case Stage::kShade:
+      return f.shading != dp::ShadeMode::kNone;
+    case Stage::kSpecLut:
+      return f.shading == dp::ShadeMode::kPhong;
+    default:
+      return true;
+  }
+}
+
+Stage Pipeline::stage_of(Op op) {
+  switch (op) {
+    case Op::kSetup:
+      return Stage::kRaySetup;
+    case Op::kPosition:
+      return Stage::kPosition;
+    case Op::kSkipAddress:
+    case Op::kSkipDecide:
+      return Stage::kSkip;
+    case Op::kDsRead:
+    case Op::kDsFetch:
+      return Stage::kDsMem;
+    case Op::kDsAddress:
+    case Op::kAddress:
+    case Op::kGradAddress:
+      return Stage::kAddress;
+    case Op::kVoxFetch:
+    case Op::kGradFetch:
+      return Stage::kVoxMem;
+    case Op::kDsInterp:
+    case Op::kInterp:
+    case Op::kGradInterp:
+      return Stage::kInterp;
+    case Op::kClassify:
+      return Stage::kClassify;
+    case Op::kGradient:
+      return Stage::kGradient;
+    case Op::kShadeCos:
+      return Stage::kShadeCos;
+    case Op::kSpecRead:
+      return Stage::kSpecLut;
+    case Op::kShade:
+      return Stage::kShade;
+    case Op::kComposite:
+      return Stage::kComposite;
+    case Op::kPixel:
+      return Stage::kPixel;
+  }
+  return Stage::kPixel;
+}
+
+Pipeline::Pipeline(int index, const FrameSetup& setup, BankPorts& vox_ports, BankPorts& ds_ports,
+                   FrameCounters& counters)
+    : index_(index),
+      setup_(setup),
+      vox_ports_(vox_ports),
+      ds_ports_(ds_ports),
+      cnt_(counters),
+      u_(*setup.units),
+      latency_(stage_latencies(setup.sim)) {
+  const int slots = setup.sim.rays_in_flight;
+  for (int s = 0; s < kStageCount; ++s) {
+    if (!stage_needed(Stage(s), setup.regs.flags)) continue;
+    auto unit = std::make_unique<StageUnit>();
+    unit->stage = Stage(s);
+    unit->memory = Stage(s) == Stage::kVoxMem || Stage(s) == Stage::kDsMem;
+    unit->ring.assign(size_t(slots), 0);
+    unit->cnt = &cnt_.stage[s];
+    ++unit->cnt->built;
+    built_.push_back(unit.get());
+    stages_[s] = std::move(unit);
+  }
+  pixel_count_ = uint64_t(setup.regs.img_w) * setup.regs.img_h;
+  next_pixel_ = uint64_t(index);
+  rays_.resize(size_t(slots));
+  slot_free_since_.assign(size_t(slots), 0);
+  for (int s = 0; s < slots; ++s) {
+    if (start_ray(rays_[s])) schedule(uint16_t(s), 0);
+  }
+}
+
+Pipeline::~Pipeline() = default;
+
+bool Pipeline::start_ray(Ray& r) {
+  if (next_pixel_ >= pixel_count_) {
+    r.active = false;
+    return false;
+  }
+  const uint64_t k = next_pixel_;
+  next_pixel_ += uint64_t(setup_.sim.pipelines);
+  r = Ray{};
+  r.active = true;
+  r.px = uint16_t(k % setup_.regs.img_w);
+  r.py = uint16_t(k / setup_.regs.img_w);
+  r.op = Op::kSetup;
+  ++active_;
+  return true;
+}
+
+void Pipeline::schedule(uint16_t slot, uint64_t ready) {
+  pending_.emplace(ready, slot);
+}
+
+bool Pipeline::release(uint64_t now) {
+  while (!pending_.empty() && pending_.top().first <= now) {
+    const uint16_t slot = pending_.top().second;
+    pending_.pop();
+    stages_[int(stage_of(rays_[slot].op))]->push(slot);
+    ++queued_;
+  }
+  return queued_ > 0;
+}
+
+uint64_t Pipeline::next_event() const {
+  return pending_.empty() ? std::numeric_limits<uint64_t>::max() : pending_.top().first;
+}
+
+uint64_t Pipeline::idle_slot_cycles(uint64_t end) const {
+  uint64_t idle = 0;
+  for (size_t s = 0; s < rays_.size(); ++s) {
+    if (!rays_[s].active && end > slot_free_since_[s]) idle += end - slot_free_since_[s];
+  }
+  return idle;
+}
+
+void Pipeline::issue(uint64_t now) {
+  for (StageUnit* st : built_) {
+    if (st->size == 0) continue;
+    const uint16_t slot = st->front();
+    Ray& r = rays_[slot];
+    bool issued = true;
+    if (st->memory) {
+      BankPorts& ports = st->stage == Stage::kVoxMem ? vox_ports_ : ds_ports_;
+      if (!r.need_set) {
+        const bool word = r.op == Op::kDsRead;
+        const dp::AddressOut& a = r.op == Op::kVoxFetch ? r.addr : r.aux_addr;
+        r.need = word ? ports.word(r.sa.bank) : ports.cell(a.bank_valid);
+        r.need_set = true;
+      }
+      const int granted = ports.serve(r.need);
+      issued = BankPorts::complete(r.need);
+      if (granted > 0 || issued) ++st->cnt->busy;
+      if (!issued) ++cnt_.bank_conflict_cycles;
+    } else {
+      ++st->cnt->busy;
+    }
+    if (issued) {
+      st->pop();
+      --queued_;
+      r.need_set = false;
+      ++st->cnt->ops;
+      const int lat = latency_[int(st->stage)];
+      execute(r, now);
+      if (r.active) {
+        schedule(slot, now + uint64_t(lat));
+      } else if (start_ray(r)) {
+        schedule(slot, now + uint64_t(lat));
+      } else {
+        slot_free_since_[slot] = now + uint64_t(lat);
+        cnt_.pipe_done_cycle[index_] = std::max(cnt_.pipe_done_cycle[index_], now + uint64_t(lat));
+      }
+    }
+    if (st->size > 0) ++st->cnt->stall;
+  }
+}
+
+void Pipeline::next_iteration(Ray& r) {
+  r.idx += setup_.regs.flags.leap == dp::LeapMode::kPaper ? (uint64_t(1) << kTFrac) : 1;
+  r.op = Op::kPosition;
+}
+
+void Pipeline::execute(Ray& r, uint64_t /*now*/) {
+  const dp::FrameRegs& regs = setup_.regs;
+  const dp::DeviceMemory& mem = setup_.mem;
+  const dp::FrameFlags& f = regs.flags;
+  const int vf = hw::kValueFracBits;
+  auto read_cell = [](const std::array<std::span<const uint16_t>, 8>& banks,
+                      const dp::AddressOut& a, uint64_t& counter) {
+    std::array<uint16_t, 8> data{};
+    for (int b = 0; b < 8; ++b) {
+      if (a.bank_valid[b]) {
+        data[b] = banks[b][a.bank_addr[b]];
+        ++counter;
+      }
+    }
+    return data;
+  };
+
+  switch (r.op) {
+    case Op::kSetup: {
+      r.state = u_.ray_setup(dp::ray_setup_in(regs, r.px, r.py));
+      ++cnt_.unit_calls;
+      if (!r.state.valid) {
+        r.op = Op::kPixel;
+        break;
+      }
+      if (f.leap == dp::LeapMode::kPaper) {
+        r.idx = uint64_t(r.state.i_begin) << kTFrac;
+        r.end = uint64_t(r.state.i_end) << kTFrac;
+      } else {
+        r.idx = r.state.i_begin;
+        r.end = r.state.i_end;
+      }
+      r.op = Op::kPosition;
+      break;
+    }
+    case Op::kPosition: {
+      if (r.idx > r.end) {
+        r.op = Op::kPixel;
+        break;
+      }
+      ++r.res.iterations;
+      r.t = f.leap == dp::LeapMode::kPaper ? uint32_t(r.idx) : uint32_t(r.idx << kTFrac);
+      r.pos = u_.position_at({r.state.origin, r.state.inc, r.t});
+      ++cnt_.unit_calls;
+      if (f.leap == dp::LeapMode::kLossless) {
+        r.op = Op::kSkipAddress;
+      } else if (f.leap == dp::LeapMode::kPaper) {
+        r.op = Op::kDsAddress;
+      } else {
+        r.op = Op::kAddress;
+      }
+      break;
+    }
+    case Op::kSkipAddress:
+      r.sa = u_.skip_address({r.pos, regs.dims});
+      ++cnt_.unit_calls;
+      r.ds_valid = r.sa.inside;
+      r.ds = 0;
+      r.op = r.sa.inside ? Op::kDsRead : Op::kSkipDecide;
+      break;
+    case Op::kDsRead:
+      r.ds = mem.ds_banks[r.sa.bank][r.sa.addr];
+      ++cnt_.distance_reads;
+      r.op = Op::kSkipDecide;
+      break;
+    case Op::kDsAddress:
+      r.aux_addr = u_.sample_address({r.pos, regs.dims});
+      ++cnt_.unit_calls;
+      r.op = Op::kDsFetch;
+      break;
+    case Op::kDsFetch:
+      r.aux_corners =
+          u_.gather_corners(r.aux_addr, read_cell(mem.ds_banks, r.aux_addr, cnt_.distance_reads));
+      ++cnt_.unit_calls;
+      r.op = Op::kDsInterp;
+      break;
+    case Op::kDsInterp:
+      r.ds = uint16_t(u_.trilinear({r.aux_corners, r.aux_addr.w, 0}).value);
+      ++cnt_.unit_calls;
+      r.ds_valid = true;
+      r.op = Op::kSkipDecide;
+      break;
+    case Op::kSkipDecide: {
+      const bool lossless = f.leap == dp::LeapMode::kLossless;
+      const dp::SkipOut so =
+          u_.skip({f.leap, r.ds_valid, r.ds, lossless ? regs.margin : 0u, regs.inv_step});
+      ++cnt_.unit_calls;
+      if (so.advance > 0) {
+        ++r.res.leaps;
+        r.idx += so.advance;
+        r.op = Op::kPosition;
+      } else {
+        r.op = Op::kAddress;
+      }
+      break;
+    }
+    case Op::kAddress:
+      ++r.res.samples;
+      r.addr = u_.sample_address({r.pos, regs.dims});
+      ++cnt_.unit_calls;
+      r.op = Op::kVoxFetch;
+      break;
+    case Op::kVoxFetch:
+      r.corners = u_.gather_corners(r.addr, read_cell(mem.voxel_banks, r.addr, cnt_.voxel_reads));
+      ++cnt_.unit_calls;
+      r.op = Op::kInterp;
+      break;
+    case Op::kInterp:
+      r.value = u_.trilinear({r.corners, r.addr.w, vf}).value;
+      ++cnt_.unit_calls;
+      r.op = Op::kClassify;
+      break;
+    case Op::kClassify: {
+      const uint16_t li = u_.lut_index(r.value);
+      ++cnt_.lut_reads;
+      const dp::ClassifyOut cl = u_.classify(mem.lut[li]);
+      cnt_.unit_calls += 2;
+      if (cl.transparent) {
+        next_iteration(r);
+        break;
+      }
+      ++r.res.shaded;
+      if (!r.res.hit) {
+        r.res.hit = true;
+        r.res.first_hit_t = r.t;
+      }
+      r.colour = cl.rgba;
+      if (f.shading == dp::ShadeMode::kNone) {
+        r.op = Op::kComposite;
+      } else if (f.gradient == dp::GradMode::kCentral) {
+        r.grad_n = 0;
+        r.op = Op::kGradAddress;
+      } else {
+        r.op = Op::kGradient;
+      }
+      break;
+    }
+    case Op::kGradAddress: {
+      const int axis = r.grad_n / 2;
+      const int sign = (r.grad_n % 2 == 0) ? +1 : -1;
+      const dp::Vec3i32 np = u_.neighbour_position(r.pos, axis, sign);
+      r.aux_addr = u_.sample_address({np, regs.dims});
+      cnt_.unit_calls += 2;
+      r.op = Op::kGradFetch;
+      break;
+    }
+    case Op::kGradFetch:
+      r.aux_corners = u_.gather_corners(
+          r.aux_addr, read_cell(mem.voxel_banks, r.aux_addr, cnt_.gradient_reads));
+      ++cnt_.unit_calls;
+      r.op = Op::kGradInterp;
+      break;
+    case Op::kGradInterp: {
+      const uint32_t v = u_.trilinear({r.aux_corners, r.aux_addr.w, vf}).value;
+      ++cnt_.unit_calls;
+      const int axis = r.grad_n / 2;
+      if (r.grad_n % 2 == 0) {
+        r.grad_in.plus[axis] = v;
+      } else {
+        r.grad_in.minus[axis] = v;
+      }
+      ++r.grad_n;
+      r.op = r.grad_n < 6 ? Op::kGradAddress : Op::kGradient;
+      break;
+    }
+    case Op::kGradient:
+      r.g = f.gradient == dp::GradMode::kCentral ? u_.gradient_central(r.grad_in)
+                                                 : u_.gradient_cell({r.corners, r.addr.w});
+      ++cnt_.unit_calls;
+      r.op = Op::kShadeCos;
+      break;
+    case Op::kShadeCos:
+      r.cos = u_.shade_cosine({r.g, regs.grad_scale, r.state.light});
+      ++cnt_.unit_calls;
+      r.spec_lo = r.spec_hi = 0;
+      r.op = f.shading == dp::ShadeMode::kPhong ? Op::kSpecRead : Op::kShade;
+      break;
+    case Op::kSpecRead:
+      r.spec_lo = mem.spec_lut[r.cos.spec_index];
+      r.spec_hi = mem.spec_lut[std::min<uint32_t>(r.cos.spec_index + 1u, kSpecLast)];
+      cnt_.spec_reads += 2;
+      r.op = Op::kShade;
+      break;
+    case Op::kShade: {
+      dp::ShadeIn si;
+      si.mode = f.shading;
+      si.rgba = r.colour;
+      si.cos = r.cos.cos;
+      si.spec_frac = r.cos.spec_frac;
+      si.spec_lo = r.spec_lo;
+      si.spec_hi = r.spec_hi;
+      si.ka = regs.ka;
+      si.kd = regs.kd;
+      si.ks = regs.ks;
+      r.colour = u_.shade(si);
+      ++cnt_.unit_calls;
+      r.op = Op::kComposite;
+      break;
+    }
+    case Op::kComposite: {
+      const dp::CompositeOut co = u_.composite({r.acc, r.colour, f.ert, regs.ert_threshold});
+      ++cnt_.unit_calls;
+      r.acc = co.acc;
+      if (f.ert && co.terminate) {
+        r.res.terminated = true;
+        r.op = Op::kPixel;
+      } else {
+        next_iteration(r);
+      }
+      break;
+    }
+    case Op::kPixel: {
+      r.res.rgba = u_.pixel_of(r.acc);
+      ++cnt_.unit_calls;
+      const size_t at = (size_t(r.py) * regs.img_w + r.px) * 4;
+      std::copy(r.res.rgba.begin(), r.res.rgba.end(), setup_.framebuffer + at);
+      ++cnt_.fb_writes;
+      ++cnt_.rays;
+      ++cnt_.pipe_rays[index_];
+      cnt_.iterations += r.res.iterations;
+      cnt_.samples += r.res.samples;
+      cnt_.shaded += r.res.shaded;
+      cnt_.leaps += r.res.leaps;
+      if (r.res.terminated) ++cnt_.terminated;
+      if (r.res.hit) {
+        ++cnt_.rays_hit;
+        // CNT_HIT_STEPS counts sample indices on the grid and Q.8 steps in paper mode.
+        cnt_.hit_steps +=
+            f.leap == dp::LeapMode::kPaper ? r.res.first_hit_t : (r.res.first_hit_t >> kTFrac);
+      }
+      ++rays_done_;
+      --active_;
+      r.active = false;
+      break;
+    }
+  }
+}
+
+}  // namespace leapcast::sc

@@ -1,0 +1,236 @@
+// The SystemC model against dp::trace_ray, and its registers, banks, counters and effect gating.
+// SystemC elaborates once per process: every TEST uses the one SimTop of its process (CTest runs
+// each TEST in its own process).
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <string>
+
+#include "leapcast/hw/config.hpp"
+#include "leapcast/sc/sim_top.hpp"
+#include "synthetic_scene.hpp"
+
+namespace leapcast::sc::test {
+namespace {
+
+namespace r = hw::reg;
+using dp::GradMode;
+using dp::LeapMode;
+using dp::ShadeMode;
+
+std::unique_ptr<SimTop>& sim_slot() {
+  static std::unique_ptr<SimTop> sim;
+  return sim;
+}
+SimTop& sim() {
+  auto& s = sim_slot();
+  if (!s) s = std::make_unique<SimTop>(SimConfig{});
+  return *s;
+}
+
+struct Loaded {
+  SyntheticScene scene{16};
+  MemoryMap map;
+};
+Loaded& loaded() {
+  static Loaded l = [] {
+    Loaded x;
+    x.map = load_scene(sim(), x.scene);
+    return x;
+  }();
+  return l;
+}
+
+void expect_matches_reference(const dp::FrameRegs& regs, const std::string& what) {
+  Loaded& l = loaded();
+  const FrameOut out = run_frame(sim(), l.map, regs);
+  const Reference ref = reference_frame(l.scene, regs);
+  ASSERT_EQ(out.status & r::STATUS_ERROR_MASK, 0u) << what << ": " << sim().device().last_error();
+  EXPECT_EQ(out.rgba, ref.rgba) << what;
+  EXPECT_EQ(out.counters.iterations, ref.iterations) << what;
+  EXPECT_EQ(out.counters.samples, ref.samples) << what;
+  EXPECT_EQ(out.counters.shaded, ref.shaded) << what;
+  EXPECT_EQ(out.counters.leaps, ref.leaps) << what;
+  EXPECT_EQ(out.counters.terminated, ref.terminated) << what;
+  EXPECT_EQ(out.counters.rays_hit, ref.hit) << what;
+  EXPECT_EQ(out.counters.rays, uint64_t(regs.img_w) * regs.img_h) << what;
+  // The readback through the register map agrees with the model's own record.
+  const uint64_t samples =
+      uint64_t(sim().read_reg(r::CNT_SAMPLES_HI)) << 32 | sim().read_reg(r::CNT_SAMPLES_LO);
+  EXPECT_EQ(samples, ref.samples) << what;
+}
+
+TEST(ScModel, RegisterFileFollowsTheGeneratedMap) {
+  SimTop& s = sim();
+  EXPECT_EQ(s.read_reg(r::ID), r::ID_RESET);
+  EXPECT_EQ(s.read_reg(r::VERSION), r::VERSION_RESET);
+  const uint32_t cfg = s.read_reg(r::HW_CONFIG);
+  EXPECT_EQ((cfg & r::HW_CONFIG_PIPELINES_MASK) >> r::HW_CONFIG_PIPELINES_SHIFT,
+            uint32_t(hw::kPipelines));
+  EXPECT_EQ((cfg & r::HW_CONFIG_BANKS_MASK) >> r::HW_CONFIG_BANKS_SHIFT, 8u);
+  EXPECT_THROW(s.write_reg(r::ID, 1), std::runtime_error);  // read-only
+  EXPECT_THROW(s.write_reg(0x0FC, 1), std::runtime_error);  // not in the map
+  EXPECT_THROW(s.read_reg(0x0FC), std::runtime_error);
+  s.write_reg(r::MARGIN, 0x1234);
+  EXPECT_EQ(s.read_reg(r::MARGIN), 0x1234u);
+  s.write_reg(r::CTRL, r::CTRL_IRQ_EN_MASK);
+  EXPECT_EQ(s.read_reg(r::CTRL), r::CTRL_IRQ_EN_MASK);
+  EXPECT_EQ(s.read_reg(kCounterCount), uint32_t(counter_names().size()));
+}
+
+TEST(ScModel, EveryEffectCombinationMatchesTraceRay) {
+  const SyntheticScene& s = loaded().scene;
+  int combos = 0;
+  for (LeapMode leap : {LeapMode::kPure, LeapMode::kLossless, LeapMode::kPaper}) {
+    for (ShadeMode shade : {ShadeMode::kNone, ShadeMode::kDiffuse, ShadeMode::kPhong}) {
+      for (GradMode grad : {GradMode::kCentral, GradMode::kCell}) {
+        if (shade == ShadeMode::kNone && grad == GradMode::kCell) continue;
+        for (bool ert : {false, true}) {
+          const dp::FrameRegs g =
+              synthetic_frame(s, {5.3, 6.1, -2.0}, 24, 20, 0.3, {shade, grad, leap, ert});
+          std::ostringstream what;
+          what << "leap " << int(leap) << " shade " << int(shade) << " grad " << int(grad)
+               << " ert " << ert;
+          expect_matches_reference(g, what.str());
+          ++combos;
+        }
+      }
+    }
+  }
+  EXPECT_EQ(combos, 30);
+}
+
+TEST(ScModel, TimingKnobsChangeCyclesButNeverPixels) {
+  const SyntheticScene& s = loaded().scene;
+  const dp::FrameRegs g =
+      synthetic_frame(s, {5.3, 6.1, -2.0}, 32, 32, 0.25,
+                      {ShadeMode::kPhong, GradMode::kCentral, LeapMode::kLossless, true});
+  const Reference ref = reference_frame(s, g);
+  uint64_t few_rays = 0, many_rays = 0;
+  for (int pipes : {1, 3, 8}) {
+    for (int rays : {1, 4, 32}) {
+      for (int banks : {2, 8}) {
+        SimConfig c;
+        c.pipelines = pipes;
+        c.rays_in_flight = rays;
+        c.banks = banks;
+        c.voxel_mem_latency = 30;
+        c.quantum = 97;
+        sim().device().configure(c);
+        const FrameOut out = run_frame(sim(), loaded().map, g);
+        EXPECT_EQ(out.rgba, ref.rgba) << pipes << " " << rays << " " << banks;
+        EXPECT_EQ(out.counters.samples, ref.samples);
+        EXPECT_EQ(out.counters.leaps, ref.leaps);
+        if (pipes == 1 && banks == 8 && rays == 1) few_rays = out.counters.cycles;
+        if (pipes == 1 && banks == 8 && rays == 32) many_rays = out.counters.cycles;
+        if (banks == 8 && pipes == 1) {
+          EXPECT_EQ(out.counters.bank_conflict_cycles, 0u);
+        }
+        if (banks == 2) {
+          EXPECT_GT(out.counters.bank_conflict_cycles, 0u);
+        }
+      }
+    }
+  }
+  // Rays in flight hide the memory latency.
+  EXPECT_LT(many_rays * 4, few_rays);
+}
+
+TEST(ScModel, DisabledEffectsAreNotBuiltAndCostNoEvents) {
+  const SyntheticScene& s = loaded().scene;
+  SimConfig c;
+  c.quantum = 16;
+  sim().device().configure(c);
+  auto frame = [&](dp::FrameFlags flags, uint64_t* deltas) {
+    const dp::FrameRegs g = synthetic_frame(s, {5.3, 6.1, -2.0}, 24, 24, 0.25, flags);
+    const uint64_t d0 = sc_core::sc_delta_count();
+    const FrameOut out = run_frame(sim(), loaded().map, g);
+    *deltas = sc_core::sc_delta_count() - d0;
+    return out.counters;
+  };
+  uint64_t d_full = 0, d_plain = 0;
+  const FrameCounters full =
+      frame({ShadeMode::kPhong, GradMode::kCentral, LeapMode::kLossless, true}, &d_full);
+  const FrameCounters plain =
+      frame({ShadeMode::kNone, GradMode::kCentral, LeapMode::kPure, true}, &d_plain);
+  auto st = [](const FrameCounters& f, Stage s) { return f.stage[int(s)]; };
+  for (Stage unused : {Stage::kSkip, Stage::kDsMem, Stage::kGradient, Stage::kShadeCos,
+                       Stage::kSpecLut, Stage::kShade}) {
+    EXPECT_GT(st(full, unused).built, 0u) << stage_name(unused);
+    EXPECT_GT(st(full, unused).ops, 0u) << stage_name(unused);
+    EXPECT_EQ(st(plain, unused).built, 0u) << stage_name(unused);
+    EXPECT_EQ(st(plain, unused).busy, 0u) << stage_name(unused);
+    EXPECT_EQ(st(plain, unused).ops, 0u) << stage_name(unused);
+  }
+  EXPECT_EQ(plain.gradient_reads, 0u);
+  EXPECT_EQ(plain.distance_reads, 0u);
+  EXPECT_EQ(plain.spec_reads, 0u);
+  EXPECT_GT(full.gradient_reads, 0u);
+  EXPECT_GT(full.distance_reads, 0u);
+  EXPECT_GT(full.spec_reads, 0u);
+  // Fewer units: fewer datapath calls, fewer cycles, fewer SystemC wake-ups and delta cycles.
+  EXPECT_LT(plain.unit_calls, full.unit_calls);
+  EXPECT_LT(plain.cycles, full.cycles);
+  EXPECT_LT(plain.activations, full.activations);
+  EXPECT_LT(d_plain, d_full);
+}
+
+TEST(ScModel, LeapFramesAreRejectedWithoutASkipUnit) {
+  const SyntheticScene& s = loaded().scene;
+  SimConfig c;
+  c.skip_unit = false;
+  sim().device().configure(c);
+  const dp::FrameRegs leap =
+      synthetic_frame(s, {5.3, 6.1, -2.0}, 8, 8, 0.25,
+                      {ShadeMode::kNone, GradMode::kCentral, LeapMode::kLossless, true});
+  const FrameOut bad = run_frame(sim(), loaded().map, leap);
+  EXPECT_NE(bad.status & r::STATUS_ERROR_MASK, 0u);
+  EXPECT_NE(bad.status & r::STATUS_DONE_MASK, 0u);
+  dp::FrameRegs pure = leap;
+  pure.flags.leap = LeapMode::kPure;
+  const FrameOut ok = run_frame(sim(), loaded().map, pure);
+  EXPECT_EQ(ok.status & r::STATUS_ERROR_MASK, 0u);
+  EXPECT_EQ(ok.rgba, reference_frame(s, pure).rgba);
+}
+
+TEST(ScModel, SkipUnitCutsCycles) {
+  const SyntheticScene& s = loaded().scene;
+  dp::FrameRegs g = synthetic_frame(s, {5.3, 6.1, -2.0}, 24, 24, 0.1,
+                                    {ShadeMode::kPhong, GradMode::kCentral, LeapMode::kPure, true});
+  const FrameOut pure = run_frame(sim(), loaded().map, g);
+  g.flags.leap = LeapMode::kLossless;
+  const FrameOut leap = run_frame(sim(), loaded().map, g);
+  EXPECT_EQ(pure.rgba, leap.rgba);
+  EXPECT_LT(leap.counters.cycles, pure.counters.cycles);
+  EXPECT_LT(leap.counters.samples, pure.counters.samples);
+}
+
+TEST(ScModel, TraceFileRecordsPipelineSignals) {
+  if (sim_slot()) GTEST_SKIP() << "this process already elaborated without a trace";
+  const std::string path = ::testing::TempDir() + "scmodel_trace.vcd";
+  std::remove(path.c_str());
+  SimConfig c;
+  c.pipelines = 2;
+  sim_slot() = std::make_unique<SimTop>(c, path);
+  const SyntheticScene& s = loaded().scene;
+  const dp::FrameRegs g =
+      synthetic_frame(s, {5.3, 6.1, -2.0}, 6, 6, 0.5,
+                      {ShadeMode::kNone, GradMode::kCentral, LeapMode::kPure, true});
+  const FrameOut out = run_frame(sim(), loaded().map, g);
+  EXPECT_EQ(out.rgba, reference_frame(s, g).rgba);
+  EXPECT_EQ(out.counters.activations, out.counters.cycles + 1);  // one-cycle quantum
+  sim_slot().reset();
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  // Hierarchical names become VCD scopes.
+  EXPECT_NE(text.str().find("$scope module pipe1 $end"), std::string::npos);
+  EXPECT_NE(text.str().find("rays_in_flight"), std::string::npos);
+  EXPECT_NE(text.str().find("irq"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace leapcast::sc::test
