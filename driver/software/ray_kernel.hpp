@@ -1,0 +1,317 @@
+// The inner ray loop of the software backend, specialised at compile time on the effect set.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+
+#if defined(__SSE4_1__)
+#include <smmintrin.h>
+#endif
+
+#include "leapcast/lighting.hpp"
+#include "padded_grid.hpp"
+
+namespace leapcast::software {
+
+struct LutEntry {
+  float r, g, b, a;
+};
+
+// Everything a ray reads that stays fixed during a frame. Positions are in padded index space
+// (volume voxel (0, 0, 0) sits at kPad), distances along rays in mm.
+struct FrameConstants {
+  const VoxelRecord* vox = nullptr;  // padded volume: value and central differences
+  const uint16_t* cell_max = nullptr;
+  const uint16_t* ds = nullptr;   // padded quantised Ds (leap and paper modes only)
+  ptrdiff_t sy = 0, sz = 0;       // strides of all padded grids (same layout)
+  const LutEntry* lut = nullptr;  // 4097 entries; the last repeats 4095 so s = 4095 needs no test
+  int transparent_max = -1;       // every LUT entry <= this value has alpha exactly 0
+  float step = 0.25f, inv_step = 4.0f;
+  float ds_unit = 0.0f;  // mm per stored Ds unit (step / kDsUnitsPerStep)
+  int margin_units = 0;  // lossless leap: the safety margin (1.5 |h| + rounding allowance), in
+                         // Ds units rounded up
+  float lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};  // the open support box
+  float grad_scale[3] = {1, 1, 1};             // central: 1 / (2 spacing_a), cell: 1 / spacing_a
+  float ka = 0, kd = 0;
+  const float* specular = nullptr;  // kSpecularTable + 1 entries of ks * c^shininess, c in [0, 1]
+  float ert = 1.0f;
+  float inv_mean_spacing = 1.0f;
+  int max_index = 1 << 24;  // beyond this float(i) is no longer exact; such samples are not taken
+};
+
+inline constexpr int kSpecularTable = 4096;
+inline constexpr int kDsUnitsPerStepLog2 = 7;
+inline constexpr int kDsUnitsPerStep = 1 << kDsUnitsPerStepLog2;
+
+struct Ray {
+  float e[3];   // eye, padded index space
+  float d[3];   // direction in index units per mm of travel
+  float dw[3];  // unit world direction (for shading)
+  int i0 = 0, i1 = -1;
+};
+
+// Per task; reduced in task order after the frame.
+struct RayStats {
+  uint64_t rays = 0, iterations = 0, samples = 0, shaded = 0, leaps = 0, terminated_early = 0,
+           rays_hit = 0, nonfinite = 0;
+  uint64_t skipped = 0;  // sample positions passed over by leaps (inside the ray's index range)
+  double empty_vox_sum = 0.0;
+
+  void add(const RayStats& o) {
+    rays += o.rays;
+    iterations += o.iterations;
+    samples += o.samples;
+    shaded += o.shaded;
+    leaps += o.leaps;
+    terminated_early += o.terminated_early;
+    rays_hit += o.rays_hit;
+    nonfinite += o.nonfinite;
+    skipped += o.skipped;
+    empty_vox_sum += o.empty_vox_sum;
+  }
+};
+
+struct RayResult {
+  float rgba[4] = {0, 0, 0, 0};
+  uint32_t iterations = 0;
+  // The index of the first sample whose cell reaches a possibly visible voxel (-1 if none); a
+  // later frame with the same rays and a TF at least as transparent may start there.
+  int first_dense = -1;
+};
+
+namespace detail {
+
+// Sample position i: p_i = eye + (i * step) * d, evaluated the same way by every method so that
+// leap and pure see bit-identical positions.
+inline void position(const Ray& r, float t, float q[3]) {
+  q[0] = r.e[0] + t * r.d[0];
+  q[1] = r.e[1] + t * r.d[1];
+  q[2] = r.e[2] + t * r.d[2];
+}
+
+inline float lerp(float a, float b, float t) {
+  return a + t * (b - a);
+}
+
+// Trilinear interpolation of the cell whose lowest corner is c, of all four record lanes at once:
+// out = {value, s(p + e_x) - s(p - e_x), s(p + e_y) - s(p - e_y), s(p + e_z) - s(p - e_z)}.
+inline void trilinear4(const VoxelRecord* c, ptrdiff_t sy, ptrdiff_t sz, float fx, float fy,
+                       float fz, float out[4]) {
+#if defined(__SSE4_1__)
+  // Each load takes the two x-neighbours of one cell edge (2 records of 4 int16).
+  const auto edge = [fx](const VoxelRecord* e) {
+    const __m128i both = _mm_loadu_si128(reinterpret_cast<const __m128i*>(e));
+    const __m128 a = _mm_cvtepi32_ps(_mm_cvtepi16_epi32(both));
+    const __m128 b = _mm_cvtepi32_ps(_mm_cvtepi16_epi32(_mm_srli_si128(both, 8)));
+    return _mm_add_ps(a, _mm_mul_ps(_mm_set1_ps(fx), _mm_sub_ps(b, a)));
+  };
+  const auto mix = [](__m128 a, __m128 b, float t) {
+    return _mm_add_ps(a, _mm_mul_ps(_mm_set1_ps(t), _mm_sub_ps(b, a)));
+  };
+  const __m128 c0 = mix(edge(c), edge(c + sy), fy);
+  const __m128 c1 = mix(edge(c + sz), edge(c + sz + sy), fy);
+  _mm_storeu_ps(out, mix(c0, c1, fz));
+#else
+  const auto lane = [&](auto get) {
+    const float c00 = lerp(float(get(c[0])), float(get(c[1])), fx);
+    const float c10 = lerp(float(get(c[sy])), float(get(c[sy + 1])), fx);
+    const float c01 = lerp(float(get(c[sz])), float(get(c[sz + 1])), fx);
+    const float c11 = lerp(float(get(c[sz + sy])), float(get(c[sz + sy + 1])), fx);
+    return lerp(lerp(c00, c10, fy), lerp(c01, c11, fy), fz);
+  };
+  out[0] = lane([](const VoxelRecord& r) { return r.v; });
+  out[1] = lane([](const VoxelRecord& r) { return r.dx; });
+  out[2] = lane([](const VoxelRecord& r) { return r.dy; });
+  out[3] = lane([](const VoxelRecord& r) { return r.dz; });
+#endif
+}
+
+// The ray's running state. Counters live here, not in RayStats, so that they stay in registers:
+// increments through a reference the compiler cannot prove unaliased cost a store per sample.
+struct Accum {
+  float r = 0, g = 0, b = 0, a = 0;
+  int first_dense = -1;
+  bool hit = false;
+  bool terminated = false;
+  float hit_t = 0.0f;
+  uint32_t samples = 0, shaded = 0, leaps = 0;
+  uint64_t skipped = 0;
+};
+
+// Classifies, shades and composites one sample at q (t mm from the eye, index i). Returns true
+// when the ray terminates.
+template <Shading S, Gradient G, bool kErt>
+inline bool sample(const FrameConstants& f, const Ray& ray, const float q[3], float t, int i,
+                   Accum& acc) {
+  const int bx = int(q[0]), by = int(q[1]), bz = int(q[2]);  // q > 0: truncation is floor
+  const ptrdiff_t sy = f.sy, sz = f.sz;
+  const ptrdiff_t base = bz * sz + by * sy + bx;
+  ++acc.samples;
+  // All 8 corners in the TF's transparent prefix: the interpolated value is too, and its alpha
+  // is exactly 0. Deciding this from the integers (not the rounded float value) is what keeps
+  // pure and lossless leap in agreement on every sample a leap may skip.
+  const int vmax = f.cell_max[base];
+  if (vmax <= f.transparent_max) return false;
+  if (acc.first_dense < 0) acc.first_dense = i;
+  const float fx = q[0] - float(bx), fy = q[1] - float(by), fz = q[2] - float(bz);
+  const VoxelRecord* c = f.vox + base;
+  float lanes[4];
+  trilinear4(c, sy, sz, fx, fy, fz, lanes);
+  const float s = std::clamp(lanes[0], 0.0f, float(vmax));
+  const int si = int(s);
+  const float sf = s - float(si);
+  const LutEntry& la = f.lut[si];
+  const LutEntry& lb = f.lut[si + 1];
+  const float alpha = lerp(la.a, lb.a, sf);
+  if (!(alpha > 0.0f)) return false;
+  ++acc.shaded;
+  if (!acc.hit) {
+    acc.hit = true;
+    acc.hit_t = t;
+  }
+  float r = lerp(la.r, lb.r, sf), g = lerp(la.g, lb.g, sf), b = lerp(la.b, lb.b, sf);
+  if constexpr (S != Shading::kNone) {
+    float gx, gy, gz;
+    if constexpr (G == Gradient::kCentral) {
+      gx = lanes[1] * f.grad_scale[0];
+      gy = lanes[2] * f.grad_scale[1];
+      gz = lanes[3] * f.grad_scale[2];
+    } else {
+      const int v000 = c[0].v, v100 = c[1].v, v010 = c[sy].v, v110 = c[sy + 1].v;
+      const int v001 = c[sz].v, v101 = c[sz + 1].v, v011 = c[sz + sy].v, v111 = c[sz + sy + 1].v;
+      const float dx00 = float(v100 - v000), dx10 = float(v110 - v010);
+      const float dx01 = float(v101 - v001), dx11 = float(v111 - v011);
+      gx = lerp(lerp(dx00, dx10, fy), lerp(dx01, dx11, fy), fz) * f.grad_scale[0];
+      const float dy0 = float(v010 - v000), dy1 = float(v110 - v100);
+      const float dy2 = float(v011 - v001), dy3 = float(v111 - v101);
+      gy = lerp(lerp(dy0, dy1, fx), lerp(dy2, dy3, fx), fz) * f.grad_scale[1];
+      const float c0 =
+          lerp(lerp(float(v000), float(v100), fx), lerp(float(v010), float(v110), fx), fy);
+      const float c1 =
+          lerp(lerp(float(v001), float(v101), fx), lerp(float(v011), float(v111), fx), fy);
+      gz = (c1 - c0) * f.grad_scale[2];
+    }
+    const float g2 = gx * gx + gy * gy + gz * gz;
+    float cosine = 1.0f;  // a flat neighbourhood is lit as if it faced the light
+    if (g2 > 0.0f) {
+      cosine = std::min(std::fabs(gx * ray.dw[0] + gy * ray.dw[1] + gz * ray.dw[2]) / std::sqrt(g2),
+                        1.0f);
+    }
+    const float light = f.ka + f.kd * cosine;
+    r *= light;
+    g *= light;
+    b *= light;
+    if constexpr (S == Shading::kPhong) {
+      // ks * c^shininess from a fine table: pow per sample would cost more than the rest of it.
+      const float x = cosine * float(kSpecularTable);
+      const int j = std::min(int(x), kSpecularTable - 1);
+      const float spec = lerp(f.specular[j], f.specular[j + 1], x - float(j));
+      r += spec;
+      g += spec;
+      b += spec;
+    }
+    r = std::min(r, 1.0f);
+    g = std::min(g, 1.0f);
+    b = std::min(b, 1.0f);
+  }
+  const float w = (1.0f - acc.a) * alpha;
+  acc.r += w * r;
+  acc.g += w * g;
+  acc.b += w * b;
+  acc.a += w;
+  if constexpr (kErt) {
+    if (acc.a >= f.ert) {
+      acc.terminated = true;
+      return true;
+    }
+  }
+  return false;
+}
+
+// Trilinear Ds (mm) around q, for the paper's aggressive leap.
+inline float interpolated_ds(const FrameConstants& f, const float q[3]) {
+  const int bx = int(q[0]), by = int(q[1]), bz = int(q[2]);
+  const uint16_t* c = f.ds + bz * f.sz + by * f.sy + bx;
+  const ptrdiff_t sy = f.sy, sz = f.sz;
+  const float fx = q[0] - float(bx), fy = q[1] - float(by), fz = q[2] - float(bz);
+  const float c00 = lerp(float(c[0]), float(c[1]), fx);
+  const float c10 = lerp(float(c[sy]), float(c[sy + 1]), fx);
+  const float c01 = lerp(float(c[sz]), float(c[sz + 1]), fx);
+  const float c11 = lerp(float(c[sz + sy]), float(c[sz + sy + 1]), fx);
+  return lerp(lerp(c00, c10, fy), lerp(c01, c11, fy), fz) * f.ds_unit;
+}
+
+}  // namespace detail
+
+// Casts one ray over its sample indices [i0, i1] with the given method.
+template <Shading S, Gradient G, LeapMode M, bool kErt>
+inline RayResult cast_ray(const FrameConstants& f, const Ray& ray, RayStats& st) {
+  RayResult out;
+  detail::Accum acc;
+  uint32_t iterations = 0;
+  float q[3];
+  if constexpr (M == LeapMode::kPaper) {
+    float t = float(ray.i0) * f.step;
+    const float t_end = float(ray.i1) * f.step;
+    int i = ray.i0;  // nominal index, only for first_dense bookkeeping
+    while (ray.i0 <= ray.i1 && t <= t_end) {
+      ++iterations;
+      detail::position(ray, t, q);
+      const float ds = detail::interpolated_ds(f, q);
+      if (ds >= f.step) {
+        t += ds;
+        ++acc.leaps;
+        continue;
+      }
+      if (detail::sample<S, G, kErt>(f, ray, q, t, i, acc)) break;
+      t += f.step;
+      ++i;
+    }
+  } else {
+    const ptrdiff_t sy = f.sy, sz = f.sz;
+    int i = ray.i0;
+    while (i <= ray.i1) {
+      ++iterations;
+      const float t = float(i) * f.step;
+      detail::position(ray, t, q);
+      if constexpr (M == LeapMode::kLossless) {
+        // The voxel nearest p_i; q > 0, so truncating q + 0.5 rounds.
+        const int rx = int(q[0] + 0.5f), ry = int(q[1] + 0.5f), rz = int(q[2] + 0.5f);
+        // Integer from here on: Ds is stored in 1/kDsUnitsPerStep steps, rounded down, and the
+        // margin rounded up, so k * step <= Ds - margin holds exactly.
+        const int room = int(f.ds[rz * sz + ry * sy + rx]) - f.margin_units;
+        if (room >= kDsUnitsPerStep) {
+          const int k = room >> kDsUnitsPerStepLog2;
+          acc.skipped += uint64_t(std::min(k, ray.i1 + 1 - i));
+          i += k;
+          ++acc.leaps;
+          continue;
+        }
+      }
+      if (detail::sample<S, G, kErt>(f, ray, q, t, i, acc)) break;
+      ++i;
+    }
+  }
+  ++st.rays;
+  st.iterations += iterations;
+  st.samples += acc.samples;
+  st.shaded += acc.shaded;
+  st.leaps += acc.leaps;
+  st.skipped += acc.skipped;
+  st.terminated_early += acc.terminated ? 1 : 0;
+  if (acc.hit) {
+    ++st.rays_hit;
+    st.empty_vox_sum += double(acc.hit_t) * double(f.inv_mean_spacing);
+  }
+  out.rgba[0] = acc.r;
+  out.rgba[1] = acc.g;
+  out.rgba[2] = acc.b;
+  out.rgba[3] = acc.a;
+  out.iterations = iterations;
+  out.first_dense = acc.first_dense;
+  return out;
+}
+
+}  // namespace leapcast::software

@@ -1,0 +1,419 @@
+#include "software_renderer.hpp"
+
+#include <algorithm>
+#include <cfloat>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <glm/geometric.hpp>
+
+#include "backends.hpp"
+
+namespace leapcast::software {
+
+namespace {
+
+int arena_threads(int threads) {
+  if (threads < 0) {
+    throw InputError("software: threads must be >= 0 (0 = all), got " + std::to_string(threads));
+  }
+  return threads == 0 ? tbb::task_arena::automatic : threads;
+}
+
+Partition parse_partition(const std::map<std::string, std::string>& params) {
+  Partition p;
+  const auto names = SoftwareRenderer::param_names();
+  for (const auto& [key, value] : params) {
+    if (std::find(names.begin(), names.end(), key) == names.end()) {
+      std::string valid;
+      for (const auto& n : names) valid += (valid.empty() ? "" : ", ") + n;
+      throw InputError("software: unknown parameter '" + key + "' (valid: " + valid + ")");
+    }
+  }
+  if (auto it = params.find("partition"); it != params.end()) {
+    if (it->second == "tiles") {
+      p.kind = PartitionKind::kTiles;
+    } else if (it->second == "interleaved") {
+      p.kind = PartitionKind::kInterleaved;
+    } else {
+      throw InputError("software: unknown partition '" + it->second +
+                       "' (valid: tiles, interleaved)");
+    }
+  }
+  if (auto it = params.find("tile"); it != params.end()) {
+    parse_grid(it->second, "software: tile", &p.tile_w, &p.tile_h);
+  }
+  if (auto it = params.find("interleave"); it != params.end()) {
+    parse_grid(it->second, "software: interleave", &p.px, &p.py);
+  }
+  return p;
+}
+
+// What every task of a frame shares besides the FrameConstants.
+struct FrameJob {
+  FrameConstants f;
+  CameraBasis basis;
+  glm::dvec3 eye_index;  // padded index space
+  glm::dvec3 inv_spacing;
+  int width = 0, height = 0;
+  Image* image = nullptr;
+  uint32_t* iterations = nullptr;    // optional per-pixel output
+  const int* start_after = nullptr;  // biopsy reuse: previous frame's first dense sample
+  int* first_dense = nullptr;        // biopsy reuse: this frame's first dense sample
+};
+
+bool inside(const FrameConstants& f, const float q[3]) {
+  return q[0] > f.lo[0] && q[0] < f.hi[0] && q[1] > f.lo[1] && q[1] < f.hi[1] && q[2] > f.lo[2] &&
+         q[2] < f.hi[2];
+}
+
+bool index_inside(const FrameConstants& f, const Ray& r, int i) {
+  float q[3];
+  detail::position(r, float(i) * f.step, q);
+  return inside(f, q);
+}
+
+// The ray through pixel (x, y) and the sample indices it takes inside the support box. The box
+// is cut in double, then the end indices are settled on the float positions the loop will
+// compute, so that "strictly inside" is decided on exactly the positions that are sampled.
+Ray make_ray(const FrameJob& job, int x, int y) {
+  const double aspect = double(job.width) / double(job.height);
+  const double sx = (2.0 * (x + 0.5) / job.width - 1.0) * job.basis.tan_half_fov * aspect;
+  const double sy = (1.0 - 2.0 * (y + 0.5) / job.height) * job.basis.tan_half_fov;
+  const glm::dvec3 dw =
+      glm::normalize(job.basis.forward + sx * job.basis.right + sy * job.basis.up);
+  const glm::dvec3 di = dw * job.inv_spacing;
+  Ray r;
+  for (int a = 0; a < 3; ++a) {
+    r.e[a] = float(job.eye_index[a]);
+    r.d[a] = float(di[a]);
+    r.dw[a] = float(dw[a]);
+  }
+  const FrameConstants& f = job.f;
+  double tmin = 0.0, tmax = std::numeric_limits<double>::infinity();
+  for (int a = 0; a < 3; ++a) {
+    const double e = r.e[a], d = r.d[a];
+    if (d == 0.0) {
+      if (!(e > f.lo[a] && e < f.hi[a])) return r;
+      continue;
+    }
+    double t1 = (f.lo[a] - e) / d, t2 = (f.hi[a] - e) / d;
+    if (t1 > t2) std::swap(t1, t2);
+    tmin = std::max(tmin, t1);
+    tmax = std::min(tmax, t2);
+  }
+  if (!(tmin <= tmax)) return r;
+  const double step = f.step;
+  const double first = std::ceil(tmin / step), last = std::floor(tmax / step);
+  if (first > f.max_index) return r;
+  int i0 = int(first);
+  int i1 = int(std::min(last, double(f.max_index)));
+  while (i0 <= i1 && !index_inside(f, r, i0)) ++i0;
+  while (i1 >= i0 && !index_inside(f, r, i1)) --i1;
+  if (i0 > i1) return r;
+  while (i0 > 0 && index_inside(f, r, i0 - 1)) --i0;
+  while (i1 < f.max_index && index_inside(f, r, i1 + 1)) ++i1;
+  r.i0 = i0;
+  r.i1 = i1;
+  return r;
+}
+
+uint8_t quantise(float v) {
+  const float s = v * 255.0f + 0.5f;
+  return static_cast<uint8_t>(s <= 0.0f ? 0 : (s >= 255.0f ? 255 : int(s)));
+}
+
+template <Shading S, Gradient G, LeapMode M, bool kErt>
+void render_task(const FrameJob& job, const PixelSet& ps, RayStats& st) {
+  for (int y = ps.y0; y < ps.y1; y += ps.step_y) {
+    for (int x = ps.x0; x < ps.x1; x += ps.step_x) {
+      const size_t pix = size_t(y) * size_t(job.width) + size_t(x);
+      Ray ray = make_ray(job, x, y);
+      if (job.start_after) {
+        const int start = job.start_after[pix];
+        ray.i0 = std::max(ray.i0, start < 0 ? ray.i1 + 1 : start);
+      }
+      const RayResult res = cast_ray<S, G, M, kErt>(job.f, ray, st);
+      uint8_t* out = job.image->pixel(x, y);
+      bool finite = true;
+      for (float v : res.rgba) finite = finite && std::isfinite(v);
+      if (finite) {
+        for (int c = 0; c < 4; ++c) out[c] = quantise(res.rgba[c]);
+      } else {
+        ++st.nonfinite;
+      }
+      if (job.iterations) job.iterations[pix] = res.iterations;
+      if (job.first_dense) job.first_dense[pix] = res.first_dense;
+    }
+  }
+}
+
+using TaskFn = void (*)(const FrameJob&, const PixelSet&, RayStats&);
+
+template <Shading S, Gradient G, LeapMode M>
+TaskFn pick_ert(bool ert) {
+  return ert ? &render_task<S, G, M, true> : &render_task<S, G, M, false>;
+}
+template <Shading S, Gradient G>
+TaskFn pick_mode(LeapMode m, bool ert) {
+  switch (m) {
+    case LeapMode::kPure:
+      return pick_ert<S, G, LeapMode::kPure>(ert);
+    case LeapMode::kLossless:
+      return pick_ert<S, G, LeapMode::kLossless>(ert);
+    case LeapMode::kPaper:
+      return pick_ert<S, G, LeapMode::kPaper>(ert);
+  }
+  throw std::logic_error("software: unknown leap mode");
+}
+template <Shading S>
+TaskFn pick_gradient(Gradient g, LeapMode m, bool ert) {
+  return g == Gradient::kCentral ? pick_mode<S, Gradient::kCentral>(m, ert)
+                                 : pick_mode<S, Gradient::kCell>(m, ert);
+}
+// One choice per frame; the loop below it has no test for a disabled effect.
+TaskFn pick_kernel(Shading s, Gradient g, LeapMode m, bool ert) {
+  switch (s) {
+    // Without shading no gradient is computed, so one gradient variant suffices.
+    case Shading::kNone:
+      return pick_mode<Shading::kNone, Gradient::kCentral>(m, ert);
+    case Shading::kDiffuse:
+      return pick_gradient<Shading::kDiffuse>(g, m, ert);
+    case Shading::kPhong:
+      return pick_gradient<Shading::kPhong>(g, m, ert);
+  }
+  throw std::logic_error("software: unknown shading");
+}
+
+}  // namespace
+
+SoftwareRenderer::SoftwareRenderer(const RendererOptions& options)
+    : partition_(parse_partition(options.params)),
+      arena_(arena_threads(options.threads)),
+      tf_(transfer_function_preset("wall")) {
+  set_lighting(Lighting{});
+}
+
+void SoftwareRenderer::set_volume(std::shared_ptr<const Volume> volume) {
+  if (!volume) throw InputError("software: set_volume got no volume");
+  volume->validate("software: volume");
+  voxels_ = pad_volume(*volume);
+  volume_ = std::move(volume);
+  rebuilt_cache_.reset();
+  padded_ds_source_ = nullptr;
+  padded_ds_ = PaddedDistance{};
+  first_dense_.clear();
+  plan_dirty_ = true;
+}
+
+void SoftwareRenderer::set_distance_field(std::shared_ptr<const DistanceField> field) {
+  if (field) {
+    const size_t n = size_t(field->dims.x) * size_t(field->dims.y) * size_t(field->dims.z);
+    if (field->dims.x <= 0 || field->dims.y <= 0 || field->dims.z <= 0 ||
+        field->ds_mm.size() != n) {
+      throw InputError("software: distance field has " + std::to_string(field->ds_mm.size()) +
+                       " values for its dimensions");
+    }
+  }
+  field_ = std::move(field);
+  plan_dirty_ = true;
+}
+
+void SoftwareRenderer::set_transfer_function(const TransferFunction& tf) {
+  tf.validate();
+  tf_ = tf;
+  lut_dirty_ = true;
+  plan_dirty_ = true;
+}
+
+void SoftwareRenderer::set_lighting(const Lighting& lighting) {
+  for (double v : {lighting.ambient, lighting.diffuse, lighting.specular, lighting.shininess}) {
+    if (!std::isfinite(v) || v < 0.0) {
+      throw InputError("software: lighting coefficients must be finite and >= 0");
+    }
+  }
+  lighting_ = lighting;
+  specular_.resize(kSpecularTable + 1);
+  for (int j = 0; j <= kSpecularTable; ++j) {
+    specular_[j] =
+        float(lighting.specular * std::pow(double(j) / kSpecularTable, lighting.shininess));
+  }
+}
+
+void SoftwareRenderer::set_effects(const Effects& effects) {
+  effects.validate();
+  if (effects.step_mm != effects_.step_mm) lut_dirty_ = true;
+  effects_ = effects;
+  plan_dirty_ = true;
+}
+
+void SoftwareRenderer::prepare() {
+  if (lut_dirty_) {
+    const auto baked = tf_.bake(effects_.step_mm);
+    lut_.resize(4097);
+    for (int v = 0; v < 4096; ++v) lut_[v] = {baked[v][0], baked[v][1], baked[v][2], baked[v][3]};
+    lut_[4096] = lut_[4095];
+    transparent_max_ = tf_.transparent_up_to() - Volume::kMinHu;
+    lut_dirty_ = false;
+  }
+  if (plan_dirty_) {
+    plan_ = plan_leap(effects_, tf_, *volume_, field_, &rebuilt_cache_);
+    // Ds is stored in fractions of a step, so a new step re-quantises it.
+    if (plan_.mode != LeapMode::kPure &&
+        (plan_.field.get() != padded_ds_source_ || padded_ds_step_ != effects_.step_mm)) {
+      padded_ds_ = pad_distance(*plan_.field, effects_.step_mm / kDsUnitsPerStep);
+      padded_ds_source_ = plan_.field.get();
+      padded_ds_step_ = effects_.step_mm;
+    }
+    plan_dirty_ = false;
+  }
+}
+
+Frame SoftwareRenderer::render(const Camera& camera, int width, int height) {
+  return render_impl(camera, width, height, nullptr);
+}
+
+Frame SoftwareRenderer::render_with_iterations(const Camera& camera, int width, int height,
+                                               std::vector<uint32_t>* iterations) {
+  return render_impl(camera, width, height, iterations);
+}
+
+Frame SoftwareRenderer::render_impl(const Camera& camera, int width, int height,
+                                    std::vector<uint32_t>* iterations) {
+  const auto t_start = std::chrono::steady_clock::now();
+  if (!volume_) throw std::logic_error("software: render() called before set_volume()");
+  if (width < 1 || width > 8192 || height < 1 || height > 8192) {
+    throw InputError("software: image size must be in [1, 8192] x [1, 8192], got " +
+                     std::to_string(width) + "x" + std::to_string(height));
+  }
+  const CameraBasis basis = camera_basis(camera);  // validates
+  prepare();
+
+  const Volume& vol = *volume_;
+  FrameJob job;
+  job.basis = basis;
+  job.width = width;
+  job.height = height;
+  job.inv_spacing = 1.0 / vol.spacing_mm;
+  job.eye_index = vol.index_of_world(camera.position) + glm::dvec3(kPad);
+
+  FrameConstants& f = job.f;
+  f.vox = voxels_.records.data();
+  f.cell_max = voxels_.cell_max.data();
+  f.sy = voxels_.layout.stride_y;
+  f.sz = voxels_.layout.stride_z;
+  f.lut = lut_.data();
+  f.transparent_max = transparent_max_;
+  f.step = float(effects_.step_mm);
+  f.inv_step = float(1.0 / effects_.step_mm);
+  for (int a = 0; a < 3; ++a) {
+    f.lo[a] = float(kPad - 1);
+    f.hi[a] = float(vol.dims[a] + kPad);
+    f.grad_scale[a] = float(effects_.gradient == Gradient::kCentral ? 0.5 / vol.spacing_mm[a]
+                                                                    : 1.0 / vol.spacing_mm[a]);
+  }
+  f.ka = float(lighting_.ambient);
+  f.kd = float(lighting_.diffuse);
+  f.specular = specular_.data();
+  const bool ert = effects_.early_termination < 1.0;
+  f.ert = float(effects_.early_termination);
+  f.inv_mean_spacing = float(3.0 / (vol.spacing_mm.x + vol.spacing_mm.y + vol.spacing_mm.z));
+
+  const LeapMode mode = plan_.mode;
+  if (mode != LeapMode::kPure) {
+    f.ds = padded_ds_.units.data();
+    f.ds_unit = float(padded_ds_.unit_mm);
+    // Float positions stray from the exact p_i by a few ulps of the largest coordinate involved
+    // (the leap arithmetic itself is exact integer): 16 ulps of everything covers it.
+    const double h = glm::length(vol.spacing_mm);
+    const double max_sp = std::max({vol.spacing_mm.x, vol.spacing_mm.y, vol.spacing_mm.z});
+    const double coord = std::max({std::fabs(job.eye_index.x), std::fabs(job.eye_index.y),
+                                   std::fabs(job.eye_index.z)}) +
+                         double(std::max({voxels_.layout.padded.x, voxels_.layout.padded.y,
+                                          voxels_.layout.padded.z}));
+    const double allowance =
+        16.0 * double(FLT_EPSILON) * (coord * max_sp * std::sqrt(3.0) + padded_ds_.max_mm + h);
+    f.margin_units = int(std::ceil((1.5 * h + allowance) / padded_ds_.unit_mm));
+  }
+
+  // Biopsy reuse is lossless when the rays are the same and every value the previous TF kept
+  // transparent is still transparent.
+  const bool reuse_wanted = effects_.biopsy_reuse && mode != LeapMode::kPaper;
+  const size_t npix = size_t(width) * size_t(height);
+  bool reused = false;
+  if (reuse_wanted) {
+    const ReuseKey& k = reuse_key_;
+    reused = first_dense_.size() == npix && k.width == width && k.height == height &&
+             k.step_mm == effects_.step_mm && k.volume == volume_.get() &&
+             k.camera.position == camera.position && k.camera.look_at == camera.look_at &&
+             k.camera.up == camera.up && k.camera.fov_y_deg == camera.fov_y_deg &&
+             transparent_max_ >= k.transparent_max;
+  }
+  std::vector<int> next_first_dense;
+  if (reuse_wanted) {
+    next_first_dense.assign(npix, -1);
+    job.first_dense = next_first_dense.data();
+    if (reused) job.start_after = first_dense_.data();
+  }
+
+  Frame frame;
+  frame.image = Image(width, height);
+  job.image = &frame.image;
+  if (iterations) {
+    iterations->assign(npix, 0);
+    job.iterations = iterations->data();
+  }
+
+  const TaskFn kernel = pick_kernel(effects_.shading, effects_.gradient, mode, ert);
+  const std::vector<PixelSet> tasks = partition_image(partition_, width, height);
+  std::vector<RayStats> task_stats(tasks.size());
+  arena_.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, tasks.size(), 1),
+                      [&](const tbb::blocked_range<size_t>& r) {
+                        for (size_t t = r.begin(); t < r.end(); ++t) {
+                          kernel(job, tasks[t], task_stats[t]);
+                        }
+                      });
+  });
+  RayStats total;
+  for (const RayStats& s : task_stats) total.add(s);
+
+  if (reuse_wanted) {
+    first_dense_ = std::move(next_first_dense);
+    reuse_key_ = {camera, width, height, effects_.step_mm, volume_.get(), transparent_max_};
+  }
+
+  FrameStats& st = frame.stats;
+  st.backend = name();
+  st.method = to_string(mode);
+  st.leap_status = plan_.status;
+  st.rays = total.rays;
+  st.iterations = total.iterations;
+  st.samples = total.samples;
+  st.shaded = total.shaded;
+  st.leaps = total.leaps;
+  st.terminated_early = total.terminated_early;
+  st.rays_hit = total.rays_hit;
+  st.empty_vox_sum = total.empty_vox_sum;
+  st.counters["nonfinite_pixels"] = double(total.nonfinite);
+  st.counters["skipped_samples"] = double(total.skipped);
+  st.counters["biopsy_reused"] = reused ? 1.0 : 0.0;
+  st.counters["tasks"] = double(tasks.size());
+  st.ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_start).count();
+  return frame;
+}
+
+}  // namespace leapcast::software
+
+namespace leapcast {
+
+std::unique_ptr<Renderer> make_software_renderer(const RendererOptions& options) {
+  return std::make_unique<software::SoftwareRenderer>(options);
+}
+
+}  // namespace leapcast

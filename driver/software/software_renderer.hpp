@@ -1,0 +1,77 @@
+// The float `software` backend: a threaded CPU ray caster that follows docs/rendering-model.md.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <tbb/task_arena.h>
+
+#include "image_partition.hpp"
+#include "leapcast/renderer.hpp"
+#include "padded_grid.hpp"
+#include "ray_kernel.hpp"
+
+namespace leapcast::software {
+
+// params: "partition" = "tiles" (default) or "interleaved"; "tile" = "WxH" (default 16x16);
+// "interleave" = "PXxPY" (default 4x4, the paper's 16 processors).
+class SoftwareRenderer final : public Renderer {
+ public:
+  explicit SoftwareRenderer(const RendererOptions& options);
+
+  std::string name() const override { return "software"; }
+  void set_volume(std::shared_ptr<const Volume> volume) override;
+  void set_distance_field(std::shared_ptr<const DistanceField> field) override;
+  void set_transfer_function(const TransferFunction& tf) override;
+  void set_lighting(const Lighting& lighting) override;
+  void set_effects(const Effects& effects) override;
+  Frame render(const Camera& camera, int width, int height) override;
+
+  // render(), and also each ray's loop trips, row-major, for tests of the iteration bound.
+  Frame render_with_iterations(const Camera& camera, int width, int height,
+                               std::vector<uint32_t>* iterations);
+
+  static std::vector<std::string> param_names() { return {"partition", "tile", "interleave"}; }
+
+ private:
+  void prepare();
+  Frame render_impl(const Camera& camera, int width, int height, std::vector<uint32_t>* iterations);
+
+  Partition partition_;
+  tbb::task_arena arena_;
+
+  std::shared_ptr<const Volume> volume_;
+  PaddedVolume voxels_;
+  std::shared_ptr<const DistanceField> field_;
+  TransferFunction tf_;
+  Lighting lighting_;
+  Effects effects_;
+
+  // Derived state, refreshed by prepare() when its inputs changed.
+  bool plan_dirty_ = true;
+  bool lut_dirty_ = true;
+  std::vector<LutEntry> lut_;
+  std::vector<float> specular_;  // ks * c^shininess, kSpecularTable + 1 entries
+  int transparent_max_ = -1;
+  LeapPlan plan_;
+  std::shared_ptr<const DistanceField> rebuilt_cache_;
+  const DistanceField* padded_ds_source_ = nullptr;
+  double padded_ds_step_ = 0.0;
+  PaddedDistance padded_ds_;
+
+  // Biopsy reuse: the first possibly visible sample of every ray of the previous frame, valid for
+  // the same rays and a TF whose transparent prefix is at least as long.
+  struct ReuseKey {
+    Camera camera;
+    int width = 0, height = 0;
+    double step_mm = 0.0;
+    const Volume* volume = nullptr;
+    int transparent_max = -2;
+  };
+  ReuseKey reuse_key_;
+  std::vector<int> first_dense_;
+};
+
+}  // namespace leapcast::software

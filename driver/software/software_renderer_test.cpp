@@ -1,0 +1,376 @@
+#include "software_renderer.hpp"
+
+#include <cmath>
+#include <limits>
+#include <random>
+#include <stdexcept>
+
+#include <gtest/gtest.h>
+#include <glm/geometric.hpp>
+
+#include "leapcast/volume.hpp"
+#include "test_volumes.hpp"
+
+namespace leapcast::software {
+namespace {
+
+const testing::Scene& tube() {
+  static const testing::Scene scene = testing::make_tube();
+  return scene;
+}
+
+glm::dvec3 extent_mm(const Volume& v) {
+  return glm::dvec3(v.dims - glm::ivec3(1)) * v.spacing_mm;
+}
+
+struct Rendered {
+  Frame frame;
+  std::vector<uint32_t> iterations;
+};
+
+Rendered render(const Camera& cam, const Effects& fx, int w = 40, int h = 32,
+                const TransferFunction& tf = transfer_function_preset("wall"),
+                const RendererOptions& opts = {}) {
+  SoftwareRenderer r(opts);
+  r.set_volume(tube().volume);
+  r.set_distance_field(tube().field);
+  r.set_transfer_function(tf);
+  r.set_effects(fx);
+  Rendered out;
+  out.frame = r.render_with_iterations(cam, w, h, &out.iterations);
+  return out;
+}
+
+Effects with_mode(Effects fx, LeapMode m) {
+  fx.leap = m;
+  return fx;
+}
+
+// Leap must reproduce pure exactly: pixels, the non-transparent samples, where each ray stops
+// (pure's samples are exactly leap's samples plus the positions its leaps passed over), and per
+// ray no more loop trips. Returns the pure and leap total iterations.
+std::pair<uint64_t, uint64_t> expect_lossless(
+    const Camera& cam, const Effects& fx,
+    const TransferFunction& tf = transfer_function_preset("wall")) {
+  const Rendered pure = render(cam, with_mode(fx, LeapMode::kPure), 40, 32, tf);
+  const Rendered leap = render(cam, with_mode(fx, LeapMode::kLossless), 40, 32, tf);
+  EXPECT_EQ(pure.frame.stats.method, "pure");
+  EXPECT_EQ(leap.frame.stats.method, "leap");
+  EXPECT_EQ(leap.frame.stats.leap_status, "valid");
+  EXPECT_TRUE(pure.frame.image.rgba == leap.frame.image.rgba) << "images differ";
+  EXPECT_EQ(pure.frame.stats.samples,
+            leap.frame.stats.samples + uint64_t(leap.frame.stats.counters.at("skipped_samples")));
+  EXPECT_EQ(pure.frame.stats.shaded, leap.frame.stats.shaded);
+  EXPECT_EQ(pure.frame.stats.rays_hit, leap.frame.stats.rays_hit);
+  EXPECT_EQ(pure.frame.stats.terminated_early, leap.frame.stats.terminated_early);
+  EXPECT_EQ(pure.frame.stats.empty_vox_sum, leap.frame.stats.empty_vox_sum);
+  EXPECT_EQ(pure.frame.stats.counters.at("nonfinite_pixels"), 0.0);
+  EXPECT_EQ(leap.frame.stats.counters.at("nonfinite_pixels"), 0.0);
+  size_t worse = 0;
+  for (size_t i = 0; i < pure.iterations.size(); ++i) {
+    if (leap.iterations[i] > pure.iterations[i]) ++worse;
+  }
+  EXPECT_EQ(worse, 0u) << "rays where leap took more iterations than pure";
+  return {pure.frame.stats.iterations, leap.frame.stats.iterations};
+}
+
+// Cameras in the lumen: random positions and directions, grazing views along the wall, and views
+// parallel to the wall at the distance where each leap is barely one step.
+std::vector<Camera> lumen_poses(uint32_t seed, int random_count) {
+  const testing::Scene& s = tube();
+  const double zlen = extent_mm(*s.volume).z;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const auto at = [&](double r, double phi, double z) {
+    return glm::dvec3(s.axis_mm.x + r * std::cos(phi), s.axis_mm.y + r * std::sin(phi), z);
+  };
+  std::vector<Camera> cams;
+  for (int k = 0; k < random_count; ++k) {
+    Camera c;
+    c.position =
+        at((s.radius_mm - 1.5) * std::sqrt(u(rng)), 6.283 * u(rng), 5 + (zlen - 10) * u(rng));
+    const double theta = std::acos(2 * u(rng) - 1), phi = 6.283 * u(rng);
+    const glm::dvec3 d(std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi),
+                       std::cos(theta));
+    c.look_at = c.position + d;
+    c.up = std::fabs(d.x) < 0.9 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0);
+    c.fov_y_deg = 40 + 60 * u(rng);
+    cams.push_back(c);
+  }
+  const double h = glm::length(s.volume->spacing_mm);
+  const double step = Effects{}.step_mm;
+  // Wall distances: grazing (within the margin), and just above one step beyond the margin.
+  for (double gap : {0.6, 1.5 * h + 0.3 * step, 1.5 * h + 1.05 * step, 1.5 * h + 1.9 * step}) {
+    for (double phi : {0.3, 2.0}) {
+      Camera c;
+      c.position = at(s.radius_mm - gap, phi, 8.0 + 10 * u(rng));
+      const glm::dvec3 radial(std::cos(phi), std::sin(phi), 0.0);
+      c.look_at = c.position + glm::dvec3(0, 0, 1) + 0.01 * u(rng) * radial;
+      c.up = radial;
+      c.fov_y_deg = 30;
+      cams.push_back(c);
+    }
+  }
+  return cams;
+}
+
+TEST(SoftwareRenderer, LeapEqualsPureFromRandomLumenPoses) {
+  const uint32_t seed = 20240611;
+  uint64_t pure_it = 0, leap_it = 0;
+  const auto cams = lumen_poses(seed, 16);
+  ASSERT_GE(cams.size(), 20u);
+  for (size_t k = 0; k < cams.size(); ++k) {
+    SCOPED_TRACE("seed " + std::to_string(seed) + " pose " + std::to_string(k));
+    const auto [p, l] = expect_lossless(cams[k], Effects{});
+    pure_it += p;
+    leap_it += l;
+  }
+  EXPECT_LT(leap_it * 2, pure_it) << "leaping should save most of the empty-space iterations";
+}
+
+TEST(SoftwareRenderer, LeapEqualsPureForEveryEffectCombination) {
+  const uint32_t seed = 777;
+  const auto cams = lumen_poses(seed, 3);
+  for (Shading sh : {Shading::kNone, Shading::kDiffuse, Shading::kPhong}) {
+    for (Gradient g : {Gradient::kCentral, Gradient::kCell}) {
+      for (double ert : {0.9, 1.0}) {
+        Effects fx;
+        fx.shading = sh;
+        fx.gradient = g;
+        fx.early_termination = ert;
+        for (size_t k = 0; k < cams.size(); ++k) {
+          SCOPED_TRACE("seed " + std::to_string(seed) + " pose " + std::to_string(k) + " " +
+                       to_string(sh) + " " + to_string(g) + " ert " + std::to_string(ert));
+          expect_lossless(cams[k], fx);
+        }
+      }
+    }
+  }
+}
+
+TEST(SoftwareRenderer, TinyAndHugeStepsStayLossless) {
+  const auto cams = lumen_poses(99, 2);
+  for (double step : {0.02, 1.7, 6.0}) {
+    Effects fx;
+    fx.step_mm = step;
+    for (const Camera& c : cams) {
+      SCOPED_TRACE("step " + std::to_string(step));
+      expect_lossless(c, fx);
+    }
+  }
+}
+
+TEST(SoftwareRenderer, HardCamerasGiveFiniteLosslessImages) {
+  const testing::Scene& s = tube();
+  const Volume& v = *s.volume;
+  const glm::dvec3 ext = extent_mm(v);
+  std::vector<Camera> cams;
+  // Axis-aligned rays: an odd image has a centre column and row whose direction is exactly an axis.
+  Camera axial;
+  axial.position = {s.axis_mm.x, s.axis_mm.y, 2.0};
+  axial.look_at = axial.position + glm::dvec3(0, 0, 1);
+  cams.push_back(axial);
+  Camera sideways = axial;
+  sideways.position.z = ext.z * 0.5;
+  sideways.look_at = sideways.position + glm::dvec3(1, 0, 0);
+  cams.push_back(sideways);
+  // Exactly on a voxel centre and on a cell corner, edge and face midpoint.
+  for (glm::dvec3 off :
+       {glm::dvec3(0), glm::dvec3(0.5), glm::dvec3(0.5, 0, 0), glm::dvec3(0.5, 0.5, 0)}) {
+    Camera c = axial;
+    c.position = (glm::dvec3(32, 32, 40) + off) * v.spacing_mm;
+    c.look_at = c.position + glm::dvec3(0.3, -0.2, 1.0);
+    cams.push_back(c);
+  }
+  // On the volume boundary, outside the volume, inside the wall.
+  Camera boundary = axial;
+  boundary.position.z = 0.0;
+  cams.push_back(boundary);
+  Camera outside;
+  outside.position = {ext.x * 0.5, ext.y * 0.5, -40.0};
+  outside.look_at = {ext.x * 0.5, ext.y * 0.5, 10.0};
+  cams.push_back(outside);
+  Camera far_out;
+  far_out.position = {-300.0, 200.0, -500.0};
+  far_out.look_at = ext * 0.5;
+  far_out.fov_y_deg = 10;
+  cams.push_back(far_out);
+  Camera in_wall;
+  in_wall.position = {s.axis_mm.x + s.radius_mm + 2.0, s.axis_mm.y, ext.z * 0.5};
+  in_wall.look_at = in_wall.position + glm::dvec3(-1, 0, 0.2);
+  cams.push_back(in_wall);
+  for (size_t k = 0; k < cams.size(); ++k) {
+    SCOPED_TRACE("camera " + std::to_string(k));
+    for (double ert : {0.95, 1.0}) {
+      Effects fx;
+      fx.early_termination = ert;
+      const Rendered pure = render(cams[k], with_mode(fx, LeapMode::kPure), 41, 31);
+      const Rendered leap = render(cams[k], with_mode(fx, LeapMode::kLossless), 41, 31);
+      const Rendered paper = render(cams[k], with_mode(fx, LeapMode::kPaper), 41, 31);
+      EXPECT_EQ(pure.frame.image.rgba, leap.frame.image.rgba);
+      EXPECT_EQ(pure.frame.stats.shaded, leap.frame.stats.shaded);
+      EXPECT_EQ(
+          pure.frame.stats.samples,
+          leap.frame.stats.samples + uint64_t(leap.frame.stats.counters.at("skipped_samples")));
+      for (const Rendered* r : {&pure, &leap, &paper}) {
+        EXPECT_EQ(r->frame.stats.counters.at("nonfinite_pixels"), 0.0);
+        EXPECT_TRUE(std::isfinite(r->frame.stats.empty_vox_sum));
+      }
+    }
+  }
+}
+
+TEST(SoftwareRenderer, OpaqueAirFallsBackToPure) {
+  const Camera cam = lumen_poses(5, 1)[0];
+  const TransferFunction air = transfer_function_preset("air-opaque");
+  const Rendered pure = render(cam, with_mode(Effects{}, LeapMode::kPure), 40, 32, air);
+  const Rendered leap = render(cam, Effects{}, 40, 32, air);
+  EXPECT_EQ(leap.frame.stats.leap_status, "fallback-pure");
+  EXPECT_EQ(leap.frame.stats.method, "pure");
+  EXPECT_EQ(leap.frame.stats.leaps, 0u);
+  EXPECT_EQ(pure.frame.image.rgba, leap.frame.image.rgba);
+  EXPECT_EQ(pure.frame.stats.iterations, leap.frame.stats.iterations);
+}
+
+TEST(SoftwareRenderer, RebuildPolicyKeepsLeapingLosslessly) {
+  // This ramp starts below the lumen's partial-volume values, so the lumen field is invalid.
+  const TransferFunction tf(
+      {{-950, 0.9, 0.6, 0.5, 0.0}, {-500, 0.9, 0.6, 0.5, 0.8}, {3071, 1.0, 1.0, 1.0, 1.0}});
+  ASSERT_LT(tf.transparent_up_to(), tube().field->lumen_max_hu);
+  Effects fx;
+  fx.invalid_leap = InvalidLeapPolicy::kRebuild;
+  for (const Camera& cam : lumen_poses(31, 4)) {
+    const Rendered pure = render(cam, with_mode(fx, LeapMode::kPure), 40, 32, tf);
+    const Rendered leap = render(cam, fx, 40, 32, tf);
+    EXPECT_EQ(leap.frame.stats.leap_status, "rebuilt");
+    EXPECT_EQ(leap.frame.stats.method, "leap");
+    EXPECT_GT(leap.frame.stats.leaps, 0u);
+    EXPECT_EQ(pure.frame.image.rgba, leap.frame.image.rgba);
+    EXPECT_EQ(pure.frame.stats.samples,
+              leap.frame.stats.samples + uint64_t(leap.frame.stats.counters.at("skipped_samples")));
+    EXPECT_EQ(pure.frame.stats.shaded, leap.frame.stats.shaded);
+  }
+}
+
+TEST(SoftwareRenderer, NoFieldRendersPure) {
+  SoftwareRenderer r({});
+  r.set_volume(tube().volume);
+  const Frame f = r.render(lumen_poses(3, 1)[0], 16, 16);
+  EXPECT_EQ(f.stats.method, "pure");
+  EXPECT_EQ(f.stats.leap_status, "fallback-pure");
+}
+
+TEST(SoftwareRenderer, ThreadCountAndPartitionDoNotChangeTheFrame) {
+  for (const Camera& cam : lumen_poses(8, 3)) {
+    const Rendered one = render(cam, Effects{}, 67, 45, transfer_function_preset("wall"), {1, {}});
+    const Rendered two = render(cam, Effects{}, 67, 45, transfer_function_preset("wall"), {2, {}});
+    const Rendered inter = render(cam, Effects{}, 67, 45, transfer_function_preset("wall"),
+                                  {2, {{"partition", "interleaved"}, {"interleave", "3x2"}}});
+    const Rendered tiles =
+        render(cam, Effects{}, 67, 45, transfer_function_preset("wall"), {2, {{"tile", "32x8"}}});
+    for (const Rendered* o : {&two, &inter, &tiles}) {
+      EXPECT_EQ(one.frame.image.rgba, o->frame.image.rgba);
+      EXPECT_EQ(one.iterations, o->iterations);
+      EXPECT_EQ(one.frame.stats.iterations, o->frame.stats.iterations);
+      EXPECT_EQ(one.frame.stats.samples, o->frame.stats.samples);
+      EXPECT_EQ(one.frame.stats.shaded, o->frame.stats.shaded);
+      EXPECT_EQ(one.frame.stats.leaps, o->frame.stats.leaps);
+      EXPECT_EQ(one.frame.stats.rays_hit, o->frame.stats.rays_hit);
+    }
+    // Same tasks in the same order: the floating-point sum is reproduced exactly.
+    EXPECT_EQ(one.frame.stats.empty_vox_sum, two.frame.stats.empty_vox_sum);
+    EXPECT_EQ(one.frame.stats.rays, 67u * 45u);
+  }
+}
+
+TEST(SoftwareRenderer, PaperLeapIsFasterAndClose) {
+  uint64_t lossless_it = 0, paper_it = 0;
+  for (const Camera& cam : lumen_poses(12, 4)) {
+    const Rendered pure = render(cam, with_mode(Effects{}, LeapMode::kPure));
+    const Rendered lossless = render(cam, Effects{});
+    const Rendered paper = render(cam, with_mode(Effects{}, LeapMode::kPaper));
+    EXPECT_EQ(paper.frame.stats.method, "paper");
+    EXPECT_EQ(paper.frame.stats.leap_status, "unchecked");
+    EXPECT_GT(psnr_rgb(pure.frame.image, paper.frame.image), 25.0);
+    lossless_it += lossless.frame.stats.iterations;
+    paper_it += paper.frame.stats.iterations;
+  }
+  EXPECT_LT(paper_it, lossless_it);
+}
+
+TEST(SoftwareRenderer, BiopsyReuseStartsAtThePreviousHitLosslessly) {
+  const Camera cam = lumen_poses(21, 1)[0];
+  Effects fx;
+  fx.biopsy_reuse = true;
+  SoftwareRenderer r({});
+  r.set_volume(tube().volume);
+  r.set_distance_field(tube().field);
+  r.set_effects(fx);
+  r.set_transfer_function(transfer_function_preset("wall"));
+  const Frame first = r.render(cam, 40, 32);
+  EXPECT_EQ(first.stats.counters.at("biopsy_reused"), 0.0);
+  r.set_transfer_function(transfer_function_preset("biopsy"));
+  const Frame second = r.render(cam, 40, 32);
+  EXPECT_EQ(second.stats.counters.at("biopsy_reused"), 1.0);
+  const Rendered fresh = render(cam, Effects{}, 40, 32, transfer_function_preset("biopsy"));
+  EXPECT_EQ(second.image.rgba, fresh.frame.image.rgba);
+  EXPECT_EQ(second.stats.shaded, fresh.frame.stats.shaded);
+  EXPECT_LT(second.stats.iterations, fresh.frame.stats.iterations);
+  // A TF that makes more values visible cannot reuse the old start points.
+  r.set_transfer_function(transfer_function_preset("air-opaque"));
+  EXPECT_EQ(r.render(cam, 40, 32).stats.counters.at("biopsy_reused"), 0.0);
+  // Nor can a moved camera.
+  r.set_transfer_function(transfer_function_preset("wall"));
+  Camera moved = cam;
+  moved.position.z += 0.5;
+  EXPECT_EQ(r.render(moved, 40, 32).stats.counters.at("biopsy_reused"), 0.0);
+}
+
+TEST(SoftwareRenderer, CountsAreConsistent) {
+  Effects fx;
+  fx.early_termination = 0.9;
+  const Rendered leap = render(lumen_poses(4, 1)[0], fx);
+  const FrameStats& s = leap.frame.stats;
+  EXPECT_EQ(s.rays, 40u * 32u);
+  EXPECT_EQ(s.iterations, s.samples + s.leaps);
+  EXPECT_LE(s.shaded, s.samples);
+  EXPECT_LE(s.terminated_early, s.rays_hit);
+  EXPECT_GT(s.rays_hit, 0u);
+  EXPECT_GT(s.mean_empty_vox(), 0.0);
+  uint64_t sum = 0;
+  for (uint32_t it : leap.iterations) sum += it;
+  EXPECT_EQ(sum, s.iterations);
+}
+
+TEST(SoftwareRenderer, RejectsBadInput) {
+  SoftwareRenderer r({});
+  Camera cam;
+  EXPECT_THROW(r.render(cam, 8, 8), std::logic_error);
+  r.set_volume(tube().volume);
+  EXPECT_THROW(r.render(cam, 0, 8), InputError);
+  EXPECT_THROW(r.render(cam, 8, 8193), InputError);
+  Camera nan_cam;
+  nan_cam.position.x = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(r.render(nan_cam, 8, 8), InputError);
+  Effects bad;
+  bad.step_mm = 0.0;
+  EXPECT_THROW(r.set_effects(bad), InputError);
+  try {
+    SoftwareRenderer unknown({0, {{"pipelines", "4"}}});
+    FAIL() << "unknown parameter accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("partition"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(SoftwareRenderer({0, {{"partition", "spiral"}}}), InputError);
+  EXPECT_THROW(SoftwareRenderer({0, {{"tile", "16"}}}), InputError);
+  EXPECT_THROW(SoftwareRenderer({-1, {}}), InputError);
+  EXPECT_NO_THROW(r.render(cam, 8, 8));
+}
+
+TEST(SoftwareRenderer, FactoryCreatesIt) {
+  auto r = make_renderer("software");
+  EXPECT_EQ(r->name(), "software");
+}
+
+}  // namespace
+}  // namespace leapcast::software
