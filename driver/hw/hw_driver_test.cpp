@@ -1,0 +1,102 @@
+// The hardware driver over the SystemC device: the contract, the options, DMA only of what
+// changed, and the skip-unit knob. One simulation per process (CTest runs each TEST alone).
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "../exact/test_scene.hpp"
+#include "leapcast/hw/config.hpp"
+#include "leapcast/hwdriver/hw_renderer.hpp"
+#include "leapcast/hwdriver/sc_device.hpp"
+#include "leapcast/renderer.hpp"
+
+namespace leapcast::hwdriver {
+namespace {
+
+namespace r = hw::reg;
+
+Camera inside_pipe(const exact::PipeScene& s) {
+  Camera c;
+  c.position = s.axis_start + (s.axis_end - s.axis_start) * 0.15;
+  c.look_at = s.axis_end;
+  c.up = {0.0, 1.0, 0.0};
+  c.fov_y_deg = 80.0;
+  return c;
+}
+
+TEST(HwDriver, DeviceContractOverTheSimulation) {
+  ScDevice dev(sc::SimConfig{}, "");
+  EXPECT_EQ(dev.read_reg(r::ID), r::ID_RESET);
+  EXPECT_THROW(dev.write_reg(r::STATUS, 1), DeviceError);
+  std::vector<std::byte> out(1000), back(1000);
+  for (size_t i = 0; i < out.size(); ++i) out[i] = std::byte(i * 7);
+  dev.dma_write(4096, out);
+  dev.dma_read(4096, back);
+  EXPECT_EQ(out, back);
+  EXPECT_THROW(dev.dma_read(uint64_t(1) << 40, back), DeviceError);
+  // No frame was started: the interrupt never comes.
+  dev.write_reg(r::CTRL, r::CTRL_IRQ_EN_MASK);
+  EXPECT_FALSE(dev.wait_irq(std::chrono::microseconds(5)));
+}
+
+TEST(HwDriver, OptionsAreCheckedByName) {
+  RendererOptions bad;
+  bad.params["pipelnes"] = "4";
+  EXPECT_THROW(make_renderer("systemc", bad), InputError);
+  RendererOptions range;
+  range.params["pipelines"] = "0";
+  EXPECT_THROW(make_renderer("systemc", range), InputError);
+  RendererOptions onoff;
+  onoff.params["skip_unit"] = "maybe";
+  EXPECT_THROW(make_renderer("systemc", onoff), InputError);
+  RendererOptions ok;
+  ok.params = {{"pipelines", "2"}, {"rays_in_flight", "8"}, {"banks", "4"}, {"clock_mhz", "100"}};
+  EXPECT_EQ(make_renderer("systemc", ok)->name(), "systemc");
+}
+
+TEST(HwDriver, DmaOnlyWhatChangedAndCountersArrive) {
+  const exact::PipeScene s = exact::make_pipe_scene(32, 40, 1.0, 1.0, 11.0);
+  auto hw = make_renderer("systemc");
+  hw->set_volume(s.volume);
+  hw->set_distance_field(s.field);
+  Effects fx;
+  fx.shading = Shading::kPhong;
+  hw->set_effects(fx);
+  const Camera cam = inside_pipe(s);
+  const Frame first = hw->render(cam, 24, 24);
+  EXPECT_GT(first.stats.counters.at("dma_in_bytes"), 0.0);
+  EXPECT_GT(first.stats.counters.at("cycles"), 0.0);
+  EXPECT_EQ(first.stats.counters.at("rays"), 24.0 * 24.0);
+  EXPECT_EQ(first.stats.rays, 576u);
+  EXPECT_GT(first.stats.counters.at("frame_time_ms"), 0.0);
+  const Frame second = hw->render(cam, 24, 24);
+  EXPECT_EQ(second.stats.counters.at("dma_in_bytes"), 0.0);
+  EXPECT_EQ(second.image.rgba, first.image.rgba);
+  hw->set_transfer_function(transfer_function_preset("biopsy"));
+  const Frame third = hw->render(cam, 24, 24);
+  EXPECT_EQ(third.stats.counters.at("dma_in_bytes"), double(4096 * 8));  // the LUT only
+}
+
+TEST(HwDriver, WithoutTheSkipUnitTheDeviceRendersPure) {
+  const exact::PipeScene s = exact::make_pipe_scene(32, 40, 1.0, 1.0, 11.0);
+  RendererOptions off;
+  off.params["skip_unit"] = "off";
+  auto with = make_renderer("systemc");
+  auto without = make_renderer("systemc", off);
+  for (auto* r : {with.get(), without.get()}) {
+    r->set_volume(s.volume);
+    r->set_distance_field(s.field);
+  }
+  const Camera cam = inside_pipe(s);
+  const Frame a = with->render(cam, 20, 20);
+  const Frame b = without->render(cam, 20, 20);
+  EXPECT_EQ(a.stats.leap_status, "valid");
+  EXPECT_EQ(b.stats.leap_status, "no-skip-unit");
+  EXPECT_EQ(b.stats.leaps, 0u);
+  EXPECT_EQ(a.image.rgba, b.image.rgba);  // lossless leaping
+  EXPECT_GT(b.stats.counters.at("cycles"), a.stats.counters.at("cycles"));
+  EXPECT_EQ(b.stats.counters.at("unit.skip.built"), 0.0);
+}
+
+}  // namespace
+}  // namespace leapcast::hwdriver

@@ -1,0 +1,70 @@
+// The hardware backends `systemc` and `rtl`: a driver that programs the accelerator through the
+// Device contract exactly as it would program a board, on the SystemC model whose datapath
+// stages call the C++ units (`systemc`) or the Verilated SystemVerilog units (`rtl`).
+#pragma once
+
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "leapcast/hwdriver/sc_device.hpp"
+#include "leapcast/program/frame_program.hpp"
+#include "leapcast/program/memories.hpp"
+#include "leapcast/renderer.hpp"
+#include "leapcast/sc/sim_config.hpp"
+
+namespace leapcast::hwdriver {
+
+// RendererOptions::params: pipelines, rays_in_flight, voxel_mem_latency, ds_mem_latency,
+// lut_latency, banks, mem_ports, clock_mhz, quantum (integers), skip_unit (on/off), trace (a VCD
+// path; only on the first hardware renderer of a process). Anything else is an InputError.
+sc::SimConfig sim_config_from(const RendererOptions& options, std::string* trace_path);
+
+class HwRenderer final : public Renderer {
+ public:
+  HwRenderer(sc::UnitImpl impl, const RendererOptions& options);
+
+  std::string name() const override;
+  void set_volume(std::shared_ptr<const Volume> volume) override;
+  void set_distance_field(std::shared_ptr<const DistanceField> field) override;
+  void set_transfer_function(const TransferFunction& tf) override;
+  void set_lighting(const Lighting& lighting) override;
+  void set_effects(const Effects& effects) override;
+  Frame render(const Camera& camera, int width, int height) override;
+
+ private:
+  struct Layout {
+    uint64_t vox = 0, ds = 0, stride = 0, lut = 0, spec = 0, fb = 0;
+  };
+  void prepare();
+  // DMAs an image into a region unless the device already holds this version of it.
+  void upload(const std::string& region, uint64_t version, uint64_t addr, const void* data,
+              size_t bytes);
+
+  sc::UnitImpl impl_;
+  sc::SimConfig sim_cfg_;
+  ScDevice device_;
+  uint64_t id_;
+  dp::DatapathConfig cfg_;
+
+  std::shared_ptr<const Volume> volume_;
+  std::shared_ptr<const DistanceField> field_;
+  TransferFunction tf_ = transfer_function_preset("wall");
+  Lighting lighting_;
+  Effects effects_;
+
+  program::BankedImage voxels_;
+  program::BankedImage ds_;
+  const DistanceField* ds_source_ = nullptr;
+  std::vector<uint64_t> lut_;
+  std::array<uint32_t, (1u << hw::kSpecLutLog2) + 1> spec_{};
+  bool lut_dirty_ = true;
+  LeapPlan plan_;
+  bool plan_dirty_ = true;
+  std::shared_ptr<const DistanceField> rebuilt_cache_;
+  // Versions of the memory images, bumped when they are recompiled.
+  uint64_t vox_version_ = 0, ds_version_ = 0, lut_version_ = 0, spec_version_ = 0;
+};
+
+}  // namespace leapcast::hwdriver

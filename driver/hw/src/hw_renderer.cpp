@@ -1,0 +1,296 @@
+#include "leapcast/hwdriver/hw_renderer.hpp"
+
+#include <chrono>
+#include <cstring>
+#include <stdexcept>
+
+#include "backends.hpp"
+#include "leapcast/dp/address.hpp"
+#include "leapcast/dp/registers.hpp"
+#include "leapcast/hw/config.hpp"
+#include "leapcast/sc/counters.hpp"
+
+namespace leapcast::hwdriver {
+
+namespace r = hw::reg;
+
+namespace {
+
+constexpr uint64_t kPage = 4096;
+constexpr uint64_t kLutBytes = (uint64_t(1) << hw::kLutEntriesLog2) * 8;
+constexpr uint64_t kSpecBytes = ((uint64_t(1) << hw::kSpecLutLog2) + 1) * 4;
+// Device time a frame may take before the driver gives up (a frame of the largest image at one
+// pipeline takes well under this).
+constexpr auto kFrameTimeout = std::chrono::seconds(100);
+
+uint64_t round_up(uint64_t v, uint64_t to) {
+  return (v + to - 1) / to * to;
+}
+
+uint64_t next_renderer_id() {
+  static uint64_t id = 0;
+  return ++id;
+}
+
+int parse_int(const std::string& name, const std::string& value) {
+  try {
+    size_t used = 0;
+    const int v = std::stoi(value, &used);
+    if (used == value.size()) return v;
+  } catch (const std::exception&) {
+  }
+  throw InputError("hardware backend: option " + name + " needs an integer, got '" + value + "'");
+}
+
+}  // namespace
+
+sc::SimConfig sim_config_from(const RendererOptions& options, std::string* trace_path) {
+  sc::SimConfig c;
+  for (const auto& [name, value] : options.params) {
+    int* field = name == "pipelines"           ? &c.pipelines
+                 : name == "rays_in_flight"    ? &c.rays_in_flight
+                 : name == "voxel_mem_latency" ? &c.voxel_mem_latency
+                 : name == "ds_mem_latency"    ? &c.ds_mem_latency
+                 : name == "lut_latency"       ? &c.lut_latency
+                 : name == "banks"             ? &c.banks
+                 : name == "mem_ports"         ? &c.mem_ports
+                 : name == "quantum"           ? &c.quantum
+                                               : nullptr;
+    if (field) {
+      *field = parse_int(name, value);
+    } else if (name == "clock_mhz") {
+      c.clock_mhz = parse_int(name, value);
+    } else if (name == "skip_unit") {
+      if (value != "on" && value != "off") {
+        throw InputError("hardware backend: skip_unit must be on or off, got '" + value + "'");
+      }
+      c.skip_unit = value == "on";
+    } else if (name == "trace") {
+      if (value.empty()) throw InputError("hardware backend: trace needs a file path");
+      if (trace_path) *trace_path = value;
+    } else {
+      throw InputError("hardware backend: unknown option '" + name +
+                       "' (valid: pipelines, rays_in_flight, voxel_mem_latency, ds_mem_latency, "
+                       "lut_latency, banks, mem_ports, clock_mhz, quantum, skip_unit, trace)");
+    }
+  }
+  try {
+    c.validate();
+  } catch (const std::invalid_argument& e) {
+    throw InputError(std::string("hardware backend: ") + e.what());
+  }
+  return c;
+}
+
+namespace {
+std::string trace_of(const RendererOptions& options) {
+  std::string t;
+  sim_config_from(options, &t);
+  return t;
+}
+}  // namespace
+
+HwRenderer::HwRenderer(sc::UnitImpl impl, const RendererOptions& options)
+    : impl_(impl),
+      sim_cfg_(sim_config_from(options, nullptr)),
+      device_(sim_cfg_, trace_of(options)),
+      id_(next_renderer_id()) {
+  if (impl_ == sc::UnitImpl::kRtl) device_.select_units(impl_);  // fails early without RTL
+  spec_ = program::compile_spec_lut(lighting_);
+}
+
+std::string HwRenderer::name() const {
+  return impl_ == sc::UnitImpl::kRtl ? "rtl" : "systemc";
+}
+
+void HwRenderer::set_volume(std::shared_ptr<const Volume> volume) {
+  if (!volume) throw InputError(name() + ": set_volume() needs a volume");
+  voxels_ = program::compile_volume(*volume);
+  volume_ = std::move(volume);
+  ++vox_version_;
+  plan_dirty_ = true;
+}
+
+void HwRenderer::set_distance_field(std::shared_ptr<const DistanceField> field) {
+  field_ = std::move(field);
+  plan_dirty_ = true;
+}
+
+void HwRenderer::set_transfer_function(const TransferFunction& tf) {
+  tf.validate();
+  tf_ = tf;
+  lut_dirty_ = true;
+  plan_dirty_ = true;
+}
+
+void HwRenderer::set_lighting(const Lighting& lighting) {
+  spec_ = program::compile_spec_lut(lighting);
+  lighting_ = lighting;
+  ++spec_version_;
+}
+
+void HwRenderer::set_effects(const Effects& effects) {
+  effects.validate();
+  if (effects.step_mm != effects_.step_mm) lut_dirty_ = true;
+  effects_ = effects;
+  plan_dirty_ = true;
+}
+
+void HwRenderer::prepare() {
+  if (lut_dirty_) {
+    lut_ = program::compile_lut(tf_, effects_.step_mm, cfg_);
+    ++lut_version_;
+    lut_dirty_ = false;
+  }
+  if (plan_dirty_) {
+    plan_ = plan_leap(effects_, tf_, *volume_, field_, &rebuilt_cache_);
+    if (plan_.mode != LeapMode::kPure && !sim_cfg_.skip_unit) {
+      // The device has no skip unit: it renders the scene pure (the same image when the leap was
+      // lossless, more cycles).
+      plan_.mode = LeapMode::kPure;
+      plan_.field = nullptr;
+      plan_.status = "no-skip-unit";
+    }
+    if (plan_.mode != LeapMode::kPure && plan_.field.get() != ds_source_) {
+      ds_ = program::compile_distance_field(*plan_.field);
+      ds_source_ = plan_.field.get();
+      ++ds_version_;
+    }
+    plan_dirty_ = false;
+  }
+}
+
+void HwRenderer::upload(const std::string& region, uint64_t version, uint64_t addr,
+                        const void* data, size_t bytes) {
+  // A tag unique to this renderer, image version and address: another renderer's DMA into the
+  // shared device, or a moved region, forces a new copy.
+  const std::string tag = std::to_string(id_) + ":" + std::to_string(version) + "@" +
+                          std::to_string(addr) + "+" + std::to_string(bytes);
+  if (device_.resident(region) == tag) return;
+  device_.dma_write(addr, std::span<const std::byte>(static_cast<const std::byte*>(data), bytes));
+  device_.set_resident(region, tag);
+}
+
+Frame HwRenderer::render(const Camera& camera, int width, int height) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (!volume_) throw std::logic_error(name() + ": render() called before set_volume()");
+  prepare();
+  const program::FrameProgram fp =
+      program::compile_frame(*volume_, camera, width, height, effects_, lighting_, plan_, cfg_);
+  const bool leap = plan_.mode != LeapMode::kPure;
+  const bool phong = fp.regs.flags.shading == dp::ShadeMode::kPhong;
+
+  // The device memory map: 8 voxel banks, 8 distance banks, LUT, specular LUT, frame buffer.
+  Layout m;
+  m.stride = round_up(uint64_t(dp::bank_words(voxels_.dims)) * 2, kPage);
+  m.vox = 0;
+  m.ds = 8 * m.stride;
+  m.lut = 16 * m.stride;
+  m.spec = m.lut + round_up(kLutBytes, kPage);
+  m.fb = m.spec + round_up(kSpecBytes, kPage);
+  if (m.fb + uint64_t(width) * height * 4 > (uint64_t(1) << 32)) {
+    throw InputError(name() + ": volume and image do not fit the 32-bit device address map");
+  }
+
+  const uint64_t dma0 = device_.dma_bytes();
+  for (int b = 0; b < 8; ++b) {
+    const auto& bank = voxels_.banks[b];
+    upload("vox" + std::to_string(b), vox_version_, m.vox + uint64_t(b) * m.stride, bank.data(),
+           bank.size() * 2);
+    if (leap) {
+      const auto& d = ds_.banks[b];
+      upload("ds" + std::to_string(b), ds_version_, m.ds + uint64_t(b) * m.stride, d.data(),
+             d.size() * 2);
+    }
+  }
+  upload("lut", lut_version_, m.lut, lut_.data(), lut_.size() * 8);
+  if (phong) upload("spec", spec_version_, m.spec, spec_.data(), spec_.size() * 4);
+  const uint64_t dma_in = device_.dma_bytes() - dma0;
+
+  device_.configure(sim_cfg_);
+  device_.select_units(impl_);
+  for (const auto& [off, val] : dp::frame_register_writes(fp.regs)) device_.write_reg(off, val);
+  device_.write_reg(r::VOX_BASE, uint32_t(m.vox));
+  device_.write_reg(r::DS_BASE, uint32_t(m.ds));
+  device_.write_reg(r::BANK_STRIDE, uint32_t(m.stride));
+  device_.write_reg(r::LUT_BASE, uint32_t(m.lut));
+  device_.write_reg(r::SPEC_BASE, uint32_t(m.spec));
+  device_.write_reg(r::FB_BASE, uint32_t(m.fb));
+  device_.write_reg(r::IRQ_STATUS, r::IRQ_STATUS_FRAME_DONE_MASK);
+  const uint64_t deltas0 = device_.delta_cycles();
+  const auto sim0 = std::chrono::steady_clock::now();
+  device_.write_reg(r::CTRL, r::CTRL_IRQ_EN_MASK | r::CTRL_START_MASK);
+  if (!device_.wait_irq(kFrameTimeout)) throw std::runtime_error(name() + ": frame timed out");
+  const double sim_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - sim0).count();
+  const uint64_t deltas = device_.delta_cycles() - deltas0;
+  const uint32_t status = device_.read_reg(r::STATUS);
+  device_.write_reg(r::IRQ_STATUS, r::IRQ_STATUS_FRAME_DONE_MASK);
+  if (status & r::STATUS_ERROR_MASK) {
+    throw std::runtime_error(name() + ": the device rejected the frame");
+  }
+
+  Frame frame;
+  frame.image = Image(width, height);
+  device_.dma_read(m.fb, std::span<std::byte>(reinterpret_cast<std::byte*>(frame.image.rgba.data()),
+                                              frame.image.rgba.size()));
+
+  auto reg64 = [&](uint32_t lo) {
+    return uint64_t(device_.read_reg(lo)) | uint64_t(device_.read_reg(lo + 4)) << 32;
+  };
+  FrameStats& st = frame.stats;
+  st.backend = name();
+  st.method = to_string(plan_.mode);
+  st.leap_status = plan_.status;
+  st.rays = device_.read_reg(r::CNT_RAYS);
+  st.rays_hit = device_.read_reg(r::CNT_RAYS_HIT);
+  st.terminated_early = device_.read_reg(r::CNT_TERMINATED);
+  st.iterations = reg64(r::CNT_ITER_LO);
+  st.samples = reg64(r::CNT_SAMPLES_LO);
+  st.shaded = reg64(r::CNT_SHADED_LO);
+  st.leaps = reg64(r::CNT_LEAPS_LO);
+  const uint64_t hit_steps = reg64(r::CNT_HIT_STEPS_LO);
+  const uint64_t hit_t_q8 =
+      plan_.mode == LeapMode::kPaper ? hit_steps : hit_steps << hw::kPaperTFracBits;
+  st.empty_vox_sum = double(hit_t_q8) / 256.0 * fp.step_mm / fp.mean_spacing_mm;
+
+  // The full counter block, through the counter window.
+  const uint32_t count = device_.read_reg(sc::kCounterCount);
+  const std::vector<std::string> names = sc::counter_names();
+  for (uint32_t k = 0; k < count && k < names.size(); ++k) {
+    const uint32_t lo = sc::kCounterWindow + 8 * k;
+    const uint64_t v = reg64(lo);
+    // Per-pipeline entries beyond the configured pipelines are always zero: leave them out.
+    if (names[k].rfind("pipe", 0) == 0) {
+      const int p = std::stoi(names[k].substr(4));
+      if (p >= sim_cfg_.pipelines) continue;
+    }
+    st.counters[names[k]] = double(v);
+  }
+  const double cycles = double(reg64(r::CNT_CYCLES_LO));
+  st.counters["clock_mhz"] = sim_cfg_.clock_mhz;
+  st.counters["pipelines"] = sim_cfg_.pipelines;
+  st.counters["rays_in_flight"] = sim_cfg_.rays_in_flight;
+  st.counters["frame_time_ms"] = cycles / (sim_cfg_.clock_mhz * 1e3);
+  st.counters["fps_modelled"] = cycles > 0 ? sim_cfg_.clock_mhz * 1e6 / cycles : 0.0;
+  st.counters["dma_in_bytes"] = double(dma_in);
+  st.counters["sim.wall_s"] = sim_s;
+  st.counters["sim.cycles_per_s"] = sim_s > 0 ? cycles / sim_s : 0.0;
+  st.counters["sim.delta_cycles"] = double(deltas);
+  st.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return frame;
+}
+
+}  // namespace leapcast::hwdriver
+
+namespace leapcast {
+
+std::unique_ptr<Renderer> make_systemc_renderer(const RendererOptions& options) {
+  return std::make_unique<hwdriver::HwRenderer>(sc::UnitImpl::kCpp, options);
+}
+
+std::unique_ptr<Renderer> make_rtl_renderer(const RendererOptions& options) {
+  return std::make_unique<hwdriver::HwRenderer>(sc::UnitImpl::kRtl, options);
+}
+
+}  // namespace leapcast
