@@ -18,6 +18,7 @@ int run_prep(const PrepArgs& a) {
   progress.finish("read volume");
 
   prep::PrepOptions opt;
+  if (a.airway) opt.lumen = prep::airway_options();
   if (a.threshold_hu) opt.lumen.threshold_hu = *a.threshold_hu;
   if (!a.seed_voxel.empty()) {
     opt.lumen.seed = glm::ivec3(a.seed_voxel[0], a.seed_voxel[1], a.seed_voxel[2]);

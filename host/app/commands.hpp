@@ -27,6 +27,7 @@ struct PrepArgs {
   std::vector<int> seed_voxel;
   int threads = 0;
   bool force = false;
+  bool airway = false;
 };
 int run_prep(const PrepArgs& a);
 

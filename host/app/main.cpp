@@ -54,6 +54,9 @@ int main(int argc, char** argv) {
       ->expected(3);
   pr->add_option("--threads", prep.threads, "Threads (0: all)");
   pr->add_flag("--force", prep.force, "Rebuild even if cached fields match");
+  pr->add_flag(
+      "--airway", prep.airway,
+      "Chest CT: segment the airway (threshold -900 HU, the component leaving the top slice)");
 
   RenderArgs render;
   auto* re = app.add_subcommand("render", "Render a scene to an image");
