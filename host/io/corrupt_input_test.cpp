@@ -9,6 +9,16 @@
 #include "leapcast/io/volume_io.hpp"
 #include "test_support.hpp"
 
+// teem leaks its gzip stream when a gzip NRRD breaks off (_nrrdGzOpen's buffers are never
+// freed on that error path). Under LEAPCAST_SANITIZE, tell LeakSanitizer about that one leak;
+// slow unwinding lets the stack reach teem through zlib, which has no frame pointers.
+extern "C" const char* __lsan_default_suppressions() {
+  return "leak:_nrrdGzOpen\n";
+}
+extern "C" const char* __asan_default_options() {
+  return "fast_unwind_on_malloc=0";
+}
+
 namespace leapcast::io {
 namespace {
 
