@@ -148,12 +148,21 @@ void pass_yz(std::vector<float>& sq, glm::ivec3 dims, int axis, double spacing,
                                                   static_cast<size_t>(dims.y) +
                                               x0
                                         : static_cast<size_t>(o) * static_cast<size_t>(nx) + x0;
+          // A line that is 0 everywhere (no inside voxel) stays 0; lumen masks are mostly such
+          // lines.
+          bool any_inside = false;
           for (size_t i = 0; i < len; ++i) {
             const float* src = sq.data() + base + i * stride;
-            for (int b = 0; b < count; ++b) in[static_cast<size_t>(b) * len + i] = src[b];
+            for (int b = 0; b < count; ++b) {
+              in[static_cast<size_t>(b) * len + i] = src[b];
+              any_inside |= src[b] != 0.0f;
+            }
           }
+          lines += static_cast<size_t>(count);
+          if (!any_inside) continue;
           for (int b = 0; b < count; ++b) {
             float* line = in.data() + static_cast<size_t>(b) * len;
+            if (std::all_of(line, line + n, [](float f) { return f == 0.0f; })) continue;
             lower_envelope(line, out.data(), n, w, v.data(), z.data());
             std::copy(out.begin(), out.end(), line);
           }
@@ -161,7 +170,6 @@ void pass_yz(std::vector<float>& sq, glm::ivec3 dims, int axis, double spacing,
             float* dst = sq.data() + base + i * stride;
             for (int b = 0; b < count; ++b) dst[b] = in[static_cast<size_t>(b) * len + i];
           }
-          lines += static_cast<size_t>(count);
         }
         progress.add(lines);
       });

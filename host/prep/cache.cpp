@@ -1,0 +1,267 @@
+// The prep cache: Ds and the lumen mask as NRRD beside the volume, plus a JSON manifest that
+// records what they were computed from. The io layer's distance-field header has no room for
+// arbitrary keys, so the volume hash and the lumen options live in the manifest.
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <nlohmann/json.hpp>
+
+#include "leapcast/io/volume_io.hpp"
+#include "leapcast/prep/prep.hpp"
+
+namespace leapcast::prep {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr int kManifestVersion = 1;
+
+uint64_t mix(uint64_t x) {
+  x += 0x9E3779B97F4A7C15ull;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+  return x ^ (x >> 31);
+}
+
+uint64_t bits(double v) {
+  uint64_t b = 0;
+  std::memcpy(&b, &v, sizeof b);
+  return b;
+}
+
+std::string hex(uint64_t v) {
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(v));
+  return buf;
+}
+
+std::string target_name(LumenTarget t) {
+  return t == LumenTarget::kAirway ? "airway" : "largest-enclosed";
+}
+
+nlohmann::json options_json(const LumenOptions& o) {
+  nlohmann::json seed = nullptr;
+  if (o.seed) seed = {o.seed->x, o.seed->y, o.seed->z};
+  return {{"threshold_hu", o.threshold_hu}, {"target", target_name(o.target)}, {"seed", seed}};
+}
+
+nlohmann::json vec(glm::dvec3 v) {
+  return {v.x, v.y, v.z};
+}
+nlohmann::json vec(glm::ivec3 v) {
+  return {v.x, v.y, v.z};
+}
+glm::dvec3 dvec(const nlohmann::json& j) {
+  return {j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>()};
+}
+glm::ivec3 ivec(const nlohmann::json& j) {
+  return {j.at(0).get<int>(), j.at(1).get<int>(), j.at(2).get<int>()};
+}
+
+bool same_spacing(glm::dvec3 a, glm::dvec3 b) {
+  for (int i = 0; i < 3; ++i) {
+    if (std::abs(a[i] - b[i]) > 1e-6 * std::max(1.0, std::abs(a[i]))) return false;
+  }
+  return true;
+}
+
+nlohmann::json manifest_of(const Volume& v, uint64_t hash, const LumenOptions& o,
+                           const PrepResult& r, const CachePaths& paths) {
+  const LumenStats& s = r.lumen;
+  return {{"leapcast_prep_manifest", kManifestVersion},
+          {"volume_hash", hex(hash)},
+          {"dims", vec(v.dims)},
+          {"spacing_mm", vec(v.spacing_mm)},
+          {"origin_mm", vec(v.origin_mm)},
+          {"lumen_options", options_json(o)},
+          {"lumen",
+           {{"voxels", s.voxels},
+            {"bbox_min", vec(s.bbox_min)},
+            {"bbox_max", vec(s.bbox_max)},
+            {"seed", vec(s.seed)},
+            {"max_hu", s.max_hu},
+            {"threshold_hu", s.threshold_hu},
+            {"components", s.components},
+            {"enclosed_components", s.enclosed_components}}},
+          {"camera",
+           {{"position_mm", vec(r.camera.position)},
+            {"look_at_mm", vec(r.camera.look_at)},
+            {"up", vec(r.camera.up)},
+            {"fov_y_deg", r.camera.fov_y_deg}}},
+          {"distance_field", fs::path(paths.distance_field).filename().string()},
+          {"lumen_mask", fs::path(paths.lumen_mask).filename().string()}};
+}
+
+// The cached result if the manifest and the field match this volume and these options.
+bool try_load(const Volume& v, uint64_t hash, const LumenOptions& o, const CachePaths& paths,
+              PrepResult& out) {
+  std::error_code ec;
+  if (!fs::is_regular_file(paths.manifest, ec) || !fs::is_regular_file(paths.distance_field, ec))
+    return false;
+  nlohmann::json m;
+  try {
+    std::ifstream in(paths.manifest);
+    m = nlohmann::json::parse(in);
+    if (m.at("leapcast_prep_manifest").get<int>() != kManifestVersion) return false;
+    if (m.at("volume_hash").get<std::string>() != hex(hash)) return false;
+    if (ivec(m.at("dims")) != v.dims || !same_spacing(dvec(m.at("spacing_mm")), v.spacing_mm))
+      return false;
+    if (m.at("lumen_options") != options_json(o)) return false;
+    const nlohmann::json& s = m.at("lumen");
+    out.lumen.voxels = s.at("voxels").get<size_t>();
+    out.lumen.bbox_min = ivec(s.at("bbox_min"));
+    out.lumen.bbox_max = ivec(s.at("bbox_max"));
+    out.lumen.seed = ivec(s.at("seed"));
+    out.lumen.max_hu = s.at("max_hu").get<int>();
+    out.lumen.threshold_hu = s.at("threshold_hu").get<int>();
+    out.lumen.components = s.at("components").get<size_t>();
+    out.lumen.enclosed_components = s.at("enclosed_components").get<size_t>();
+    const nlohmann::json& c = m.at("camera");
+    out.camera.position = dvec(c.at("position_mm"));
+    out.camera.look_at = dvec(c.at("look_at_mm"));
+    out.camera.up = dvec(c.at("up"));
+    out.camera.fov_y_deg = c.at("fov_y_deg").get<double>();
+  } catch (const nlohmann::json::exception&) {
+    return false;  // an unreadable manifest is a stale cache, not an error
+  }
+  try {
+    out.field = io::read_distance_field(paths.distance_field);
+  } catch (const InputError&) {
+    return false;
+  }
+  if (out.field.dims != v.dims || !same_spacing(out.field.spacing_mm, v.spacing_mm) ||
+      out.field.kind != "lumen" || out.field.lumen_threshold_hu != o.threshold_hu ||
+      out.field.lumen_max_hu != out.lumen.max_hu) {
+    return false;
+  }
+  out.mask.assign(out.field.ds_mm.size(), 0);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, out.mask.size(), 1 << 16),
+                    [&](const tbb::blocked_range<size_t>& r) {
+                      for (size_t i = r.begin(); i != r.end(); ++i)
+                        out.mask[i] = out.field.ds_mm[i] > 0.0f ? 1 : 0;
+                    });
+  out.from_cache = true;
+  return true;
+}
+
+void write_text_atomically(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+    f << text;
+    f.flush();
+    if (!f) {
+      std::error_code ec;
+      fs::remove(tmp, ec);
+      throw InputError("prep cache: cannot write " + tmp);
+    }
+  }
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) {
+    fs::remove(tmp, ec);
+    throw InputError("prep cache: cannot rename " + tmp + " to " + path);
+  }
+}
+
+}  // namespace
+
+CachePaths cache_paths(const std::string& volume_path, const std::string& cache_dir) {
+  if (volume_path.empty()) throw InputError("prep cache: empty volume path");
+  fs::path p = fs::path(volume_path).lexically_normal();
+  if (!p.has_filename()) p = p.parent_path();  // "folder/" names the folder
+  std::string name = p.filename().string();
+  std::error_code ec;
+  if (!fs::is_directory(p, ec)) {
+    std::string lower = name;
+    std::transform(lower.begin(), lower.end(), lower.begin(),
+                   [](unsigned char c) { return std::tolower(c); });
+    bool stripped = false;
+    for (const char* ext : {".nii.gz", ".nii", ".nrrd", ".nhdr", ".mha", ".mhd"}) {
+      const std::string e = ext;
+      if (lower.size() > e.size() && lower.compare(lower.size() - e.size(), e.size(), e) == 0) {
+        name.resize(name.size() - e.size());
+        stripped = true;
+        break;
+      }
+    }
+    if (!stripped && p.has_extension()) name = p.stem().string();
+  }
+  if (name.empty() || name == "." || name == "..") {
+    throw InputError("prep cache: cannot name cache files for '" + volume_path + "'");
+  }
+  const fs::path dir = cache_dir.empty() ? p.parent_path() : fs::path(cache_dir);
+  return {(dir / (name + ".ds.nrrd")).string(), (dir / (name + ".lumen.nrrd")).string(),
+          (dir / (name + ".prep.json")).string()};
+}
+
+uint64_t volume_hash(const Volume& volume) {
+  volume.validate("volume hash");
+  constexpr size_t kChunk = 1 << 20;
+  const size_t n = volume.hu.size();
+  const size_t chunks = (n + kChunk - 1) / kChunk;
+  std::vector<uint64_t> part(chunks);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, chunks, 1),
+                    [&](const tbb::blocked_range<size_t>& r) {
+                      for (size_t c = r.begin(); c != r.end(); ++c) {
+                        const size_t b = c * kChunk, e = std::min(n, b + kChunk);
+                        uint64_t h = mix(c);
+                        size_t i = b;
+                        for (; i + 4 <= e; i += 4) {
+                          uint64_t w = 0;
+                          std::memcpy(&w, volume.hu.data() + i, sizeof w);
+                          h = (h ^ w) * 0x100000001B3ull;
+                          h ^= h >> 29;
+                        }
+                        for (; i < e; ++i)
+                          h = (h ^ static_cast<uint16_t>(volume.hu[i])) * 0x100000001B3ull;
+                        part[c] = mix(h);
+                      }
+                    });
+  uint64_t h =
+      mix(static_cast<uint64_t>(volume.dims.x) | static_cast<uint64_t>(volume.dims.y) << 21 |
+          static_cast<uint64_t>(volume.dims.z) << 42);
+  for (int a = 0; a < 3; ++a)
+    h = mix(h ^ bits(volume.spacing_mm[a])) ^ mix(bits(volume.origin_mm[a]) + a);
+  for (uint64_t p : part) h = mix(h ^ p);
+  return h;
+}
+
+PrepResult prepare_cached(const std::string& volume_path, const Volume& volume,
+                          const PrepOptions& options, const std::string& cache_dir,
+                          const StageProgressFn& progress) {
+  const CachePaths paths = cache_paths(volume_path, cache_dir);
+  const auto report = [&](double f) {
+    if (progress) progress("cache", f);
+  };
+  report(0.0);
+  const uint64_t hash = volume_hash(volume);
+  PrepResult cached;
+  if (try_load(volume, hash, options.lumen, paths, cached)) {
+    report(1.0);
+    return cached;
+  }
+  PrepResult out = prepare(volume, options, progress);
+  report(0.5);
+  std::error_code ec;
+  const fs::path dir = fs::path(paths.manifest).parent_path();
+  if (!dir.empty()) fs::create_directories(dir, ec);
+  io::write_distance_field(out.field, paths.distance_field);
+  io::write_mask_nrrd(out.mask, volume.dims, volume.spacing_mm, volume.origin_mm, paths.lumen_mask);
+  write_text_atomically(paths.manifest,
+                        manifest_of(volume, hash, options.lumen, out, paths).dump(2) + "\n");
+  report(1.0);
+  return out;
+}
+
+}  // namespace leapcast::prep

@@ -1,0 +1,56 @@
+// Synthetic CT volumes with known geometry: the paper's plastic pipe and a colon-like abdomen.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <glm/vec3.hpp>
+#include <nlohmann/json.hpp>
+
+#include "leapcast/camera.hpp"
+#include "leapcast/volume.hpp"
+
+namespace leapcast::prep {
+
+struct PhantomOptions {
+  std::string kind = "pipe";  // one of phantom_kinds()
+  uint64_t seed = 1;
+  // Grid size; {0, 0, 0} means the kind's paper-sized default (default_phantom_dims). The voxel
+  // spacing is always the kind's own; a smaller grid shrinks the geometry (see README.md).
+  glm::ivec3 dims{0, 0, 0};
+  double noise_sigma_hu = 15.0;
+  int threads = 0;  // 0: all hardware threads. The bytes produced never depend on it.
+};
+
+struct PhantomPolyp {
+  glm::dvec3 centre_mm;  // world mm; the voxel nearest to it is polyp tissue
+  double radius_mm;
+  int hu;
+};
+
+struct Phantom {
+  Volume volume;
+  // Everything the generator placed: kind, seed, size, spacing, tissue values, lumen path and
+  // radii, polyps, fluid pool, gas pockets, the suggested camera.
+  nlohmann::json sidecar;
+  Camera camera;  // inside the lumen, looking along it
+  // Ground-truth lumen centre line in world mm, from one end of the lumen to the other, with
+  // vertices about one to two millimetres apart.
+  std::vector<glm::dvec3> lumen_path_mm;
+  std::vector<PhantomPolyp> polyps;
+};
+
+// "pipe": the paper's phantom, 512x512x107 at 0.5x0.5x1.0 mm. A straight capped plastic pipe
+// along z (inner radius 20 mm, 3 mm wall, +150 HU) in air, with three rubber polyps (+50 HU).
+// "colon": a 512x512x411 abdomen at 0.7x0.7x1.0 mm: a twisted colon with haustral folds, six
+// polyps, a tagged-fluid pool, fat, soft tissue, a spine, small-bowel gas, air around the body.
+// Throws InputError for an unknown kind, non-positive dims or a grid too small to hold the
+// geometry.
+Phantom make_phantom(const PhantomOptions& options);
+
+std::vector<std::string> phantom_kinds();
+glm::ivec3 default_phantom_dims(const std::string& kind);
+glm::dvec3 phantom_spacing_mm(const std::string& kind);
+
+}  // namespace leapcast::prep

@@ -1,0 +1,75 @@
+#include "leapcast/prep/phantom.hpp"
+
+#include <string>
+
+#include <tbb/task_arena.h>
+
+#include "phantom_detail.hpp"
+
+namespace leapcast::prep {
+
+namespace detail {
+
+void run_with_threads(int threads, const std::function<void()>& fn) {
+  tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
+  arena.execute(fn);
+}
+
+glm::dvec3 up_for(const glm::dvec3& forward) {
+  const glm::dvec3 f = glm::normalize(forward);
+  glm::dvec3 up{0.0, 1.0, 0.0};
+  if (std::abs(glm::dot(f, up)) > 0.9) up = {0.0, 0.0, 1.0};
+  return glm::normalize(up - glm::dot(up, f) * f);
+}
+
+nlohmann::json to_json(const glm::dvec3& v) {
+  return nlohmann::json::array({v.x, v.y, v.z});
+}
+nlohmann::json to_json(const glm::ivec3& v) {
+  return nlohmann::json::array({v.x, v.y, v.z});
+}
+nlohmann::json to_json(const Camera& c) {
+  return {{"position_mm", to_json(c.position)},
+          {"look_at_mm", to_json(c.look_at)},
+          {"up", to_json(c.up)},
+          {"fov_y_deg", c.fov_y_deg}};
+}
+
+}  // namespace detail
+
+std::vector<std::string> phantom_kinds() {
+  return {"pipe", "colon"};
+}
+
+glm::ivec3 default_phantom_dims(const std::string& kind) {
+  if (kind == "pipe") return {512, 512, 107};
+  if (kind == "colon") return {512, 512, 411};
+  throw InputError("phantom: unknown kind '" + kind + "' (expected pipe or colon)");
+}
+
+glm::dvec3 phantom_spacing_mm(const std::string& kind) {
+  if (kind == "pipe") return {0.5, 0.5, 1.0};
+  if (kind == "colon") return {0.7, 0.7, 1.0};
+  throw InputError("phantom: unknown kind '" + kind + "' (expected pipe or colon)");
+}
+
+Phantom make_phantom(const PhantomOptions& options) {
+  glm::ivec3 dims = default_phantom_dims(options.kind);
+  if (options.dims != glm::ivec3{0, 0, 0}) dims = options.dims;
+  if (dims.x <= 0 || dims.y <= 0 || dims.z <= 0) {
+    throw InputError("phantom: dimensions must be positive, got " + std::to_string(dims.x) + "x" +
+                     std::to_string(dims.y) + "x" + std::to_string(dims.z));
+  }
+  if (!(options.noise_sigma_hu >= 0.0 && options.noise_sigma_hu <= 500.0)) {
+    throw InputError("phantom: noise sigma must be in [0, 500] HU");
+  }
+  if (options.threads < 0) throw InputError("phantom: threads must be >= 0");
+  Phantom p;
+  detail::run_with_threads(options.threads, [&] {
+    p = options.kind == "pipe" ? detail::make_pipe(options, dims)
+                               : detail::make_colon(options, dims);
+  });
+  return p;
+}
+
+}  // namespace leapcast::prep

@@ -1,0 +1,83 @@
+// Pieces shared by the phantom generators: per-voxel noise, partial-volume blending, geometry
+// scaling and the camera helper. Private to host/prep.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <functional>
+
+#include <glm/geometric.hpp>
+#include <glm/vec3.hpp>
+#include <nlohmann/json.hpp>
+
+#include "leapcast/camera.hpp"
+#include "leapcast/prep/phantom.hpp"
+#include "leapcast/volume.hpp"
+
+namespace leapcast::prep::detail {
+
+inline uint64_t splitmix64(uint64_t x) {
+  x += 0x9E3779B97F4A7C15ull;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+  return x ^ (x >> 31);
+}
+
+// Unit-variance noise that depends only on (seed, voxel index), so any thread may compute any
+// voxel. Irwin-Hall with four 16-bit uniforms from one hash: Gaussian to within a few percent in
+// the tails, and far cheaper than Box-Muller for 10^8 voxels.
+inline double voxel_noise(uint64_t seed_key, uint64_t index) {
+  const uint64_t h = splitmix64(index ^ seed_key);
+  double sum = 0.0;
+  for (int k = 0; k < 4; ++k)
+    sum += (static_cast<double>((h >> (16 * k)) & 0xFFFFu) + 0.5) / 65536.0;
+  return (sum - 2.0) * 1.7320508075688772;  // sqrt(12 / 4)
+}
+
+// Fraction of a voxel covered by a shape whose signed distance (negative inside) at the voxel
+// centre is sd: a linear ramp one ramp_mm wide centred on the surface, which stands in for the
+// scanner's partial-volume blur and keeps gradients (and shading) smooth.
+inline double coverage(double sd, double ramp_mm) {
+  return std::clamp(0.5 - sd / ramp_mm, 0.0, 1.0);
+}
+
+inline double blend(double under, double over, double cover) {
+  return under + (over - under) * cover;
+}
+
+inline int16_t to_hu(double value) {
+  const double v =
+      std::clamp(value, static_cast<double>(Volume::kMinHu), static_cast<double>(Volume::kMaxHu));
+  return static_cast<int16_t>(std::floor(v + 0.5));
+}
+
+// The simple deterministic RNG the generators draw geometry from (polyp angles, pocket sites).
+class GeometryRng {
+ public:
+  explicit GeometryRng(uint64_t seed) : state_(splitmix64(seed ^ 0x5EEDC0DEull)) {}
+  double uniform() {
+    state_ = splitmix64(state_);
+    return static_cast<double>(state_ >> 11) * (1.0 / 9007199254740992.0);
+  }
+  double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
+
+ private:
+  uint64_t state_;
+};
+
+// Runs fn inside an arena of the requested size (0: all hardware threads).
+void run_with_threads(int threads, const std::function<void()>& fn);
+
+// An up vector perpendicular to the view direction, close to +y (the phantoms' "up", against
+// gravity), falling back to +z when looking along y.
+glm::dvec3 up_for(const glm::dvec3& forward);
+
+nlohmann::json to_json(const glm::dvec3& v);
+nlohmann::json to_json(const glm::ivec3& v);
+nlohmann::json to_json(const Camera& c);
+
+Phantom make_pipe(const PhantomOptions& options, glm::ivec3 dims);
+Phantom make_colon(const PhantomOptions& options, glm::ivec3 dims);
+
+}  // namespace leapcast::prep::detail

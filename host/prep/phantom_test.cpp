@@ -1,0 +1,198 @@
+#include "leapcast/prep/phantom.hpp"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+#include <glm/common.hpp>
+#include <glm/geometric.hpp>
+
+namespace leapcast::prep {
+namespace {
+
+PhantomOptions small(const std::string& kind, uint64_t seed = 7, int threads = 0) {
+  PhantomOptions o;
+  o.kind = kind;
+  o.seed = seed;
+  o.threads = threads;
+  o.dims = kind == "pipe" ? glm::ivec3{96, 96, 64} : glm::ivec3{128, 128, 112};
+  return o;
+}
+
+int hu_at(const Volume& v, const glm::dvec3& mm) {
+  const glm::ivec3 i = glm::ivec3(glm::round(v.index_of_world(mm)));
+  EXPECT_TRUE(v.contains(i.x, i.y, i.z));
+  return v.at(i.x, i.y, i.z);
+}
+
+class PhantomKinds : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(PhantomKinds, SameSeedSameBytesForAnyThreadCount) {
+  const Phantom one = make_phantom(small(GetParam(), 11, 1));
+  const Phantom two = make_phantom(small(GetParam(), 11, 2));
+  const Phantom again = make_phantom(small(GetParam(), 11, 0));
+  EXPECT_EQ(one.volume.hu, two.volume.hu);
+  EXPECT_EQ(one.volume.hu, again.volume.hu);
+  EXPECT_EQ(one.sidecar, two.sidecar);
+}
+
+TEST_P(PhantomKinds, DifferentSeedDifferentNoise) {
+  const Phantom a = make_phantom(small(GetParam(), 1));
+  const Phantom b = make_phantom(small(GetParam(), 2));
+  ASSERT_EQ(a.volume.hu.size(), b.volume.hu.size());
+  size_t differ = 0;
+  for (size_t i = 0; i < a.volume.hu.size(); ++i) differ += a.volume.hu[i] != b.volume.hu[i];
+  EXPECT_GT(differ, a.volume.hu.size() / 2);
+}
+
+TEST_P(PhantomKinds, VolumeAndSidecarDescribeTheGrid) {
+  const PhantomOptions o = small(GetParam());
+  const Phantom p = make_phantom(o);
+  EXPECT_NO_THROW(p.volume.validate("phantom"));
+  EXPECT_EQ(p.volume.dims, o.dims);
+  EXPECT_EQ(p.volume.spacing_mm, phantom_spacing_mm(o.kind));
+  EXPECT_EQ(p.sidecar.at("phantom"), o.kind);
+  EXPECT_EQ(p.sidecar.at("seed"), o.seed);
+  EXPECT_EQ(p.sidecar.at("dims"), nlohmann::json::array({o.dims.x, o.dims.y, o.dims.z}));
+  EXPECT_EQ(p.sidecar.at("polyps").size(), p.polyps.size());
+  EXPECT_EQ(p.sidecar.at("lumen_path_mm").size(), p.lumen_path_mm.size());
+  EXPECT_NO_THROW(p.camera.validate());
+}
+
+TEST_P(PhantomKinds, PolypCentresAreTissueWhereTheSidecarSays) {
+  const Phantom p = make_phantom(small(GetParam()));
+  ASSERT_GE(p.polyps.size(), GetParam() == "pipe" ? 3u : 5u);
+  for (const auto& j : p.sidecar.at("polyps")) {
+    const glm::dvec3 c{j.at("centre_mm")[0], j.at("centre_mm")[1], j.at("centre_mm")[2]};
+    const int hu = hu_at(p.volume, c);
+    EXPECT_GT(hu, -100) << "polyp at " << c.x << "," << c.y << "," << c.z;
+    EXPECT_LT(hu, 200);
+  }
+}
+
+TEST_P(PhantomKinds, CameraAndPathAreInAir) {
+  const Phantom p = make_phantom(small(GetParam()));
+  EXPECT_LT(hu_at(p.volume, p.camera.position), -900);
+  ASSERT_GE(p.lumen_path_mm.size(), 10u);
+  for (const glm::dvec3& q : p.lumen_path_mm) ASSERT_LT(hu_at(p.volume, q), -700);
+}
+
+INSTANTIATE_TEST_SUITE_P(Kinds, PhantomKinds, ::testing::Values("pipe", "colon"));
+
+TEST(PipePhantom, PaperSizeHasTheStatedGeometry) {
+  PhantomOptions o;
+  o.kind = "pipe";
+  const Phantom p = make_phantom(o);
+  EXPECT_EQ(p.volume.dims, glm::ivec3(512, 512, 107));
+  const auto& pipe = p.sidecar.at("pipe");
+  EXPECT_DOUBLE_EQ(pipe.at("inner_radius_mm").get<double>(), 20.0);
+  const double cx = pipe.at("axis_mm")[0], cy = pipe.at("axis_mm")[1];
+  // Along +x from the axis at mid-length: air to 20 mm, plastic to 23 mm, air beyond.
+  const double z = 53.0;
+  EXPECT_LT(hu_at(p.volume, {cx + 18.5, cy, z}), -900);
+  EXPECT_GT(hu_at(p.volume, {cx + 21.5, cy, z}), 80);
+  EXPECT_LT(hu_at(p.volume, {cx + 25.0, cy, z}), -900);
+  // The end caps close the lumen.
+  EXPECT_GT(hu_at(p.volume, {cx, cy, 1.0}), 80);
+  EXPECT_GT(hu_at(p.volume, {cx, cy, 105.0}), 80);
+  for (const PhantomPolyp& pp : p.polyps) {
+    EXPECT_GE(2.0 * pp.radius_mm, 3.0);
+    EXPECT_LE(2.0 * pp.radius_mm, 8.0);
+  }
+}
+
+TEST(PipePhantom, NoiseHasTheRequestedSpread) {
+  PhantomOptions o = small("pipe");
+  o.noise_sigma_hu = 15.0;
+  const Phantom p = make_phantom(o);
+  // Voxels well outside the pipe are air plus noise (HU clamped at -1024 below).
+  double sum = 0.0, sum2 = 0.0;
+  int n = 0;
+  for (int z = 0; z < p.volume.dims.z; ++z)
+    for (int y = 0; y < 8; ++y)
+      for (int x = 0; x < p.volume.dims.x; ++x) {
+        const double v = p.volume.at(x, y, z);
+        sum += v;
+        sum2 += v * v;
+        ++n;
+      }
+  const double mean = sum / n, sd = std::sqrt(sum2 / n - mean * mean);
+  EXPECT_NEAR(mean, -1000.0, 2.0);
+  EXPECT_NEAR(sd, 15.0, 2.0);
+}
+
+TEST(ColonPhantom, HasFluidBoneFatAndPocketsWhereTheSidecarSays) {
+  const Phantom p = make_phantom(small("colon"));
+  const auto& s = p.sidecar;
+  ASSERT_GE(s.at("gas_pockets").size(), 3u);
+  for (const auto& g : s.at("gas_pockets")) {
+    const glm::dvec3 c{g.at("centre_mm")[0], g.at("centre_mm")[1], g.at("centre_mm")[2]};
+    EXPECT_LT(hu_at(p.volume, c), -900);
+  }
+  const glm::dvec3 spine{s.at("spine").at("axis_xy_mm")[0], s.at("spine").at("axis_xy_mm")[1], 0.0};
+  const double r = s.at("spine").at("radius_mm");
+  // Cortical shell: halfway into it at a vertebra's mid-height.
+  const double period = s.at("spine").at("vertebra_period_mm");
+  EXPECT_GT(hu_at(p.volume,
+                  spine + glm::dvec3{r - 0.3 * s.at("spine").at("cortical_shell_mm").get<double>(),
+                                     0.0, 0.5 * period}),
+            700);
+  // The fluid pool: 1 mm below its level, under the centre line within its arc range, is tagged
+  // fluid wherever the lumen reaches that low.
+  const double level = s.at("fluid_pool").at("level_y_mm");
+  const double a0 = s.at("fluid_pool").at("arc_mm")[0], a1 = s.at("fluid_pool").at("arc_mm")[1];
+  int fluid = 0, air = 0;
+  double arc = 0.0;
+  for (size_t i = 1; i < p.lumen_path_mm.size(); ++i) {
+    arc += glm::length(p.lumen_path_mm[i] - p.lumen_path_mm[i - 1]);
+    if (arc < a0 + 2.0 || arc > a1 - 2.0) continue;
+    const glm::dvec3 q{p.lumen_path_mm[i].x, level - 1.0, p.lumen_path_mm[i].z};
+    const int hu = hu_at(p.volume, q);
+    fluid += hu > 300 ? 1 : 0;
+    air += hu < -700 ? 1 : 0;
+  }
+  EXPECT_EQ(air, 0);
+  EXPECT_GT(fluid, 5);
+  // Subcutaneous fat at the side of the body.
+  const double bx = s.at("body").at("centre_xy_mm")[0], by = s.at("body").at("centre_xy_mm")[1];
+  const double ba = s.at("body").at("semi_axes_mm")[0];
+  const double fat = s.at("body").at("subcutaneous_fat_mm");
+  EXPECT_NEAR(hu_at(p.volume, {bx + ba - 0.5 * fat, by, 50.0}), -100, 60);
+  EXPECT_LT(hu_at(p.volume, {1.0, 1.0, 50.0}), -900);
+}
+
+TEST(ColonPhantom, PaperSizeRadiiAndPolypsAreInRange) {
+  PhantomOptions o;
+  o.kind = "colon";
+  o.noise_sigma_hu = 0.0;
+  const Phantom p = make_phantom(o);
+  EXPECT_EQ(p.volume.dims, glm::ivec3(512, 512, 411));
+  EXPECT_GE(p.sidecar.at("lumen").at("radius_mm_min").get<double>(), 11.5);
+  EXPECT_LE(p.sidecar.at("lumen").at("radius_mm_max").get<double>(), 26.5);
+  ASSERT_GE(p.polyps.size(), 5u);
+  for (const PhantomPolyp& pp : p.polyps) {
+    EXPECT_GE(2.0 * pp.radius_mm, 3.0);
+    EXPECT_LE(2.0 * pp.radius_mm, 10.0);
+    EXPECT_GT(hu_at(p.volume, pp.centre_mm), 0);
+  }
+}
+
+TEST(Phantom, RejectsBadOptions) {
+  PhantomOptions o;
+  o.kind = "torus";
+  EXPECT_THROW(make_phantom(o), InputError);
+  o.kind = "pipe";
+  o.dims = {0, 10, 10};
+  EXPECT_THROW(make_phantom(o), InputError);
+  o.dims = {16, 16, 16};
+  EXPECT_THROW(make_phantom(o), InputError);
+  o.kind = "colon";
+  o.dims = {40, 40, 40};
+  EXPECT_THROW(make_phantom(o), InputError);
+  o.dims = {128, 128, 112};
+  o.noise_sigma_hu = -1.0;
+  EXPECT_THROW(make_phantom(o), InputError);
+  EXPECT_THROW(default_phantom_dims("cube"), InputError);
+}
+
+}  // namespace
+}  // namespace leapcast::prep

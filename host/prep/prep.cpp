@@ -1,0 +1,23 @@
+#include "leapcast/prep/prep.hpp"
+
+namespace leapcast::prep {
+
+PrepResult prepare(const Volume& volume, const PrepOptions& options,
+                   const StageProgressFn& progress) {
+  const auto report = [&](const char* stage, double f) {
+    if (progress) progress(stage, f);
+  };
+  PrepResult out;
+  report("segment", 0.0);
+  LumenSegmentation seg = segment_lumen(volume, options.lumen);
+  report("segment", 1.0);
+  out.field = lumen_distance_field(volume, seg, [&](double f) { report("distance", f); });
+  out.lumen = seg.stats;
+  out.mask = std::move(seg.mask);
+  report("camera", 0.0);
+  out.camera = suggest_camera(out.field, volume.origin_mm);
+  report("camera", 1.0);
+  return out;
+}
+
+}  // namespace leapcast::prep
