@@ -37,22 +37,27 @@ AddressOut sample_address(const AddressIn& in, const DatapathConfig& cfg) {
   AddressOut out;
   const int f = cfg.pos_frac_bits;
   const uint32_t frac_mask = (uint32_t(1) << f) - 1;
-  std::array<bool, 3> lo_ok{}, hi_ok{};
+  // Per axis, the half coordinate (word index) and validity of the low and high corner.
+  std::array<std::array<uint32_t, 2>, 3> half{};
+  std::array<std::array<bool, 2>, 3> ok{};
   for (int a = 0; a < 3; ++a) {
-    out.base[a] = int32_t(floor_shift(in.pos[a], f));
+    const int32_t b = int32_t(floor_shift(in.pos[a], f));
+    out.base[a] = b;
     out.w[a] = uint16_t((uint32_t(in.pos[a]) & frac_mask) >> (f - cfg.weight_bits));
-    lo_ok[a] = out.base[a] >= 0 && out.base[a] < in.dims[a];
-    hi_ok[a] = out.base[a] + 1 >= 0 && out.base[a] + 1 < in.dims[a];
+    for (int d = 0; d < 2; ++d) {
+      ok[a][d] = b + d >= 0 && b + d < in.dims[a];
+      half[a][d] = uint32_t((b + d) >> 1);
+    }
   }
   out.parity = bank_of(out.base[0], out.base[1], out.base[2]);
+  const uint32_t hx = uint32_t(in.dims[0] + 1) >> 1;
+  const uint32_t hy = uint32_t(in.dims[1] + 1) >> 1;
   for (uint8_t c = 0; c < 8; ++c) {
     const int dx = c & 1, dy = (c >> 1) & 1, dz = (c >> 2) & 1;
     const uint8_t bank = c ^ out.parity;
-    const bool valid =
-        (dx ? hi_ok[0] : lo_ok[0]) && (dy ? hi_ok[1] : lo_ok[1]) && (dz ? hi_ok[2] : lo_ok[2]);
+    const bool valid = ok[0][dx] && ok[1][dy] && ok[2][dz];
     out.bank_valid[bank] = valid;
-    out.bank_addr[bank] =
-        valid ? bank_address(out.base[0] + dx, out.base[1] + dy, out.base[2] + dz, in.dims) : 0;
+    out.bank_addr[bank] = valid ? half[0][dx] + hx * (half[1][dy] + hy * half[2][dz]) : 0;
   }
   return out;
 }

@@ -29,9 +29,9 @@ constexpr uint64_t round_shift(uint64_t x, int s) {
 constexpr int64_t trunc_shift(int64_t x, int s) {
   return x < 0 ? -int64_t((uint64_t(0) - uint64_t(x)) >> s) : int64_t(uint64_t(x) >> s);
 }
-// floor(x / 2^s) for signed x (an arithmetic shift right), s in [0, 62].
+// floor(x / 2^s) for signed x, s in [0, 62]: an arithmetic shift right (defined in C++20).
 constexpr int64_t floor_shift(int64_t x, int s) {
-  return floor_div(x, int64_t(1) << s);
+  return x >> s;
 }
 
 // floor(sqrt(x)), exact for every 64-bit x (bit-serial restoring square root).
