@@ -14,6 +14,7 @@
 #include "leapcast/scene/scene.hpp"
 #include "progress.hpp"
 #include "stats_json.hpp"
+#include "views.hpp"
 
 namespace leapcast::app {
 
@@ -26,25 +27,6 @@ struct View {
   Camera camera;
   std::string tf = "wall";
 };
-
-// A camera on the phantom's centre line at fraction f of its length, looking ahead along it.
-Camera camera_on_path(const std::vector<glm::dvec3>& path, double f, double ahead_mm) {
-  const size_t n = path.size();
-  size_t i = std::min(n - 2, size_t(f * double(n - 1)));
-  Camera c;
-  c.position = path[i];
-  double walked = 0.0;
-  size_t j = i;
-  while (j + 1 < n && walked < ahead_mm) {
-    walked += glm::length(path[j + 1] - path[j]);
-    ++j;
-  }
-  c.look_at = path[j];
-  const glm::dvec3 fwd = glm::normalize(c.look_at - c.position);
-  c.up = std::abs(fwd.y) < 0.9 ? glm::dvec3(0, 1, 0) : glm::dvec3(1, 0, 0);
-  c.fov_y_deg = 90.0;
-  return c;
-}
 
 struct Row {
   std::string view, method;
@@ -90,15 +72,9 @@ int run_demo(const DemoArgs& a) {
     software->set_lighting(Lighting{});
 
     std::vector<View> views;
-    if (kind == "pipe") {
-      views.push_back({"pipe_down", ph.camera, "wall"});
-      views.push_back({"pipe_biopsy", ph.camera, "biopsy"});
-    } else {
-      views.push_back({"colon_a", camera_on_path(ph.lumen_path_mm, 0.15, 25.0), "wall"});
-      views.push_back({"colon_b", camera_on_path(ph.lumen_path_mm, 0.5, 25.0), "wall"});
-      views.push_back({"colon_c", camera_on_path(ph.lumen_path_mm, 0.8, 25.0), "wall"});
-      views.push_back({"colon_b_biopsy", camera_on_path(ph.lumen_path_mm, 0.5, 25.0), "biopsy"});
-    }
+    for (const NamedView& nv : phantom_views(kind, ph)) views.push_back({nv.name, nv.camera});
+    // Electronic biopsy at the first view: the translucent TF shows what lies behind the wall.
+    views.push_back({views.front().name + "_biopsy", views.front().camera, "biopsy"});
     for (const View& v : views) {
       software->set_transfer_function(transfer_function_preset(v.tf));
       Frame frames[2];

@@ -53,6 +53,18 @@ struct DemoArgs {
 };
 int run_demo(const DemoArgs& a);
 
+struct BenchArgs {
+  std::vector<std::string> phantoms{"pipe", "colon"};
+  std::vector<std::string> sizes{"256", "512"};
+  std::vector<int> threads{1, 2};
+  int frames = 5;
+  std::string backend = "software";
+  std::string out_dir;
+  bool small = false;
+  bool quiet = false;
+};
+int run_bench(const BenchArgs& a);
+
 // "512x256" -> {512, 256}; "64x64x32" -> 3 values. Throws InputError naming `what`.
 std::vector<int> parse_dims(const std::string& text, size_t count, const std::string& what);
 

@@ -71,6 +71,17 @@ int main(int argc, char** argv) {
   de->add_option("--threads", demo.threads, "Threads (0: all)");
   de->add_flag("--small", demo.small, "Small phantoms (quick check)");
 
+  BenchArgs bench;
+  auto* be = app.add_subcommand("bench", "Time pure against leap inside the phantoms (median ms)");
+  be->add_option("--phantoms", bench.phantoms, "Phantoms")->delimiter(',');
+  be->add_option("--sizes", bench.sizes, "Image sizes (square)")->delimiter(',');
+  be->add_option("--threads", bench.threads, "Thread counts")->delimiter(',');
+  be->add_option("--frames", bench.frames, "Frames per view and method");
+  be->add_option("--backend", bench.backend, "Backend");
+  be->add_option("-o,--out", bench.out_dir, "Folder for bench.csv and bench.md");
+  be->add_flag("--small", bench.small, "Half-size phantoms");
+  be->add_flag("--quiet", bench.quiet, "No progress output");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -82,6 +93,7 @@ int main(int argc, char** argv) {
     if (*pr) return run_prep(prep);
     if (*re) return run_render(render);
     if (*de) return run_demo(demo);
+    if (*be) return run_bench(bench);
   } catch (const leapcast::InputError& e) {
     std::fprintf(stderr, "leapcast: error: %s\n", e.what());
     return 2;

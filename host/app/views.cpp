@@ -1,0 +1,35 @@
+#include "views.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <glm/geometric.hpp>
+
+namespace leapcast::app {
+
+Camera camera_on_path(const std::vector<glm::dvec3>& path, double f, double ahead_mm) {
+  const size_t n = path.size();
+  const size_t i = std::min(n - 2, size_t(std::clamp(f, 0.0, 1.0) * double(n - 1)));
+  Camera c;
+  c.position = path[i];
+  double walked = 0.0;
+  size_t j = i;
+  while (j + 1 < n && walked < ahead_mm) {
+    walked += glm::length(path[j + 1] - path[j]);
+    ++j;
+  }
+  c.look_at = path[j];
+  const glm::dvec3 fwd = glm::normalize(c.look_at - c.position);
+  c.up = std::abs(fwd.y) < 0.9 ? glm::dvec3(0, 1, 0) : glm::dvec3(1, 0, 0);
+  c.fov_y_deg = 90.0;
+  return c;
+}
+
+std::vector<NamedView> phantom_views(const std::string& kind, const prep::Phantom& ph) {
+  if (kind == "pipe") return {{"pipe_down", ph.camera}};
+  return {{"colon_a", camera_on_path(ph.lumen_path_mm, 0.15, 25.0)},
+          {"colon_b", camera_on_path(ph.lumen_path_mm, 0.5, 25.0)},
+          {"colon_c", camera_on_path(ph.lumen_path_mm, 0.8, 25.0)}};
+}
+
+}  // namespace leapcast::app
