@@ -136,25 +136,39 @@ TEST(Exact, AgreesWithTheFloatBackend) {
   cam.look_at = s.axis_end + glm::dvec3(-4.0, 3.0, 0.0);
   cam.up = {0, 1, 0};
   cam.fov_y_deg = 80;
-  for (Shading sh : {Shading::kNone, Shading::kPhong}) {
-    for (Gradient g : {Gradient::kCentral, Gradient::kCell}) {
-      Effects fx;
-      fx.shading = sh;
-      fx.gradient = g;
-      auto soft = make_renderer("software");
-      soft->set_volume(s.volume);
-      soft->set_distance_field(s.field);
-      soft->set_transfer_function(transfer_function_preset("wall"));
-      soft->set_effects(fx);
-      ExactRenderer ex = make(fx);
-      const Frame a = soft->render(cam, 96, 96);
-      const Frame b = ex.render(cam, 96, 96);
-      const double psnr = psnr_rgb(a.image, b.image);
-      std::printf("software vs exact, shading %s, gradient %s: PSNR %.2f dB\n",
-                  to_string(sh).c_str(), to_string(g).c_str(), psnr);
-      EXPECT_GE(psnr, 40.0);
-      EXPECT_NEAR(double(a.stats.rays_hit), double(b.stats.rays_hit), 0.01 * 96 * 96);
-    }
+  struct Case {
+    const char* tf;
+    Shading shading;
+    Gradient gradient;
+    double step;
+  };
+  const Case cases[] = {{"wall", Shading::kNone, Gradient::kCentral, 0.25},
+                        {"wall", Shading::kPhong, Gradient::kCentral, 0.25},
+                        {"wall", Shading::kPhong, Gradient::kCell, 0.5},
+                        {"biopsy", Shading::kDiffuse, Gradient::kCentral, 0.25},
+                        {"biopsy", Shading::kPhong, Gradient::kCentral, 1.0}};
+  for (const Case& c : cases) {
+    Effects fx;
+    fx.shading = c.shading;
+    fx.gradient = c.gradient;
+    fx.step_mm = c.step;
+    auto soft = make_renderer("software");
+    soft->set_volume(s.volume);
+    soft->set_distance_field(s.field);
+    soft->set_transfer_function(transfer_function_preset(c.tf));
+    soft->set_effects(fx);
+    ExactRenderer ex = make(fx);
+    ex.set_transfer_function(transfer_function_preset(c.tf));
+    const Frame a = soft->render(cam, 96, 96);
+    const Frame b = ex.render(cam, 96, 96);
+    const double psnr = psnr_rgb(a.image, b.image);
+    std::printf("software vs exact, %s, %s, %s, step %.2f: PSNR %.2f dB\n", c.tf,
+                to_string(c.shading).c_str(), to_string(c.gradient).c_str(), c.step, psnr);
+    // The bound documented in docs/architecture.md ("Accuracy").
+    EXPECT_GE(psnr, 45.0);
+    EXPECT_NEAR(double(a.stats.rays_hit), double(b.stats.rays_hit), 0.01 * 96 * 96);
+    // The backends' margins differ by their rounding allowances, so leaps end a little apart.
+    EXPECT_NEAR(double(a.stats.samples), double(b.stats.samples), 0.03 * double(a.stats.samples));
   }
 }
 
