@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "buffer.hpp"
 #include "io_util.hpp"
 #include "leapcast/io/volume_io.hpp"
 #include "orientation.hpp"
@@ -189,19 +190,19 @@ MetaHeader parse_header(const std::string& path, std::ifstream& in) {
   return h;
 }
 
-std::vector<unsigned char> read_bytes(const std::string& data_path, std::streamoff offset,
-                                      size_t size, const std::string& path) {
+detail::ByteBuffer read_bytes(const std::string& data_path, std::streamoff offset, size_t size,
+                              const std::string& path) {
   std::ifstream in(data_path, std::ios::binary);
   if (!in) fail(path, "cannot open the data file " + data_path);
   in.seekg(offset);
-  std::vector<unsigned char> bytes(size);
-  if (!in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(size))) {
+  detail::ByteBuffer bytes = detail::allocate_bytes(size);
+  if (!in.read(reinterpret_cast<char*>(bytes.get()), static_cast<std::streamsize>(size))) {
     fail(path, "cannot read the voxel data from " + data_path);
   }
   return bytes;
 }
 
-void inflate_into(const std::vector<unsigned char>& packed, void* dst, size_t expected,
+void inflate_into(const unsigned char* packed, size_t packed_size, void* dst, size_t expected,
                   const std::string& path) {
   z_stream zs{};
   // 15 + 32: accept both the zlib wrapper MetaIO writes and a gzip wrapper.
@@ -214,9 +215,9 @@ void inflate_into(const std::vector<unsigned char>& packed, void* dst, size_t ex
   unsigned char spill[1];
   std::string problem;
   for (;;) {
-    if (zs.avail_in == 0 && in_pos < packed.size()) {
-      const size_t n = std::min(kChunk, packed.size() - in_pos);
-      zs.next_in = const_cast<Bytef*>(packed.data() + in_pos);
+    if (zs.avail_in == 0 && in_pos < packed_size) {
+      const size_t n = std::min(kChunk, packed_size - in_pos);
+      zs.next_in = const_cast<Bytef*>(packed + in_pos);
       zs.avail_in = static_cast<uInt>(n);
       in_pos += n;
     }
@@ -303,7 +304,7 @@ Volume read_metaimage(const std::string& path) {
   }
   const size_t available = static_cast<size_t>(file_size - static_cast<uintmax_t>(offset));
 
-  std::vector<unsigned char> raw;
+  detail::ByteBuffer raw;
   if (h.compressed) {
     size_t packed_size = available;
     if (h.compressed_size) {
@@ -315,8 +316,8 @@ Volume read_metaimage(const std::string& path) {
       packed_size = static_cast<size_t>(*h.compressed_size);
     }
     const auto packed = read_bytes(data_path, offset, packed_size, path);
-    raw.resize(expected);
-    inflate_into(packed, raw.data(), expected, path);
+    raw = detail::allocate_bytes(expected);
+    inflate_into(packed.get(), packed_size, raw.get(), expected, path);
   } else {
     if (available != expected) {
       fail(path,
@@ -332,7 +333,7 @@ Volume read_metaimage(const std::string& path) {
   if (h.msb != (std::endian::native == std::endian::big)) {
     detail::visit_scalar(type, [&](auto zero) {
       using T = decltype(zero);
-      swap_bytes(reinterpret_cast<T*>(raw.data()), count);
+      swap_bytes(reinterpret_cast<T*>(raw.get()), count);
     });
   }
 
@@ -345,7 +346,7 @@ Volume read_metaimage(const std::string& path) {
     grid.axis_dir[a] = {h.matrix[3 * a], h.matrix[3 * a + 1], h.matrix[3 * a + 2]};
   }
   const detail::AxisMap map = detail::map_to_world_axes(grid, path);
-  Volume volume = detail::convert_volume(raw.data(), type, map, dims, {}, path);
+  Volume volume = detail::convert_volume(raw.get(), type, map, dims, {}, path);
   volume.validate(path);
   return volume;
 }

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "atomic_file.hpp"
+#include "buffer.hpp"
 #include "io_util.hpp"
 #include "leapcast/io/volume_io.hpp"
 #include "orientation.hpp"
@@ -162,14 +163,14 @@ Volume read_nifti(const std::string& path) {
     fail(path, "the NIfTI file is truncated before its image data");
   }
   const size_t bytes = static_cast<size_t>(nim->nvox) * static_cast<size_t>(nim->nbyper);
-  std::vector<unsigned char> data(bytes);
-  const size_t got = in.read(data.data(), bytes);
+  const detail::ByteBuffer data = detail::allocate_bytes(bytes);
+  const size_t got = in.read(data.get(), bytes);
   if (got != bytes) {
     fail(path, "the NIfTI image data is truncated: " + std::to_string(got) + " of " +
                    std::to_string(bytes) + " bytes are present");
   }
   if (nim->byteorder != nifti_short_order() && nim->swapsize > 1) {
-    nifti_swap_Nbytes(static_cast<size_t>(nim->nvox), nim->swapsize, data.data());
+    nifti_swap_Nbytes(static_cast<size_t>(nim->nvox), nim->swapsize, data.get());
   }
   nim->data = nullptr;
   for (int d = 4; d <= nim->ndim && d <= 7; ++d) {
@@ -213,7 +214,7 @@ Volume read_nifti(const std::string& path) {
     rescale.slope = nim->scl_slope;
     rescale.intercept = nim->scl_inter;
   }
-  Volume volume = detail::convert_volume(data.data(), type, map, dims, rescale, path);
+  Volume volume = detail::convert_volume(data.get(), type, map, dims, rescale, path);
   volume.validate(path);
   return volume;
 }

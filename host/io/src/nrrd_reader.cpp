@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "buffer.hpp"
 #include "io_util.hpp"
 #include "leapcast/io/volume_io.hpp"
 #include "orientation.hpp"
@@ -98,11 +99,25 @@ void NrrdDeleter::operator()(Nrrd* n) const {
   nrrdNuke(n);
 }
 
+struct NrrdIoStateDeleter {
+  void operator()(NrrdIoState* n) const { nrrdIoStateNix(n); }
+};
+
 NrrdPtr load_nrrd(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) fail(path, "no such file");
   NrrdPtr nrrd(nrrdNew());
+  // Header first, then the data into a buffer of ours: teem reuses nrrd->data when its size
+  // matches, and its own calloc'd buffer would be first-touched in small pages (buffer.hpp).
+  {
+    std::unique_ptr<NrrdIoState, NrrdIoStateDeleter> header_only(nrrdIoStateNew());
+    header_only->skipData = AIR_TRUE;
+    if (nrrdLoad(nrrd.get(), path.c_str(), header_only.get()) != 0) fail(path, teem_error());
+  }
+  const size_t bytes = nrrdElementNumber(nrrd.get()) * nrrdElementSize(nrrd.get());
+  if (nrrd->data == nullptr && bytes > 0) nrrd->data = allocate_bytes(bytes).release();
   if (nrrdLoad(nrrd.get(), path.c_str(), nullptr) != 0) fail(path, teem_error());
+  if (nrrd->data == nullptr) fail(path, "the NRRD holds no voxel data");
   if (nrrd->dim != 3) {
     fail(path, "is a " + std::to_string(nrrd->dim) + "-D NRRD; only 3-D volumes are supported");
   }

@@ -1,13 +1,12 @@
 #include "orientation.hpp"
 
-#include <sys/mman.h>
-
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 
 #include <glm/geometric.hpp>
 
+#include "buffer.hpp"
 #include "io_util.hpp"
 
 namespace leapcast::io::detail {
@@ -95,23 +94,6 @@ AxisMap map_to_world_axes(const FileGrid& grid, const std::string& path) {
   }
   map.origin = origin;
   return map;
-}
-
-void allocate_voxels(std::vector<int16_t>& hu, size_t count) {
-  hu.clear();
-  hu.reserve(count);
-  // First touches of fresh memory dominate reading a big volume on virtual machines (74 MB of
-  // 4 KiB page faults took ~0.7 s on the project's VM, 2 MiB pages ~0.03 s), so ask for
-  // transparent huge pages before the buffer is zero-filled. Only a hint: harmless if refused.
-  const size_t bytes = count * sizeof(int16_t);
-  constexpr size_t kHuge = size_t{2} << 20;
-  if (bytes >= 2 * kHuge) {
-    const auto begin = reinterpret_cast<uintptr_t>(hu.data());
-    const uintptr_t first = (begin + kHuge - 1) & ~(kHuge - 1);
-    const uintptr_t last = (begin + bytes) & ~(kHuge - 1);
-    if (last > first) ::madvise(reinterpret_cast<void*>(first), last - first, MADV_HUGEPAGE);
-  }
-  hu.resize(count);
 }
 
 Volume make_volume(const AxisMap& map) {

@@ -47,9 +47,6 @@ inline constexpr double kAxisTolerance = 1e-3;
 // three axes are distinct.
 AxisMap map_to_world_axes(const FileGrid& grid, const std::string& path);
 
-// Sizes a voxel buffer to count zeros, using huge pages where the kernel allows.
-void allocate_voxels(std::vector<int16_t>& hu, size_t count);
-
 // Volume with dims/spacing/origin from the map and a zero-filled buffer of the right size.
 Volume make_volume(const AxisMap& map);
 
