@@ -1,6 +1,8 @@
 // Timings of the exact backend on the pipe phantom: pure vs leap, 256^2 and 512^2, 1 and 2
 // threads. Not a test: it prints figures for docs/architecture.md.
+#include <algorithm>
 #include <cstdio>
+#include <ctime>
 
 #include "leapcast/renderer.hpp"
 #include "test_scene.hpp"
@@ -29,14 +31,17 @@ int main() {
         fx.leap = mode;
         r->set_effects(fx);
         r->render(cam, size, size);  // warm-up: compiles the memories
-        double best = 1e30;
+        double best = 1e30, best_cpu = 1e30;
         Frame f;
         for (int rep = 0; rep < 3; ++rep) {
+          const std::clock_t c0 = std::clock();
           f = r->render(cam, size, size);
+          best_cpu = std::min(best_cpu, 1000.0 * double(std::clock() - c0) / CLOCKS_PER_SEC);
           best = std::min(best, f.stats.ms);
         }
-        std::printf("%-6d %-5s %-7d %9.1f %10.2f %10llu %8llu\n", size, f.stats.method.c_str(),
-                    threads, best, f.stats.mean_iterations_per_ray(),
+        std::printf("%-6d %-5s %-7d %9.1f %9.1f %10.2f %10llu %8llu\n", size,
+                    f.stats.method.c_str(), threads, best, best_cpu,
+                    f.stats.mean_iterations_per_ray(),
                     static_cast<unsigned long long>(f.stats.samples),
                     static_cast<unsigned long long>(f.stats.leaps));
       }
