@@ -45,7 +45,8 @@ TEST(ChestCtDicom, ReadsTheSeriesWithHuSpacingAndOrigin) {
 
 TEST(TiltedHeadDicom, IsRefusedNamingTheGantryTilt) {
   LEAPCAST_REQUIRE_DATA(folder, "tilted_head_dicom");
-  expect_input_error([&] { read_volume(folder); }, folder, {"gantry tilt", "+18.5"});
+  expect_input_error([&] { read_volume(folder); }, folder,
+                     {"gantry tilt", "+18.5", "non-uniform slice spacing"});
 }
 
 // --- Synthetic series -----------------------------------------------------------------------

@@ -1,9 +1,11 @@
 // DICOM series from one folder, through GDCM.
 //
-// Pass 1 reads the header of every file (skipping the pixel data) and checks the geometry before
-// any pixel is decoded, so a tilted or gappy series fails fast. Pass 2 decodes each slice (any
-// transfer syntax GDCM knows, compressed ones included) into one reused slice buffer and scatters
-// it into the Volume with that slice's own rescale.
+// Pass 1 checks each file's structure (dicom_layout.hpp), reads its header with GDCM (skipping the
+// pixel data) and checks the geometry of the whole series before any pixel is decoded, so a
+// tilted or gappy series fails fast. Pass 2 reads each slice into one reused slice buffer:
+// uncompressed little-endian pixels straight from the file (GDCM's ImageReader costs ~15 ms a
+// slice for what is a plain read), anything else (JPEG, RLE, big-endian) decoded by GDCM; then
+// the slice is scattered into the Volume with its own rescale.
 #include <gdcmImage.h>
 #include <gdcmImageReader.h>
 #include <gdcmReader.h>
@@ -363,28 +365,6 @@ SeriesGeometry check_geometry(const std::string& folder, std::vector<Slice>& sli
   const double along = glm::dot(span, normal);
   const double across = glm::length(span - along * normal);
   const double geometric_tilt_deg = std::atan2(across, along) * 180.0 / std::numbers::pi;
-  double tag_tilt_deg = 0.0;
-  for (const auto& s : slices) {
-    if (std::abs(s.tilt_tag_deg) > std::abs(tag_tilt_deg)) tag_tilt_deg = s.tilt_tag_deg;
-  }
-  if (geometric_tilt_deg > kTiltToleranceDeg || std::abs(tag_tilt_deg) > kTiltToleranceDeg) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%+.1f",
-                  tag_tilt_deg != 0.0 ? tag_tilt_deg : geometric_tilt_deg);
-    fail(folder, std::string("the series was acquired with a gantry tilt of ") + buf +
-                     " degrees (slices are sheared, not stacked along their normal); tilted "
-                     "series are refused, reslice it to an untilted grid first");
-  }
-  // Positions must lie on one line, not just start and end on it.
-  for (const auto& s : slices) {
-    const glm::dvec3 d = s.position - first.position;
-    const double off = glm::length(d - glm::dot(d, normal) * normal);
-    if (off > 0.1 * min_pixel) {
-      fail(folder, "slice " + short_name(s.file) + " is offset " + mm(off) +
-                       " sideways from the stack; the slice positions do not form one stack");
-    }
-  }
-
   const double mean_gap = along / static_cast<double>(slices.size() - 1);
   double min_gap = mean_gap;
   double max_gap = mean_gap;
@@ -399,12 +379,39 @@ SeriesGeometry check_geometry(const std::string& folder, std::vector<Slice>& sli
     min_gap = std::min(min_gap, gap);
     max_gap = std::max(max_gap, gap);
   }
+  std::string spacing_problem;
   if (worst_dev > kSpacingTolerance * mean_gap) {
-    fail(folder, "non-uniform slice spacing: gaps between slices range from " + mm(min_gap) +
-                     " to " + mm(max_gap) + " (worst between " + short_name(slices[worst].file) +
-                     " and " + short_name(slices[worst + 1].file) +
-                     "); evenly spaced slices are required");
+    spacing_problem = "non-uniform slice spacing: gaps between slices range from " + mm(min_gap) +
+                      " to " + mm(max_gap) + " (worst between " + short_name(slices[worst].file) +
+                      " and " + short_name(slices[worst + 1].file) +
+                      "); evenly spaced slices are required";
   }
+
+  double tag_tilt_deg = 0.0;
+  for (const auto& s : slices) {
+    if (std::abs(s.tilt_tag_deg) > std::abs(tag_tilt_deg)) tag_tilt_deg = s.tilt_tag_deg;
+  }
+  if (geometric_tilt_deg > kTiltToleranceDeg || std::abs(tag_tilt_deg) > kTiltToleranceDeg) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%+.1f",
+                  tag_tilt_deg != 0.0 ? tag_tilt_deg : geometric_tilt_deg);
+    fail(folder,
+         std::string("the series was acquired with a gantry tilt of ") + buf +
+             " degrees (slices are sheared, not stacked along their normal); tilted "
+             "series are refused, reslice it to an untilted grid first" +
+             (spacing_problem.empty() ? std::string() : "; it also has " + spacing_problem));
+  }
+  // Positions must lie on one line, not just start and end on it.
+  for (const auto& s : slices) {
+    const glm::dvec3 d = s.position - first.position;
+    const double off = glm::length(d - glm::dot(d, normal) * normal);
+    if (off > 0.1 * min_pixel) {
+      fail(folder, "slice " + short_name(s.file) + " is offset " + mm(off) +
+                       " sideways from the stack; the slice positions do not form one stack");
+    }
+  }
+
+  if (!spacing_problem.empty()) fail(folder, spacing_problem);
 
   SeriesGeometry g;
   g.grid.dims = {first.cols, first.rows, static_cast<int>(slices.size())};
