@@ -19,6 +19,7 @@ const std::vector<BackendEntry>& backend_registry();
 
 std::unique_ptr<Renderer> make_software_renderer(const RendererOptions& options);
 std::unique_ptr<Renderer> make_exact_renderer(const RendererOptions& options);
+std::unique_ptr<Renderer> make_reference_renderer(const RendererOptions& options);
 std::unique_ptr<Renderer> make_systemc_renderer(const RendererOptions& options);
 std::unique_ptr<Renderer> make_rtl_renderer(const RendererOptions& options);
 

@@ -1,0 +1,266 @@
+#include "reference_renderer.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <vector>
+
+#include <tbb/blocked_range.h>
+#include <tbb/combinable.h>
+#include <tbb/parallel_for.h>
+#include <glm/geometric.hpp>
+
+#include "backends.hpp"
+
+namespace leapcast::reference {
+
+namespace {
+
+// Rays stop once the light still passing is below this: what is left could change no 8-bit
+// pixel, and an exactly opaque ray (alpha 1) stops at once.
+constexpr double kOpaque = 1.0 - 1e-9;
+
+double parse_number(const std::string& name, const std::string& text) {
+  try {
+    size_t used = 0;
+    const double v = std::stod(text, &used);
+    if (used == text.size() && std::isfinite(v)) return v;
+  } catch (const std::exception&) {
+  }
+  throw InputError("reference: option " + name + " needs a number, got '" + text + "'");
+}
+
+struct Grid {
+  const Volume* vol = nullptr;
+  double value(int x, int y, int z) const {
+    return vol->contains(x, y, z) ? double(voxel12(vol->at(x, y, z))) : 0.0;
+  }
+  // Trilinear interpolation of 12-bit voxel values at index-space position q.
+  double sample(const glm::dvec3& q) const {
+    const glm::dvec3 b = glm::floor(q);
+    const int x = int(b.x), y = int(b.y), z = int(b.z);
+    const glm::dvec3 f = q - b;
+    const auto lerp = [](double a, double c, double t) { return a + t * (c - a); };
+    const double c00 = lerp(value(x, y, z), value(x + 1, y, z), f.x);
+    const double c10 = lerp(value(x, y + 1, z), value(x + 1, y + 1, z), f.x);
+    const double c01 = lerp(value(x, y, z + 1), value(x + 1, y, z + 1), f.x);
+    const double c11 = lerp(value(x, y + 1, z + 1), value(x + 1, y + 1, z + 1), f.x);
+    return lerp(lerp(c00, c10, f.y), lerp(c01, c11, f.y), f.z);
+  }
+  // The analytic derivative of the trilinear cell around q, per index unit.
+  glm::dvec3 cell_derivative(const glm::dvec3& q) const {
+    const glm::dvec3 b = glm::floor(q);
+    const int x = int(b.x), y = int(b.y), z = int(b.z);
+    const glm::dvec3 f = q - b;
+    double c[2][2][2];
+    for (int k = 0; k < 2; ++k)
+      for (int j = 0; j < 2; ++j)
+        for (int i = 0; i < 2; ++i) c[k][j][i] = value(x + i, y + j, z + k);
+    const auto lerp = [](double a, double e, double t) { return a + t * (e - a); };
+    glm::dvec3 g;
+    g.x = lerp(lerp(c[0][0][1] - c[0][0][0], c[0][1][1] - c[0][1][0], f.y),
+               lerp(c[1][0][1] - c[1][0][0], c[1][1][1] - c[1][1][0], f.y), f.z);
+    g.y = lerp(lerp(c[0][1][0] - c[0][0][0], c[0][1][1] - c[0][0][1], f.x),
+               lerp(c[1][1][0] - c[1][0][0], c[1][1][1] - c[1][0][1], f.x), f.z);
+    const double z0 =
+        lerp(lerp(c[0][0][0], c[0][0][1], f.x), lerp(c[0][1][0], c[0][1][1], f.x), f.y);
+    const double z1 =
+        lerp(lerp(c[1][0][0], c[1][0][1], f.x), lerp(c[1][1][0], c[1][1][1], f.x), f.y);
+    g.z = z1 - z0;
+    return g;
+  }
+};
+
+struct Totals {
+  uint64_t samples = 0, shaded = 0, hit = 0;
+  double hit_mm = 0.0;
+};
+
+uint8_t quantise(double v) {
+  const double s = std::floor(v * 255.0 + 0.5);
+  return uint8_t(std::clamp(s, 0.0, 255.0));
+}
+
+}  // namespace
+
+ReferenceRenderer::ReferenceRenderer(const RendererOptions& options)
+    : arena_(options.threads > 0 ? options.threads : tbb::task_arena::automatic) {
+  if (options.threads < 0) throw InputError("reference: threads must be >= 0 (0 = all)");
+  for (const auto& [name, value] : options.params) {
+    if (name == "oversample") {
+      const double v = parse_number(name, value);
+      if (v < 1 || v > 1024 || v != std::floor(v)) {
+        throw InputError("reference: oversample must be an integer in [1, 1024], got " + value);
+      }
+      oversample_ = int(v);
+    } else if (name == "step_mm") {
+      const double v = parse_number(name, value);
+      if (!(v >= 0.001 && v <= 10.0)) {
+        throw InputError("reference: step_mm must be in [0.001, 10], got " + value);
+      }
+      fixed_step_mm_ = v;
+    } else {
+      throw InputError("reference: unknown option '" + name + "' (valid: oversample, step_mm)");
+    }
+  }
+}
+
+void ReferenceRenderer::set_volume(std::shared_ptr<const Volume> volume) {
+  if (!volume) throw InputError("reference: set_volume() needs a volume");
+  volume->validate("reference volume");
+  volume_ = std::move(volume);
+}
+
+// The truth samples every position, so it has no use for Ds.
+void ReferenceRenderer::set_distance_field(std::shared_ptr<const DistanceField>) {}
+
+void ReferenceRenderer::set_transfer_function(const TransferFunction& tf) {
+  tf.validate();
+  tf_ = tf;
+}
+
+void ReferenceRenderer::set_lighting(const Lighting& lighting) {
+  lighting_ = lighting;
+}
+
+void ReferenceRenderer::set_effects(const Effects& effects) {
+  effects.validate();
+  effects_ = effects;
+}
+
+double ReferenceRenderer::step_mm() const {
+  return fixed_step_mm_ > 0.0 ? fixed_step_mm_ : effects_.step_mm / oversample_;
+}
+
+Frame ReferenceRenderer::render(const Camera& camera, int width, int height) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (!volume_) throw std::logic_error("reference: render() called before set_volume()");
+  if (width < 1 || height < 1 || width > 16384 || height > 16384) {
+    throw InputError("reference: image size " + std::to_string(width) + "x" +
+                     std::to_string(height) + " outside [1, 16384]");
+  }
+  const CameraBasis basis = camera_basis(camera);
+  const Volume& vol = *volume_;
+  const Grid grid{&vol};
+  const double step = step_mm();
+  const glm::dvec3 sp = vol.spacing_mm;
+  const glm::dvec3 eye = vol.index_of_world(camera.position);
+  const glm::dvec3 lo(-1.0), hi = glm::dvec3(vol.dims);
+  const double mean_spacing = (sp.x + sp.y + sp.z) / 3.0;
+  const Effects fx = effects_;
+  const Lighting li = lighting_;
+  const TransferFunction& tf = tf_;
+
+  Frame frame;
+  frame.image = Image(width, height);
+  tbb::combinable<Totals> partial;
+
+  const auto inside = [&](const glm::dvec3& q) {
+    return q.x > lo.x && q.x < hi.x && q.y > lo.y && q.y < hi.y && q.z > lo.z && q.z < hi.z;
+  };
+  const auto trace = [&](int px, int py, Totals& tot) {
+    const double aspect = double(width) / double(height);
+    const double sx = (2.0 * (px + 0.5) / width - 1.0) * basis.tan_half_fov * aspect;
+    const double sy = (1.0 - 2.0 * (py + 0.5) / height) * basis.tan_half_fov;
+    const glm::dvec3 dw = glm::normalize(basis.forward + sx * basis.right + sy * basis.up);
+    const glm::dvec3 di = dw / sp;
+    double tmin = 0.0, tmax = std::numeric_limits<double>::infinity();
+    for (int a = 0; a < 3; ++a) {
+      if (di[a] == 0.0) {
+        if (!(eye[a] > lo[a] && eye[a] < hi[a])) return;
+        continue;
+      }
+      double t1 = (lo[a] - eye[a]) / di[a], t2 = (hi[a] - eye[a]) / di[a];
+      if (t1 > t2) std::swap(t1, t2);
+      tmin = std::max(tmin, t1);
+      tmax = std::min(tmax, t2);
+    }
+    if (!(tmin <= tmax)) return;
+    const auto pos = [&](int64_t i) { return eye + (double(i) * step) * di; };
+    int64_t i0 = int64_t(std::ceil(tmin / step)), i1 = int64_t(std::floor(tmax / step));
+    while (i0 <= i1 && !inside(pos(i0))) ++i0;
+    while (i1 >= i0 && !inside(pos(i1))) --i1;
+    double C[3] = {0, 0, 0}, A = 0.0;
+    bool hit = false;
+    for (int64_t i = i0; i <= i1 && A < kOpaque; ++i) {
+      const glm::dvec3 q = pos(i);
+      ++tot.samples;
+      const double v = grid.sample(q);
+      const TfPoint p = tf.evaluate(v + Volume::kMinHu);
+      if (!(p.alpha > 0.0)) continue;
+      const double alpha = p.alpha >= 1.0 ? 1.0 : 1.0 - std::pow(1.0 - p.alpha, step);
+      ++tot.shaded;
+      if (!hit) {
+        hit = true;
+        ++tot.hit;
+        tot.hit_mm += double(i) * step;
+      }
+      double rgb[3] = {p.r, p.g, p.b};
+      if (fx.shading != Shading::kNone) {
+        glm::dvec3 g;
+        if (fx.gradient == Gradient::kCentral) {
+          for (int a = 0; a < 3; ++a) {
+            glm::dvec3 e(0.0);
+            e[a] = 1.0;
+            g[a] = (grid.sample(q + e) - grid.sample(q - e)) / (2.0 * sp[a]);
+          }
+        } else {
+          g = grid.cell_derivative(q) / sp;
+        }
+        const double len = glm::length(g);
+        const double c = len > 0.0 ? std::min(std::fabs(glm::dot(g, dw)) / len, 1.0) : 1.0;
+        const double light = li.ambient + li.diffuse * c;
+        const double spec =
+            fx.shading == Shading::kPhong ? li.specular * std::pow(c, li.shininess) : 0.0;
+        for (double& ch : rgb) ch = std::min(ch * light + spec, 1.0);
+      }
+      const double w = (1.0 - A) * alpha;
+      for (int k = 0; k < 3; ++k) C[k] += w * rgb[k];
+      A += w;
+    }
+    uint8_t* out = frame.image.pixel(px, py);
+    for (int k = 0; k < 3; ++k) out[k] = quantise(C[k]);
+    out[3] = quantise(A);
+  };
+
+  arena_.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<int>(0, height), [&](const tbb::blocked_range<int>& r) {
+      Totals& tot = partial.local();
+      for (int y = r.begin(); y < r.end(); ++y) {
+        for (int x = 0; x < width; ++x) trace(x, y, tot);
+      }
+    });
+  });
+  Totals total;
+  partial.combine_each([&](const Totals& t) {
+    total.samples += t.samples;
+    total.shaded += t.shaded;
+    total.hit += t.hit;
+    total.hit_mm += t.hit_mm;
+  });
+  FrameStats& st = frame.stats;
+  st.backend = name();
+  st.method = "pure";
+  st.leap_status = "off";
+  st.rays = uint64_t(width) * uint64_t(height);
+  st.iterations = total.samples;
+  st.samples = total.samples;
+  st.shaded = total.shaded;
+  st.rays_hit = total.hit;
+  st.empty_vox_sum = total.hit_mm / mean_spacing;
+  st.counters["step_mm"] = step;
+  st.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return frame;
+}
+
+}  // namespace leapcast::reference
+
+namespace leapcast {
+
+std::unique_ptr<Renderer> make_reference_renderer(const RendererOptions& options) {
+  return std::make_unique<reference::ReferenceRenderer>(options);
+}
+
+}  // namespace leapcast
