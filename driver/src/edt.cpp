@@ -7,6 +7,10 @@
 #include <string>
 #include <thread>
 
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
+
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
@@ -19,6 +23,22 @@ constexpr float kInf = std::numeric_limits<float>::infinity();
 // Columns of the y and z passes are processed in groups of adjacent x so that every gather and
 // scatter touches whole cache lines instead of one float per line.
 constexpr int kColumnGroup = 16;
+
+// A zeroed buffer. On Linux it asks for transparent huge pages before the first touch: on a
+// 10^8-voxel grid the 4 KiB page faults of a plain allocation cost more than a pass of the EDT.
+template <typename T>
+std::vector<T> zeroed(size_t count) {
+  std::vector<T> v;
+  v.reserve(count);
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+  constexpr uintptr_t kHuge = uintptr_t{2} << 20;
+  const uintptr_t begin = (reinterpret_cast<uintptr_t>(v.data()) + kHuge - 1) & ~(kHuge - 1);
+  const uintptr_t end = (reinterpret_cast<uintptr_t>(v.data() + count)) & ~(kHuge - 1);
+  if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+#endif
+  v.resize(count);
+  return v;
+}
 
 // Reports progress from the calling thread only, and only when the fraction has moved by at
 // least 1%, so callers need no locking and see few calls.
@@ -85,91 +105,107 @@ void lower_envelope(const float* f, float* d, int n, double w, int* v, double* z
   }
 }
 
-// Pass along x: squared distance to the nearest outside voxel of the same row, by a forward and
-// a backward scan.
-void pass_x(const std::vector<uint8_t>& inside, std::vector<float>& sq, glm::ivec3 dims, double sx,
-            ProgressReporter& progress) {
-  const int nx = dims.x;
-  const size_t rows = static_cast<size_t>(dims.y) * static_cast<size_t>(dims.z);
-  tbb::parallel_for(
-      tbb::blocked_range<size_t>(0, rows, 64), [&](const tbb::blocked_range<size_t>& r) {
-        std::vector<int> dist(static_cast<size_t>(nx));
-        for (size_t row = r.begin(); row != r.end(); ++row) {
-          const uint8_t* in = inside.data() + row * static_cast<size_t>(nx);
-          float* out = sq.data() + row * static_cast<size_t>(nx);
-          constexpr int kNone = std::numeric_limits<int>::max();
-          int last = kNone;
-          for (int x = 0; x < nx; ++x) {
-            if (!in[x]) last = x;
-            dist[static_cast<size_t>(x)] = last == kNone ? kNone : x - last;
-          }
-          last = kNone;
-          for (int x = nx - 1; x >= 0; --x) {
-            if (!in[x]) last = x;
-            if (last != kNone)
-              dist[static_cast<size_t>(x)] = std::min(dist[static_cast<size_t>(x)], last - x);
-          }
-          for (int x = 0; x < nx; ++x) {
-            const int dx = dist[static_cast<size_t>(x)];
-            out[x] = dx == kNone ? kInf : static_cast<float>(dx * sx * dx * sx);
-          }
-        }
-        progress.add(r.size());
-      });
+// Row along x: squared distance to the nearest outside voxel of the same row, by a forward and
+// a backward scan. dist is scratch of nx ints.
+void row_x(const uint8_t* in, float* out, int nx, double sx, int* dist) {
+  constexpr int kNone = std::numeric_limits<int>::max();
+  int last = kNone;
+  for (int x = 0; x < nx; ++x) {
+    if (!in[x]) last = x;
+    dist[x] = last == kNone ? kNone : x - last;
+  }
+  last = kNone;
+  for (int x = nx - 1; x >= 0; --x) {
+    if (!in[x]) last = x;
+    if (last != kNone) dist[x] = std::min(dist[x], last - x);
+  }
+  for (int x = 0; x < nx; ++x) {
+    out[x] = dist[x] == kNone ? kInf : static_cast<float>(dist[x] * sx * dist[x] * sx);
+  }
 }
 
-// Pass along y (axis 1) or z (axis 2), in place on sq. Lines are grouped kColumnGroup adjacent x
-// at a time; each group is gathered into a contiguous buffer, enveloped, and scattered back.
-void pass_yz(std::vector<float>& sq, glm::ivec3 dims, int axis, double spacing,
-             ProgressReporter& progress) {
-  const int nx = dims.x;
-  const int n = axis == 1 ? dims.y : dims.z;
-  const int other = axis == 1 ? dims.z : dims.y;
-  const size_t stride =
-      axis == 1 ? static_cast<size_t>(nx) : static_cast<size_t>(nx) * static_cast<size_t>(dims.y);
-  const int groups_per_plane = (nx + kColumnGroup - 1) / kColumnGroup;
-  const size_t tasks = static_cast<size_t>(other) * static_cast<size_t>(groups_per_plane);
-  const double w = spacing * spacing;
+struct ColumnScratch {
+  explicit ColumnScratch(int n)
+      : in(static_cast<size_t>(n) * kColumnGroup),
+        out(static_cast<size_t>(n)),
+        v(static_cast<size_t>(n)),
+        z(static_cast<size_t>(n) + 1) {}
+  std::vector<float> in, out;
+  std::vector<int> v;
+  std::vector<double> z;
+};
+
+// Envelopes `count` adjacent columns of n values each, the first at base, consecutive values
+// `stride` floats apart: gathered into a contiguous buffer, transformed, scattered back. With
+// finish set the scatter writes the final distance (the square root, inf as the largest float).
+void columns(float* base, size_t stride, int n, int count, double w, bool finish,
+             ColumnScratch& s) {
+  const size_t len = static_cast<size_t>(n);
+  // A column that is 0 everywhere (no inside voxel) stays 0; lumen masks are mostly such columns.
+  bool any_inside = false;
+  for (size_t i = 0; i < len; ++i) {
+    const float* src = base + i * stride;
+    for (int b = 0; b < count; ++b) {
+      s.in[static_cast<size_t>(b) * len + i] = src[b];
+      any_inside |= src[b] != 0.0f;
+    }
+  }
+  if (!any_inside) return;
+  for (int b = 0; b < count; ++b) {
+    float* line = s.in.data() + static_cast<size_t>(b) * len;
+    if (std::all_of(line, line + n, [](float f) { return f == 0.0f; })) continue;
+    lower_envelope(line, s.out.data(), n, w, s.v.data(), s.z.data());
+    std::copy(s.out.begin(), s.out.end(), line);
+  }
+  constexpr float kLargest = std::numeric_limits<float>::max();
+  for (size_t i = 0; i < len; ++i) {
+    float* dst = base + i * stride;
+    for (int b = 0; b < count; ++b) {
+      const float q = s.in[static_cast<size_t>(b) * len + i];
+      dst[b] = !finish ? q : (q < kInf ? std::sqrt(q) : kLargest);
+    }
+  }
+}
+
+// Passes x and y slice by slice, so that each slice is transformed while it sits in cache.
+void pass_xy(const std::vector<uint8_t>& inside, std::vector<float>& sq, glm::ivec3 dims,
+             glm::dvec3 sp, ProgressReporter& progress) {
+  const size_t nx = static_cast<size_t>(dims.x), slice = nx * static_cast<size_t>(dims.y);
+  tbb::parallel_for(tbb::blocked_range<int>(0, dims.z, 1), [&](const tbb::blocked_range<int>& r) {
+    std::vector<int> dist(nx);
+    ColumnScratch scratch(dims.y);
+    for (int z = r.begin(); z != r.end(); ++z) {
+      float* plane = sq.data() + static_cast<size_t>(z) * slice;
+      const uint8_t* mask = inside.data() + static_cast<size_t>(z) * slice;
+      for (int y = 0; y < dims.y; ++y) {
+        row_x(mask + static_cast<size_t>(y) * nx, plane + static_cast<size_t>(y) * nx, dims.x, sp.x,
+              dist.data());
+      }
+      for (int x0 = 0; x0 < dims.x; x0 += kColumnGroup) {
+        columns(plane + x0, nx, dims.y, std::min(kColumnGroup, dims.x - x0), sp.y * sp.y, false,
+                scratch);
+      }
+      progress.add(static_cast<size_t>(dims.y) + nx);
+    }
+  });
+}
+
+// Pass z, finishing every distance.
+void pass_z(std::vector<float>& sq, glm::ivec3 dims, double sz, ProgressReporter& progress) {
+  const size_t nx = static_cast<size_t>(dims.x), slice = nx * static_cast<size_t>(dims.y);
+  const int groups = (dims.x + kColumnGroup - 1) / kColumnGroup;
+  const size_t tasks = static_cast<size_t>(dims.y) * static_cast<size_t>(groups);
   tbb::parallel_for(
       tbb::blocked_range<size_t>(0, tasks, 4), [&](const tbb::blocked_range<size_t>& r) {
-        const size_t len = static_cast<size_t>(n);
-        std::vector<float> in(len * kColumnGroup);
-        std::vector<float> out(len);
-        std::vector<int> v(len);
-        std::vector<double> z(len + 1);
+        ColumnScratch scratch(dims.z);
         size_t lines = 0;
         for (size_t task = r.begin(); task != r.end(); ++task) {
-          const int o = static_cast<int>(task / static_cast<size_t>(groups_per_plane));
-          const int x0 =
-              static_cast<int>(task % static_cast<size_t>(groups_per_plane)) * kColumnGroup;
-          const int count = std::min(kColumnGroup, nx - x0);
-          // First voxel of the group: (x0, o, 0) for the z pass, (x0, 0, o) for the y pass.
-          const size_t base = axis == 1 ? static_cast<size_t>(o) * static_cast<size_t>(nx) *
-                                                  static_cast<size_t>(dims.y) +
-                                              x0
-                                        : static_cast<size_t>(o) * static_cast<size_t>(nx) + x0;
-          // A line that is 0 everywhere (no inside voxel) stays 0; lumen masks are mostly such
-          // lines.
-          bool any_inside = false;
-          for (size_t i = 0; i < len; ++i) {
-            const float* src = sq.data() + base + i * stride;
-            for (int b = 0; b < count; ++b) {
-              in[static_cast<size_t>(b) * len + i] = src[b];
-              any_inside |= src[b] != 0.0f;
-            }
-          }
+          const size_t y = task / static_cast<size_t>(groups);
+          const int x0 = static_cast<int>(task % static_cast<size_t>(groups)) * kColumnGroup;
+          const int count = std::min(kColumnGroup, dims.x - x0);
+          columns(sq.data() + y * nx + static_cast<size_t>(x0), slice, dims.z, count, sz * sz, true,
+                  scratch);
           lines += static_cast<size_t>(count);
-          if (!any_inside) continue;
-          for (int b = 0; b < count; ++b) {
-            float* line = in.data() + static_cast<size_t>(b) * len;
-            if (std::all_of(line, line + n, [](float f) { return f == 0.0f; })) continue;
-            lower_envelope(line, out.data(), n, w, v.data(), z.data());
-            std::copy(out.begin(), out.end(), line);
-          }
-          for (size_t i = 0; i < len; ++i) {
-            float* dst = sq.data() + base + i * stride;
-            for (int b = 0; b < count; ++b) dst[b] = in[static_cast<size_t>(b) * len + i];
-          }
         }
         progress.add(lines);
       });
@@ -202,19 +238,9 @@ std::vector<float> euclidean_distance_mm(const std::vector<uint8_t>& inside, glm
   const size_t lines_z = static_cast<size_t>(dims.x) * static_cast<size_t>(dims.y);
   ProgressReporter reporter(progress, lines_x + lines_y + lines_z);
 
-  std::vector<float> result(count);
-  pass_x(inside, result, dims, spacing_mm.x, reporter);
-  pass_yz(result, dims, 1, spacing_mm.y, reporter);
-  pass_yz(result, dims, 2, spacing_mm.z, reporter);
-
-  constexpr float kLargest = std::numeric_limits<float>::max();
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, count, 1 << 16),
-                    [&](const tbb::blocked_range<size_t>& r) {
-                      for (size_t i = r.begin(); i != r.end(); ++i) {
-                        const float s = result[i];
-                        result[i] = s < kInf ? std::sqrt(s) : kLargest;
-                      }
-                    });
+  std::vector<float> result = zeroed<float>(count);
+  pass_xy(inside, result, dims, spacing_mm, reporter);
+  pass_z(result, dims, spacing_mm.z, reporter);
   reporter.finish();
   return result;
 }
@@ -222,7 +248,7 @@ std::vector<float> euclidean_distance_mm(const std::vector<uint8_t>& inside, glm
 DistanceField transparent_space_field(const Volume& volume, int max_transparent_hu) {
   volume.validate("transparent-space field");
   const size_t count = volume.voxel_count();
-  std::vector<uint8_t> inside(count);
+  std::vector<uint8_t> inside = zeroed<uint8_t>(count);
   tbb::parallel_for(
       tbb::blocked_range<size_t>(0, count, 1 << 16), [&](const tbb::blocked_range<size_t>& r) {
         for (size_t i = r.begin(); i != r.end(); ++i) {

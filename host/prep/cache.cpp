@@ -9,7 +9,6 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -17,6 +16,8 @@
 
 #include "leapcast/io/volume_io.hpp"
 #include "leapcast/prep/prep.hpp"
+
+#include "big_buffer.hpp"
 
 namespace leapcast::prep {
 
@@ -144,7 +145,7 @@ bool try_load(const Volume& v, uint64_t hash, const LumenOptions& o, const Cache
       out.field.lumen_max_hu != out.lumen.max_hu) {
     return false;
   }
-  out.mask.assign(out.field.ds_mm.size(), 0);
+  out.mask = detail::zeroed<uint8_t>(out.field.ds_mm.size());
   tbb::parallel_for(tbb::blocked_range<size_t>(0, out.mask.size(), 1 << 16),
                     [&](const tbb::blocked_range<size_t>& r) {
                       for (size_t i = r.begin(); i != r.end(); ++i)

@@ -21,6 +21,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include "big_buffer.hpp"
 #include "phantom_detail.hpp"
 
 namespace leapcast::prep::detail {
@@ -549,7 +550,7 @@ Phantom make_colon(const PhantomOptions& options, glm::ivec3 dims) {
   out.volume.dims = dims;
   out.volume.spacing_mm = m.sp;
   out.volume.origin_mm = {0.0, 0.0, 0.0};
-  out.volume.hu.resize(out.volume.voxel_count());
+  out.volume.hu = zeroed<int16_t>(out.volume.voxel_count());
   paint(m, out.volume);
   out.polyps = m.polyps;
   out.lumen_path_mm = m.line.pts;

@@ -11,6 +11,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include "big_buffer.hpp"
 #include "phantom_detail.hpp"
 
 namespace leapcast::prep::detail {
@@ -66,7 +67,7 @@ Phantom make_pipe(const PhantomOptions& options, glm::ivec3 dims) {
   v.dims = dims;
   v.spacing_mm = sp;
   v.origin_mm = {0.0, 0.0, 0.0};
-  v.hu.resize(v.voxel_count());
+  v.hu = zeroed<int16_t>(v.voxel_count());
   const uint64_t seed_key = splitmix64(options.seed);
   const double sigma = options.noise_sigma_hu;
   const size_t rows = static_cast<size_t>(dims.y) * static_cast<size_t>(dims.z);

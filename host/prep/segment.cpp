@@ -5,6 +5,8 @@
 
 #include "leapcast/prep/segment.hpp"
 
+#include "big_buffer.hpp"
+
 #include <algorithm>
 #include <limits>
 #include <numeric>
@@ -239,7 +241,7 @@ LumenSegmentation segment_lumen(const Volume& volume, const LumenOptions& option
   }
 
   LumenSegmentation out;
-  out.mask.assign(volume.voxel_count(), 0);
+  out.mask = detail::zeroed<uint8_t>(volume.voxel_count());
   const size_t rows = static_cast<size_t>(d.y) * static_cast<size_t>(d.z);
   const int max_hu = tbb::parallel_reduce(
       tbb::blocked_range<size_t>(0, rows, 64), static_cast<int>(Volume::kMinHu),
