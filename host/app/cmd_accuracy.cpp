@@ -1,0 +1,88 @@
+// leapcast accuracy: every accuracy knob against the double-precision ground truth, with its cost.
+// A study, not a test: it prints and writes figures and asserts nothing about time.
+#include <cstdio>
+#include <filesystem>
+
+#include "commands.hpp"
+#include "leapcast/accuracy/sweep.hpp"
+#include "leapcast/imageio/image_file.hpp"
+#include "leapcast/io/volume_io.hpp"
+#include "leapcast/prep/phantom.hpp"
+#include "leapcast/prep/prep.hpp"
+#include "progress.hpp"
+
+namespace leapcast::app {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+accuracy::StudyScene make_scene(const std::string& name, const AccuracyArgs& a) {
+  accuracy::StudyScene s;
+  s.name = name;
+  prep::PrepOptions po;
+  Volume volume;
+  if (name == "chest") {
+    if (!fs::exists(a.chest)) throw InputError("accuracy: no chest CT at '" + a.chest + "'");
+    volume = io::read_volume(a.chest);
+    po.lumen = prep::airway_options();
+  } else {
+    prep::PhantomOptions ph;
+    ph.kind = name;
+    ph.dims = name == "pipe" ? glm::ivec3{128, 128, 54} : glm::ivec3{128, 128, 104};
+    ph.threads = a.threads;
+    volume = prep::make_phantom(ph).volume;
+  }
+  const prep::PrepResult pr = prep::prepare(volume, po);
+  s.volume = std::make_shared<const Volume>(std::move(volume));
+  s.field = std::make_shared<const DistanceField>(pr.field);
+  s.camera = pr.camera;
+  return s;
+}
+
+}  // namespace
+
+int run_accuracy(const AccuracyArgs& a) {
+  Progress progress(a.quiet);
+  std::vector<accuracy::StudyScene> scenes;
+  for (const std::string& name : a.scenes) {
+    if (name != "pipe" && name != "colon" && name != "chest") {
+      throw InputError("accuracy: unknown scene '" + name + "' (valid: pipe, colon, chest)");
+    }
+    progress.update("scene " + name, 0.0);
+    scenes.push_back(make_scene(name, a));
+    progress.finish("scene " + name);
+  }
+  std::vector<accuracy::Setting> settings = accuracy::default_settings();
+  if (a.quick) {
+    std::erase_if(settings, [](const accuracy::Setting& s) {
+      return s.knob != "default" && s.knob != "step" && s.knob != "leap";
+    });
+  }
+  accuracy::StudyOptions o;
+  o.size = a.size;
+  o.frames = a.frames;
+  o.threads = a.threads;
+  o.truth_step_mm = a.truth_step_mm;
+  o.cycles_size = a.cycles_size;
+  const std::vector<accuracy::Row> rows = accuracy::run_study(
+      scenes, settings, o, [&](const std::string& w) { progress.update(w, 0.0); });
+  progress.finish("study");
+  const std::string md = accuracy::rows_markdown(rows);
+  if (!a.out_dir.empty()) {
+    std::error_code ec;
+    fs::create_directories(a.out_dir, ec);
+    if (ec) throw InputError(a.out_dir + ": cannot create folder: " + ec.message());
+    imageio::write_text_file((fs::path(a.out_dir) / "accuracy.csv").string(),
+                             accuracy::rows_csv(rows));
+    imageio::write_text_file((fs::path(a.out_dir) / "accuracy.md").string(), md);
+    for (const auto& s : scenes) {
+      imageio::write_image(accuracy::pareto_plot(rows, s.name),
+                           (fs::path(a.out_dir) / ("pareto_" + s.name + ".png")).string());
+    }
+  }
+  std::printf("%s", md.c_str());
+  return 0;
+}
+
+}  // namespace leapcast::app
