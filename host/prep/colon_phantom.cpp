@@ -369,8 +369,7 @@ ColonModel build_model(const PhantomOptions& options, glm::ivec3 dims) {
     const double s = fold_mid((kPolypAt[i] + rng.uniform(-0.01, 0.01)) * length);
     const double rp = std::max(kPolypRadiusMm[i] * m.gr, 2.0 * m.sp.x);
     const double angle = rng.uniform(0.0, 2.0 * std::numbers::pi);
-    const size_t v = static_cast<size_t>(std::round(s));  // line vertices are 1 mm apart
-    const size_t vi = std::min(v, m.line.pts.size() - 1);
+    const size_t vi = m.line.segment_at(s);
     const glm::dvec3 radial =
         std::cos(angle) * m.line.normal[vi] + std::sin(angle) * m.line.binormal[vi];
     m.polyps.push_back({m.line.point(s) + (m.radius(s) - kPolypInset * rp) * radial, rp, kPolypHu});
@@ -555,7 +554,7 @@ Phantom make_colon(const PhantomOptions& options, glm::ivec3 dims) {
   out.polyps = m.polyps;
   out.lumen_path_mm = m.line.pts;
 
-  // Camera: on the centre line one fold period past the pool, looking down the colon.
+  // Camera: on the centre line midway between folds just past the pool, looking down the colon.
   const double s_cam = m.pool_to + 1.5 * m.fold_period;
   out.camera.position = m.line.point(s_cam);
   out.camera.look_at = out.camera.position + 20.0 * m.gr * m.line.direction(s_cam);
