@@ -57,7 +57,8 @@ struct RayStats {
   uint64_t rays = 0, iterations = 0, samples = 0, shaded = 0, leaps = 0, terminated_early = 0,
            rays_hit = 0, nonfinite = 0;
   uint64_t skipped = 0;  // sample positions passed over by leaps (inside the ray's index range)
-  double empty_vox_sum = 0.0;
+  // Sum of the eye-to-first-hit distances in 1/65536 steps.
+  uint64_t hit_distance_fixed = 0;
 
   void add(const RayStats& o) {
     rays += o.rays;
@@ -69,7 +70,7 @@ struct RayStats {
     rays_hit += o.rays_hit;
     nonfinite += o.nonfinite;
     skipped += o.skipped;
-    empty_vox_sum += o.empty_vox_sum;
+    hit_distance_fixed += o.hit_distance_fixed;
   }
 };
 
@@ -245,73 +246,111 @@ inline float interpolated_ds(const FrameConstants& f, const float q[3]) {
 
 }  // namespace detail
 
-// Casts one ray over its sample indices [i0, i1] with the given method.
+// One ray in flight: its loop state and one loop trip at a time, so that a thread can keep
+// several rays going at once and overlap their memory latencies (each leap depends on the Ds it
+// has just read, so a single ray is one long chain of dependent loads).
 template <Shading S, Gradient G, LeapMode M, bool kErt>
-inline RayResult cast_ray(const FrameConstants& f, const Ray& ray, RayStats& st) {
-  RayResult out;
-  detail::Accum acc;
-  uint32_t iterations = 0;
-  float q[3];
-  if constexpr (M == LeapMode::kPaper) {
-    float t = float(ray.i0) * f.step;
-    const float t_end = float(ray.i1) * f.step;
-    int i = ray.i0;  // nominal index, only for first_dense bookkeeping
-    while (ray.i0 <= ray.i1 && t <= t_end) {
-      ++iterations;
-      detail::position(ray, t, q);
+class RayWalker {
+ public:
+  void start(const FrameConstants& f, const Ray& ray) {
+    ray_ = ray;
+    acc_ = detail::Accum{};
+    iterations_ = 0;
+    i_ = ray.i0;
+    t_ = float(ray.i0) * f.step;
+    t_end_ = ray.i0 <= ray.i1 ? float(ray.i1) * f.step : -1.0f;
+  }
+
+  // One loop trip; false once the ray is done (the trip that finds it done is not counted).
+  bool step(const FrameConstants& f) {
+    float q[3];
+    if constexpr (M == LeapMode::kPaper) {
+      if (t_ > t_end_) return false;
+      ++iterations_;
+      detail::position(ray_, t_, q);
       const float ds = detail::interpolated_ds(f, q);
       if (ds >= f.step) {
-        t += ds;
-        ++acc.leaps;
-        continue;
+        t_ += ds;
+        ++acc_.leaps;
+        return true;
       }
-      if (detail::sample<S, G, kErt>(f, ray, q, t, i, acc)) break;
-      t += f.step;
-      ++i;
-    }
-  } else {
-    const ptrdiff_t sy = f.sy, sz = f.sz;
-    int i = ray.i0;
-    while (i <= ray.i1) {
-      ++iterations;
-      const float t = float(i) * f.step;
-      detail::position(ray, t, q);
+      if (detail::sample<S, G, kErt>(f, ray_, q, t_, i_, acc_)) return finish();
+      t_ += f.step;
+      ++i_;  // nominal index, only for first_dense bookkeeping
+      return true;
+    } else {
+      if (i_ > ray_.i1) return false;
+      ++iterations_;
+      const float t = float(i_) * f.step;
+      detail::position(ray_, t, q);
       if constexpr (M == LeapMode::kLossless) {
         // The voxel nearest p_i; q > 0, so truncating q + 0.5 rounds.
         const int rx = int(q[0] + 0.5f), ry = int(q[1] + 0.5f), rz = int(q[2] + 0.5f);
         // Integer from here on: Ds is stored in 1/kDsUnitsPerStep steps, rounded down, and the
         // margin rounded up, so k * step <= Ds - margin holds exactly.
-        const int room = int(f.ds[rz * sz + ry * sy + rx]) - f.margin_units;
+        const int room = int(f.ds[rz * f.sz + ry * f.sy + rx]) - f.margin_units;
         if (room >= kDsUnitsPerStep) {
           const int k = room >> kDsUnitsPerStepLog2;
-          acc.skipped += uint64_t(std::min(k, ray.i1 + 1 - i));
-          i += k;
-          ++acc.leaps;
-          continue;
+          acc_.skipped += uint64_t(std::min(k, ray_.i1 + 1 - i_));
+          i_ += k;
+          ++acc_.leaps;
+          return true;
         }
       }
-      if (detail::sample<S, G, kErt>(f, ray, q, t, i, acc)) break;
-      ++i;
+      if (detail::sample<S, G, kErt>(f, ray_, q, t, i_, acc_)) return finish();
+      ++i_;
+      return true;
     }
   }
-  ++st.rays;
-  st.iterations += iterations;
-  st.samples += acc.samples;
-  st.shaded += acc.shaded;
-  st.leaps += acc.leaps;
-  st.skipped += acc.skipped;
-  st.terminated_early += acc.terminated ? 1 : 0;
-  if (acc.hit) {
-    ++st.rays_hit;
-    st.empty_vox_sum += double(acc.hit_t) * double(f.inv_mean_spacing);
+
+  // Adds this ray's counters to st and returns its pixel.
+  RayResult result(const FrameConstants& f, RayStats& st) const {
+    ++st.rays;
+    st.iterations += iterations_;
+    st.samples += acc_.samples;
+    st.shaded += acc_.shaded;
+    st.leaps += acc_.leaps;
+    st.skipped += acc_.skipped;
+    st.terminated_early += acc_.terminated ? 1 : 0;
+    if (acc_.hit) {
+      ++st.rays_hit;
+      // In fixed point of 1/65536 step, so that the sum is exact and independent of the order
+      // in which rays finish.
+      st.hit_distance_fixed +=
+          uint64_t(std::llround(double(acc_.hit_t) / double(f.step) * 65536.0));
+    }
+    RayResult out;
+    out.rgba[0] = acc_.r;
+    out.rgba[1] = acc_.g;
+    out.rgba[2] = acc_.b;
+    out.rgba[3] = acc_.a;
+    out.iterations = iterations_;
+    out.first_dense = acc_.first_dense;
+    return out;
   }
-  out.rgba[0] = acc.r;
-  out.rgba[1] = acc.g;
-  out.rgba[2] = acc.b;
-  out.rgba[3] = acc.a;
-  out.iterations = iterations;
-  out.first_dense = acc.first_dense;
-  return out;
+
+ private:
+  bool finish() {
+    i_ = ray_.i1 + 1;
+    t_end_ = -1.0f;
+    return false;
+  }
+
+  Ray ray_;
+  detail::Accum acc_;
+  uint32_t iterations_ = 0;
+  int i_ = 0;
+  float t_ = 0.0f, t_end_ = -1.0f;
+};
+
+// Casts one ray over its sample indices [i0, i1] with the given method.
+template <Shading S, Gradient G, LeapMode M, bool kErt>
+inline RayResult cast_ray(const FrameConstants& f, const Ray& ray, RayStats& st) {
+  RayWalker<S, G, M, kErt> w;
+  w.start(f, ray);
+  while (w.step(f)) {
+  }
+  return w.result(f, st);
 }
 
 }  // namespace leapcast::software

@@ -30,6 +30,7 @@ int main(int argc, char** argv) {
   // Optional: "clear" renders with a fully transparent TF (rays only leap or sample empty space),
   // "away" points the camera out of the volume (per-ray setup cost only).
   const std::string scenario = argc > 4 ? argv[4] : "";
+  const std::string lanes = argc > 5 ? argv[5] : "1";
   software::testing::TubeSpec spec;
   // The paper's pipe: 20 mm radius, 0.5 x 0.5 x 1 mm voxels.
   spec.dims = {192, 192, 200};
@@ -61,7 +62,7 @@ int main(int argc, char** argv) {
               (only != to_string(mode) || size != 512 || threads != 1 || partition != "tiles")) {
             continue;
           }
-          software::SoftwareRenderer r({threads, {{"partition", partition}}});
+          software::SoftwareRenderer r({threads, {{"partition", partition}, {"lanes", lanes}}});
           r.set_volume(scene.volume);
           r.set_distance_field(scene.field);
           if (scenario == "clear") r.set_transfer_function(clear);

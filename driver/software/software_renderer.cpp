@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cfloat>
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -16,6 +17,9 @@
 namespace leapcast::software {
 
 namespace {
+
+// The most rays a thread keeps in flight at once (params "lanes").
+constexpr int kMaxLanes = 8;
 
 int arena_threads(int threads) {
   if (threads < 0) {
@@ -53,6 +57,20 @@ Partition parse_partition(const std::map<std::string, std::string>& params) {
   return p;
 }
 
+int parse_lanes(const std::map<std::string, std::string>& params) {
+  const auto it = params.find("lanes");
+  if (it == params.end()) return 1;
+  int lanes = 0;
+  const char* b = it->second.data();
+  const char* e = b + it->second.size();
+  const auto r = std::from_chars(b, e, lanes);
+  if (r.ec != std::errc() || r.ptr != e || lanes < 1 || lanes > kMaxLanes) {
+    throw InputError("software: lanes must be an integer in [1, " + std::to_string(kMaxLanes) +
+                     "], got '" + it->second + "'");
+  }
+  return lanes;
+}
+
 // What every task of a frame shares besides the FrameConstants.
 struct FrameJob {
   FrameConstants f;
@@ -64,6 +82,7 @@ struct FrameJob {
   uint32_t* iterations = nullptr;    // optional per-pixel output
   const int* start_after = nullptr;  // biopsy reuse: previous frame's first dense sample
   int* first_dense = nullptr;        // biopsy reuse: this frame's first dense sample
+  int lanes = 1;
 };
 
 bool inside(const FrameConstants& f, const float q[3]) {
@@ -101,14 +120,16 @@ Ray make_ray(const FrameJob& job, int x, int y) {
       if (!(e > f.lo[a] && e < f.hi[a])) return r;
       continue;
     }
-    double t1 = (f.lo[a] - e) / d, t2 = (f.hi[a] - e) / d;
+    const double inv = 1.0 / d;
+    double t1 = (f.lo[a] - e) * inv, t2 = (f.hi[a] - e) * inv;
     if (t1 > t2) std::swap(t1, t2);
     tmin = std::max(tmin, t1);
     tmax = std::min(tmax, t2);
   }
   if (!(tmin <= tmax)) return r;
-  const double step = f.step;
-  const double first = std::ceil(tmin / step), last = std::floor(tmax / step);
+  // The fix-ups below settle any rounding of these two.
+  const double inv_step = 1.0 / double(f.step);
+  const double first = std::ceil(tmin * inv_step), last = std::floor(tmax * inv_step);
   if (first > f.max_index) return r;
   int i0 = int(first);
   int i1 = int(std::min(last, double(f.max_index)));
@@ -127,27 +148,68 @@ uint8_t quantise(float v) {
   return static_cast<uint8_t>(s <= 0.0f ? 0 : (s >= 255.0f ? 255 : int(s)));
 }
 
+void write_pixel(const FrameJob& job, int x, int y, const RayResult& res, RayStats& st) {
+  const size_t pix = size_t(y) * size_t(job.width) + size_t(x);
+  uint8_t* out = job.image->pixel(x, y);
+  bool finite = true;
+  for (float v : res.rgba) finite = finite && std::isfinite(v);
+  if (finite) {
+    for (int c = 0; c < 4; ++c) out[c] = quantise(res.rgba[c]);
+  } else {
+    ++st.nonfinite;
+  }
+  if (job.iterations) job.iterations[pix] = res.iterations;
+  if (job.first_dense) job.first_dense[pix] = res.first_dense;
+}
+
 template <Shading S, Gradient G, LeapMode M, bool kErt>
 void render_task(const FrameJob& job, const PixelSet& ps, RayStats& st) {
-  for (int y = ps.y0; y < ps.y1; y += ps.step_y) {
-    for (int x = ps.x0; x < ps.x1; x += ps.step_x) {
-      const size_t pix = size_t(y) * size_t(job.width) + size_t(x);
-      Ray ray = make_ray(job, x, y);
-      if (job.start_after) {
-        const int start = job.start_after[pix];
-        ray.i0 = std::max(ray.i0, start < 0 ? ray.i1 + 1 : start);
+  int next_x = ps.x0, next_y = ps.y0;
+  // Starts the next pixel of the set on lane w; false when the set is exhausted.
+  const auto launch = [&](RayWalker<S, G, M, kErt>& w, int* px, int* py) {
+    if (next_y >= ps.y1 || next_x >= ps.x1) return false;
+    *px = next_x;
+    *py = next_y;
+    next_x += ps.step_x;
+    if (next_x >= ps.x1) {
+      next_x = ps.x0;
+      next_y += ps.step_y;
+    }
+    Ray ray = make_ray(job, *px, *py);
+    if (job.start_after) {
+      const int start = job.start_after[size_t(*py) * size_t(job.width) + size_t(*px)];
+      ray.i0 = std::max(ray.i0, start < 0 ? ray.i1 + 1 : start);
+    }
+    w.start(job.f, ray);
+    return true;
+  };
+  if (job.lanes == 1) {
+    RayWalker<S, G, M, kErt> w;
+    int x, y;
+    while (launch(w, &x, &y)) {
+      while (w.step(job.f)) {
       }
-      const RayResult res = cast_ray<S, G, M, kErt>(job.f, ray, st);
-      uint8_t* out = job.image->pixel(x, y);
-      bool finite = true;
-      for (float v : res.rgba) finite = finite && std::isfinite(v);
-      if (finite) {
-        for (int c = 0; c < 4; ++c) out[c] = quantise(res.rgba[c]);
-      } else {
-        ++st.nonfinite;
+      write_pixel(job, x, y, w.result(job.f, st), st);
+    }
+    return;
+  }
+  const int n = job.lanes;
+  RayWalker<S, G, M, kErt> lanes[kMaxLanes];
+  int lx[kMaxLanes], ly[kMaxLanes];
+  bool busy[kMaxLanes];
+  int active = 0;
+  for (int k = 0; k < n; ++k) {
+    busy[k] = launch(lanes[k], &lx[k], &ly[k]);
+    active += busy[k] ? 1 : 0;
+  }
+  while (active > 0) {
+    for (int k = 0; k < n; ++k) {
+      if (!busy[k] || lanes[k].step(job.f)) continue;
+      write_pixel(job, lx[k], ly[k], lanes[k].result(job.f, st), st);
+      if (!launch(lanes[k], &lx[k], &ly[k])) {
+        busy[k] = false;
+        --active;
       }
-      if (job.iterations) job.iterations[pix] = res.iterations;
-      if (job.first_dense) job.first_dense[pix] = res.first_dense;
     }
   }
 }
@@ -193,6 +255,7 @@ TaskFn pick_kernel(Shading s, Gradient g, LeapMode m, bool ert) {
 
 SoftwareRenderer::SoftwareRenderer(const RendererOptions& options)
     : partition_(parse_partition(options.params)),
+      lanes_(parse_lanes(options.params)),
       arena_(arena_threads(options.threads)),
       tf_(transfer_function_preset("wall")) {
   set_lighting(Lighting{});
@@ -296,6 +359,7 @@ Frame SoftwareRenderer::render_impl(const Camera& camera, int width, int height,
   const Volume& vol = *volume_;
   FrameJob job;
   job.basis = basis;
+  job.lanes = lanes_;
   job.width = width;
   job.height = height;
   job.inv_spacing = 1.0 / vol.spacing_mm;
@@ -398,7 +462,8 @@ Frame SoftwareRenderer::render_impl(const Camera& camera, int width, int height,
   st.leaps = total.leaps;
   st.terminated_early = total.terminated_early;
   st.rays_hit = total.rays_hit;
-  st.empty_vox_sum = total.empty_vox_sum;
+  st.empty_vox_sum =
+      double(total.hit_distance_fixed) / 65536.0 * effects_.step_mm * double(f.inv_mean_spacing);
   st.counters["nonfinite_pixels"] = double(total.nonfinite);
   st.counters["skipped_samples"] = double(total.skipped);
   st.counters["biopsy_reused"] = reused ? 1.0 : 0.0;

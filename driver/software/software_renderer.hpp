@@ -16,7 +16,8 @@
 namespace leapcast::software {
 
 // params: "partition" = "tiles" (default) or "interleaved"; "tile" = "WxH" (default 16x16);
-// "interleave" = "PXxPY" (default 4x4, the paper's 16 processors).
+// "interleave" = "PXxPY" (default 4x4, the paper's 16 processors); "lanes" = rays each thread
+// keeps in flight at once, 1 to 8 (default 1).
 class SoftwareRenderer final : public Renderer {
  public:
   explicit SoftwareRenderer(const RendererOptions& options);
@@ -33,13 +34,16 @@ class SoftwareRenderer final : public Renderer {
   Frame render_with_iterations(const Camera& camera, int width, int height,
                                std::vector<uint32_t>* iterations);
 
-  static std::vector<std::string> param_names() { return {"partition", "tile", "interleave"}; }
+  static std::vector<std::string> param_names() {
+    return {"partition", "tile", "interleave", "lanes"};
+  }
 
  private:
   void prepare();
   Frame render_impl(const Camera& camera, int width, int height, std::vector<uint32_t>* iterations);
 
   Partition partition_;
+  int lanes_ = 1;
   tbb::task_arena arena_;
 
   std::shared_ptr<const Volume> volume_;
