@@ -79,6 +79,34 @@ struct AccuracyArgs {
 };
 int run_accuracy(const AccuracyArgs& a);
 
+struct FlyArgs {
+  std::string scene;
+  std::string out_dir;
+  std::string backend;
+  std::string size;  // "WxH"
+  std::string tf;
+  std::string direction = "both";  // forward, backward or both
+  int frames = 200;
+  int threads = 0;
+  int coverage_size = 128;  // coverage rays per frame side; 0 turns coverage off
+  double clearance_mm = 1.5;
+  double min_region_mm2 = 10.0;
+  bool quiet = false;
+};
+int run_fly(const FlyArgs& a);
+
+struct ViewArgs {
+  std::string scene;
+  std::string backend;
+  std::string size;
+  std::string script;
+  std::string screenshot;  // path for --screenshot-at and the p key (default: screenshot_N.png)
+  int screenshot_at = -1;
+  int max_frames = -1;
+  int threads = 0;
+};
+int run_view(const ViewArgs& a);
+
 // "512x256" -> {512, 256}; "64x64x32" -> 3 values. Throws InputError naming `what`.
 std::vector<int> parse_dims(const std::string& text, size_t count, const std::string& what);
 

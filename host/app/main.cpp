@@ -95,6 +95,32 @@ int main(int argc, char** argv) {
   ac->add_flag("--quick", accuracy.quick, "Only the step and leap knobs");
   ac->add_flag("--quiet", accuracy.quiet, "No progress output");
 
+  FlyArgs fly;
+  auto* fl = app.add_subcommand("fly", "Planned fly-through along the centerline, both ways");
+  fl->add_option("scene", fly.scene, "Scene JSON")->required();
+  fl->add_option("-o,--out", fly.out_dir, "Output folder")->required();
+  fl->add_option("--backend", fly.backend, "Backend (software, exact, systemc, rtl)");
+  fl->add_option("--size", fly.size, "Image size WxH");
+  fl->add_option("--frames", fly.frames, "Frames per direction");
+  fl->add_option("--direction", fly.direction, "forward, backward or both");
+  fl->add_option("--tf", fly.tf, "Transfer function preset (overrides the scene)");
+  fl->add_option("--threads", fly.threads, "Threads (0: all)");
+  fl->add_option("--coverage-size", fly.coverage_size, "Coverage rays per side per frame (0: off)");
+  fl->add_option("--clearance", fly.clearance_mm, "Centerline clearance from the wall, mm");
+  fl->add_option("--min-region", fly.min_region_mm2, "Smallest missed region listed, mm^2");
+  fl->add_flag("--quiet", fly.quiet, "No progress output");
+
+  ViewArgs view;
+  auto* vw = app.add_subcommand("view", "Interactive navigation window (SDL2)");
+  vw->add_option("scene", view.scene, "Scene JSON")->required();
+  vw->add_option("--backend", view.backend, "Backend to start with");
+  vw->add_option("--size", view.size, "Window size WxH");
+  vw->add_option("--script", view.script, "Scripted input, one command per line (see docs)");
+  vw->add_option("--screenshot-at", view.screenshot_at, "Write a screenshot at this frame");
+  vw->add_option("--screenshot", view.screenshot, "Screenshot path");
+  vw->add_option("--max-frames", view.max_frames, "Quit after this many frames");
+  vw->add_option("--threads", view.threads, "Threads (0: all)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -107,6 +133,8 @@ int main(int argc, char** argv) {
     if (*re) return run_render(render);
     if (*de) return run_demo(demo);
     if (*be) return run_bench(bench);
+    if (*fl) return run_fly(fly);
+    if (*vw) return run_view(view);
     if (*ac) return run_accuracy(accuracy);
   } catch (const leapcast::InputError& e) {
     std::fprintf(stderr, "leapcast: error: %s\n", e.what());
