@@ -28,7 +28,7 @@ TEST(RtlClassifier, LutIndexMatchesDatapath) {
   edges.push_back(UINT32_MAX);
   const dp::DatapathConfig cfg;
   Sim<Vleapcast_classifier> sim;
-  const uint64_t n = edges.size() + vector_count(1'000'000);
+  const uint64_t n = edges.size() + vector_count(2'000'000);
   const uint64_t done = stream(
       sim, n, Unit::IDX_LATENCY,
       [&](uint64_t k) {
@@ -57,7 +57,7 @@ TEST(RtlClassifier, ClassifyMatchesDatapath) {
   }
   const dp::DatapathConfig cfg;
   Sim<Vleapcast_classifier> sim;
-  const uint64_t n = edges.size() + vector_count(1'000'000);
+  const uint64_t n = edges.size() + vector_count(2'000'000);
   const uint64_t done = stream(
       sim, n, Unit::LATENCY,
       [&](uint64_t k) {

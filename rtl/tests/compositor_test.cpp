@@ -61,7 +61,7 @@ TEST(RtlCompositor, CompositeMatchesDatapath) {
   const auto edges = boundary_ins();
   const dp::DatapathConfig cfg;
   Sim<Vleapcast_compositor> sim;
-  const uint64_t n = edges.size() + vector_count(1'000'000);
+  const uint64_t n = edges.size() + vector_count(2'000'000);
   const uint64_t done = stream(
       sim, n, Unit::LATENCY,
       [&](uint64_t k) { return k < edges.size() ? edges[k] : random_in(rng); },
@@ -102,7 +102,7 @@ TEST(RtlCompositor, PixelMatchesDatapath) {
   edges.push_back({2 * kOne - 1, 0, kOne + 1, kOne - 1});
   const dp::DatapathConfig cfg;
   Sim<Vleapcast_compositor> sim;
-  const uint64_t n = edges.size() + vector_count(1'000'000);
+  const uint64_t n = edges.size() + vector_count(2'000'000);
   const uint64_t done = stream(
       sim, n, Unit::PIXEL_LAT,
       [&](uint64_t k) {

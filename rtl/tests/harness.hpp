@@ -149,7 +149,12 @@ class Sim {
     m_->eval();
     cycles_ = 0;
   }
-  ~Sim() { m_->final(); }
+  ~Sim() {
+    // Verilator 5.006 unregisters a model's scopes through the thread's current context.
+    Verilated::threadContextp(ctx_.get());
+    m_->final();
+    m_.reset();
+  }
   M& m() { return *m_; }
   // One rising edge: inputs set before it are sampled; registered outputs change after it.
   void tick() {

@@ -267,7 +267,7 @@ TEST(RtlPipeTop, SampleChainMatchesDatapath) {
   mem.spec = dp::make_spec_lut(20.0);
 
   Sim<Vleapcast_pipe_top> sim;
-  const uint64_t per_frame = vector_count(1'000'000) / 50 + 1;
+  const uint64_t per_frame = vector_count(2'000'000) / 50 + 1;
   uint64_t total = 0, opaque = 0;
   const dp::Vec3i32 dims[] = {{37, 20, 64}, {1, 1, 1}, {2, 3, 2}, {1024, 1024, 1024}};
   for (int shade = 0; shade < 3; ++shade) {

@@ -66,7 +66,7 @@ TEST(RtlSampleAddr, MatchesDatapath) {
   const auto edges = boundary_ins();
   const dp::DatapathConfig cfg;
   Sim<Vleapcast_sample_addr> sim;
-  const uint64_t n = edges.size() + vector_count(1'000'000);
+  const uint64_t n = edges.size() + vector_count(2'000'000);
   const uint64_t done = stream(
       sim, n, Unit::LATENCY,
       [&](uint64_t k) { return k < edges.size() ? edges[k] : random_in(rng); },

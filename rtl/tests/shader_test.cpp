@@ -63,7 +63,7 @@ TEST(RtlShader, CosineMatchesDatapath) {
   const auto edges = boundary_cos_ins();
   const dp::DatapathConfig cfg;
   Sim<Vleapcast_shader> sim;
-  const uint64_t n = edges.size() + vector_count(1'000'000);
+  const uint64_t n = edges.size() + vector_count(2'000'000);
   const uint64_t done = stream(
       sim, n, Unit::COS_LATENCY,
       [&](uint64_t k) { return k < edges.size() ? edges[k] : random_cos_in(rng); },
@@ -143,7 +143,7 @@ TEST(RtlShader, ShadeMatchesDatapath) {
   const auto edges = boundary_shade_ins();
   const dp::DatapathConfig cfg;
   Sim<Vleapcast_shader> sim;
-  const uint64_t n = edges.size() + vector_count(1'000'000);
+  const uint64_t n = edges.size() + vector_count(2'000'000);
   const uint64_t done = stream(
       sim, n, Unit::LATENCY,
       [&](uint64_t k) { return k < edges.size() ? edges[k] : random_shade_in(rng); },

@@ -61,7 +61,7 @@ TEST(RtlSkipUnit, AddressMatchesDatapath) {
   const auto edges = boundary_address_ins();
   const dp::DatapathConfig cfg;
   Sim<Vleapcast_skip_unit> sim;
-  const uint64_t n = edges.size() + vector_count(1'000'000);
+  const uint64_t n = edges.size() + vector_count(2'000'000);
   const uint64_t done = stream(
       sim, n, Unit::ADDR_LATENCY,
       [&](uint64_t k) { return k < edges.size() ? edges[k] : random_address_in(rng); },
@@ -126,7 +126,7 @@ TEST(RtlSkipUnit, DecisionMatchesDatapath) {
   Rng rng(test_seed());
   const auto edges = boundary_skip_ins();
   Sim<Vleapcast_skip_unit> sim;
-  const uint64_t n = edges.size() + vector_count(1'000'000);
+  const uint64_t n = edges.size() + vector_count(2'000'000);
   const uint64_t done = stream(
       sim, n, Unit::LATENCY,
       [&](uint64_t k) { return k < edges.size() ? edges[k] : random_skip_in(rng); },
