@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "leapcast/scene/scene.hpp"
+#include "leapcast/volume.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const nlohmann::json j = nlohmann::json::parse(data, data + size, nullptr, false);
