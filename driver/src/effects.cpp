@@ -17,18 +17,26 @@ void Effects::validate() const {
 
 std::string to_string(Shading s) {
   switch (s) {
-    case Shading::kNone: return "none";
-    case Shading::kDiffuse: return "diffuse";
-    case Shading::kPhong: return "phong";
+    case Shading::kNone:
+      return "none";
+    case Shading::kDiffuse:
+      return "diffuse";
+    case Shading::kPhong:
+      return "phong";
   }
   return "?";
 }
-std::string to_string(Gradient g) { return g == Gradient::kCentral ? "central" : "cell"; }
+std::string to_string(Gradient g) {
+  return g == Gradient::kCentral ? "central" : "cell";
+}
 std::string to_string(LeapMode m) {
   switch (m) {
-    case LeapMode::kPure: return "pure";
-    case LeapMode::kLossless: return "leap";
-    case LeapMode::kPaper: return "paper";
+    case LeapMode::kPure:
+      return "pure";
+    case LeapMode::kLossless:
+      return "leap";
+    case LeapMode::kPaper:
+      return "paper";
   }
   return "?";
 }

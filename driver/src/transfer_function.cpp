@@ -80,9 +80,8 @@ TransferFunction transfer_function_preset(const std::string& name) {
                             name);
   }
   if (name == "bone") {
-    return TransferFunction({{150, 0.9, 0.85, 0.7, 0.0}, {400, 1.0, 0.97, 0.9, 0.8},
-                             {3071, 1.0, 1.0, 1.0, 1.0}},
-                            name);
+    return TransferFunction(
+        {{150, 0.9, 0.85, 0.7, 0.0}, {400, 1.0, 0.97, 0.9, 0.8}, {3071, 1.0, 1.0, 1.0, 1.0}}, name);
   }
   if (name == "air-opaque") {
     // Deliberately wrong for endoscopy: air is visible, so no empty space exists to leap.

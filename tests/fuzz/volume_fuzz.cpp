@@ -12,7 +12,9 @@
 // teem leaks its header parser's arrays on some error paths (inside nrrdLoad, after which
 // nrrdNuke cannot reach them); found by this fuzzer, and not ours to fix, so only teem's own
 // allocations are exempt from the leak check.
-extern "C" const char* __lsan_default_suppressions() { return "leak:libteem.so\n"; }
+extern "C" const char* __lsan_default_suppressions() {
+  return "leak:libteem.so\n";
+}
 
 namespace {
 std::string temp_path() {

@@ -38,7 +38,8 @@ struct Effects {
   double step_mm = 0.25;
   double early_termination = 0.95;  // stop a ray once its opacity reaches this; >= 1 disables
   InvalidLeapPolicy invalid_leap = InvalidLeapPolicy::kFallback;
-  bool biopsy_reuse = false;  // start rays at the previous frame's first hit while only the TF changes
+  bool biopsy_reuse =
+      false;  // start rays at the previous frame's first hit while only the TF changes
 
   // Throws InputError naming the bad field (step not finite or outside [0.01, 10] mm,
   // termination threshold outside (0, 1]).

@@ -52,7 +52,8 @@ class Renderer {
 };
 
 // Creates a backend by name. An unknown name throws InputError listing the valid ones.
-std::unique_ptr<Renderer> make_renderer(const std::string& name, const RendererOptions& options = {});
+std::unique_ptr<Renderer> make_renderer(const std::string& name,
+                                        const RendererOptions& options = {});
 std::vector<std::string> renderer_names();
 
 // How a frame will leap, decided from the scene's effects, the field and the TF. Shared by all
