@@ -98,8 +98,8 @@ inline float lerp(float a, float b, float t) {
 
 // Trilinear interpolation of the cell whose lowest corner is c, of all four record lanes at once:
 // out = {value, s(p + e_x) - s(p - e_x), s(p + e_y) - s(p - e_y), s(p + e_z) - s(p - e_z)}.
-inline void trilinear4(const VoxelRecord* c, ptrdiff_t sy, ptrdiff_t sz, float fx, float fy,
-                       float fz, float out[4]) {
+[[gnu::always_inline]] inline void trilinear4(const VoxelRecord* c, ptrdiff_t sy, ptrdiff_t sz,
+                                              float fx, float fy, float fz, float out[4]) {
 #if defined(__SSE4_1__)
   // Each load takes the two x-neighbours of one cell edge (2 records of 4 int16).
   const auto edge = [fx](const VoxelRecord* e) {
@@ -142,10 +142,11 @@ struct Accum {
 };
 
 // Classifies, shades and composites one sample at q (t mm from the eye, index i). Returns true
-// when the ray terminates.
+// when the ray terminates. Forced inline (with trilinear4): GCC kept both as calls, and the call
+// spilled the ray's state around every sample.
 template <Shading S, Gradient G, bool kErt>
-inline bool sample(const FrameConstants& f, const Ray& ray, const float q[3], float t, int i,
-                   Accum& acc) {
+[[gnu::always_inline]] inline bool sample(const FrameConstants& f, const Ray& ray, const float q[3],
+                                          float t, int i, Accum& acc) {
   const int bx = int(q[0]), by = int(q[1]), bz = int(q[2]);  // q > 0: truncation is floor
   const ptrdiff_t sy = f.sy, sz = f.sz;
   const ptrdiff_t base = bz * sz + by * sy + bx;
