@@ -20,6 +20,10 @@ struct Platform {
   std::string trace_path;
   std::map<std::string, std::string> resident;
   uint64_t dma_bytes = 0;
+
+  // The Verilated models are not destroyed at exit: their context is a static of the Verilator
+  // runtime that may already be gone then, and tearing them down would deadlock on its mutex.
+  ~Platform() { static_cast<void>(rtl.release()); }
 };
 
 Platform& platform() {

@@ -1,0 +1,171 @@
+// exact, systemc and rtl give byte-identical images and identical sample, leap and iteration
+// counts on small phantom scenes. Each TEST is one scene and runs in its own process under
+// CTest; systemc and rtl share the one elaborated simulation of that process.
+#include <gtest/gtest.h>
+
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+
+#include "leapcast/prep/phantom.hpp"
+#include "leapcast/prep/prep.hpp"
+#include "leapcast/renderer.hpp"
+#include "leapcast/sc/rtl_units.hpp"
+
+namespace leapcast {
+namespace {
+
+struct Prepared {
+  std::shared_ptr<const Volume> volume;
+  std::shared_ptr<const DistanceField> field;
+  Camera camera;
+};
+
+const Prepared& phantom(const std::string& kind) {
+  static std::map<std::string, Prepared> cache;
+  auto it = cache.find(kind);
+  if (it != cache.end()) return it->second;
+  prep::PhantomOptions o;
+  o.kind = kind;
+  o.seed = 7;
+  o.dims = kind == "pipe" ? glm::ivec3{96, 96, 48} : glm::ivec3{160, 160, 128};
+  o.threads = 2;
+  prep::Phantom p = prep::make_phantom(o);
+  const prep::PrepResult pr = prep::prepare(p.volume);
+  Prepared out;
+  out.volume = std::make_shared<Volume>(std::move(p.volume));
+  out.field = std::make_shared<DistanceField>(pr.field);
+  out.camera = pr.camera;
+  return cache.emplace(kind, std::move(out)).first->second;
+}
+
+struct Scene {
+  std::string phantom = "colon";
+  Effects effects;
+  std::string tf = "wall";
+  int size = 48;
+  // Applied to the suggested camera.
+  std::function<void(Camera&, const Prepared&)> camera;
+};
+
+Frame render(const std::string& backend, const Scene& s, const Prepared& p) {
+  RendererOptions opt;
+  if (backend != "exact") opt.params = {{"pipelines", "3"}, {"rays_in_flight", "8"}};
+  auto r = make_renderer(backend, opt);
+  r->set_volume(p.volume);
+  r->set_distance_field(p.field);
+  r->set_transfer_function(transfer_function_preset(s.tf));
+  r->set_effects(s.effects);
+  Camera cam = p.camera;
+  if (s.camera) s.camera(cam, p);
+  return r->render(cam, s.size, s.size);
+}
+
+void expect_identical(const Scene& s) {
+  const Prepared& p = phantom(s.phantom);
+  const Frame ref = render("exact", s, p);
+  std::vector<std::string> backends = {"systemc"};
+  if (sc::rtl_units_available()) backends.push_back("rtl");
+  for (const auto& b : backends) {
+    const Frame f = render(b, s, p);
+    EXPECT_EQ(f.image.rgba, ref.image.rgba) << b;
+    EXPECT_EQ(f.stats.samples, ref.stats.samples) << b;
+    EXPECT_EQ(f.stats.leaps, ref.stats.leaps) << b;
+    EXPECT_EQ(f.stats.iterations, ref.stats.iterations) << b;
+    EXPECT_EQ(f.stats.shaded, ref.stats.shaded) << b;
+    EXPECT_EQ(f.stats.terminated_early, ref.stats.terminated_early) << b;
+    EXPECT_EQ(f.stats.rays_hit, ref.stats.rays_hit) << b;
+    EXPECT_EQ(f.stats.leap_status, ref.stats.leap_status) << b;
+    EXPECT_DOUBLE_EQ(f.stats.empty_vox_sum, ref.stats.empty_vox_sum) << b;
+  }
+  // A scene that shows nothing would prove nothing.
+  EXPECT_GT(ref.stats.shaded, 0u);
+  if (!sc::rtl_units_available())
+    GTEST_SKIP() << "no Verilated units in this build: rtl not compared";
+}
+
+Effects fx(Shading sh, LeapMode leap, Gradient g = Gradient::kCentral) {
+  Effects e;
+  e.shading = sh;
+  e.leap = leap;
+  e.gradient = g;
+  return e;
+}
+
+TEST(BitExact, PipePureUnshaded) {
+  expect_identical({"pipe", fx(Shading::kNone, LeapMode::kPure), "wall", 48, {}});
+}
+
+TEST(BitExact, PipeLeapPhong) {
+  expect_identical({"pipe", fx(Shading::kPhong, LeapMode::kLossless), "wall", 56, {}});
+}
+
+TEST(BitExact, PipeLeapDiffuseCellGradient) {
+  expect_identical(
+      {"pipe", fx(Shading::kDiffuse, LeapMode::kLossless, Gradient::kCell), "wall", 64, {}});
+}
+
+TEST(BitExact, ColonLeapPhong) {
+  expect_identical({"colon", fx(Shading::kPhong, LeapMode::kLossless), "wall", 64, {}});
+}
+
+TEST(BitExact, ColonPureDiffuse) {
+  expect_identical({"colon", fx(Shading::kDiffuse, LeapMode::kPure), "wall", 48, {}});
+}
+
+TEST(BitExact, ColonTranslucentBiopsyWithoutTermination) {
+  Effects e = fx(Shading::kPhong, LeapMode::kLossless);
+  e.early_termination = 1.0;
+  e.invalid_leap = InvalidLeapPolicy::kRebuild;
+  expect_identical({"colon", e, "biopsy", 48, {}});
+}
+
+TEST(BitExact, ColonPaperLeap) {
+  expect_identical({"colon", fx(Shading::kDiffuse, LeapMode::kPaper), "wall", 48, {}});
+}
+
+TEST(BitExact, PipeGrazingRaysAlongTheWall) {
+  // Near the wall, looking along the pipe axis: rays run parallel to the wall just above it.
+  expect_identical({"pipe", fx(Shading::kPhong, LeapMode::kLossless), "wall", 48,
+                    [](Camera& c, const Prepared& p) {
+                      const glm::dvec3 ext = glm::dvec3(p.volume->dims) * p.volume->spacing_mm;
+                      const glm::dvec3 centre = p.volume->origin_mm + ext * 0.5;
+                      c.position = {centre.x + 0.3 * ext.x, centre.y, p.volume->origin_mm.z + 4.0};
+                      c.look_at = c.position + glm::dvec3{0.0, 0.0, 10.0};
+                      c.up = {0.0, 1.0, 0.0};
+                      c.fov_y_deg = 30.0;
+                    }});
+}
+
+TEST(BitExact, PipeAxisAlignedFromOutsideTheVolume) {
+  // Exactly along z from in front of the volume: direction components are 0 on the centre rays.
+  expect_identical({"pipe", fx(Shading::kDiffuse, LeapMode::kLossless), "wall", 49,
+                    [](Camera& c, const Prepared& p) {
+                      const glm::dvec3 ext = glm::dvec3(p.volume->dims) * p.volume->spacing_mm;
+                      const glm::dvec3 centre = p.volume->origin_mm + ext * 0.5;
+                      c.position = {centre.x, centre.y, p.volume->origin_mm.z - 5.0};
+                      c.look_at = {centre.x, centre.y, centre.z};
+                      c.up = {0.0, 1.0, 0.0};
+                      c.fov_y_deg = 60.0;
+                    }});
+}
+
+TEST(BitExact, ColonOpaqueAirFallsBackToPure) {
+  expect_identical({"colon", fx(Shading::kNone, LeapMode::kLossless), "air-opaque", 48, {}});
+}
+
+TEST(BitExact, ColonTinyStepPhongCell) {
+  Effects e = fx(Shading::kPhong, LeapMode::kLossless, Gradient::kCell);
+  e.step_mm = 0.05;
+  expect_identical({"colon", e, "wall", 48, {}});
+}
+
+TEST(BitExact, ColonHugeStepPure) {
+  Effects e = fx(Shading::kPhong, LeapMode::kPure);
+  e.step_mm = 2.0;
+  expect_identical({"colon", e, "wall", 48, {}});
+}
+
+}  // namespace
+}  // namespace leapcast

@@ -1,0 +1,75 @@
+// Frame timing of the hardware backends inside the colon phantom: simulated cycles per second,
+// wall seconds per frame and the modelled frame rate for a sweep of pipelines and image sizes.
+// Usage: leapcast_hw_bench [dim_xy] [backend] [sizes...]; prints one line per configuration.
+// LEAPCAST_BENCH_QUICK=1 runs only the default configuration (4 pipelines) per size.
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "leapcast/prep/phantom.hpp"
+#include "leapcast/prep/prep.hpp"
+#include "leapcast/renderer.hpp"
+
+using namespace leapcast;
+
+int main(int argc, char** argv) {
+  setenv("SYSTEMC_DISABLE_COPYRIGHT_MESSAGE", "1", 1);
+  const int dim = argc > 1 ? std::atoi(argv[1]) : 512;
+  const std::string backend = argc > 2 ? argv[2] : "systemc";
+  std::vector<int> sizes;
+  for (int i = 3; i < argc; ++i) sizes.push_back(std::atoi(argv[i]));
+  if (sizes.empty()) sizes = {256, 512};
+
+  const auto t0 = std::chrono::steady_clock::now();
+  prep::PhantomOptions o;
+  o.kind = "colon";
+  const glm::ivec3 full = prep::default_phantom_dims("colon");
+  o.dims = {dim, dim, int(double(full.z) * dim / full.x)};
+  prep::Phantom p = prep::make_phantom(o);
+  const prep::PrepResult pr = prep::prepare(p.volume);
+  auto volume = std::make_shared<Volume>(std::move(p.volume));
+  auto field = std::make_shared<DistanceField>(pr.field);
+  std::printf("colon %dx%dx%d prepared in %.1f s\n", volume->dims.x, volume->dims.y, volume->dims.z,
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+
+  Effects fx;  // Phong, central gradient, lossless leap, step 0.25 mm, termination 0.95
+  auto run = [&](const std::string& name, RendererOptions opt, int size, const char* label) {
+    auto r = make_renderer(name, opt);
+    r->set_volume(volume);
+    r->set_distance_field(field);
+    r->set_effects(fx);
+    const Frame f = r->render(pr.camera, size, size);
+    const auto& c = f.stats.counters;
+    std::printf(
+        "%-8s %-18s %4d^2 cycles %10.0f  fps@200MHz %7.1f  wall %6.2f s  sim %6.2f Mcyc/s  "
+        "samples %llu leaps %llu\n",
+        name.c_str(), label, size, c.at("cycles"), c.at("fps_modelled"), c.at("sim.wall_s"),
+        c.at("sim.cycles_per_s") / 1e6, static_cast<unsigned long long>(f.stats.samples),
+        static_cast<unsigned long long>(f.stats.leaps));
+    std::fflush(stdout);
+    return f;
+  };
+  const bool quick = std::getenv("LEAPCAST_BENCH_QUICK") != nullptr;
+  for (int size : sizes) {
+    if (quick) {
+      run(backend, RendererOptions{}, size, "default");
+      continue;
+    }
+    for (int pipes : {1, 2, 4, 8}) {
+      RendererOptions opt;
+      opt.params["pipelines"] = std::to_string(pipes);
+      const std::string label = "pipes=" + std::to_string(pipes);
+      run(backend, opt, size, label.c_str());
+    }
+    RendererOptions ports;
+    ports.params = {{"pipelines", "4"}, {"mem_ports", "4"}};
+    run(backend, ports, size, "pipes=4 ports=4");
+    RendererOptions noskip;
+    noskip.params = {{"pipelines", "4"}, {"skip_unit", "off"}};
+    run(backend, noskip, size, "pipes=4 skip=off");
+  }
+  return 0;
+}
