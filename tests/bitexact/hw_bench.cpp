@@ -1,7 +1,8 @@
 // Frame timing of the hardware backends inside the colon phantom: simulated cycles per second,
 // wall seconds per frame and the modelled frame rate for a sweep of pipelines and image sizes.
 // Usage: leapcast_hw_bench [dim_xy] [backend] [sizes...]; prints one line per configuration.
-// LEAPCAST_BENCH_QUICK=1 runs only the default configuration (4 pipelines) per size.
+// LEAPCAST_BENCH_QUICK=1 runs only one configuration per size: the defaults, overridden by
+// LEAPCAST_BENCH_PARAMS="name=value,name=value", and prints each stage's busy fraction.
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -55,7 +56,24 @@ int main(int argc, char** argv) {
   const bool quick = std::getenv("LEAPCAST_BENCH_QUICK") != nullptr;
   for (int size : sizes) {
     if (quick) {
-      run(backend, RendererOptions{}, size, "default");
+      RendererOptions opt;
+      std::string params =
+          std::getenv("LEAPCAST_BENCH_PARAMS") ? std::getenv("LEAPCAST_BENCH_PARAMS") : "";
+      while (!params.empty()) {
+        const size_t comma = params.find(',');
+        const std::string kv = params.substr(0, comma);
+        const size_t eq = kv.find('=');
+        if (eq != std::string::npos) opt.params[kv.substr(0, eq)] = kv.substr(eq + 1);
+        params = comma == std::string::npos ? "" : params.substr(comma + 1);
+      }
+      const Frame f = run(backend, opt, size, "custom");
+      const double cycles = f.stats.counters.at("cycles");
+      const double pipes = f.stats.counters.at("pipelines");
+      for (const auto& [name, v] : f.stats.counters) {
+        if (name.size() > 5 && name.substr(name.size() - 5) == ".busy" && v > 0) {
+          std::printf("  %-22s busy %5.1f%%\n", name.c_str(), 100.0 * v / (cycles * pipes));
+        }
+      }
       continue;
     }
     for (int pipes : {1, 2, 4, 8}) {
