@@ -47,21 +47,10 @@ int run_bench(const BenchArgs& a) {
   Progress progress(a.quiet);
   std::vector<Cell> cells;
   for (const std::string& kind : a.phantoms) {
-    prep::PhantomOptions po;
-    po.kind = kind;
-    if (a.small) {
-      const glm::ivec3 d = prep::default_phantom_dims(kind);
-      po.dims = {d.x / 2, d.y / 2, d.z / 2};
-    }
-    progress.update("phantom " + kind, 0.0);
-    const prep::Phantom ph = prep::make_phantom(po);
-    progress.finish("phantom " + kind);
-    const prep::PrepResult prep = prep::prepare(
-        ph.volume, {}, [&](const std::string& s, double f) { progress.update(kind + " " + s, f); });
-    progress.finish(kind + " prep");
-    auto volume = std::make_shared<const Volume>(ph.volume);
-    auto field = std::make_shared<const DistanceField>(prep.field);
-    const std::vector<NamedView> views = phantom_views(kind, ph);
+    const PreparedPhantom pp = prepare_phantom(kind, a.small, 0, progress);
+    const std::shared_ptr<const Volume>& volume = pp.volume;
+    const std::shared_ptr<const DistanceField>& field = pp.field;
+    const std::vector<NamedView> views = phantom_views(kind, pp.phantom);
 
     for (int size : sizes) {
       for (int t : threads) {

@@ -48,27 +48,14 @@ int run_demo(const DemoArgs& a) {
   auto software = make_renderer("software", ro);
 
   for (const std::string kind : {"pipe", "colon"}) {
-    prep::PhantomOptions po;
-    po.kind = kind;
-    po.threads = a.threads;
-    if (a.small) {
-      const glm::ivec3 d = prep::default_phantom_dims(kind);
-      po.dims = {d.x / 2, d.y / 2, d.z / 2};
-    }
-    progress.update("phantom " + kind, 0.0);
-    const prep::Phantom ph = prep::make_phantom(po);
-    progress.finish("phantom " + kind);
-    const prep::PrepResult prep = prep::prepare(
-        ph.volume, {}, [&](const std::string& s, double f) { progress.update(kind + " " + s, f); });
-    progress.finish(kind + " prep");
+    const PreparedPhantom pp = prepare_phantom(kind, a.small, a.threads, progress);
+    const prep::Phantom& ph = pp.phantom;
     std::printf("%s: %dx%dx%d, lumen %zu voxels, max Ds %.1f mm\n", kind.c_str(), ph.volume.dims.x,
-                ph.volume.dims.y, ph.volume.dims.z, prep.lumen.voxels,
-                double(*std::max_element(prep.field.ds_mm.begin(), prep.field.ds_mm.end())));
+                ph.volume.dims.y, ph.volume.dims.z, pp.lumen.voxels,
+                double(*std::max_element(pp.field->ds_mm.begin(), pp.field->ds_mm.end())));
 
-    auto volume = std::make_shared<const Volume>(ph.volume);
-    auto field = std::make_shared<const DistanceField>(prep.field);
-    software->set_volume(volume);
-    software->set_distance_field(field);
+    software->set_volume(pp.volume);
+    software->set_distance_field(pp.field);
     software->set_lighting(Lighting{});
 
     std::vector<View> views;
@@ -101,7 +88,7 @@ int run_demo(const DemoArgs& a) {
       // A ready scene for each view, so `leapcast render` can reproduce it.
       scene::Scene sc;
       sc.volume.phantom = kind;
-      if (a.small) sc.volume.size = po.dims;
+      if (a.small) sc.volume.size = ph.volume.dims;
       sc.camera = v.camera;
       sc.transfer_function = transfer_function_preset(v.tf);
       sc.width = sc.height = size;

@@ -32,4 +32,27 @@ std::vector<NamedView> phantom_views(const std::string& kind, const prep::Phanto
           {"colon_c", camera_on_path(ph.lumen_path_mm, 0.8, 25.0)}};
 }
 
+PreparedPhantom prepare_phantom(const std::string& kind, bool half, int threads,
+                                Progress& progress) {
+  prep::PhantomOptions po;
+  po.kind = kind;
+  po.threads = threads;
+  if (half) {
+    const glm::ivec3 d = prep::default_phantom_dims(kind);
+    po.dims = {d.x / 2, d.y / 2, d.z / 2};
+  }
+  PreparedPhantom out;
+  progress.update("phantom " + kind, 0.0);
+  out.phantom = prep::make_phantom(po);
+  progress.finish("phantom " + kind);
+  prep::PrepResult r = prep::prepare(out.phantom.volume, {}, [&](const std::string& s, double f) {
+    progress.update(kind + " " + s, f);
+  });
+  progress.finish(kind + " prep");
+  out.lumen = r.lumen;
+  out.volume = std::make_shared<const Volume>(out.phantom.volume);
+  out.field = std::make_shared<const DistanceField>(std::move(r.field));
+  return out;
+}
+
 }  // namespace leapcast::app

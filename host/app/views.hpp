@@ -7,8 +7,13 @@
 
 #include <glm/vec3.hpp>
 
+#include <memory>
+
 #include "leapcast/camera.hpp"
+#include "leapcast/fields.hpp"
 #include "leapcast/prep/phantom.hpp"
+#include "leapcast/prep/prep.hpp"
+#include "progress.hpp"
 
 namespace leapcast::app {
 
@@ -21,5 +26,16 @@ struct NamedView {
 };
 // The pipe: looking down it from the suggested camera. The colon: three places along its path.
 std::vector<NamedView> phantom_views(const std::string& kind, const prep::Phantom& phantom);
+
+// A phantom generated and prepped (lumen, Ds), as the demo and the benchmark use it. `half`
+// halves each grid dimension for quick runs.
+struct PreparedPhantom {
+  prep::Phantom phantom;
+  prep::LumenStats lumen;
+  std::shared_ptr<const Volume> volume;
+  std::shared_ptr<const DistanceField> field;
+};
+PreparedPhantom prepare_phantom(const std::string& kind, bool half, int threads,
+                                Progress& progress);
 
 }  // namespace leapcast::app
