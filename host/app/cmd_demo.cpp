@@ -70,7 +70,14 @@ int run_demo(const DemoArgs& a) {
         Effects e;
         e.leap = modes[m];
         software->set_effects(e);
-        frames[m] = software->render(v.camera, size, size);
+        // The first frame after a change pays for set-up; the figure is the median of three.
+        std::vector<double> ms;
+        for (int rep = 0; rep < 3; ++rep) {
+          frames[m] = software->render(v.camera, size, size);
+          ms.push_back(frames[m].stats.ms);
+        }
+        std::sort(ms.begin(), ms.end());
+        frames[m].stats.ms = ms[1];
       }
       const bool same = frames[0].image.rgba == frames[1].image.rgba;
       const std::string png = (fs::path(a.out_dir) / (v.name + ".png")).string();
@@ -106,7 +113,8 @@ int run_demo(const DemoArgs& a) {
 
   std::ostringstream md;
   md << "# leapcast demo\n\nSoftware backend, " << size << "x" << size
-     << ", step 0.25 mm, Phong headlight. Leap is the lossless potential-field leap.\n\n"
+     << ", step 0.25 mm, Phong headlight, median of 3 frames. Leap is the lossless "
+        "potential-field leap.\n\n"
      << "| view | method | ms | iterations/ray | samples/ray | leaps/ray | empty vox | leap == "
         "pure |\n"
      << "|---|---|---|---|---|---|---|---|\n";
