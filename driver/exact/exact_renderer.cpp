@@ -60,54 +60,23 @@ struct Totals {
 
 ExactRenderer::ExactRenderer(const RendererOptions& options)
     : cfg_(config_from(options)),
-      arena_(options.threads > 0 ? options.threads : tbb::task_arena::automatic) {
-  spec_ = program::compile_spec_lut(lighting_);
-}
+      arena_(options.threads > 0 ? options.threads : tbb::task_arena::automatic),
+      images_(cfg_, "exact") {}
 
 void ExactRenderer::set_volume(std::shared_ptr<const Volume> volume) {
-  if (!volume) throw InputError("exact: set_volume() needs a volume");
-  voxels_ = program::compile_volume(*volume);
-  volume_ = std::move(volume);
-  plan_dirty_ = true;
+  images_.set_volume(std::move(volume));
 }
-
 void ExactRenderer::set_distance_field(std::shared_ptr<const DistanceField> field) {
-  field_ = std::move(field);
-  plan_dirty_ = true;
+  images_.set_distance_field(std::move(field));
 }
-
 void ExactRenderer::set_transfer_function(const TransferFunction& tf) {
-  tf.validate();
-  tf_ = tf;
-  lut_dirty_ = true;
-  plan_dirty_ = true;
+  images_.set_transfer_function(tf);
 }
-
 void ExactRenderer::set_lighting(const Lighting& lighting) {
-  spec_ = program::compile_spec_lut(lighting);
-  lighting_ = lighting;
+  images_.set_lighting(lighting);
 }
-
 void ExactRenderer::set_effects(const Effects& effects) {
-  effects.validate();
-  if (effects.step_mm != effects_.step_mm) lut_dirty_ = true;
-  effects_ = effects;
-  plan_dirty_ = true;
-}
-
-void ExactRenderer::prepare() {
-  if (lut_dirty_) {
-    lut_ = program::compile_lut(tf_, effects_.step_mm, cfg_);
-    lut_dirty_ = false;
-  }
-  if (plan_dirty_) {
-    plan_ = plan_leap(effects_, tf_, *volume_, field_, &rebuilt_cache_);
-    if (plan_.mode != LeapMode::kPure && plan_.field.get() != ds_source_) {
-      ds_ = program::compile_distance_field(*plan_.field);
-      ds_source_ = plan_.field.get();
-    }
-    plan_dirty_ = false;
-  }
+  images_.set_effects(effects);
 }
 
 Frame ExactRenderer::render(const Camera& camera, int width, int height) {
@@ -117,12 +86,14 @@ Frame ExactRenderer::render(const Camera& camera, int width, int height) {
 Frame ExactRenderer::render_rays(const Camera& camera, int width, int height,
                                  std::vector<dp::RayResult>* rays) {
   const auto t0 = std::chrono::steady_clock::now();
-  if (!volume_) throw std::logic_error("exact: render() called before set_volume()");
-  prepare();
-  const program::FrameProgram fp =
-      program::compile_frame(*volume_, camera, width, height, effects_, lighting_, plan_, cfg_);
-  const dp::DeviceMemory mem =
-      program::device_memory(voxels_, plan_.mode != LeapMode::kPure ? &ds_ : nullptr, lut_, spec_);
+  if (!images_.volume()) throw std::logic_error("exact: render() called before set_volume()");
+  images_.prepare(true);
+  const LeapPlan& plan = images_.plan();
+  const program::FrameProgram fp = program::compile_frame(
+      *images_.volume(), camera, width, height, images_.effects(), images_.lighting(), plan, cfg_);
+  const dp::DeviceMemory mem = program::device_memory(
+      images_.voxels(), plan.mode != LeapMode::kPure ? &images_.ds() : nullptr, images_.lut(),
+      images_.spec());
 
   Frame frame;
   frame.image = Image(width, height);
@@ -164,8 +135,8 @@ Frame ExactRenderer::render_rays(const Camera& camera, int width, int height,
 
   FrameStats& st = frame.stats;
   st.backend = name();
-  st.method = to_string(plan_.mode);
-  st.leap_status = plan_.status;
+  st.method = to_string(plan.mode);
+  st.leap_status = plan.status;
   st.rays = uint64_t(width) * uint64_t(height);
   st.iterations = total.iterations;
   st.samples = total.samples;

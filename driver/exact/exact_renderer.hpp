@@ -9,8 +9,8 @@
 
 #include "leapcast/dp/config.hpp"
 #include "leapcast/dp/trace.hpp"
+#include "leapcast/program/device_images.hpp"
 #include "leapcast/program/frame_program.hpp"
-#include "leapcast/program/memories.hpp"
 #include "leapcast/renderer.hpp"
 
 namespace leapcast::exact {
@@ -36,25 +36,9 @@ class ExactRenderer final : public Renderer {
   const dp::DatapathConfig& config() const { return cfg_; }
 
  private:
-  void prepare();
-
   dp::DatapathConfig cfg_;
   tbb::task_arena arena_;
-  std::shared_ptr<const Volume> volume_;
-  std::shared_ptr<const DistanceField> field_;
-  TransferFunction tf_ = transfer_function_preset("wall");
-  Lighting lighting_;
-  Effects effects_;
-
-  program::BankedImage voxels_;
-  program::BankedImage ds_;
-  const DistanceField* ds_source_ = nullptr;
-  std::vector<uint64_t> lut_;
-  bool lut_dirty_ = true;
-  std::array<uint32_t, (1u << hw::kSpecLutLog2) + 1> spec_{};
-  LeapPlan plan_;
-  bool plan_dirty_ = true;
-  std::shared_ptr<const DistanceField> rebuilt_cache_;
+  program::DeviceImages images_;
 };
 
 }  // namespace leapcast::exact

@@ -94,9 +94,9 @@ HwRenderer::HwRenderer(sc::UnitImpl impl, const RendererOptions& options)
     : impl_(impl),
       sim_cfg_(sim_config_from(options, nullptr)),
       device_(sim_cfg_, trace_of(options)),
-      id_(next_renderer_id()) {
+      id_(next_renderer_id()),
+      images_(cfg_, impl_ == sc::UnitImpl::kRtl ? "rtl" : "systemc") {
   if (impl_ == sc::UnitImpl::kRtl) device_.select_units(impl_);  // fails early without RTL
-  spec_ = program::compile_spec_lut(lighting_);
 }
 
 std::string HwRenderer::name() const {
@@ -104,60 +104,19 @@ std::string HwRenderer::name() const {
 }
 
 void HwRenderer::set_volume(std::shared_ptr<const Volume> volume) {
-  if (!volume) throw InputError(name() + ": set_volume() needs a volume");
-  voxels_ = program::compile_volume(*volume);
-  volume_ = std::move(volume);
-  ++vox_version_;
-  plan_dirty_ = true;
+  images_.set_volume(std::move(volume));
 }
-
 void HwRenderer::set_distance_field(std::shared_ptr<const DistanceField> field) {
-  field_ = std::move(field);
-  plan_dirty_ = true;
+  images_.set_distance_field(std::move(field));
 }
-
 void HwRenderer::set_transfer_function(const TransferFunction& tf) {
-  tf.validate();
-  tf_ = tf;
-  lut_dirty_ = true;
-  plan_dirty_ = true;
+  images_.set_transfer_function(tf);
 }
-
 void HwRenderer::set_lighting(const Lighting& lighting) {
-  spec_ = program::compile_spec_lut(lighting);
-  lighting_ = lighting;
-  ++spec_version_;
+  images_.set_lighting(lighting);
 }
-
 void HwRenderer::set_effects(const Effects& effects) {
-  effects.validate();
-  if (effects.step_mm != effects_.step_mm) lut_dirty_ = true;
-  effects_ = effects;
-  plan_dirty_ = true;
-}
-
-void HwRenderer::prepare() {
-  if (lut_dirty_) {
-    lut_ = program::compile_lut(tf_, effects_.step_mm, cfg_);
-    ++lut_version_;
-    lut_dirty_ = false;
-  }
-  if (plan_dirty_) {
-    plan_ = plan_leap(effects_, tf_, *volume_, field_, &rebuilt_cache_);
-    if (plan_.mode != LeapMode::kPure && !sim_cfg_.skip_unit) {
-      // The device has no skip unit: it renders the scene pure (the same image when the leap was
-      // lossless, more cycles).
-      plan_.mode = LeapMode::kPure;
-      plan_.field = nullptr;
-      plan_.status = "no-skip-unit";
-    }
-    if (plan_.mode != LeapMode::kPure && plan_.field.get() != ds_source_) {
-      ds_ = program::compile_distance_field(*plan_.field);
-      ds_source_ = plan_.field.get();
-      ++ds_version_;
-    }
-    plan_dirty_ = false;
-  }
+  images_.set_effects(effects);
 }
 
 void HwRenderer::upload(const std::string& region, uint64_t version, uint64_t addr,
@@ -173,16 +132,17 @@ void HwRenderer::upload(const std::string& region, uint64_t version, uint64_t ad
 
 Frame HwRenderer::render(const Camera& camera, int width, int height) {
   const auto t0 = std::chrono::steady_clock::now();
-  if (!volume_) throw std::logic_error(name() + ": render() called before set_volume()");
-  prepare();
-  const program::FrameProgram fp =
-      program::compile_frame(*volume_, camera, width, height, effects_, lighting_, plan_, cfg_);
-  const bool leap = plan_.mode != LeapMode::kPure;
+  if (!images_.volume()) throw std::logic_error(name() + ": render() called before set_volume()");
+  images_.prepare(sim_cfg_.skip_unit);
+  const LeapPlan& plan = images_.plan();
+  const program::FrameProgram fp = program::compile_frame(
+      *images_.volume(), camera, width, height, images_.effects(), images_.lighting(), plan, cfg_);
+  const bool leap = plan.mode != LeapMode::kPure;
   const bool phong = fp.regs.flags.shading == dp::ShadeMode::kPhong;
 
   // The device memory map: 8 voxel banks, 8 distance banks, LUT, specular LUT, frame buffer.
   Layout m;
-  m.stride = round_up(uint64_t(dp::bank_words(voxels_.dims)) * 2, kPage);
+  m.stride = round_up(uint64_t(dp::bank_words(images_.voxels().dims)) * 2, kPage);
   m.vox = 0;
   m.ds = 8 * m.stride;
   m.lut = 16 * m.stride;
@@ -194,17 +154,19 @@ Frame HwRenderer::render(const Camera& camera, int width, int height) {
 
   const uint64_t dma0 = device_.dma_bytes();
   for (int b = 0; b < 8; ++b) {
-    const auto& bank = voxels_.banks[b];
-    upload("vox" + std::to_string(b), vox_version_, m.vox + uint64_t(b) * m.stride, bank.data(),
-           bank.size() * 2);
+    const auto& bank = images_.voxels().banks[b];
+    upload("vox" + std::to_string(b), images_.voxels_version(), m.vox + uint64_t(b) * m.stride,
+           bank.data(), bank.size() * 2);
     if (leap) {
-      const auto& d = ds_.banks[b];
-      upload("ds" + std::to_string(b), ds_version_, m.ds + uint64_t(b) * m.stride, d.data(),
-             d.size() * 2);
+      const auto& d = images_.ds().banks[b];
+      upload("ds" + std::to_string(b), images_.ds_version(), m.ds + uint64_t(b) * m.stride,
+             d.data(), d.size() * 2);
     }
   }
-  upload("lut", lut_version_, m.lut, lut_.data(), lut_.size() * 8);
-  if (phong) upload("spec", spec_version_, m.spec, spec_.data(), spec_.size() * 4);
+  const auto& lut = images_.lut();
+  const auto& spec = images_.spec();
+  upload("lut", images_.lut_version(), m.lut, lut.data(), lut.size() * 8);
+  if (phong) upload("spec", images_.spec_version(), m.spec, spec.data(), spec.size() * 4);
   const uint64_t dma_in = device_.dma_bytes() - dma0;
 
   device_.configure(sim_cfg_);
@@ -240,8 +202,8 @@ Frame HwRenderer::render(const Camera& camera, int width, int height) {
   };
   FrameStats& st = frame.stats;
   st.backend = name();
-  st.method = to_string(plan_.mode);
-  st.leap_status = plan_.status;
+  st.method = to_string(plan.mode);
+  st.leap_status = plan.status;
   st.rays = device_.read_reg(r::CNT_RAYS);
   st.rays_hit = device_.read_reg(r::CNT_RAYS_HIT);
   st.terminated_early = device_.read_reg(r::CNT_TERMINATED);
@@ -251,7 +213,7 @@ Frame HwRenderer::render(const Camera& camera, int width, int height) {
   st.leaps = reg64(r::CNT_LEAPS_LO);
   const uint64_t hit_steps = reg64(r::CNT_HIT_STEPS_LO);
   const uint64_t hit_t_q8 =
-      plan_.mode == LeapMode::kPaper ? hit_steps : hit_steps << hw::kPaperTFracBits;
+      plan.mode == LeapMode::kPaper ? hit_steps : hit_steps << hw::kPaperTFracBits;
   st.empty_vox_sum = double(hit_t_q8) / 256.0 * fp.step_mm / fp.mean_spacing_mm;
 
   // The full counter block, through the counter window.

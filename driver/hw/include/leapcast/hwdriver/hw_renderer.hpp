@@ -9,8 +9,8 @@
 #include <vector>
 
 #include "leapcast/hwdriver/sc_device.hpp"
+#include "leapcast/program/device_images.hpp"
 #include "leapcast/program/frame_program.hpp"
-#include "leapcast/program/memories.hpp"
 #include "leapcast/renderer.hpp"
 #include "leapcast/sc/sim_config.hpp"
 
@@ -37,7 +37,6 @@ class HwRenderer final : public Renderer {
   struct Layout {
     uint64_t vox = 0, ds = 0, stride = 0, lut = 0, spec = 0, fb = 0;
   };
-  void prepare();
   // DMAs an image into a region unless the device already holds this version of it.
   void upload(const std::string& region, uint64_t version, uint64_t addr, const void* data,
               size_t bytes);
@@ -48,23 +47,7 @@ class HwRenderer final : public Renderer {
   uint64_t id_;
   dp::DatapathConfig cfg_;
 
-  std::shared_ptr<const Volume> volume_;
-  std::shared_ptr<const DistanceField> field_;
-  TransferFunction tf_ = transfer_function_preset("wall");
-  Lighting lighting_;
-  Effects effects_;
-
-  program::BankedImage voxels_;
-  program::BankedImage ds_;
-  const DistanceField* ds_source_ = nullptr;
-  std::vector<uint64_t> lut_;
-  std::array<uint32_t, (1u << hw::kSpecLutLog2) + 1> spec_{};
-  bool lut_dirty_ = true;
-  LeapPlan plan_;
-  bool plan_dirty_ = true;
-  std::shared_ptr<const DistanceField> rebuilt_cache_;
-  // Versions of the memory images, bumped when they are recompiled.
-  uint64_t vox_version_ = 0, ds_version_ = 0, lut_version_ = 0, spec_version_ = 0;
+  program::DeviceImages images_;
 };
 
 }  // namespace leapcast::hwdriver
