@@ -1,5 +1,6 @@
 #include <cstdio>
 #include <filesystem>
+#include <vector>
 
 #include "commands.hpp"
 #include "leapcast/imageio/image_file.hpp"
@@ -62,15 +63,23 @@ int run_render(const RenderArgs& a) {
   if (!a.shading.empty()) s.effects.shading = parse_shading(a.shading);
   s.effects.validate();
   if (s.width > 8192 || s.height > 8192) throw InputError("--size: at most 8192x8192");
+  if (a.frames < 1 || a.frames > 1000) throw InputError("--frames: must be in [1, 1000]");
 
   // Create the backend before loading data so a wrong name fails fast.
   auto renderer = make_renderer(s.backend, renderer_options(a.threads, a.params));
   Progress progress;
   const LoadedScene loaded = load_scene_data(s, progress, a.threads);
   configure_renderer(*renderer, loaded);
-  const Frame frame = renderer->render(s.camera, s.width, s.height);
+  // Repeated frames let a benchmark time the steady state without the first frame's setup.
+  Frame frame;
+  std::vector<double> frame_ms;
+  for (int f = 0; f < a.frames; ++f) {
+    frame = renderer->render(s.camera, s.width, s.height);
+    frame_ms.push_back(frame.stats.ms);
+  }
   imageio::write_image(frame.image, a.out);
-  const auto j = stats_to_json(frame.stats);
+  auto j = stats_to_json(frame.stats);
+  if (a.frames > 1) j["frame_ms"] = frame_ms;
   if (!a.stats.empty()) imageio::write_text_file(a.stats, j.dump(2) + "\n");
   std::printf("%s: %dx%d %s/%s (%s) %.1f ms, %.2f leaps/ray, %.1f iterations/ray, empty %.1f vox\n",
               a.out.c_str(), s.width, s.height, frame.stats.backend.c_str(),
