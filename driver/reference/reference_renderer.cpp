@@ -134,6 +134,9 @@ double ReferenceRenderer::step_mm() const {
   return fixed_step_mm_ > 0.0 ? fixed_step_mm_ : effects_.step_mm / oversample_;
 }
 
+  if (effects.leap == LeapMode::kZbuffer) {
+    throw InputError("reference: method 'zbuffer' is implemented by the software backend only");
+  }
 Frame ReferenceRenderer::render(const Camera& camera, int width, int height) {
   const auto t0 = std::chrono::steady_clock::now();
   if (!volume_) throw std::logic_error("reference: render() called before set_volume()");

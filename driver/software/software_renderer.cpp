@@ -224,6 +224,7 @@ template <Shading S, Gradient G>
 TaskFn pick_mode(LeapMode m, bool ert) {
   switch (m) {
     case LeapMode::kPure:
+    case LeapMode::kZbuffer:  // pure sampling from a per-ray start (job.start_after)
       return pick_ert<S, G, LeapMode::kPure>(ert);
     case LeapMode::kLossless:
       return pick_ert<S, G, LeapMode::kLossless>(ert);
@@ -257,6 +258,7 @@ SoftwareRenderer::SoftwareRenderer(const RendererOptions& options)
     : partition_(parse_partition(options.params)),
       lanes_(parse_lanes(options.params)),
       arena_(arena_threads(options.threads)),
+      zbuffer_options_(ZbufferOptions::from_params(options.params)),
       tf_(transfer_function_preset("wall")) {
   set_lighting(Lighting{});
 }
@@ -435,6 +437,17 @@ Frame SoftwareRenderer::render_impl(const Camera& camera, int width, int height,
   const TaskFn kernel = pick_kernel(effects_.shading, effects_.gradient, mode, ert);
   const std::vector<PixelSet> tasks = partition_image(partition_, width, height);
   std::vector<RayStats> task_stats(tasks.size());
+  // The paper's Z-buffer comparator: each ray starts at its pixel's rasterised surface depth.
+  std::vector<int> zbuffer_start;
+  ZbufferTimes zt;
+  if (effects_.leap == LeapMode::kZbuffer) {
+    arena_.execute([&] {
+      zbuffer_start =
+          zbuffer_.start_indices(volume_, transparent_max_, camera, width, height, effects_.step_mm,
+                                 zbuffer_options_, job.start_after, &zt);
+    });
+    job.start_after = zbuffer_start.data();
+  }
   arena_.execute([&] {
     tbb::parallel_for(tbb::blocked_range<size_t>(0, tasks.size(), 1),
                       [&](const tbb::blocked_range<size_t>& r) {
@@ -480,5 +493,11 @@ namespace leapcast {
 std::unique_ptr<Renderer> make_software_renderer(const RendererOptions& options) {
   return std::make_unique<software::SoftwareRenderer>(options);
 }
+  if (effects_.leap == LeapMode::kZbuffer) {
+    st.method = "zbuffer";
+    st.counters["zbuffer_mesh_ms"] = zt.mesh_ms;
+    st.counters["zbuffer_raster_ms"] = zt.raster_ms;
+    st.counters["zbuffer_triangles"] = double(zt.triangles);
+  }
 
 }  // namespace leapcast

@@ -12,12 +12,15 @@
 #include "leapcast/renderer.hpp"
 #include "padded_grid.hpp"
 #include "ray_kernel.hpp"
+#include "zbuffer.hpp"
 
 namespace leapcast::software {
 
 // params: "partition" = "tiles" (default) or "interleaved"; "tile" = "WxH" (default 16x16);
 // "interleave" = "PXxPY" (default 4x4, the paper's 16 processors); "lanes" = rays each thread
-// keeps in flight at once, 1 to 8 (default 1).
+// keeps in flight at once, 1 to 8 (default 1); for method zbuffer, "zbuffer_margin" (mm before the
+// depth, default one cell diagonal), "zbuffer_dilate" (pixels, default 1), "zbuffer_exact" = 1 (the
+// paper's start at the depth itself), see zbuffer.hpp.
 class SoftwareRenderer final : public Renderer {
  public:
   explicit SoftwareRenderer(const RendererOptions& options);
@@ -35,7 +38,8 @@ class SoftwareRenderer final : public Renderer {
                                std::vector<uint32_t>* iterations);
 
   static std::vector<std::string> param_names() {
-    return {"partition", "tile", "interleave", "lanes"};
+    return {"partition",      "tile",           "interleave",   "lanes",
+            "zbuffer_margin", "zbuffer_dilate", "zbuffer_exact"};
   }
 
  private:
@@ -44,6 +48,7 @@ class SoftwareRenderer final : public Renderer {
 
   Partition partition_;
   int lanes_ = 1;
+  ZbufferOptions zbuffer_options_;
   tbb::task_arena arena_;
 
   std::shared_ptr<const Volume> volume_;
@@ -79,3 +84,5 @@ class SoftwareRenderer final : public Renderer {
 };
 
 }  // namespace leapcast::software
+
+  Zbuffer zbuffer_;  // method zbuffer: the surface and its depth image, kept across frames

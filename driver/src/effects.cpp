@@ -37,6 +37,8 @@ std::string to_string(LeapMode m) {
       return "leap";
     case LeapMode::kPaper:
       return "paper";
+    case LeapMode::kZbuffer:
+      return "zbuffer";
   }
   return "?";
 }
@@ -56,7 +58,8 @@ LeapMode parse_leap_mode(const std::string& s) {
   if (s == "pure") return LeapMode::kPure;
   if (s == "leap") return LeapMode::kLossless;
   if (s == "paper") return LeapMode::kPaper;
-  throw InputError("unknown method '" + s + "' (valid: pure, leap, paper)");
+  if (s == "zbuffer") return LeapMode::kZbuffer;
+  throw InputError("unknown method '" + s + "' (valid: pure, leap, paper, zbuffer)");
 }
 
 }  // namespace leapcast

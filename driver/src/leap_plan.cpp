@@ -9,7 +9,8 @@ LeapPlan plan_leap(const Effects& effects, const TransferFunction& tf, const Vol
                    const std::shared_ptr<const DistanceField>& field,
                    std::shared_ptr<const DistanceField>* cache) {
   LeapPlan plan;
-  if (effects.leap == LeapMode::kPure) {
+  // The Z-buffer comparator samples like pure from a per-ray start the backend finds itself.
+  if (effects.leap == LeapMode::kPure || effects.leap == LeapMode::kZbuffer) {
     plan.status = "off";
     return plan;
   }

@@ -36,7 +36,7 @@ LoadedScene load_scene_data(const scene::Scene& s, Progress& progress, int threa
     }
     out.field = f;
     out.field_source = "file";
-  } else if (s.effects.leap != LeapMode::kPure) {
+  } else if (s.effects.leap != LeapMode::kPure && s.effects.leap != LeapMode::kZbuffer) {
     prep::PrepResult r = s.volume.phantom.empty()
                              ? prep::prepare_cached(s.volume.path, *out.volume, {}, "", stage)
                              : prep::prepare(*out.volume, {}, stage);

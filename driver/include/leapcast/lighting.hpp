@@ -23,6 +23,8 @@ enum class LeapMode {
   kPure,      // regular sampling from the eye
   kLossless,  // leap by whole steps with the safety margin: same image as pure, bit for bit
   kPaper,     // the paper's aggressive leap: the full interpolated distance, off the grid
+  kZbuffer,   // the paper's comparator: rays start at the rasterised depth of a Marching Cubes
+              // surface at the TF's transparency threshold (software backend only)
 };
 enum class InvalidLeapPolicy {
   kFallback,  // render pure and say so in the stats

@@ -33,6 +33,9 @@ void DeviceImages::set_lighting(const Lighting& lighting) {
 
 void DeviceImages::set_effects(const Effects& effects) {
   effects.validate();
+  if (effects.leap == LeapMode::kZbuffer) {
+    throw InputError("method 'zbuffer' is implemented by the software backend only");
+  }
   if (effects.step_mm != effects_.step_mm) lut_dirty_ = true;
   effects_ = effects;
   plan_dirty_ = true;

@@ -46,6 +46,8 @@ dp::LeapMode leap_mode(LeapMode m) {
       return dp::LeapMode::kPaper;
     case LeapMode::kPure:
       break;
+    case LeapMode::kZbuffer:
+      throw InputError("method 'zbuffer' is implemented by the software backend only");
   }
   return dp::LeapMode::kPure;
 }

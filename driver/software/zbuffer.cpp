@@ -1,0 +1,130 @@
+#include "zbuffer.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include <tbb/parallel_for.h>
+#include <glm/geometric.hpp>
+
+namespace leapcast::software {
+
+namespace {
+
+double ms_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+double parse_double(const std::string& name, const std::string& value) {
+  size_t used = 0;
+  double v = 0.0;
+  try {
+    v = std::stod(value, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != value.size() || value.empty() || !std::isfinite(v)) {
+    throw InputError("software: " + name + " must be a number, got '" + value + "'");
+  }
+  return v;
+}
+
+}  // namespace
+
+ZbufferOptions ZbufferOptions::from_params(const std::map<std::string, std::string>& params) {
+  ZbufferOptions o;
+  if (auto it = params.find("zbuffer_margin"); it != params.end()) {
+    const double v = parse_double(it->first, it->second);
+    if (v > 100.0) {
+      throw InputError("software: zbuffer_margin must be <= 100 mm, got " + it->second);
+    }
+    o.margin_mm = v;
+  }
+  if (auto it = params.find("zbuffer_dilate"); it != params.end()) {
+    const double v = parse_double(it->first, it->second);
+    if (v != std::floor(v) || v < 0 || v > 4) {
+      throw InputError("software: zbuffer_dilate must be an integer in [0, 4], got " + it->second);
+    }
+    o.dilate = int(v);
+  }
+  if (auto it = params.find("zbuffer_exact"); it != params.end()) {
+    const double v = parse_double(it->first, it->second);
+    if (v != 0.0 && v != 1.0) {
+      throw InputError("software: zbuffer_exact must be 0 or 1, got " + it->second);
+    }
+    o.exact_depth = v == 1.0;
+  }
+  return o;
+}
+
+std::vector<int> Zbuffer::start_indices(const std::shared_ptr<const Volume>& volume,
+                                        int transparent_max, const Camera& camera, int width,
+                                        int height, double step_mm, const ZbufferOptions& options,
+                                        const int* previous, ZbufferTimes* times) {
+  const size_t npix = size_t(width) * size_t(height);
+  ZbufferTimes t;
+  // With nothing transparent there is no surface to start at: every ray starts at its first
+  // sample, as pure does.
+  if (transparent_max < 0) {
+    std::vector<int> starts(npix, 0);
+    if (previous) std::copy(previous, previous + npix, starts.begin());
+    if (times) *times = t;
+    return starts;
+  }
+  if (!mesh_ || mesh_volume_ != volume || mesh_tmax_ != transparent_max) {
+    const auto t0 = std::chrono::steady_clock::now();
+    mesh_ = std::make_shared<const Mesh>(marching_cubes(*volume, double(transparent_max) + 0.5));
+    mesh_volume_ = volume;
+    mesh_tmax_ = transparent_max;
+    t.mesh_ms = ms_since(t0);
+    t.mesh_built = true;
+  }
+  t.triangles = mesh_->triangles.size();
+  t.vertices = mesh_->vertices.size();
+
+  const auto t1 = std::chrono::steady_clock::now();
+  depth_ = rasterise_depth(*mesh_, camera, width, height);
+  const double margin =
+      options.exact_depth
+          ? 0.0
+          : (options.margin_mm < 0.0 ? glm::length(volume->spacing_mm) : options.margin_mm);
+  const int r = options.exact_depth ? 0 : options.dilate;
+  std::vector<int> starts(npix);
+  const DepthImage& d = depth_;
+  tbb::parallel_for(0, height, [&](int y) {
+    for (int x = 0; x < width; ++x) {
+      float nearest = std::numeric_limits<float>::infinity();
+      bool behind = false;
+      for (int yy = std::max(0, y - r); yy <= std::min(height - 1, y + r); ++yy) {
+        for (int xx = std::max(0, x - r); xx <= std::min(width - 1, x + r); ++xx) {
+          const size_t i = d.index(xx, yy);
+          if (d.triangle[i] < 0) continue;
+          nearest = std::min(nearest, d.depth[i]);
+          behind = behind || d.front[i] == 0;
+        }
+      }
+      int s;
+      if (behind) {
+        s = 0;
+      } else if (!std::isfinite(nearest)) {
+        s = -1;
+      } else if (options.exact_depth) {
+        s = int(std::min(std::ceil(double(nearest) / step_mm), double(1 << 24)));
+      } else {
+        s = int(std::clamp(std::floor((double(nearest) - margin) / step_mm), 0.0, double(1 << 24)));
+      }
+      const size_t i = d.index(x, y);
+      if (previous) {
+        const int p = previous[i];
+        s = (p < 0 || s < 0) ? -1 : std::max(p, s);
+      }
+      starts[i] = s;
+    }
+  });
+  t.raster_ms = ms_since(t1);
+  if (times) *times = t;
+  return starts;
+}
+
+}  // namespace leapcast::software
