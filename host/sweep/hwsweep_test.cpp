@@ -1,0 +1,238 @@
+#include "leapcast/hwsweep/hwsweep.hpp"
+
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "leapcast/volume.hpp"
+
+namespace leapcast::hwsweep {
+namespace {
+
+namespace fs = std::filesystem;
+
+// The message of the InputError `f` throws ("" if it throws none), checked to be one line.
+template <class F>
+std::string error_of(F&& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+    return m;
+  }
+  return "";
+}
+
+TEST(HwSweep, GridExpandsInAxisOrderLastFastest) {
+  const Grid g = parse_grid({"skip_unit=on,off", "pipelines=1,2", "rays_in_flight=08,16"});
+  ASSERT_EQ(g.size(), 3u);
+  EXPECT_EQ(g[0].name, "pipelines");
+  EXPECT_EQ(g[1].name, "rays_in_flight");
+  EXPECT_EQ(g[1].values, (std::vector<std::string>{"8", "16"}));  // canonical integers
+  EXPECT_EQ(g[2].name, "skip_unit");
+  const std::vector<Point> pts = expand(g);
+  ASSERT_EQ(pts.size(), 8u);
+  EXPECT_EQ(pts[0], (Point{{"pipelines", "1"}, {"rays_in_flight", "8"}, {"skip_unit", "on"}}));
+  EXPECT_EQ(pts[1].at("skip_unit"), "off");
+  EXPECT_EQ(pts[2].at("rays_in_flight"), "16");
+  EXPECT_EQ(pts[7], (Point{{"pipelines", "2"}, {"rays_in_flight", "16"}, {"skip_unit", "off"}}));
+}
+
+TEST(HwSweep, BadGridSpecsGiveOneLineErrors) {
+  EXPECT_NE(error_of([] { parse_grid({}); }).find("at least one axis"), std::string::npos);
+  EXPECT_NE(error_of([] { parse_grid({"pipelines"}); }).find("NAME=V1,V2"), std::string::npos);
+  EXPECT_NE(error_of([] { parse_grid({"lanes=1"}); }).find("unknown axis 'lanes'"),
+            std::string::npos);
+  EXPECT_NE(error_of([] {
+              parse_grid({"pipelines=1", "pipelines=2"});
+            }).find("given twice"),
+            std::string::npos);
+  EXPECT_NE(error_of([] { parse_grid({"pipelines=1,,2"}); }).find("empty value"),
+            std::string::npos);
+  EXPECT_NE(error_of([] { parse_grid({"pipelines=2,02"}); }).find("value 2 given twice"),
+            std::string::npos);
+  EXPECT_NE(error_of([] { parse_grid({"pipelines=0"}); }).find("positive integer"),
+            std::string::npos);
+  EXPECT_NE(error_of([] { parse_grid({"mem_latency=-3"}); }).find("positive integer"),
+            std::string::npos);
+  EXPECT_NE(error_of([] { parse_grid({"rays_in_flight=1.5"}); }).find("positive integer"),
+            std::string::npos);
+  EXPECT_NE(error_of([] { parse_grid({"banks=3"}); }).find("1, 2, 4 or 8"), std::string::npos);
+  EXPECT_NE(error_of([] { parse_grid({"skip_unit=yes"}); }).find("on or off"), std::string::npos);
+  const auto values = [](const std::string& axis, int n) {
+    std::string s = axis + "=";
+    for (int i = 1; i <= n; ++i) s.append(i > 1 ? "," : "").append(std::to_string(i));
+    return s;
+  };
+  EXPECT_NE(error_of([&] {
+              parse_grid({values("pipelines", 50), values("rays_in_flight", 50),
+                          values("mem_latency", 50)});
+            }).find("more than 100000"),
+            std::string::npos);
+}
+
+TEST(HwSweep, PointArgumentsAndBackendParams) {
+  const Point p = parse_point({"pipelines=4", "mem_latency=40", "skip_unit=off"});
+  const auto params = backend_params(p);
+  EXPECT_EQ(params.at("pipelines"), "4");
+  EXPECT_EQ(params.at("voxel_mem_latency"), "40");
+  EXPECT_EQ(params.at("ds_mem_latency"), "40");
+  EXPECT_EQ(params.at("skip_unit"), "off");
+  EXPECT_EQ(params.count("mem_latency"), 0u);
+  EXPECT_NE(error_of([] {
+              parse_point({"pipelines=4", "pipelines=8"});
+            }).find("given twice"),
+            std::string::npos);
+  EXPECT_NE(error_of([] { parse_point({"--pipelines"}); }).find("NAME=VALUE"), std::string::npos);
+  EXPECT_NE(error_of([] { parse_point({"banks=16"}); }).find("banks must be"), std::string::npos);
+}
+
+TEST(HwSweep, PlanWritesOneQuotedLinePerPoint) {
+  PlanSettings s;
+  s.program = "/opt/my build/leapcast";
+  s.common_args = {"--phantom", "colon", "--prep-dir", "/tmp/it's here"};
+  s.results_dir = "/r";
+  const auto lines = plan_lines(parse_grid({"pipelines=1,8", "skip_unit=on,off"}), s);
+  ASSERT_EQ(lines.size(), 4u);
+  EXPECT_EQ(lines[0],
+            "'/opt/my build/leapcast' hwsweep point --phantom colon --prep-dir '/tmp/it'\\''s "
+            "here' --id 1 pipelines=1 skip_unit=on -o /r/point-00001.csv");
+  EXPECT_EQ(lines[3].substr(lines[3].find(" --id")),
+            " --id 4 pipelines=8 skip_unit=off -o /r/point-00004.csv");
+  EXPECT_EQ(shell_quote(""), "''");
+  EXPECT_EQ(shell_quote("a;b"), "'a;b'");
+}
+
+FrameStats frame(double cycles, double pipes) {
+  FrameStats f;
+  f.backend = "systemc";
+  f.method = "leap";
+  f.leap_status = "valid";
+  f.rays = 100;
+  f.samples = 250;
+  f.leaps = 50;
+  f.iterations = 300;
+  f.counters["cycles"] = cycles;
+  f.counters["pipelines"] = pipes;
+  f.counters["rays_in_flight"] = 16;
+  f.counters["clock_mhz"] = 200;
+  f.counters["unit.skip.busy"] = 0.5 * cycles * pipes;
+  f.counters["unit.vox_mem.busy"] = 0.25 * cycles * pipes;
+  f.counters["unit.newstage.busy"] = 0.1 * cycles * pipes;
+  f.counters["mem.bank_conflict_cycles"] = 0.125 * cycles * pipes;
+  f.counters["sched.ray_slot_idle"] = 0.0;
+  f.counters["sim.wall_s"] = 1.5;
+  return f;
+}
+
+TEST(HwSweep, SummaryReportsCyclesFpsAndUtilisation) {
+  PointInfo info;
+  info.id = 7;
+  info.phantom = "colon-small";
+  info.size = 128;
+  info.views = {"colon_a", "colon_b"};
+  info.point = parse_point({"pipelines=2", "banks=4"});
+  const Table t = summarise(info, {frame(1e6, 2), frame(3e6, 2)});
+  ASSERT_EQ(t.rows.size(), 1u);
+  EXPECT_EQ(t.at(0, "id"), "7");
+  EXPECT_EQ(t.at(0, "views"), "colon_a+colon_b");
+  EXPECT_EQ(t.at(0, "banks"), "4");
+  EXPECT_EQ(t.at(0, "mem_latency"), "default");
+  EXPECT_EQ(t.at(0, "rays_in_flight"), "16");  // from the counters
+  EXPECT_DOUBLE_EQ(t.number(0, "cycles_per_frame"), 2e6);
+  EXPECT_DOUBLE_EQ(t.number(0, "fps_modelled"), 100.0);
+  EXPECT_DOUBLE_EQ(t.number(0, "frame_ms"), 10.0);
+  EXPECT_DOUBLE_EQ(t.number(0, "util.skip"), 0.5);
+  EXPECT_DOUBLE_EQ(t.number(0, "util.vox_mem"), 0.25);
+  EXPECT_DOUBLE_EQ(t.number(0, "util.pixel"), 0.0);
+  EXPECT_DOUBLE_EQ(t.number(0, "util.newstage"), 0.1);  // an unknown stage still gets a column
+  EXPECT_DOUBLE_EQ(t.number(0, "bank_wait_frac"), 0.125);
+  EXPECT_DOUBLE_EQ(t.number(0, "samples_per_ray"), 2.5);
+  EXPECT_DOUBLE_EQ(t.number(0, "sim_wall_s"), 3.0);
+  EXPECT_EQ(t.at(0, "busiest_unit"), "skip");
+  EXPECT_NE(error_of([&] { summarise(info, {FrameStats{}}); }).find("no cycle counters"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] { summarise(info, {}); }).find("no frames"), std::string::npos);
+}
+
+class MergeTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("hwsweep_test_" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  void write(const std::string& name, const std::string& text) {
+    std::ofstream(dir_ / name) << text;
+  }
+  std::string point_csv(int id, double cycles) {
+    PointInfo info;
+    info.id = id;
+    info.phantom = "colon-small";
+    info.size = 64;
+    info.views = {"colon_b"};
+    info.point = parse_point({"pipelines=2"});
+    return to_csv(summarise(info, {frame(cycles, 2)}));
+  }
+  fs::path dir_;
+};
+
+TEST_F(MergeTest, GathersPointsSortedByIdAndRoundTrips) {
+  write("point-00002.csv", point_csv(2, 4e6));
+  write("point-00001.csv", point_csv(1, 2e6));
+  write(".point-00003.csv.tmp-123-4", "half a fi");  // an unfinished atomic write
+  write("notes.txt", "ignored");
+  const Table t = merge_dir(dir_.string(), 2);
+  ASSERT_EQ(t.rows.size(), 2u);
+  EXPECT_EQ(t.at(0, "id"), "1");
+  EXPECT_DOUBLE_EQ(t.number(1, "fps_modelled"), 50.0);
+  const Table back = parse_csv(to_csv(t), "merged");
+  EXPECT_EQ(back.header, t.header);
+  EXPECT_EQ(back.rows, t.rows);
+  const std::string md = to_markdown(t);
+  EXPECT_NE(md.find("| 2 | 2 | 16 | default |"), std::string::npos) << md;
+  EXPECT_NE(md.find("skip (50 %)"), std::string::npos) << md;
+}
+
+TEST_F(MergeTest, BadInputGivesOneLineErrors) {
+  EXPECT_NE(error_of([&] { merge_dir((dir_ / "nope").string()); }).find("not a folder"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] { merge_dir(dir_.string()); }).find("no point-*.csv"), std::string::npos);
+  write("point-00001.csv", point_csv(1, 2e6));
+  EXPECT_NE(error_of([&] { merge_dir(dir_.string(), 3); }).find("2 of 3 points missing (2,3)"),
+            std::string::npos);
+  write("point-00009.csv", point_csv(1, 2e6));
+  EXPECT_NE(error_of([&] { merge_dir(dir_.string()); }).find("point 1 appears twice"),
+            std::string::npos);
+  fs::remove(dir_ / "point-00001.csv");
+  write("point-00009.csv", "id,pipelines\n9,2\n");
+  EXPECT_NE(error_of([&] { merge_dir(dir_.string()); }).find("no column"), std::string::npos);
+  write("point-00009.csv", "");
+  EXPECT_NE(error_of([&] { merge_dir(dir_.string()); }).find("empty file"), std::string::npos);
+  std::string bad = point_csv(9, 2e6);
+  bad.resize(bad.rfind(','));  // a truncated row
+  write("point-00009.csv", bad);
+  EXPECT_NE(error_of([&] { merge_dir(dir_.string()); }).find("point-00009.csv:2: "),
+            std::string::npos);
+  write("point-00009.csv", point_csv(9, 2e6));
+  write("point-00010.csv", "id,other\n10,1\n");
+  EXPECT_NE(error_of([&] { merge_dir(dir_.string()); }).find("header differs"), std::string::npos);
+  std::string nan = point_csv(10, 2e6);
+  ASSERT_NE(nan.find(",2000000.0,"), std::string::npos);
+  nan.replace(nan.find(",2000000.0,"), 11, ",abc,");
+  write("point-00010.csv", nan);
+  EXPECT_NE(error_of([&] { merge_dir(dir_.string()); }).find("cycles_per_frame 'abc'"),
+            std::string::npos);
+  write("point-00010.csv", point_csv(10, 2e6));
+  EXPECT_NE(error_of([&] { merge_dir(dir_.string(), 9); }).find("8 of 9 points missing"),
+            std::string::npos);
+  EXPECT_EQ(error_of([&] { merge_dir(dir_.string()); }), "");
+}
+
+}  // namespace
+}  // namespace leapcast::hwsweep

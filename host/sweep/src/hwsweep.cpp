@@ -1,0 +1,445 @@
+#include "leapcast/hwsweep/hwsweep.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "leapcast/volume.hpp"
+
+namespace leapcast::hwsweep {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// The pipeline stages in dataflow order (docs/architecture.md); a stage the model adds later
+// still gets a column, after these.
+const std::vector<std::string> kStages = {
+    "ray_setup", "position", "skip",      "skip_decide", "ds_mem", "address",   "vox_mem", "interp",
+    "classify",  "gradient", "shade_cos", "spec_lut",    "shade",  "composite", "pixel"};
+
+bool is_positive_int(const std::string& s) {
+  if (s.empty() || s.size() > 9) return false;
+  for (char c : s)
+    if (c < '0' || c > '9') return false;
+  return std::stoi(s) > 0;
+}
+
+// The canonical form of one axis value, or an InputError naming `where`.
+std::string check_value(const std::string& axis, const std::string& raw, const std::string& where) {
+  if (axis == "skip_unit") {
+    if (raw != "on" && raw != "off") {
+      throw InputError(where + ": skip_unit must be on or off, got '" + raw + "'");
+    }
+    return raw;
+  }
+  if (!is_positive_int(raw)) {
+    throw InputError(where + ": " + axis + " needs a positive integer, got '" + raw + "'");
+  }
+  const std::string v = std::to_string(std::stoi(raw));
+  if (axis == "banks" && v != "1" && v != "2" && v != "4" && v != "8") {
+    throw InputError(where + ": banks must be 1, 2, 4 or 8, got '" + raw + "'");
+  }
+  return v;
+}
+
+std::string known_axes() {
+  std::string s;
+  for (const std::string& n : axis_names()) s += (s.empty() ? "" : ", ") + n;
+  return s;
+}
+
+size_t axis_index(const std::string& name, const std::string& where) {
+  const auto& names = axis_names();
+  const auto it = std::find(names.begin(), names.end(), name);
+  if (it == names.end()) {
+    throw InputError(where + ": unknown axis '" + name + "' (valid: " + known_axes() + ")");
+  }
+  return size_t(it - names.begin());
+}
+
+std::vector<std::string> split(const std::string& s, char sep) {
+  std::vector<std::string> out;
+  std::string cur;
+  for (char c : s) {
+    if (c == sep) {
+      out.push_back(cur);
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  out.push_back(cur);
+  return out;
+}
+
+std::string fixed(double v, int decimals) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+  return buf;
+}
+
+double counter(const FrameStats& f, const std::string& name) {
+  const auto it = f.counters.find(name);
+  return it == f.counters.end() ? 0.0 : it->second;
+}
+
+}  // namespace
+
+const std::vector<std::string>& axis_names() {
+  static const std::vector<std::string> names = {"pipelines", "rays_in_flight", "mem_latency",
+                                                 "skip_unit", "banks",          "mem_ports"};
+  return names;
+}
+
+Grid parse_grid(const std::vector<std::string>& specs) {
+  if (specs.empty()) throw InputError("--grid: give at least one axis, e.g. pipelines=1,2,4,8");
+  std::vector<Axis> by_index(axis_names().size());
+  for (const std::string& spec : specs) {
+    const std::string where = "--grid '" + spec + "'";
+    const size_t eq = spec.find('=');
+    if (eq == std::string::npos) throw InputError(where + ": expected NAME=V1,V2,...");
+    const std::string name = spec.substr(0, eq);
+    Axis& a = by_index[axis_index(name, where)];
+    if (!a.name.empty()) throw InputError(where + ": axis " + name + " given twice");
+    a.name = name;
+    std::set<std::string> seen;
+    for (const std::string& raw : split(spec.substr(eq + 1), ',')) {
+      if (raw.empty()) throw InputError(where + ": empty value");
+      const std::string v = check_value(name, raw, where);
+      if (!seen.insert(v).second) throw InputError(where + ": value " + v + " given twice");
+      a.values.push_back(v);
+    }
+  }
+  Grid g;
+  size_t total = 1;
+  for (Axis& a : by_index) {
+    if (a.name.empty()) continue;
+    total *= a.values.size();
+    if (total > 100000) throw InputError("--grid: more than 100000 points");
+    g.push_back(std::move(a));
+  }
+  return g;
+}
+
+std::vector<Point> expand(const Grid& grid) {
+  std::vector<Point> points(1);
+  for (const Axis& a : grid) {
+    std::vector<Point> next;
+    next.reserve(points.size() * a.values.size());
+    for (const Point& p : points) {
+      for (const std::string& v : a.values) {
+        Point q = p;
+        q[a.name] = v;
+        next.push_back(std::move(q));
+      }
+    }
+    points = std::move(next);
+  }
+  return points;
+}
+
+Point parse_point(const std::vector<std::string>& assignments) {
+  Point p;
+  for (const std::string& kv : assignments) {
+    const std::string where = "point '" + kv + "'";
+    const size_t eq = kv.find('=');
+    if (eq == std::string::npos) throw InputError(where + ": expected NAME=VALUE");
+    const std::string name = kv.substr(0, eq);
+    axis_index(name, where);
+    if (p.count(name)) throw InputError(where + ": " + name + " given twice");
+    p[name] = check_value(name, kv.substr(eq + 1), where);
+  }
+  return p;
+}
+
+std::map<std::string, std::string> backend_params(const Point& point) {
+  std::map<std::string, std::string> params;
+  for (const auto& [name, value] : point) {
+    if (name == "mem_latency") {
+      params["voxel_mem_latency"] = value;
+      params["ds_mem_latency"] = value;
+    } else {
+      params[name] = value;
+    }
+  }
+  return params;
+}
+
+std::string shell_quote(const std::string& text) {
+  const bool plain = !text.empty() && std::all_of(text.begin(), text.end(), [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+           std::string("_./=,:+-@%").find(c) != std::string::npos;
+  });
+  if (plain) return text;
+  std::string q = "'";
+  for (char c : text) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+std::string result_path(const std::string& results_dir, int id) {
+  char name[32];
+  std::snprintf(name, sizeof name, "point-%05d.csv", id);
+  return (fs::path(results_dir) / name).string();
+}
+
+std::vector<std::string> plan_lines(const Grid& grid, const PlanSettings& s) {
+  std::vector<std::string> lines;
+  int id = 0;
+  for (const Point& p : expand(grid)) {
+    ++id;
+    std::string line = shell_quote(s.program) + " hwsweep point";
+    // Appended piece by piece: GCC 12 flags `" " + temporary` with a false -Wrestrict.
+    for (const std::string& a : s.common_args) line.append(" ").append(shell_quote(a));
+    line.append(" --id ").append(std::to_string(id));
+    for (const auto& [name, value] : p) line.append(" ").append(name).append("=").append(value);
+    line.append(" -o ").append(shell_quote(result_path(s.results_dir, id)));
+    lines.push_back(std::move(line));
+  }
+  return lines;
+}
+
+int Table::column(const std::string& name) const {
+  const auto it = std::find(header.begin(), header.end(), name);
+  return it == header.end() ? -1 : int(it - header.begin());
+}
+
+const std::string& Table::at(size_t row, const std::string& name) const {
+  const int c = column(name);
+  if (c < 0) throw InputError("sweep table: no column '" + name + "'");
+  return rows.at(row).at(size_t(c));
+}
+
+double Table::number(size_t row, const std::string& name) const {
+  const std::string& s = at(row, name);
+  char* end = nullptr;
+  const double v = std::strtod(s.c_str(), &end);
+  if (s.empty() || end != s.c_str() + s.size() || !std::isfinite(v)) {
+    throw InputError("sweep table: row " + std::to_string(row + 1) + ", column " + name + ": '" +
+                     s + "' is not a number");
+  }
+  return v;
+}
+
+Table summarise(const PointInfo& info, const std::vector<FrameStats>& frames) {
+  if (frames.empty()) throw InputError("hwsweep point: no frames rendered");
+  double cycles = 0, busy_cycles = 0, conflicts = 0, slot_idle = 0, wall = 0;
+  uint64_t rays = 0, iterations = 0, samples = 0, leaps = 0;
+  std::vector<std::string> stages = kStages;
+  for (const FrameStats& f : frames) {
+    if (counter(f, "cycles") <= 0 || counter(f, "pipelines") <= 0) {
+      throw InputError("hwsweep point: backend '" + f.backend +
+                       "' reports no cycle counters (use systemc or rtl)");
+    }
+    for (const auto& [name, v] : f.counters) {
+      if (name.rfind("unit.", 0) != 0 || name.size() < 10 ||
+          name.compare(name.size() - 5, 5, ".busy") != 0)
+        continue;
+      const std::string st = name.substr(5, name.size() - 10);
+      if (std::find(stages.begin(), stages.end(), st) == stages.end()) stages.push_back(st);
+    }
+  }
+  const double pipes = counter(frames[0], "pipelines");
+  const double r = counter(frames[0], "rays_in_flight");
+  const double clock = counter(frames[0], "clock_mhz");
+  std::map<std::string, double> busy;
+  for (const FrameStats& f : frames) {
+    const double c = counter(f, "cycles");
+    cycles += c;
+    busy_cycles += c * pipes;
+    conflicts += counter(f, "mem.bank_conflict_cycles");
+    slot_idle += counter(f, "sched.ray_slot_idle");
+    wall += counter(f, "sim.wall_s");
+    rays += f.rays;
+    iterations += f.iterations;
+    samples += f.samples;
+    leaps += f.leaps;
+    for (const std::string& st : stages) busy[st] += counter(f, "unit." + st + ".busy");
+  }
+  const double n = double(frames.size());
+  const double per_frame = cycles / n;
+  const auto per_ray = [&](uint64_t v) { return rays ? fixed(double(v) / double(rays), 3) : "0"; };
+  const auto axis = [&](const std::string& name, const std::string& effective) {
+    const auto it = info.point.find(name);
+    return it != info.point.end() ? it->second : effective;
+  };
+
+  Table t;
+  std::vector<std::string> row;
+  const auto add = [&](const std::string& name, const std::string& value) {
+    t.header.push_back(name);
+    row.push_back(value);
+  };
+  std::string views;
+  for (const std::string& v : info.views) views += (views.empty() ? "" : "+") + v;
+  add("id", std::to_string(info.id));
+  add("phantom", info.phantom);
+  add("size", std::to_string(info.size));
+  add("views", views);
+  add("pipelines", axis("pipelines", fixed(pipes, 0)));
+  add("rays_in_flight", axis("rays_in_flight", fixed(r, 0)));
+  add("mem_latency", axis("mem_latency", "default"));
+  add("skip_unit", axis("skip_unit", "default"));
+  add("banks", axis("banks", "default"));
+  add("mem_ports", axis("mem_ports", "default"));
+  add("clock_mhz", fixed(clock, 0));
+  add("method", frames[0].method);
+  add("leap_status", frames[0].leap_status);
+  add("frames", std::to_string(frames.size()));
+  add("cycles_per_frame", fixed(per_frame, 1));
+  add("fps_modelled", fixed(clock * 1e6 / per_frame, 3));
+  add("frame_ms", fixed(per_frame / (clock * 1e3), 4));
+  add("iterations_per_ray", per_ray(iterations));
+  add("samples_per_ray", per_ray(samples));
+  add("leaps_per_ray", per_ray(leaps));
+  add("bank_wait_frac", fixed(conflicts / busy_cycles, 4));
+  add("slot_idle_frac", fixed(r > 0 ? slot_idle / (busy_cycles * r) : 0.0, 4));
+  std::string busiest;
+  double top = -1;
+  for (const std::string& st : stages) {
+    if (busy[st] / busy_cycles > top) top = busy[st] / busy_cycles, busiest = st;
+  }
+  add("busiest_unit", busiest);
+  for (const std::string& st : stages) add("util." + st, fixed(busy[st] / busy_cycles, 4));
+  add("sim_wall_s", fixed(wall, 3));
+  t.rows.push_back(std::move(row));
+  return t;
+}
+
+std::string to_csv(const Table& t) {
+  std::string out;
+  const auto line = [&](const std::vector<std::string>& fields) {
+    for (size_t i = 0; i < fields.size(); ++i) out += (i ? "," : "") + fields[i];
+    out += "\n";
+  };
+  line(t.header);
+  for (const auto& r : t.rows) line(r);
+  return out;
+}
+
+Table parse_csv(const std::string& text, const std::string& what) {
+  Table t;
+  std::istringstream in(text);
+  std::string line;
+  int n = 0;
+  while (std::getline(in, line)) {
+    ++n;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty()) continue;
+    if (line.find('"') != std::string::npos) {
+      throw InputError(what + ":" + std::to_string(n) + ": quoted fields are not supported");
+    }
+    std::vector<std::string> fields = split(line, ',');
+    if (t.header.empty()) {
+      t.header = std::move(fields);
+      std::set<std::string> seen;
+      for (const std::string& h : t.header) {
+        if (h.empty() || !seen.insert(h).second) {
+          throw InputError(what + ":1: empty or repeated column name '" + h + "'");
+        }
+      }
+      continue;
+    }
+    if (fields.size() != t.header.size()) {
+      throw InputError(what + ":" + std::to_string(n) + ": " + std::to_string(fields.size()) +
+                       " fields, the header has " + std::to_string(t.header.size()));
+    }
+    t.rows.push_back(std::move(fields));
+  }
+  if (t.header.empty()) throw InputError(what + ": empty file");
+  return t;
+}
+
+Table merge_dir(const std::string& dir, int expect) {
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) throw InputError(dir + ": not a folder");
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    if (e.is_regular_file() && name.rfind("point-", 0) == 0 && name.size() > 10 &&
+        name.compare(name.size() - 4, 4, ".csv") == 0) {
+      files.push_back(e.path());
+    }
+  }
+  if (ec) throw InputError(dir + ": cannot list: " + ec.message());
+  if (files.empty()) throw InputError(dir + ": no point-*.csv files");
+  std::sort(files.begin(), files.end());
+
+  Table merged;
+  std::map<long, std::vector<std::string>> by_id;
+  for (const fs::path& f : files) {
+    std::ifstream in(f, std::ios::binary);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    if (!in) throw InputError(f.string() + ": cannot read");
+    const Table t = parse_csv(ss.str(), f.string());
+    if (merged.header.empty()) {
+      merged.header = t.header;
+      for (const char* c :
+           {"id", "pipelines", "rays_in_flight", "cycles_per_frame", "fps_modelled"}) {
+        if (merged.column(c) < 0) throw InputError(f.string() + ": no column '" + c + "'");
+      }
+    } else if (t.header != merged.header) {
+      throw InputError(f.string() + ": header differs from " + files[0].string() +
+                       " (points from different sweeps or versions)");
+    }
+    if (t.rows.empty()) throw InputError(f.string() + ": no result row");
+    for (size_t i = 0; i < t.rows.size(); ++i) {
+      const std::string where = f.string() + ":" + std::to_string(i + 2);
+      const std::string& id = t.rows[i][size_t(t.column("id"))];
+      if (!is_positive_int(id)) throw InputError(where + ": id '" + id + "' is not a point id");
+      for (const char* c : {"cycles_per_frame", "fps_modelled"}) {
+        const std::string& s = t.rows[i][size_t(t.column(c))];
+        char* end = nullptr;
+        const double v = std::strtod(s.c_str(), &end);
+        if (s.empty() || end != s.c_str() + s.size() || !std::isfinite(v) || v <= 0) {
+          throw InputError(where + ": " + c + " '" + s + "' is not a positive number");
+        }
+      }
+      if (!by_id.emplace(std::stol(id), t.rows[i]).second) {
+        throw InputError(where + ": point " + id + " appears twice");
+      }
+    }
+  }
+  if (expect > 0) {
+    std::string missing;
+    int count = 0;
+    for (int id = 1; id <= expect; ++id) {
+      if (by_id.count(id)) continue;
+      if (++count <= 10) missing += (missing.empty() ? "" : ",") + std::to_string(id);
+    }
+    if (count > 0) {
+      throw InputError(dir + ": " + std::to_string(count) + " of " + std::to_string(expect) +
+                       " points missing (" + missing + (count > 10 ? ",..." : "") + ")");
+    }
+    if (long(by_id.size()) > expect || by_id.rbegin()->first > expect) {
+      throw InputError(dir + ": point " + std::to_string(by_id.rbegin()->first) +
+                       " is beyond the " + std::to_string(expect) + " expected");
+    }
+  }
+  for (auto& [id, row] : by_id) merged.rows.push_back(std::move(row));
+  return merged;
+}
+
+std::string to_markdown(const Table& t) {
+  std::string md =
+      "| id | pipelines | rays in flight | mem latency | skip unit | banks | ports | cycles/frame "
+      "| modelled fps | busiest unit (util) | bank wait |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (size_t i = 0; i < t.rows.size(); ++i) {
+    const std::string busiest = t.at(i, "busiest_unit");
+    md += "| " + t.at(i, "id") + " | " + t.at(i, "pipelines") + " | " + t.at(i, "rays_in_flight") +
+          " | " + t.at(i, "mem_latency") + " | " + t.at(i, "skip_unit") + " | " + t.at(i, "banks") +
+          " | " + t.at(i, "mem_ports") + " | " + fixed(t.number(i, "cycles_per_frame"), 0) + " | " +
+          fixed(t.number(i, "fps_modelled"), 1) + " | " + busiest + " (" +
+          fixed(100 * t.number(i, "util." + busiest), 0) + " %) | " +
+          fixed(100 * t.number(i, "bank_wait_frac"), 0) + " % |\n";
+  }
+  return md;
+}
+
+}  // namespace leapcast::hwsweep
