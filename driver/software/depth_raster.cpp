@@ -66,7 +66,8 @@ bool better(float d, int32_t t, float od, int32_t ot) {
   return d < od || (d == od && ot >= 0 && t < ot);
 }
 
-// Rasterises one convex polygon (camera space, all z >= kNear) lying in the plane n.c = k.
+// Rasterises one convex polygon (camera space, all z >= kNear) lying in the plane n.c = k into
+// the camera-z buffer: z = k / (n.(sx, sy, 1)) at each covered pixel centre.
 void raster_polygon(const View& v, const glm::dvec3* poly, int n, const glm::dvec3& normal,
                     double k, int32_t tri, uint8_t front, Buffers& buf) {
   glm::dvec2 p[4];
@@ -91,28 +92,37 @@ void raster_polygon(const View& v, const glm::dvec3* poly, int n, const glm::dve
   }
   if (area == 0.0) return;
   const double sign = area > 0 ? 1.0 : -1.0;
+  // Edge functions and the plane's n.(sx, sy, 1) are affine in the pixel position: step them.
+  double ex[4], ey[4], e0[4];
+  for (int i = 0; i < n; ++i) {
+    const glm::dvec2 &a = p[i], &b = p[(i + 1) % n];
+    ex[i] = -sign * (b.y - a.y);
+    ey[i] = sign * (b.x - a.x);
+    e0[i] = sign * ((b.x - a.x) * (0.5 - a.y) - (b.y - a.y) * (0.5 - a.x));
+  }
+  const glm::dvec3 d00 = v.pixel_dir(0, 0);
+  const double ndx = normal.x * 2.0 * v.sx_scale / v.w, ndy = -normal.y * 2.0 * v.sy_scale / v.h;
+  const double nd0 = glm::dot(normal, d00);
   for (int y = y0; y <= y1; ++y) {
-    const double cy = y + 0.5;
+    double e[4];
+    for (int i = 0; i < n; ++i) e[i] = e0[i] + ey[i] * y + ex[i] * x0;
+    double nd = nd0 + ndy * y + ndx * x0;
+    float* depth = buf.depth.data() + size_t(y) * size_t(v.w);
+    int32_t* tris = buf.tri.data() + size_t(y) * size_t(v.w);
+    uint8_t* fronts = buf.front.data() + size_t(y) * size_t(v.w);
     for (int x = x0; x <= x1; ++x) {
-      const double cx = x + 0.5;
-      bool in = true;
-      for (int i = 0; i < n && in; ++i) {
-        const glm::dvec2 &a = p[i], &b = p[(i + 1) % n];
-        in = sign * ((b.x - a.x) * (cy - a.y) - (b.y - a.y) * (cx - a.x)) >= 0.0;
+      bool in = e[0] >= 0.0 && e[1] >= 0.0 && e[2] >= 0.0 && (n == 3 || e[3] >= 0.0);
+      if (in && nd != 0.0) {
+        const double z = k / nd;
+        const float zf = float(z);
+        if (z > 0.0 && better(zf, tri, depth[x], tris[x])) {
+          depth[x] = zf;
+          tris[x] = tri;
+          fronts[x] = front;
+        }
       }
-      if (!in) continue;
-      const glm::dvec3 dir = v.pixel_dir(x, y);
-      const double nd = glm::dot(normal, dir);
-      if (nd == 0.0) continue;
-      const double z = k / nd;
-      if (!(z > 0.0)) continue;
-      const float d = float(z * glm::length(dir));
-      const size_t i = size_t(y) * size_t(v.w) + size_t(x);
-      if (better(d, tri, buf.depth[i], buf.tri[i])) {
-        buf.depth[i] = d;
-        buf.tri[i] = tri;
-        buf.front[i] = front;
-      }
+      for (int i = 0; i < n; ++i) e[i] += ex[i];
+      nd += ndx;
     }
   }
 }
@@ -179,6 +189,15 @@ DepthImage rasterise_depth(const Mesh& mesh, const Camera& camera, int width, in
           }
         });
   }
+  // The buffers compare camera z (along one pixel ray, z and distance order alike); the caller
+  // wants the distance along the unit ray.
+  tbb::parallel_for(0, height, [&](int y) {
+    for (int x = 0; x < width; ++x) {
+      const size_t i = out.index(x, y);
+      if (out.triangle[i] >= 0)
+        out.depth[i] = float(double(out.depth[i]) * glm::length(v.pixel_dir(x, y)));
+    }
+  });
   return out;
 }
 

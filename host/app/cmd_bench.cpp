@@ -1,15 +1,22 @@
-// leapcast bench: the paper's rendering-time table as measured on this machine. A benchmark, not a
-// test: it prints figures and asserts nothing about time.
+// leapcast bench: the paper's Tables 1-2 (Pure, Z-buffer, New) as measured on this machine, with
+// the paper's ray statistics, and optionally the accelerator model's modelled fps at 4, 9 and 16
+// pipelines in place of the paper's processors. A benchmark, not a test: it prints figures and
+// asserts nothing about time.
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 
 #include "commands.hpp"
+#include "depth_raster.hpp"
+#include "leapcast/accuracy/plot.hpp"
 #include "leapcast/imageio/image_file.hpp"
 #include "leapcast/prep/phantom.hpp"
 #include "leapcast/prep/prep.hpp"
 #include "leapcast/renderer.hpp"
+#include "marching_cubes.hpp"
 #include "progress.hpp"
 #include "views.hpp"
 
@@ -25,54 +32,243 @@ double median(std::vector<double> v) {
   return n == 0 ? 0.0 : (n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]));
 }
 
+std::string load_average() {
+  std::ifstream f("/proc/loadavg");
+  double a = 0, b = 0, c = 0;
+  if (!(f >> a >> b >> c)) return "unknown";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.2f %.2f %.2f", a, b, c);
+  return buf;
+}
+
+constexpr int kMethods = 3;
+const LeapMode kModes[kMethods] = {LeapMode::kPure, LeapMode::kZbuffer, LeapMode::kLossless};
+const char* const kNames[kMethods] = {"pure", "zbuffer", "leap"};
+const char* const kPaperNames[kMethods] = {"Pure", "Z-buffer", "New"};
+
 struct Cell {
   std::string phantom;
   int size = 0;
   int threads = 0;
   std::string method;
-  double median_ms = 0.0;
+  double median_ms = 0.0;      // whole render() call
+  double median_ray_ms = 0.0;  // render() without the Z-buffer's rasterisation
+  double median_raster_ms = 0.0;
+  double mesh_ms = 0.0;  // Marching Cubes, once per renderer
+  double triangles = 0.0;
   double iterations_per_ray = 0.0, samples_per_ray = 0.0, leaps_per_ray = 0.0, empty_vox = 0.0;
 };
+
+// How the Z-buffer start compares with pure, over the views of one phantom and size.
+struct ZAccuracy {
+  bool identical = true;            // default margin: every image equal to pure
+  size_t exact_diff_pixels = 0;     // the paper's start at the depth itself
+  int exact_max_diff = 0;           // largest channel difference (0..255)
+  double exact_psnr_db = INFINITY;  // worst view
+  size_t pixels = 0;
+};
+
+struct HwPoint {
+  std::string phantom;
+  int size = 0;
+  std::string method;
+  int pipelines = 0;
+  double cycles = 0.0, fps = 0.0, frame_ms = 0.0, wall_s = 0.0;
+};
+
+void compare(const Image& a, const Image& b, size_t* diff_pixels, int* max_diff) {
+  for (size_t p = 0; p + 3 < a.rgba.size(); p += 4) {
+    int d = 0;
+    for (int c = 0; c < 4; ++c) d = std::max(d, std::abs(int(a.rgba[p + c]) - int(b.rgba[p + c])));
+    if (d > 0) ++*diff_pixels;
+    *max_diff = std::max(*max_diff, d);
+  }
+}
+
+std::string ply(const software::Mesh& m) {
+  std::ostringstream o;
+  o << "ply\nformat binary_little_endian 1.0\ncomment leapcast Marching Cubes, world mm\n"
+    << "element vertex " << m.vertices.size() << "\nproperty float x\nproperty float y\n"
+    << "property float z\nelement face " << m.triangles.size()
+    << "\nproperty list uchar int vertex_indices\nend_header\n";
+  std::string s = o.str();
+  s.reserve(s.size() + m.vertices.size() * 12 + m.triangles.size() * 13);
+  for (const glm::vec3& v : m.vertices) s.append(reinterpret_cast<const char*>(&v), 12);
+  for (const glm::uvec3& t : m.triangles) {
+    s.push_back(char(3));
+    const int32_t idx[3] = {int32_t(t.x), int32_t(t.y), int32_t(t.z)};
+    s.append(reinterpret_cast<const char*>(idx), 12);
+  }
+  return s;
+}
+
+// The surface the Z-buffer method starts from, shaded with the headlight (the paper's Fig. 2a/3a),
+// beside the volume rendering of the same view.
+void write_surface_images(const std::string& dir, const std::string& kind, const Volume& volume,
+                          const Camera& camera, int size, bool write_mesh) {
+  const TransferFunction tf = transfer_function_preset("wall");
+  const int tmax = tf.transparent_up_to() - Volume::kMinHu;
+  const software::Mesh mesh = software::marching_cubes(volume, double(tmax) + 0.5);
+  const software::DepthImage depth = software::rasterise_depth(mesh, camera, size, size);
+  // The TF's colour where the wall is opaque.
+  const TfPoint wall = tf.points().back();
+  const float rgb[3] = {float(wall.r), float(wall.g), float(wall.b)};
+  imageio::write_image(software::shade_mesh(mesh, depth, camera, Lighting{}, rgb),
+                       (fs::path(dir) / (kind + "_surface.png")).string());
+  if (write_mesh) {
+    imageio::write_text_file((fs::path(dir) / (kind + "_mesh.ply")).string(), ply(mesh));
+  }
+}
+
+Image plot_times(const std::vector<Cell>& cells, const std::vector<std::string>& phantoms,
+                 const std::vector<int>& threads) {
+  std::vector<accuracy::PlotPoint> pts;
+  std::vector<std::string> legend;
+  for (size_t p = 0; p < phantoms.size(); ++p) {
+    for (int m = 0; m < kMethods; ++m) {
+      for (size_t t = 0; t < threads.size(); ++t) {
+        const int series = int((p * kMethods + size_t(m)) * threads.size() + t);
+        legend.resize(size_t(series) + 1);
+        legend[size_t(series)] = phantoms[p] + " " + kPaperNames[m] + " " +
+                                 std::to_string(threads[t]) +
+                                 (threads[t] == 1 ? " thread" : " threads");
+        for (const Cell& c : cells) {
+          if (c.phantom == phantoms[p] && c.method == kNames[m] && c.threads == threads[t]) {
+            pts.push_back({double(c.size) * double(c.size), c.median_ray_ms, series, false});
+          }
+        }
+      }
+    }
+  }
+  accuracy::PlotSpec spec;
+  spec.width = 900;
+  spec.height = 540;
+  spec.log_x = true;
+  spec.title = "leapcast bench: ray time per frame";
+  spec.x_label = "rays per frame (image pixels)";
+  spec.y_label = "median ray time ms";
+  spec.legend = legend;
+  spec.line_label = "";
+  spec.marker_shapes = true;
+  return accuracy::plot(pts, spec);
+}
 
 }  // namespace
 
 int run_bench(const BenchArgs& a) {
   if (a.frames < 1 || a.frames > 1000) throw InputError("--frames: must be in [1, 1000]");
-  std::vector<int> sizes, threads;
+  std::vector<int> sizes, hw_sizes, threads;
   for (const std::string& s : a.sizes) sizes.push_back(parse_dims(s + "x" + s, 2, "--sizes")[0]);
+  for (const std::string& s : a.hw_sizes) {
+    hw_sizes.push_back(parse_dims(s + "x" + s, 2, "--hw-sizes")[0]);
+  }
   threads = a.threads;
   for (int t : threads) {
     if (t < 1 || t > 256) throw InputError("--threads: each value must be in [1, 256]");
   }
+  if (a.backend != "software") {
+    throw InputError(
+        "--backend: the bench compares pure, zbuffer and leap, and only the "
+        "software backend implements zbuffer");
+  }
+  const std::vector<std::string> backends = renderer_names();
+  if (a.hw && std::find(backends.begin(), backends.end(), "systemc") == backends.end()) {
+    throw InputError("--hw: this build has no systemc backend (configure with LEAPCAST_WITH_HW)");
+  }
+  if (!a.out_dir.empty()) {
+    std::error_code ec;
+    fs::create_directories(a.out_dir, ec);
+    if (ec) throw InputError(a.out_dir + ": cannot create folder: " + ec.message());
+  }
+  const std::string load_before = load_average();
   Progress progress(a.quiet);
   std::vector<Cell> cells;
+  std::vector<std::pair<std::string, int>> acc_keys;
+  std::vector<ZAccuracy> accs;
+  std::vector<HwPoint> hw;
+  std::vector<std::string> volumes;
+  const TransferFunction tf = transfer_function_preset("wall");
+
   for (const std::string& kind : a.phantoms) {
     const PreparedPhantom pp = prepare_phantom(kind, a.small, 0, progress);
     const std::shared_ptr<const Volume>& volume = pp.volume;
     const std::shared_ptr<const DistanceField>& field = pp.field;
     const std::vector<NamedView> views = phantom_views(kind, pp.phantom);
+    volumes.push_back(kind + " " + std::to_string(volume->dims.x) + "x" +
+                      std::to_string(volume->dims.y) + "x" + std::to_string(volume->dims.z));
 
     for (int size : sizes) {
+      // Image agreement of the Z-buffer start with pure (not timed).
+      {
+        RendererOptions plain, exact;
+        exact.params["zbuffer_exact"] = "1";
+        auto rp = make_renderer("software", plain);
+        auto re = make_renderer("software", exact);
+        ZAccuracy acc;
+        for (Renderer* r : {rp.get(), re.get()}) {
+          r->set_volume(volume);
+          r->set_distance_field(field);
+          r->set_transfer_function(tf);
+          r->set_lighting(Lighting{});
+        }
+        for (const NamedView& v : views) {
+          Effects e;
+          e.leap = LeapMode::kPure;
+          rp->set_effects(e);
+          const Frame pure = rp->render(v.camera, size, size);
+          e.leap = LeapMode::kZbuffer;
+          rp->set_effects(e);
+          re->set_effects(e);
+          const Frame z = rp->render(v.camera, size, size);
+          const Frame ze = re->render(v.camera, size, size);
+          acc.identical = acc.identical && z.image.rgba == pure.image.rgba;
+          compare(pure.image, ze.image, &acc.exact_diff_pixels, &acc.exact_max_diff);
+          acc.exact_psnr_db = std::min(acc.exact_psnr_db, psnr_rgb(pure.image, ze.image));
+          acc.pixels += size_t(size) * size_t(size);
+          if (!a.out_dir.empty() && &v == &views.front() && size == sizes.back()) {
+            imageio::write_image(pure.image, (fs::path(a.out_dir) / (kind + "_pure.png")).string());
+            imageio::write_image(z.image, (fs::path(a.out_dir) / (kind + "_zbuffer.png")).string());
+            write_surface_images(a.out_dir, kind, *volume, v.camera, size, a.mesh);
+          }
+        }
+        acc_keys.emplace_back(kind, size);
+        accs.push_back(acc);
+      }
+
       for (int t : threads) {
         RendererOptions ro;
         ro.threads = t;
-        auto r = make_renderer(a.backend, ro);
+        auto r = make_renderer("software", ro);
         r->set_volume(volume);
         r->set_distance_field(field);
-        r->set_transfer_function(transfer_function_preset("wall"));
+        r->set_transfer_function(tf);
         r->set_lighting(Lighting{});
-        const LeapMode modes[2] = {LeapMode::kPure, LeapMode::kLossless};
-        std::vector<double> ms[2];
-        FrameStats total[2];
-        // Pure and leap frames alternate so that machine noise hits both alike.
-        for (int f = 0; f < a.frames; ++f) {
+        std::vector<double> ms[kMethods], ray_ms[kMethods], raster_ms[kMethods];
+        FrameStats total[kMethods];
+        double mesh_ms = 0.0, triangles = 0.0;
+        // One untimed round builds each method's derived state (LUT, padded Ds, the surface),
+        // then the methods alternate frame by frame so that machine noise hits all alike.
+        for (int f = -1; f < a.frames; ++f) {
           for (const NamedView& v : views) {
-            for (int m = 0; m < 2; ++m) {
+            for (int m = 0; m < kMethods; ++m) {
               Effects e;
-              e.leap = modes[m];
+              e.leap = kModes[m];
               r->set_effects(e);
               const Frame fr = r->render(v.camera, size, size);
+              const auto counter = [&](const char* name) {
+                const auto it = fr.stats.counters.find(name);
+                return it == fr.stats.counters.end() ? 0.0 : it->second;
+              };
+              if (f < 0) {
+                if (counter("zbuffer_mesh_ms") > 0.0) mesh_ms = counter("zbuffer_mesh_ms");
+                continue;
+              }
+              const double zmesh = counter("zbuffer_mesh_ms"),
+                           zraster = counter("zbuffer_raster_ms");
               ms[m].push_back(fr.stats.ms);
+              ray_ms[m].push_back(fr.stats.ms - zmesh - zraster);
+              raster_ms[m].push_back(zraster);
+              if (kModes[m] == LeapMode::kZbuffer) triangles = counter("zbuffer_triangles");
               if (f == 0) {
                 total[m].rays += fr.stats.rays;
                 total[m].iterations += fr.stats.iterations;
@@ -84,62 +280,162 @@ int run_bench(const BenchArgs& a) {
             }
           }
         }
-        for (int m = 0; m < 2; ++m) {
+        for (int m = 0; m < kMethods; ++m) {
           Cell c;
           c.phantom = kind;
           c.size = size;
           c.threads = t;
-          c.method = m == 0 ? "pure" : "leap";
+          c.method = kNames[m];
           // One view's frames are comparable with each other; the median over all views' frames
           // is the figure per frame.
           c.median_ms = median(ms[m]);
+          c.median_ray_ms = median(ray_ms[m]);
+          c.median_raster_ms = median(raster_ms[m]);
+          if (kModes[m] == LeapMode::kZbuffer) {
+            c.mesh_ms = mesh_ms;
+            c.triangles = triangles;
+          }
           c.iterations_per_ray = total[m].mean_iterations_per_ray();
           c.samples_per_ray = total[m].rays ? double(total[m].samples) / double(total[m].rays) : 0;
           c.leaps_per_ray = total[m].mean_leaps_per_ray();
           c.empty_vox = total[m].mean_empty_vox();
           cells.push_back(c);
         }
-        const Cell& p = cells[cells.size() - 2];
-        const Cell& l = cells.back();
+        const Cell* c3 = &cells[cells.size() - 3];
         std::printf(
-            "%-6s %4d^2 %d thr  pure %8.2f ms  leap %8.2f ms  pure/leap %5.2fx  "
-            "iter/ray %6.1f -> %5.1f  leaps/ray %.2f  empty %.1f vox\n",
-            kind.c_str(), size, t, p.median_ms, l.median_ms,
-            p.median_ms / std::max(l.median_ms, 1e-9), p.iterations_per_ray, l.iterations_per_ray,
-            l.leaps_per_ray, l.empty_vox);
+            "%-6s %4d^2 %d thr  pure %8.2f  zbuffer %8.2f (+%.2f raster)  leap %8.2f ms  "
+            "leap/zbuffer %.2fx  pure/leap %.2fx  jumps/ray %.2f  empty %.1f vox\n",
+            kind.c_str(), size, t, c3[0].median_ray_ms, c3[1].median_ray_ms, c3[1].median_raster_ms,
+            c3[2].median_ray_ms, c3[2].median_ray_ms / std::max(c3[1].median_ray_ms, 1e-9),
+            c3[0].median_ray_ms / std::max(c3[2].median_ray_ms, 1e-9), c3[2].leaps_per_ray,
+            c3[2].empty_vox);
         std::fflush(stdout);
       }
     }
-  }
 
-  std::ostringstream csv, md;
-  csv << "phantom,size,threads,method,median_ms,iterations_per_ray,samples_per_ray,leaps_per_ray,"
-         "empty_vox\n";
-  md << "| data | image | threads | Pure ms | New (leap) ms | Pure/New | iterations/ray pure -> "
-        "leap | jumps/ray | empty vox |\n|---|---|---|---|---|---|---|---|---|\n";
-  for (size_t i = 0; i + 1 < cells.size(); i += 2) {
-    const Cell &p = cells[i], &l = cells[i + 1];
-    for (const Cell* c : {&p, &l}) {
-      char line[256];
-      std::snprintf(line, sizeof line, "%s,%d,%d,%s,%.3f,%.2f,%.2f,%.3f,%.2f\n", c->phantom.c_str(),
-                    c->size, c->threads, c->method.c_str(), c->median_ms, c->iterations_per_ray,
-                    c->samples_per_ray, c->leaps_per_ray, c->empty_vox);
-      csv << line;
+    if (a.hw) {
+      // Cycles are deterministic: one frame per point, first view only.
+      for (int size : hw_sizes) {
+        for (int m : {0, 2}) {
+          for (int pipes : {4, 9, 16}) {
+            RendererOptions ro;
+            ro.params["pipelines"] = std::to_string(pipes);
+            auto r = make_renderer("systemc", ro);
+            r->set_volume(volume);
+            r->set_distance_field(field);
+            r->set_transfer_function(tf);
+            r->set_lighting(Lighting{});
+            Effects e;
+            e.leap = kModes[m];
+            r->set_effects(e);
+            const Frame fr = r->render(views.front().camera, size, size);
+            HwPoint h;
+            h.phantom = kind;
+            h.size = size;
+            h.method = kNames[m];
+            h.pipelines = pipes;
+            h.cycles = fr.stats.counters.count("cycles") ? fr.stats.counters.at("cycles") : 0.0;
+            h.fps = fr.stats.counters.count("fps_modelled") ? fr.stats.counters.at("fps_modelled")
+                                                            : 0.0;
+            h.frame_ms = fr.stats.counters.count("frame_time_ms")
+                             ? fr.stats.counters.at("frame_time_ms")
+                             : 0.0;
+            h.wall_s = fr.stats.ms / 1000.0;
+            hw.push_back(h);
+            std::printf(
+                "%-6s %4d^2 systemc %-4s %2d pipelines: %.0f cycles, %.1f fps modelled "
+                "(simulated in %.1f s)\n",
+                kind.c_str(), size, h.method.c_str(), pipes, h.cycles, h.fps, h.wall_s);
+            std::fflush(stdout);
+          }
+        }
+      }
     }
-    char line[256];
+  }
+  const std::string load_after = load_average();
+
+  std::ostringstream csv, md, hwcsv;
+  csv << "phantom,size,threads,method,median_ms,median_ray_ms,median_raster_ms,mesh_ms,triangles,"
+         "iterations_per_ray,samples_per_ray,leaps_per_ray,empty_vox\n";
+  for (const Cell& c : cells) {
+    char line[320];
+    std::snprintf(line, sizeof line, "%s,%d,%d,%s,%.3f,%.3f,%.3f,%.1f,%.0f,%.2f,%.2f,%.3f,%.2f\n",
+                  c.phantom.c_str(), c.size, c.threads, c.method.c_str(), c.median_ms,
+                  c.median_ray_ms, c.median_raster_ms, c.mesh_ms, c.triangles, c.iterations_per_ray,
+                  c.samples_per_ray, c.leaps_per_ray, c.empty_vox);
+    csv << line;
+  }
+  md << "Load average (1, 5, 15 min) before: " << load_before << "; after: " << load_after << ". "
+     << a.frames << " timed frames per view and method, methods alternating; medians.\n\n"
+     << "Volumes: ";
+  for (size_t i = 0; i < volumes.size(); ++i) md << (i ? ", " : "") << volumes[i];
+  md << ".\n\nRay time in ms per frame (Z-buffer without its rasterisation, which is listed "
+        "separately, as the paper's table leaves out its surface rendering).\n\n"
+     << "| data | image | threads | Pure | Z-buffer | New (leap) | raster | New/Z-buffer | "
+        "Pure/New | empty vox | jumps/ray | samples/ray pure, zbuffer, leap |\n"
+     << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (size_t i = 0; i + 2 < cells.size(); i += 3) {
+    const Cell &p = cells[i], &z = cells[i + 1], &l = cells[i + 2];
+    char line[400];
     std::snprintf(line, sizeof line,
-                  "| %s | %d² | %d | %.2f | %.2f | %.2fx | %.1f -> %.1f | %.2f | %.1f |\n",
-                  p.phantom.c_str(), p.size, p.threads, p.median_ms, l.median_ms,
-                  p.median_ms / std::max(l.median_ms, 1e-9), p.iterations_per_ray,
-                  l.iterations_per_ray, l.leaps_per_ray, l.empty_vox);
+                  "| %s | %d² | %d | %.2f | %.2f | %.2f | %.2f | %.2fx | %.2fx | %.1f | %.2f | "
+                  "%.0f, %.0f, %.0f |\n",
+                  p.phantom.c_str(), p.size, p.threads, p.median_ray_ms, z.median_ray_ms,
+                  l.median_ray_ms, z.median_raster_ms,
+                  l.median_ray_ms / std::max(z.median_ray_ms, 1e-9),
+                  p.median_ray_ms / std::max(l.median_ray_ms, 1e-9), l.empty_vox, l.leaps_per_ray,
+                  p.samples_per_ray, z.samples_per_ray, l.samples_per_ray);
     md << line;
   }
+  md << "\nSurface extraction (Marching Cubes at the TF's transparency threshold):\n\n"
+     << "| data | threads | triangles | extraction ms |\n|---|---|---|---|\n";
+  for (const Cell& c : cells) {
+    if (c.method != std::string("zbuffer") || c.size != sizes.front()) continue;
+    char line[160];
+    std::snprintf(line, sizeof line, "| %s | %d | %.0f | %.1f |\n", c.phantom.c_str(), c.threads,
+                  c.triangles, c.mesh_ms);
+    md << line;
+  }
+  md << "\nZ-buffer images against pure (all views): default start (one cell diagonal before the "
+        "3x3-dilated depth) and the paper's start at the depth itself:\n\n"
+     << "| data | image | default = pure | paper's start: pixels differing | max channel "
+        "difference | worst PSNR dB |\n|---|---|---|---|---|---|\n";
+  for (size_t i = 0; i < accs.size(); ++i) {
+    const ZAccuracy& z = accs[i];
+    char line[240];
+    std::snprintf(line, sizeof line, "| %s | %d² | %s | %zu of %zu | %d | %.1f |\n",
+                  acc_keys[i].first.c_str(), acc_keys[i].second,
+                  z.identical ? "bit-identical" : "differs", z.exact_diff_pixels, z.pixels,
+                  z.exact_max_diff, z.exact_psnr_db);
+    md << line;
+  }
+  if (!hw.empty()) {
+    hwcsv << "phantom,size,method,pipelines,cycles,fps_modelled,frame_ms_modelled,sim_wall_s\n";
+    md << "\nAccelerator model (systemc backend), modelled fps by pipelines, standing in for the "
+          "paper's processors (first view):\n\n"
+       << "| data | image | method | 4 | 9 | 16 |\n|---|---|---|---|---|---|\n";
+    for (size_t i = 0; i + 2 < hw.size(); i += 3) {
+      char line[200];
+      std::snprintf(line, sizeof line, "| %s | %d² | %s | %.1f | %.1f | %.1f |\n",
+                    hw[i].phantom.c_str(), hw[i].size, hw[i].method.c_str(), hw[i].fps,
+                    hw[i + 1].fps, hw[i + 2].fps);
+      md << line;
+    }
+    for (const HwPoint& h : hw) {
+      char line[200];
+      std::snprintf(line, sizeof line, "%s,%d,%s,%d,%.0f,%.3f,%.4f,%.2f\n", h.phantom.c_str(),
+                    h.size, h.method.c_str(), h.pipelines, h.cycles, h.fps, h.frame_ms, h.wall_s);
+      hwcsv << line;
+    }
+  }
   if (!a.out_dir.empty()) {
-    std::error_code ec;
-    fs::create_directories(a.out_dir, ec);
-    if (ec) throw InputError(a.out_dir + ": cannot create folder: " + ec.message());
     imageio::write_text_file((fs::path(a.out_dir) / "bench.csv").string(), csv.str());
     imageio::write_text_file((fs::path(a.out_dir) / "bench.md").string(), md.str());
+    if (!hw.empty()) {
+      imageio::write_text_file((fs::path(a.out_dir) / "bench_hw.csv").string(), hwcsv.str());
+    }
+    imageio::write_image(plot_times(cells, a.phantoms, threads),
+                         (fs::path(a.out_dir) / "bench.png").string());
   }
   std::printf("\n%s", md.str().c_str());
   return 0;

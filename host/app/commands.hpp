@@ -63,6 +63,9 @@ struct BenchArgs {
   std::string out_dir;
   bool small = false;
   bool quiet = false;
+  bool hw = false;                           // also the systemc model at 4, 9 and 16 pipelines
+  std::vector<std::string> hw_sizes{"256"};  // image sizes for --hw
+  bool mesh = false;                         // also write each phantom's surface as PLY
 };
 int run_bench(const BenchArgs& a);
 

@@ -74,7 +74,8 @@ int main(int argc, char** argv) {
   de->add_flag("--small", demo.small, "Small phantoms (quick check)");
 
   BenchArgs bench;
-  auto* be = app.add_subcommand("bench", "Time pure against leap inside the phantoms (median ms)");
+  auto* be = app.add_subcommand(
+      "bench", "The paper's Tables 1-2: Pure, Z-buffer and New (leap) inside the phantoms");
   be->add_option("--phantoms", bench.phantoms, "Phantoms")->delimiter(',');
   be->add_option("--sizes", bench.sizes, "Image sizes (square)")->delimiter(',');
   be->add_option("--threads", bench.threads, "Thread counts")->delimiter(',');
@@ -83,6 +84,9 @@ int main(int argc, char** argv) {
   be->add_option("-o,--out", bench.out_dir, "Folder for bench.csv and bench.md");
   be->add_flag("--small", bench.small, "Half-size phantoms");
   be->add_flag("--quiet", bench.quiet, "No progress output");
+  be->add_flag("--hw", bench.hw, "Also model the accelerator (systemc) at 4, 9, 16 pipelines");
+  be->add_option("--hw-sizes", bench.hw_sizes, "Image sizes for --hw")->delimiter(',');
+  be->add_flag("--mesh", bench.mesh, "Also write each phantom's Marching Cubes surface (PLY)");
 
   AccuracyArgs accuracy;
   auto* ac = app.add_subcommand("accuracy", "Sweep every accuracy knob against the ground truth");
