@@ -41,6 +41,9 @@ WALL_TF = [
 # 0xff / 0x8000 (VTKKWRCHelper_CompositeColorAndCheckEarlyTermination), i.e. at opacity ~0.992.
 VTK_ERT = 1.0 - 255.0 / 32768.0
 
+# The half-angle of the central cone where the extra PSNR is measured.
+CENTRE_DEG = 10.0
+
 
 def log(msg):
     print(msg, flush=True)
@@ -132,10 +135,20 @@ def write_text(path, text):
     os.replace(path + ".tmp", path)
 
 
-def psnr_rgb(truth, test):
+def centre_mask(size, fov_deg, max_deg):
+    """Pixels whose ray is within max_deg of the view axis (square image, vertical fov)."""
+    t = np.tan(np.radians(fov_deg) / 2.0)
+    c = (2.0 * (np.arange(size) + 0.5) / size - 1.0) * t
+    x, y = np.meshgrid(c, c)
+    return np.sqrt(x * x + y * y) <= np.tan(np.radians(max_deg))
+
+
+def psnr_rgb(truth, test, mask=None):
     """PSNR over the RGB channels, peak 255: the metric of host/accuracy (premultiplied colour,
     which is what a renderer composites over a black background)."""
     d = truth[..., :3].astype(np.float64) - test[..., :3].astype(np.float64)
+    if mask is not None:
+        d = d[mask]
     mse = float(np.mean(d * d))
     return float("inf") if mse == 0 else 10.0 * np.log10(255.0 * 255.0 / mse)
 
@@ -285,12 +298,14 @@ class VtkPeer:
         self.grab.ReadFrontBufferOff()
 
     def frame(self):
-        """One still frame; returns (wall ms of Render(), the mapper's own TimeToDraw ms)."""
+        """One still frame: (wall ms of Render(), the mapper's own TimeToDraw ms, CPU ms of this
+        process, which shows whether both threads worked)."""
         self.cam.Modified()  # a new frame even though nothing moved
+        c0 = time.process_time()
         t0 = time.perf_counter()
         self.win.Render()
         wall = (time.perf_counter() - t0) * 1000.0
-        return wall, self.mapper.GetTimeToDraw() * 1000.0
+        return wall, self.mapper.GetTimeToDraw() * 1000.0, (time.process_time() - c0) * 1000.0
 
     def image(self):
         self.grab.Modified()
@@ -324,15 +339,27 @@ def git_commit():
         return "unknown"
 
 
+def truth_sources_digest():
+    """A digest of the sources the ground truth depends on, so a changed reference renderer is
+    never measured against a stale cached truth image."""
+    h = hashlib.sha1()
+    for sub in ("driver/reference", "driver/include", "driver/src"):
+        for root, _, files in sorted(os.walk(os.path.join(REPO, sub))):
+            for name in sorted(files):
+                with open(os.path.join(root, name), "rb") as f:
+                    h.update(name.encode() + f.read())
+    return h.hexdigest()
+
+
 def side_by_side(truth, ours, peer):
-    """Row 1: truth | ours | VTK. Row 2: black | 4 x |ours - truth| | 4 x |VTK - truth|."""
+    """Row 1: truth | ours | VTK. Row 2: black | 8 x |ours - truth| | 8 x |VTK - truth|."""
     h, w = truth.shape[:2]
     gap = 4
     canvas = np.full((2 * h + gap, 3 * w + 2 * gap, 3), 255, np.uint8)
     t = truth[..., :3].astype(np.int32)
 
     def err(x):
-        return np.clip(4 * np.abs(x[..., :3].astype(np.int32) - t), 0, 255).astype(np.uint8)
+        return np.clip(8 * np.abs(x[..., :3].astype(np.int32) - t), 0, 255).astype(np.uint8)
 
     tiles = [[truth[..., :3], ours[..., :3], peer[..., :3]],
              [np.zeros_like(truth[..., :3]), err(ours), err(peer)]]
@@ -368,7 +395,9 @@ def main():
 
     load_before = load_average()
     started = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
-    commit = git_commit()
+    # The tree's commit; the binary's build time beside it, since run.sh can skip the build.
+    commit = "%s, binary built %s" % (git_commit(), datetime.datetime.fromtimestamp(
+        os.path.getmtime(args.leapcast), datetime.timezone.utc).strftime("%H:%M UTC"))
 
     pdir = os.path.join(args.work, args.phantom)
     if not os.path.exists(os.path.join(pdir, "scene.json")):
@@ -396,6 +425,7 @@ def main():
     ours_variants = [("leapcast", float(base["effects"]["early_termination"])),
                      ("leapcast ERT=VTK", round(VTK_ERT, 4))]
 
+    sources = truth_sources_digest()
     rows = []
     for shading in args.shadings:
         for size in args.sizes:
@@ -406,7 +436,7 @@ def main():
             # Ground truth, cached by the scene it renders.
             tscene = os.path.join(args.work, tag + "_truth.json")
             s = write_scene(base, tscene, size, shading, 1.0, backend="reference")
-            key = hashlib.sha1(json.dumps(s, sort_keys=True).encode()).hexdigest()[:12]
+            key = hashlib.sha1((json.dumps(s, sort_keys=True) + sources).encode()).hexdigest()[:12]
             tpng = os.path.join(args.work, "truth_%s_%s.png" % (tag, key))
             if not os.path.exists(tpng):
                 log("  ground truth (reference backend, slow) ...")
@@ -424,18 +454,19 @@ def main():
                 scenes.append((name, ert, p))
 
             peer.configure(size, shading)
-            setup_wall, _ = peer.frame()  # gradients, shading tables, window: not timed
+            setup_wall, _, _ = peer.frame()  # gradients, shading tables, window: not timed
             log("  VTK first frame (setup, not timed) %.0f ms; clipping range %s" %
                 (setup_wall, peer.cam.GetClippingRange()))
 
-            vtk_wall, vtk_draw = [], []
+            vtk_wall, vtk_draw, vtk_cpu = [], [], []
             ours_ms = {name: [] for name, _, _ in scenes}
             ours_stats = {}
             for r in range(args.rounds):
                 for _ in range(args.frames):
-                    w, d = peer.frame()
+                    w, d, c = peer.frame()
                     vtk_wall.append(w)
                     vtk_draw.append(d)
+                    vtk_cpu.append(c)
                 for name, ert, p in scenes:
                     png = os.path.join(args.work, "%s_ert%s.png" % (tag, ert))
                     st, ms = render_ours(args.leapcast, p, png, png + ".stats.json",
@@ -448,6 +479,8 @@ def main():
                      ", ".join("%s %.1f ms" % (n, statistics.median(ours_ms[n][-args.frames:]))
                                for n, _, _ in scenes)))
 
+            log("  VTK CPU / wall time per frame: %.2f (threads busy on average)" %
+                (sum(vtk_cpu) / sum(vtk_wall)))
             vtk_img = peer.image()
             ours_imgs = {name: read_png(ours_stats[name][1]) for name, _, _ in scenes}
             # The comparisons that matter for the target: VTK's own pipeline time (the mapper's
@@ -455,10 +488,14 @@ def main():
             vtk_med = statistics.median(vtk_draw)
             vtk_wall_med = statistics.median(vtk_wall)
             vtk_psnr = psnr_rgb(truth, vtk_img)
+            # Near the view axis VTK's directional headlight and leapcast's per-ray headlight
+            # nearly agree, so the shaded images can be compared there as well.
+            centre = centre_mask(size, camera["fov_deg"], CENTRE_DEG)
             rows.append(dict(phantom=args.phantom, size=size, threads=args.threads, step_mm=step,
                              shading=shading, renderer="VTK fixed-point", early_termination=VTK_ERT,
                              median_ms=vtk_med, wall_ms=vtk_wall_med, frames=len(vtk_draw),
-                             psnr_db=vtk_psnr, vtk_over_ours=1.0))
+                             psnr_db=vtk_psnr, psnr_centre_db=psnr_rgb(truth, vtk_img, centre),
+                             vtk_over_ours=1.0))
             for name, ert, _ in scenes:
                 med = statistics.median(ours_ms[name])
                 rows.append(dict(phantom=args.phantom, size=size, threads=args.threads,
@@ -466,6 +503,7 @@ def main():
                                  early_termination=ert, median_ms=med, wall_ms=float("nan"),
                                  frames=len(ours_ms[name]),
                                  psnr_db=psnr_rgb(truth, ours_imgs[name]),
+                                 psnr_centre_db=psnr_rgb(truth, ours_imgs[name], centre),
                                  vtk_over_ours=vtk_med / med))
             write_png(os.path.join(args.out, "peer_%s.png" % tag),
                       side_by_side(truth, ours_imgs["leapcast"], vtk_img))
@@ -476,7 +514,8 @@ def main():
 
     load_after = load_average()
     fields = ["phantom", "size", "threads", "step_mm", "shading", "renderer", "early_termination",
-              "median_ms", "wall_ms", "frames", "psnr_db", "vtk_over_ours"]
+              "median_ms", "wall_ms", "frames", "psnr_db", "psnr_centre_db",
+              "vtk_over_ours"]
     with open(os.path.join(args.out, "peer.csv.tmp"), "w", newline="") as f:
         wr = csv.DictWriter(f, fieldnames=fields)
         wr.writeheader()
@@ -490,12 +529,14 @@ def main():
           "%d rounds x %d frames per renderer, alternating; medians. VTK ms is the mapper's "
           "TimeToDraw (Render() wall time beside it)." % (args.rounds, args.frames), "",
           "| image | shading | renderer | ERT | median ms | VTK Render() ms | PSNR vs truth dB | "
-          "VTK / this |", "|---|---|---|---|---|---|---|---|"]
+          "PSNR, rays within %g° of the axis | VTK / this |" % CENTRE_DEG,
+          "|---|---|---|---|---|---|---|---|---|"]
     for r_ in rows:
-        md.append("| %d² | %s | %s | %.3f | %.1f | %s | %.2f | %.2fx |" %
+        md.append("| %d² | %s | %s | %.3f | %.1f | %s | %.2f | %.2f | %.2fx |" %
                   (r_["size"], r_["shading"], r_["renderer"], r_["early_termination"],
                    r_["median_ms"], "" if r_["wall_ms"] != r_["wall_ms"] else
-                   "%.1f" % r_["wall_ms"], r_["psnr_db"], r_["vtk_over_ours"]))
+                   "%.1f" % r_["wall_ms"], r_["psnr_db"], r_["psnr_centre_db"],
+                   r_["vtk_over_ours"]))
     write_text(os.path.join(args.out, "peer.md"), "\n".join(md) + "\n")
     log("\n" + "\n".join(md))
     log("\nwrote %s/peer.csv, peer.md and peer_*.png" % args.out)
