@@ -32,19 +32,22 @@ package leapcast_rtl_pkg;
   localparam int COS_QUOT_BITS = SHADE_FRAC_BITS;
   localparam int PIXEL_BITS = 8;
 
-  // Latency in cycles from valid_i to valid_o of every unit channel.
-  localparam int SKIP_ADDR_LATENCY = 2;
-  localparam int SKIP_LATENCY = 2;
-  localparam int SAMPLE_ADDR_LATENCY = 2;
-  localparam int TRILINEAR_LATENCY = 3;
-  localparam int GRADIENT_LATENCY = 3;
-  localparam int LUT_INDEX_LATENCY = 1;
-  localparam int CLASSIFY_LATENCY = 1;
+  // Latency in cycles from valid_i to valid_o of every unit channel, from the latencies section of
+  // leapcast_hw.json (the SystemC model times its stages with the same numbers). Each unit's
+  // leapcast_latency_check asserts that its pipeline structure really has this depth.
+  localparam int SKIP_ADDR_LATENCY = SKIP_ADDR_CYCLES;
+  localparam int SKIP_LATENCY = SKIP_CYCLES;
+  localparam int SAMPLE_ADDR_LATENCY = SAMPLE_ADDR_CYCLES;
+  localparam int TRILINEAR_LATENCY = TRILINEAR_CYCLES;
+  localparam int GRADIENT_LATENCY = GRADIENT_CYCLES;
+  localparam int LUT_INDEX_LATENCY = LUT_INDEX_CYCLES;
+  localparam int CLASSIFY_LATENCY = CLASSIFY_CYCLES;
   localparam int ISQRT_LATENCY = NORM_BITS;
   localparam int SAT_DIV_LATENCY = COS_QUOT_BITS;
-  // Two stages (world gradient, then squares and dot), the root, the division, the output.
-  localparam int SHADE_COSINE_LATENCY = 2 + ISQRT_LATENCY + SAT_DIV_LATENCY + 1;
-  localparam int SHADE_LATENCY = 2;
-  localparam int COMPOSITE_LATENCY = 2;
-  localparam int PIXEL_LATENCY = 1;
+  // Two stages (world gradient, then squares and dot), the root, the division, the output:
+  // 2 + ISQRT_LATENCY + SAT_DIV_LATENCY + 1.
+  localparam int SHADE_COSINE_LATENCY = SHADE_COSINE_CYCLES;
+  localparam int SHADE_LATENCY = SHADE_CYCLES;
+  localparam int COMPOSITE_LATENCY = COMPOSITE_CYCLES;
+  localparam int PIXEL_LATENCY = PIXEL_CYCLES;
 endpackage

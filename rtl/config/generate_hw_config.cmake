@@ -59,6 +59,7 @@ function(leapcast_generate_hw_config json_file out_dir)
 
   _leapcast_section("${json}" formats cpp_formats sv_formats)
   _leapcast_section("${json}" defaults cpp_defaults sv_defaults)
+  _leapcast_section("${json}" latencies cpp_latencies sv_latencies)
 
   set(cpp_regs "")
   set(sv_regs "")
@@ -115,6 +116,7 @@ function(leapcast_generate_hw_config json_file out_dir)
   string(APPEND hpp "struct NamedValue {\n  const char* name;\n  int value;\n};\n\n")
   string(APPEND hpp "// Number formats.\n${cpp_formats}\n")
   string(APPEND hpp "// Configuration defaults and limits.\n${cpp_defaults}\n")
+  string(APPEND hpp "// Unit latencies in cycles (valid in to valid out).\n${cpp_latencies}\n")
   string(APPEND hpp "// Register map: byte offsets, reset values, field shifts, widths and masks.\n")
   string(APPEND hpp "namespace reg {\n${cpp_regs}}  // namespace reg\n\n")
   string(APPEND hpp "enum class Access { kRO, kRW, kW1C, kW1S };\n")
@@ -128,6 +130,7 @@ function(leapcast_generate_hw_config json_file out_dir)
   string(APPEND sv "  localparam int CONFIG_VERSION = ${hw_version};\n\n")
   string(APPEND sv "  // Number formats.\n${sv_formats}\n")
   string(APPEND sv "  // Configuration defaults and limits.\n${sv_defaults}\n")
+  string(APPEND sv "  // Unit latencies in cycles (valid in to valid out).\n${sv_latencies}\n")
   string(APPEND sv "  // Register map.\n${sv_regs}endpackage\n")
 
   # file(CONFIGURE)-free write that keeps the timestamp when nothing changed, so a re-configure

@@ -1,11 +1,13 @@
 // Frame timing of the hardware backends inside the colon phantom: simulated cycles per second,
 // wall seconds per frame and the modelled frame rate for a sweep of pipelines and image sizes.
 // Usage: leapcast_hw_bench [dim_xy] [backend] [sizes...]; prints one line per configuration.
-// LEAPCAST_BENCH_QUICK=1 runs only one configuration per size: the defaults, overridden by
-// LEAPCAST_BENCH_PARAMS="name=value,name=value", and prints each stage's busy fraction.
+// LEAPCAST_BENCH_QUICK=1 runs only the configurations of LEAPCAST_BENCH_PARAMS per size
+// ("name=value,name=value;name=value": ';' separates configurations, empty = the defaults) and
+// prints each stage's busy and stall fractions and the memory counters.
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <memory>
 #include <string>
 #include <vector>
@@ -42,13 +44,16 @@ int main(int argc, char** argv) {
     r->set_volume(volume);
     r->set_distance_field(field);
     r->set_effects(fx);
+    const std::clock_t c0 = std::clock();
     const Frame f = r->render(pr.camera, size, size);
+    const double cpu_s = double(std::clock() - c0) / CLOCKS_PER_SEC;
     const auto& c = f.stats.counters;
     std::printf(
-        "%-8s %-18s %4d^2 cycles %10.0f  fps@200MHz %7.1f  wall %6.2f s  sim %6.2f Mcyc/s  "
-        "samples %llu leaps %llu\n",
-        name.c_str(), label, size, c.at("cycles"), c.at("fps_modelled"), c.at("sim.wall_s"),
-        c.at("sim.cycles_per_s") / 1e6, static_cast<unsigned long long>(f.stats.samples),
+        "%-8s %-18s %4d^2 cycles %10.0f  fps@200MHz %7.1f  wall %6.2f s  CPU %6.2f s  "
+        "sim %6.2f Mcyc/s (%.2f per CPU s)  samples %llu leaps %llu\n",
+        name.c_str(), label, size, c.at("cycles"), c.at("fps_modelled"), c.at("sim.wall_s"), cpu_s,
+        c.at("sim.cycles_per_s") / 1e6, c.at("cycles") / cpu_s / 1e6,
+        static_cast<unsigned long long>(f.stats.samples),
         static_cast<unsigned long long>(f.stats.leaps));
     std::fflush(stdout);
     return f;
@@ -56,24 +61,40 @@ int main(int argc, char** argv) {
   const bool quick = std::getenv("LEAPCAST_BENCH_QUICK") != nullptr;
   for (int size : sizes) {
     if (quick) {
-      RendererOptions opt;
-      std::string params =
+      // Configurations separated by ';', each a list of name=value separated by ','.
+      std::string all =
           std::getenv("LEAPCAST_BENCH_PARAMS") ? std::getenv("LEAPCAST_BENCH_PARAMS") : "";
-      while (!params.empty()) {
-        const size_t comma = params.find(',');
-        const std::string kv = params.substr(0, comma);
-        const size_t eq = kv.find('=');
-        if (eq != std::string::npos) opt.params[kv.substr(0, eq)] = kv.substr(eq + 1);
-        params = comma == std::string::npos ? "" : params.substr(comma + 1);
-      }
-      const Frame f = run(backend, opt, size, "custom");
-      const double cycles = f.stats.counters.at("cycles");
-      const double pipes = f.stats.counters.at("pipelines");
-      for (const auto& [name, v] : f.stats.counters) {
-        if (name.size() > 5 && name.substr(name.size() - 5) == ".busy" && v > 0) {
-          std::printf("  %-22s busy %5.1f%%\n", name.c_str(), 100.0 * v / (cycles * pipes));
+      do {
+        const size_t semi = all.find(';');
+        std::string params = all.substr(0, semi);
+        all = semi == std::string::npos ? "" : all.substr(semi + 1);
+        RendererOptions opt;
+        const std::string label = params.empty() ? "defaults" : params;
+        while (!params.empty()) {
+          const size_t comma = params.find(',');
+          const std::string kv = params.substr(0, comma);
+          const size_t eq = kv.find('=');
+          if (eq != std::string::npos) opt.params[kv.substr(0, eq)] = kv.substr(eq + 1);
+          params = comma == std::string::npos ? "" : params.substr(comma + 1);
         }
-      }
+        const Frame f = run(backend, opt, size, label.c_str());
+        const double cycles = f.stats.counters.at("cycles");
+        const double pipes = f.stats.counters.at("pipelines");
+        // Per pipeline: the fraction of cycles a unit issued, and had an operation waiting.
+        for (const auto& [name, v] : f.stats.counters) {
+          if (name.size() > 5 && name.substr(name.size() - 5) == ".busy" && v > 0) {
+            const std::string unit = name.substr(0, name.size() - 5);
+            std::printf("  %-22s busy %5.1f%%  stall %5.1f%%\n", unit.c_str(),
+                        100.0 * v / (cycles * pipes),
+                        100.0 * f.stats.counters.at(unit + ".stall") / (cycles * pipes));
+          }
+        }
+        for (const char* c :
+             {"mem.voxel_reads", "mem.gradient_reads", "mem.distance_reads", "mem.cell_reuses",
+              "mem.block_reuses", "mem.bank_conflict_cycles", "sched.ray_slot_idle"}) {
+          std::printf("  %-22s %.0f\n", c, f.stats.counters.at(c));
+        }
+      } while (!all.empty());
       continue;
     }
     for (int pipes : {1, 2, 4, 8}) {
@@ -82,9 +103,9 @@ int main(int argc, char** argv) {
       const std::string label = "pipes=" + std::to_string(pipes);
       run(backend, opt, size, label.c_str());
     }
-    RendererOptions ports;
-    ports.params = {{"pipelines", "4"}, {"mem_ports", "4"}};
-    run(backend, ports, size, "pipes=4 ports=4");
+    RendererOptions ablate;
+    ablate.params = {{"pipelines", "4"}, {"cell_reuse", "off"}, {"gradient_block", "off"}};
+    run(backend, ablate, size, "pipes=4 reuse,block=off");
     RendererOptions noskip;
     noskip.params = {{"pipelines", "4"}, {"skip_unit", "off"}};
     run(backend, noskip, size, "pipes=4 skip=off");

@@ -60,18 +60,22 @@ sc::SimConfig sim_config_from(const RendererOptions& options, std::string* trace
       *field = parse_int(name, value);
     } else if (name == "clock_mhz") {
       c.clock_mhz = parse_int(name, value);
-    } else if (name == "skip_unit") {
+    } else if (name == "skip_unit" || name == "cell_reuse" || name == "gradient_block") {
       if (value != "on" && value != "off") {
-        throw InputError("hardware backend: skip_unit must be on or off, got '" + value + "'");
+        throw InputError("hardware backend: " + name + " must be on or off, got '" + value + "'");
       }
-      c.skip_unit = value == "on";
+      bool& flag = name == "skip_unit"    ? c.skip_unit
+                   : name == "cell_reuse" ? c.cell_reuse
+                                          : c.gradient_block;
+      flag = value == "on";
     } else if (name == "trace") {
       if (value.empty()) throw InputError("hardware backend: trace needs a file path");
       if (trace_path) *trace_path = value;
     } else {
       throw InputError("hardware backend: unknown option '" + name +
                        "' (valid: pipelines, rays_in_flight, voxel_mem_latency, ds_mem_latency, "
-                       "lut_latency, banks, mem_ports, clock_mhz, quantum, skip_unit, trace)");
+                       "lut_latency, banks, mem_ports, clock_mhz, quantum, skip_unit, cell_reuse, "
+                       "gradient_block, trace)");
     }
   }
   try {

@@ -39,6 +39,7 @@ TEST(HwConfig, FormatsAndDefaultsEqualTheJson) {
   EXPECT_EQ(leapcast::hw::kConfigVersion, j.at("version").get<int>());
   expect_section(j.at("formats"), leapcast::hw::kFormats);
   expect_section(j.at("defaults"), leapcast::hw::kDefaults);
+  expect_section(j.at("latencies"), leapcast::hw::kLatencies);
   EXPECT_EQ(leapcast::hw::kVoxelBits, j["formats"]["voxel_bits"]["value"].get<int>());
   EXPECT_EQ(leapcast::hw::kPosFracBits, j["formats"]["pos_frac_bits"]["value"].get<int>());
   EXPECT_EQ(leapcast::hw::kPipelines, j["defaults"]["pipelines"]["value"].get<int>());

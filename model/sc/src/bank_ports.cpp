@@ -27,6 +27,12 @@ BankPorts::Need BankPorts::cell(const std::array<bool, 8>& bank_valid) const {
   return n;
 }
 
+BankPorts::Need BankPorts::words(const std::array<uint8_t, 8>& words) const {
+  Need n{};
+  for (int b = 0; b < 8; ++b) n[b % banks_] = uint8_t(n[b % banks_] + words[b]);
+  return n;
+}
+
 BankPorts::Need BankPorts::word(uint8_t bank) const {
   Need n{};
   n[bank % banks_] = 1;

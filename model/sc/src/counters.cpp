@@ -10,6 +10,8 @@ const char* stage_name(Stage s) {
       return "position";
     case Stage::kSkip:
       return "skip";
+    case Stage::kSkipDecide:
+      return "skip_decide";
     case Stage::kDsMem:
       return "ds_mem";
     case Stage::kAddress:
@@ -56,6 +58,8 @@ std::vector<std::pair<std::string, uint64_t>> counter_list(const FrameCounters& 
       {"mem.spec_reads", c.spec_reads},
       {"mem.fb_writes", c.fb_writes},
       {"mem.bank_conflict_cycles", c.bank_conflict_cycles},
+      {"mem.cell_reuses", c.cell_reuses},
+      {"mem.block_reuses", c.block_reuses},
       {"sched.ray_slot_idle", c.ray_slot_idle},
   };
   for (int s = 0; s < kStageCount; ++s) {

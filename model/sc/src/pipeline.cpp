@@ -48,8 +48,16 @@ struct Pipeline::Ray {
   dp::Vec3i32 pos{0, 0, 0};
   dp::AddressOut addr;  // the sample's cell
   std::array<uint16_t, 8> corners{};
-  dp::AddressOut aux_addr;  // a neighbour's or the Ds cell
+  // The cell register: the base of the cell whose corners `corners` holds.
+  bool cell_held = false;
+  dp::Vec3i32 held_base{0, 0, 0};
+  // With gradient_block, the neighbourhood register: the six neighbour cells of block_base.
+  bool block_held = false;
+  dp::Vec3i32 block_base{0, 0, 0};
+  dp::AddressOut aux_addr;  // the Ds cell (paper mode)
   std::array<uint16_t, 8> aux_corners{};
+  std::array<dp::AddressOut, 6> nb_addr;  // central gradient: +x, -x, +y, -y, +z, -z
+  std::array<std::array<uint16_t, 8>, 6> nb_corners{};
   dp::SkipAddressOut sa;
   uint16_t ds = 0;
   bool ds_valid = false;
@@ -62,6 +70,9 @@ struct Pipeline::Ray {
   uint32_t spec_lo = 0, spec_hi = 0;
   BankPorts::Need need{};
   bool need_set = false;
+  // Cycles the request needs by itself beyond its first (a gradient block's 3 reads per bank);
+  // only waits past these count as bank conflicts.
+  int own_beats = 0;
 };
 
 struct Pipeline::StageUnit {
@@ -83,27 +94,50 @@ struct Pipeline::StageUnit {
 };
 
 std::array<int, kStageCount> stage_latencies(const SimConfig& sim) {
+  // The latencies section of leapcast_hw.json, which also sets the RTL units' LATENCY.
   std::array<int, kStageCount> l{};
-  l[int(Stage::kRaySetup)] = 12;  // 64-bit squared norm, isqrt and two dividers, pipelined
-  l[int(Stage::kPosition)] = 2;   // 64-bit multiply-add
-  l[int(Stage::kSkip)] = 2;       // subtract, multiply by inv_step, compare
+  l[int(Stage::kRaySetup)] = hw::kRaySetupCycles;  // no RTL unit: the model's assumption
+  l[int(Stage::kPosition)] = hw::kPositionCycles;  // no RTL unit: the model's assumption
+  l[int(Stage::kSkip)] = hw::kSkipAddrCycles;
+  l[int(Stage::kSkipDecide)] = hw::kSkipCycles;
   l[int(Stage::kDsMem)] = sim.ds_mem_latency;
-  l[int(Stage::kAddress)] = 1;
+  l[int(Stage::kAddress)] = hw::kSampleAddrCycles;
   l[int(Stage::kVoxMem)] = sim.voxel_mem_latency;
-  l[int(Stage::kInterp)] = 3;  // three lerp levels
-  l[int(Stage::kClassify)] = sim.lut_latency + 1;
-  l[int(Stage::kGradient)] = 2;
-  l[int(Stage::kShadeCos)] = 4;  // dot product, isqrt, divide
+  l[int(Stage::kInterp)] = hw::kTrilinearCycles;
+  l[int(Stage::kClassify)] = hw::kLutIndexCycles + sim.lut_latency + hw::kClassifyCycles;
+  l[int(Stage::kGradient)] = hw::kGradientCycles;
+  l[int(Stage::kShadeCos)] = hw::kShadeCosineCycles;
   l[int(Stage::kSpecLut)] = sim.lut_latency;
-  l[int(Stage::kShade)] = 2;
-  l[int(Stage::kComposite)] = 2;
-  l[int(Stage::kPixel)] = 1;
+  l[int(Stage::kShade)] = hw::kShadeCycles;
+  l[int(Stage::kComposite)] = hw::kCompositeCycles;
+  l[int(Stage::kPixel)] = hw::kPixelCycles;
   return l;
+}
+
+std::array<uint8_t, 8> gradient_block_words(const dp::AddressOut& cell,
+                                            const std::array<dp::AddressOut, 6>& nb) {
+  std::array<uint8_t, 8> words{};
+  for (int b = 0; b < 8; ++b) {
+    // The 32 voxels of the six cells hold 4 per bank; the sample cell's word is already read.
+    std::array<uint32_t, 5> seen{};
+    int n = 0;
+    if (cell.bank_valid[b]) seen[n++] = cell.bank_addr[b];
+    const int held = n;
+    for (const dp::AddressOut& a : nb) {
+      if (!a.bank_valid[b]) continue;
+      if (std::find(seen.begin(), seen.begin() + n, a.bank_addr[b]) == seen.begin() + n) {
+        seen[n++] = a.bank_addr[b];
+      }
+    }
+    words[b] = uint8_t(n - held);
+  }
+  return words;
 }
 
 bool stage_needed(Stage s, const dp::FrameFlags& f) {
   switch (s) {
     case Stage::kSkip:
+    case Stage::kSkipDecide:
     case Stage::kDsMem:
       return f.leap != dp::LeapMode::kPure;
     case Stage::kGradient:
@@ -124,8 +158,9 @@ Stage Pipeline::stage_of(Op op) {
     case Op::kPosition:
       return Stage::kPosition;
     case Op::kSkipAddress:
-    case Op::kSkipDecide:
       return Stage::kSkip;
+    case Op::kSkipDecide:
+      return Stage::kSkipDecide;
     case Op::kDsRead:
     case Op::kDsFetch:
       return Stage::kDsMem;
@@ -241,15 +276,31 @@ void Pipeline::issue(uint64_t now) {
     if (st->memory) {
       BankPorts& ports = st->stage == Stage::kVoxMem ? vox_ports_ : ds_ports_;
       if (!r.need_set) {
-        const bool word = r.op == Op::kDsRead;
-        const dp::AddressOut& a = r.op == Op::kVoxFetch ? r.addr : r.aux_addr;
-        r.need = word ? ports.word(r.sa.bank) : ports.cell(a.bank_valid);
+        if (r.op == Op::kDsRead) {
+          r.need = ports.word(r.sa.bank);
+        } else if (r.op == Op::kGradFetch && setup_.sim.gradient_block) {
+          const std::array<uint8_t, 8> words = gradient_block_words(r.addr, r.nb_addr);
+          r.need = ports.words(words);
+          const int most = *std::max_element(words.begin(), words.end());
+          r.own_beats = std::max(0, (most + ports.ports() - 1) / ports.ports() - 1);
+        } else {
+          const dp::AddressOut& a = r.op == Op::kVoxFetch    ? r.addr
+                                    : r.op == Op::kGradFetch ? r.nb_addr[size_t(r.grad_n)]
+                                                             : r.aux_addr;
+          r.need = ports.cell(a.bank_valid);
+        }
         r.need_set = true;
       }
       const int granted = ports.serve(r.need);
       issued = BankPorts::complete(r.need);
       if (granted > 0 || issued) ++st->cnt->busy;
-      if (!issued) ++cnt_.bank_conflict_cycles;
+      if (!issued) {
+        if (r.own_beats > 0) {
+          --r.own_beats;
+        } else {
+          ++cnt_.bank_conflict_cycles;
+        }
+      }
     } else {
       ++st->cnt->busy;
     }
@@ -257,6 +308,7 @@ void Pipeline::issue(uint64_t now) {
       st->pop();
       --queued_;
       r.need_set = false;
+      r.own_beats = 0;
       ++st->cnt->ops;
       const int lat = latency_[int(st->stage)];
       execute(r, now);
@@ -378,11 +430,19 @@ void Pipeline::execute(Ray& r, uint64_t /*now*/) {
       ++r.res.samples;
       r.addr = u_.sample_address({r.pos, regs.dims});
       ++cnt_.unit_calls;
-      r.op = Op::kVoxFetch;
+      // Same cell base, same corners: the volume does not change within a frame.
+      if (setup_.sim.cell_reuse && r.cell_held && r.addr.base == r.held_base) {
+        ++cnt_.cell_reuses;
+        r.op = Op::kInterp;
+      } else {
+        r.op = Op::kVoxFetch;
+      }
       break;
     case Op::kVoxFetch:
       r.corners = u_.gather_corners(r.addr, read_cell(mem.voxel_banks, r.addr, cnt_.voxel_reads));
       ++cnt_.unit_calls;
+      r.cell_held = true;
+      r.held_base = r.addr.base;
       r.op = Op::kInterp;
       break;
     case Op::kInterp:
@@ -415,23 +475,51 @@ void Pipeline::execute(Ray& r, uint64_t /*now*/) {
       }
       break;
     }
+    // Six neighbours, each address -> fetch -> interp; with gradient_block the six addresses
+    // come first, then one fetch of the 24 voxels around the cell, then the six interpolations.
     case Op::kGradAddress: {
       const int axis = r.grad_n / 2;
       const int sign = (r.grad_n % 2 == 0) ? +1 : -1;
       const dp::Vec3i32 np = u_.neighbour_position(r.pos, axis, sign);
-      r.aux_addr = u_.sample_address({np, regs.dims});
+      r.nb_addr[size_t(r.grad_n)] = u_.sample_address({np, regs.dims});
       cnt_.unit_calls += 2;
-      r.op = Op::kGradFetch;
+      if (!setup_.sim.gradient_block) {
+        r.op = Op::kGradFetch;
+      } else if (++r.grad_n == 6) {
+        r.grad_n = 0;
+        // The same sample cell has the same six neighbours (their weights are the sample's).
+        if (setup_.sim.cell_reuse && r.block_held && r.addr.base == r.block_base) {
+          ++cnt_.block_reuses;
+          r.op = Op::kGradInterp;
+        } else {
+          r.op = Op::kGradFetch;
+        }
+      }
       break;
     }
     case Op::kGradFetch:
-      r.aux_corners = u_.gather_corners(
-          r.aux_addr, read_cell(mem.voxel_banks, r.aux_addr, cnt_.gradient_reads));
-      ++cnt_.unit_calls;
+      if (setup_.sim.gradient_block) {
+        for (size_t n = 0; n < 6; ++n) {
+          uint64_t ignored = 0;
+          r.nb_corners[n] =
+              u_.gather_corners(r.nb_addr[n], read_cell(mem.voxel_banks, r.nb_addr[n], ignored));
+        }
+        const std::array<uint8_t, 8> words = gradient_block_words(r.addr, r.nb_addr);
+        for (uint8_t w : words) cnt_.gradient_reads += w;
+        cnt_.unit_calls += 6;
+        r.block_held = true;
+        r.block_base = r.addr.base;
+      } else {
+        const size_t n = size_t(r.grad_n);
+        r.nb_corners[n] = u_.gather_corners(
+            r.nb_addr[n], read_cell(mem.voxel_banks, r.nb_addr[n], cnt_.gradient_reads));
+        ++cnt_.unit_calls;
+      }
       r.op = Op::kGradInterp;
       break;
     case Op::kGradInterp: {
-      const uint32_t v = u_.trilinear({r.aux_corners, r.aux_addr.w, vf}).value;
+      const size_t n = size_t(r.grad_n);
+      const uint32_t v = u_.trilinear({r.nb_corners[n], r.nb_addr[n].w, vf}).value;
       ++cnt_.unit_calls;
       const int axis = r.grad_n / 2;
       if (r.grad_n % 2 == 0) {
@@ -440,7 +528,9 @@ void Pipeline::execute(Ray& r, uint64_t /*now*/) {
         r.grad_in.minus[axis] = v;
       }
       ++r.grad_n;
-      r.op = r.grad_n < 6 ? Op::kGradAddress : Op::kGradient;
+      r.op = r.grad_n == 6               ? Op::kGradient
+             : setup_.sim.gradient_block ? Op::kGradInterp
+                                         : Op::kGradAddress;
       break;
     }
     case Op::kGradient:

@@ -10,7 +10,11 @@
 #include <string>
 
 #include "leapcast/hw/config.hpp"
+#include "leapcast/sc/pipeline.hpp"
 #include "leapcast/sc/sim_top.hpp"
+#ifdef LEAPCAST_HAVE_RTL_BRIDGE
+#include "leapcast/rtl/units.hpp"
+#endif
 #include "synthetic_scene.hpp"
 
 namespace leapcast::sc::test {
@@ -206,6 +210,83 @@ TEST(ScModel, SkipUnitCutsCycles) {
   EXPECT_EQ(pure.rgba, leap.rgba);
   EXPECT_LT(leap.counters.cycles, pure.counters.cycles);
   EXPECT_LT(leap.counters.samples, pure.counters.samples);
+}
+
+// The model times each stage with the LATENCY localparams the Verilated units were built with
+// (both come from the latencies section of leapcast_hw.json; this checks the RTL really has them).
+TEST(ScModel, StageLatenciesAreTheRtlUnitLatencies) {
+#ifndef LEAPCAST_HAVE_RTL_BRIDGE
+  GTEST_SKIP() << "this build has no Verilated units";
+#else
+  SimConfig c;
+  c.lut_latency = 3;
+  const std::array<int, kStageCount> l = stage_latencies(c);
+  EXPECT_EQ(l[int(Stage::kSkip)], rtl::RtlSkipAddress().latency());
+  EXPECT_EQ(l[int(Stage::kSkipDecide)], rtl::RtlSkip().latency());
+  EXPECT_EQ(l[int(Stage::kAddress)], rtl::RtlSampleAddress().latency());
+  EXPECT_EQ(l[int(Stage::kInterp)], rtl::RtlTrilinear().latency());
+  EXPECT_EQ(l[int(Stage::kClassify)],
+            rtl::RtlLutIndex().latency() + c.lut_latency + rtl::RtlClassify().latency());
+  EXPECT_EQ(l[int(Stage::kGradient)], rtl::RtlGradientCentral().latency());
+  EXPECT_EQ(l[int(Stage::kGradient)], rtl::RtlGradientCell().latency());
+  EXPECT_EQ(l[int(Stage::kShadeCos)], rtl::RtlShadeCosine().latency());
+  EXPECT_EQ(l[int(Stage::kShade)], rtl::RtlShade().latency());
+  EXPECT_EQ(l[int(Stage::kComposite)], rtl::RtlComposite().latency());
+  EXPECT_EQ(l[int(Stage::kPixel)], rtl::RtlPixel().latency());
+  EXPECT_EQ(l[int(Stage::kSpecLut)], c.lut_latency);
+  EXPECT_EQ(l[int(Stage::kVoxMem)], c.voxel_mem_latency);
+  EXPECT_EQ(l[int(Stage::kDsMem)], c.ds_mem_latency);
+#endif
+}
+
+// A gradient_block fetch reads each voxel of the six neighbour cells once, less the sample
+// cell's: 24 words, 3 per bank, inside the volume; fewer where cells leave the volume.
+TEST(ScModel, GradientBlockReadsTheNeighbourhoodOnce) {
+  const dp::Vec3i32 dims{10, 9, 7};
+  auto count = [&](dp::Vec3i32 base) {
+    dp::Vec3i32 pos;
+    for (int a = 0; a < 3; ++a) pos[a] = base[a] * (1 << hw::kPosFracBits) + 1234;
+    const dp::AddressOut cell = dp::sample_address({pos, dims}, {});
+    std::array<dp::AddressOut, 6> nb;
+    for (int n = 0; n < 6; ++n) {
+      nb[size_t(n)] =
+          dp::sample_address({dp::neighbour_position(pos, n / 2, n % 2 ? -1 : 1, {}), dims}, {});
+    }
+    return gradient_block_words(cell, nb);
+  };
+  const std::array<uint8_t, 8> inside = count({4, 3, 2});
+  for (uint8_t w : inside) EXPECT_EQ(w, 3);
+  int corner_total = 0;
+  for (uint8_t w : count({-1, -1, -1})) corner_total += w;
+  // Cell (-1,-1,-1) holds one voxel of the volume; its neighbours add (1,0,0), (0,1,0), (0,0,1).
+  EXPECT_EQ(corner_total, 3);
+}
+
+TEST(ScModel, CellReuseAndGradientBlockSaveReadsButNeverChangePixels) {
+  const SyntheticScene& s = loaded().scene;
+  const dp::FrameRegs g =
+      synthetic_frame(s, {5.3, 6.1, -2.0}, 24, 24, 0.1,
+                      {ShadeMode::kPhong, GradMode::kCentral, LeapMode::kLossless, true});
+  const Reference ref = reference_frame(s, g);
+  FrameCounters plain, both;
+  for (bool on : {false, true}) {
+    SimConfig c;
+    c.cell_reuse = on;
+    c.gradient_block = on;
+    sim().device().configure(c);
+    const FrameOut out = run_frame(sim(), loaded().map, g);
+    EXPECT_EQ(out.rgba, ref.rgba) << on;
+    EXPECT_EQ(out.counters.samples, ref.samples) << on;
+    EXPECT_EQ(out.counters.leaps, ref.leaps) << on;
+    (on ? both : plain) = out.counters;
+  }
+  EXPECT_EQ(plain.cell_reuses, 0u);
+  EXPECT_EQ(plain.block_reuses, 0u);
+  EXPECT_GT(both.cell_reuses, 0u);
+  EXPECT_GT(both.block_reuses, 0u);
+  EXPECT_LT(both.voxel_reads, plain.voxel_reads);
+  EXPECT_LT(both.gradient_reads, plain.gradient_reads);
+  EXPECT_LT(both.cycles, plain.cycles);
 }
 
 TEST(ScModel, TraceFileRecordsPipelineSignals) {

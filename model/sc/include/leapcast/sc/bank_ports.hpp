@@ -19,9 +19,12 @@ class BankPorts {
   int serve(Need& need);
   // The reads of a 2x2x2 fetch: one per valid logical bank (dp::AddressOut::bank_valid).
   Need cell(const std::array<bool, 8>& bank_valid) const;
+  // `words[b]` reads of logical bank b.
+  Need words(const std::array<uint8_t, 8>& words) const;
   // The read of one word in logical bank `bank`.
   Need word(uint8_t bank) const;
   static bool complete(const Need& need);
+  int ports() const { return ports_; }
 
  private:
   int banks_;

@@ -13,20 +13,21 @@ namespace leapcast::sc {
 
 // The stages of one ray pipeline, in dataflow order. Each is one unit with its own counters.
 enum class Stage : uint8_t {
-  kRaySetup,   // ray generator output -> ray state (dp::ray_setup)
-  kPosition,   // loop control and sample position (dp::position_at)
-  kSkip,       // skip unit: nearest-voxel address and leap decision (dp::skip_address, dp::skip)
-  kDsMem,      // distance memory port
-  kAddress,    // sample addressing (dp::sample_address, dp::neighbour_position)
-  kVoxMem,     // voxel memory port (sample and gradient fetches)
-  kInterp,     // trilinear interpolation (dp::trilinear)
-  kClassify,   // LUT index, classification LUT read and unpack (dp::lut_index, dp::classify)
-  kGradient,   // dp::gradient_central / dp::gradient_cell
-  kShadeCos,   // |N.L| (dp::shade_cosine)
-  kSpecLut,    // specular LUT read (Phong only)
-  kShade,      // dp::shade
-  kComposite,  // dp::composite with early termination
-  kPixel,      // dp::pixel_of and the frame-buffer write
+  kRaySetup,    // ray generator output -> ray state (dp::ray_setup)
+  kPosition,    // loop control and sample position (dp::position_at)
+  kSkip,        // skip unit, address channel: nearest voxel and Ds word (dp::skip_address)
+  kSkipDecide,  // skip unit, decision channel: leap or sample (dp::skip)
+  kDsMem,       // distance memory port
+  kAddress,     // sample addressing (dp::sample_address, dp::neighbour_position)
+  kVoxMem,      // voxel memory port (sample and gradient fetches)
+  kInterp,      // trilinear interpolation (dp::trilinear)
+  kClassify,    // LUT index, classification LUT read and unpack (dp::lut_index, dp::classify)
+  kGradient,    // dp::gradient_central / dp::gradient_cell
+  kShadeCos,    // |N.L| (dp::shade_cosine)
+  kSpecLut,     // specular LUT read (Phong only)
+  kShade,       // dp::shade
+  kComposite,   // dp::composite with early termination
+  kPixel,       // dp::pixel_of and the frame-buffer write
   kCount
 };
 inline constexpr int kStageCount = int(Stage::kCount);
@@ -51,6 +52,8 @@ struct FrameCounters {
   uint64_t spec_reads = 0;            // specular LUT
   uint64_t fb_writes = 0;             // frame-buffer words
   uint64_t bank_conflict_cycles = 0;  // memory-stage cycles that waited for a bank port
+  uint64_t cell_reuses = 0;           // sample fetches served by the ray's cell register
+  uint64_t block_reuses = 0;          // gradient blocks served by the ray's neighbourhood register
   uint64_t ray_slot_idle = 0;         // slot-cycles with no ray (pipeline draining at frame end)
   std::array<StageCounters, kStageCount> stage{};  // summed over pipelines
   std::array<uint64_t, kMaxPipelines> pipe_rays{};

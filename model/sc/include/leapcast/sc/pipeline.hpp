@@ -34,6 +34,10 @@ struct FrameSetup {
 // compute latencies are the model's assumption for a 200 MHz implementation (see
 // docs/architecture.md).
 std::array<int, kStageCount> stage_latencies(const SimConfig& sim);
+// Words a gradient_block fetch reads per logical bank: the six neighbour cells' valid words
+// less those of the sample cell `cell` (at most 3 per bank).
+std::array<uint8_t, 8> gradient_block_words(const dp::AddressOut& cell,
+                                            const std::array<dp::AddressOut, 6>& nb);
 // Whether a frame with these flags needs the stage at all.
 bool stage_needed(Stage s, const dp::FrameFlags& flags);
 

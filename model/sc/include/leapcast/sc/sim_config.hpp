@@ -29,6 +29,13 @@ struct SimConfig {
   int mem_ports = hw::kVoxelMemPorts;  // reads per cycle per physical bank, shared by pipelines
   double clock_mhz = hw::kClockMhz;
   bool skip_unit = true;  // the device has a skip unit (without it, leap frames are rejected)
+  // Each ray slot keeps the 8 corners of its last sample cell (and, with gradient_block, the 24
+  // voxels around its last shaded cell); a sample in the same cell reads no memory (consecutive
+  // samples share a cell when the step is shorter than a voxel).
+  bool cell_reuse = hw::kCellReuse != 0;
+  // A central gradient reads the 24 voxels around the sample cell (the six neighbour cells less
+  // the sample cell, which the slot holds) as one request of 3 reads per bank.
+  bool gradient_block = hw::kGradientBlock != 0;
   // Cycles a pipeline model runs per SystemC wake-up (temporal decoupling). 1 when tracing.
   int quantum = 256;
 
