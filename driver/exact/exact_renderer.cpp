@@ -29,6 +29,7 @@ int parse_width(const std::string& name, const std::string& value) {
 dp::DatapathConfig config_from(const RendererOptions& options) {
   dp::DatapathConfig cfg;
   for (const auto& [name, value] : options.params) {
+    if (name == "memory") continue;
     int* field = name == "pos_frac_bits"     ? &cfg.pos_frac_bits
                  : name == "weight_bits"     ? &cfg.weight_bits
                  : name == "value_frac_bits" ? &cfg.value_frac_bits
@@ -39,7 +40,7 @@ dp::DatapathConfig config_from(const RendererOptions& options) {
     if (!field) {
       throw InputError("exact: unknown option '" + name +
                        "' (valid: pos_frac_bits, weight_bits, value_frac_bits, lut_color_bits, "
-                       "lut_alpha_bits, acc_frac_bits)");
+                       "lut_alpha_bits, acc_frac_bits, memory)");
     }
     *field = parse_width(name, value);
   }
@@ -51,6 +52,13 @@ dp::DatapathConfig config_from(const RendererOptions& options) {
   return cfg;
 }
 
+bool linear_from(const RendererOptions& options) {
+  const auto it = options.params.find("memory");
+  if (it == options.params.end() || it->second == "linear") return true;
+  if (it->second == "banked") return false;
+  throw InputError("exact: memory must be linear or banked, got '" + it->second + "'");
+}
+
 struct Totals {
   uint64_t iterations = 0, samples = 0, shaded = 0, leaps = 0, terminated = 0, hit = 0;
   uint64_t hit_t_sum = 0;
@@ -60,6 +68,7 @@ struct Totals {
 
 ExactRenderer::ExactRenderer(const RendererOptions& options)
     : cfg_(config_from(options)),
+      linear_(linear_from(options)),
       arena_(options.threads > 0 ? options.threads : tbb::task_arena::automatic),
       images_(cfg_, "exact") {}
 
@@ -91,9 +100,23 @@ Frame ExactRenderer::render_rays(const Camera& camera, int width, int height,
   const LeapPlan& plan = images_.plan();
   const program::FrameProgram fp = program::compile_frame(
       *images_.volume(), camera, width, height, images_.effects(), images_.lighting(), plan, cfg_);
-  const dp::DeviceMemory mem = program::device_memory(
-      images_.voxels(), plan.mode != LeapMode::kPure ? &images_.ds() : nullptr, images_.lut(),
-      images_.spec());
+  const bool leap = plan.mode != LeapMode::kPure;
+  dp::DeviceMemory mem = program::device_memory(images_.voxels(), leap ? &images_.ds() : nullptr,
+                                                images_.lut(), images_.spec());
+  if (linear_) {
+    if (voxel_grid_.empty() || voxel_grid_version_ != images_.voxels_version()) {
+      voxel_grid_ = dp::pad_banks(mem.voxel_banks, images_.voxels().dims);
+      voxel_grid_version_ = images_.voxels_version();
+    }
+    mem.voxel_grid = &voxel_grid_;
+    if (leap) {
+      if (ds_grid_.empty() || ds_grid_version_ != images_.ds_version()) {
+        ds_grid_ = dp::pad_banks(mem.ds_banks, images_.ds().dims);
+        ds_grid_version_ = images_.ds_version();
+      }
+      mem.ds_grid = &ds_grid_;
+    }
+  }
 
   Frame frame;
   frame.image = Image(width, height);

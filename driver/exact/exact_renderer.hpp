@@ -7,6 +7,7 @@
 
 #include <tbb/task_arena.h>
 
+#include "leapcast/dp/address.hpp"
 #include "leapcast/dp/config.hpp"
 #include "leapcast/dp/trace.hpp"
 #include "leapcast/program/device_images.hpp"
@@ -17,7 +18,9 @@ namespace leapcast::exact {
 
 // RendererOptions::params it accepts: the DatapathConfig widths by field name
 // ("pos_frac_bits", "weight_bits", "value_frac_bits", "lut_color_bits", "lut_alpha_bits",
-// "acc_frac_bits"), for accuracy sweeps. Anything else is an InputError.
+// "acc_frac_bits"), for accuracy sweeps, and "memory": "linear" (default: cells are read from
+// zero-padded linear copies of the device memories) or "banked" (the 8 banks literally, as the
+// hardware addresses them). Both give the same bits. Anything else is an InputError.
 class ExactRenderer final : public Renderer {
  public:
   explicit ExactRenderer(const RendererOptions& options);
@@ -37,8 +40,12 @@ class ExactRenderer final : public Renderer {
 
  private:
   dp::DatapathConfig cfg_;
+  bool linear_ = true;
   tbb::task_arena arena_;
   program::DeviceImages images_;
+  // The linear copies and the image versions they were made from.
+  dp::PaddedGrid voxel_grid_, ds_grid_;
+  uint64_t voxel_grid_version_ = 0, ds_grid_version_ = 0;
 };
 
 }  // namespace leapcast::exact

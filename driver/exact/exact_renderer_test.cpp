@@ -211,6 +211,47 @@ TEST(Exact, PaperModeLeapsFartherThanLossless) {
   EXPECT_GT(psnr_rgb(a.image, b.image), 20.0);
 }
 
+// The linear memory view (the default) against the 8 banks read as the hardware does: every
+// ray's pixel, counts and first hit, over every effect combination, both steps and every pose
+// (the grazing and axis-aligned ones put cells and neighbours on the volume border).
+TEST(Exact, LinearMemoryViewIsBitIdenticalToTheBanks) {
+  int frames = 0;
+  for (LeapMode leap : {LeapMode::kPure, LeapMode::kLossless, LeapMode::kPaper}) {
+    for (Shading sh : {Shading::kNone, Shading::kDiffuse, Shading::kPhong}) {
+      for (Gradient g : {Gradient::kCentral, Gradient::kCell}) {
+        if (sh == Shading::kNone && g == Gradient::kCell) continue;
+        for (bool ert : {false, true}) {
+          Effects fx;
+          fx.leap = leap;
+          fx.shading = sh;
+          fx.gradient = g;
+          fx.early_termination = ert ? 0.95 : 1.0;
+          fx.step_mm = ert ? 0.25 : 0.6;
+          RendererOptions lin_opt, bank_opt;
+          lin_opt.params["memory"] = "linear";
+          bank_opt.params["memory"] = "banked";
+          ExactRenderer lin(lin_opt), bank(bank_opt);
+          for (ExactRenderer* r : {&lin, &bank}) {
+            r->set_volume(scene().volume);
+            r->set_distance_field(scene().field);
+            r->set_transfer_function(transfer_function_preset(ert ? "wall" : "biopsy"));
+            r->set_effects(fx);
+          }
+          for (const Pose& p : poses(5)) {
+            std::vector<dp::RayResult> a, b;
+            const Frame fa = lin.render_rays(p.camera, 20, 16, &a);
+            const Frame fb = bank.render_rays(p.camera, 20, 16, &b);
+            ASSERT_EQ(fa.image.rgba, fb.image.rgba) << p.what;
+            ASSERT_EQ(a, b) << p.what;
+            ++frames;
+          }
+        }
+      }
+    }
+  }
+  EXPECT_EQ(frames, 3 * 5 * 2 * 25);
+}
+
 TEST(Exact, OptionsAndInputErrors) {
   RendererOptions opt;
   opt.params["pos_frac_bits"] = "12";
@@ -224,6 +265,9 @@ TEST(Exact, OptionsAndInputErrors) {
   RendererOptions junk;
   junk.params["weight_bits"] = "8x";
   EXPECT_THROW(ExactRenderer{junk}, InputError);
+  RendererOptions memory;
+  memory.params["memory"] = "flat";
+  EXPECT_THROW(ExactRenderer{memory}, InputError);
 
   ExactRenderer r{RendererOptions{}};
   EXPECT_THROW(r.render(Camera{}, 8, 8), std::logic_error);

@@ -33,17 +33,35 @@ std::array<std::vector<uint16_t>, 8> split_banks(std::span<const uint16_t> linea
   return banks;
 }
 
+PaddedGrid pad_banks(const std::array<std::span<const uint16_t>, 8>& banks, const Vec3i32& dims) {
+  PaddedGrid g;
+  g.dims = dims;
+  const int64_t px = dims[0] + 2 * PaddedGrid::kPad, py = dims[1] + 2 * PaddedGrid::kPad;
+  const int64_t pz = dims[2] + 2 * PaddedGrid::kPad;
+  g.sy = px;
+  g.sz = px * py;
+  g.words.assign(size_t(px * py * pz), 0);
+  for (int32_t z = 0; z < dims[2]; ++z) {
+    for (int32_t y = 0; y < dims[1]; ++y) {
+      const size_t row = size_t(g.at({0, y, z}) - g.words.data());
+      for (int32_t x = 0; x < dims[0]; ++x) {
+        g.words[row + size_t(x)] = banks[bank_of(x, y, z)][bank_address(x, y, z, dims)];
+      }
+    }
+  }
+  return g;
+}
+
 AddressOut sample_address(const AddressIn& in, const DatapathConfig& cfg) {
   AddressOut out;
-  const int f = cfg.pos_frac_bits;
-  const uint32_t frac_mask = (uint32_t(1) << f) - 1;
+  const CellPos cell = cell_of(in.pos, cfg);
+  out.base = cell.base;
+  out.w = cell.w;
   // Per axis, the half coordinate (word index) and validity of the low and high corner.
   std::array<std::array<uint32_t, 2>, 3> half{};
   std::array<std::array<bool, 2>, 3> ok{};
   for (int a = 0; a < 3; ++a) {
-    const int32_t b = int32_t(floor_shift(in.pos[a], f));
-    out.base[a] = b;
-    out.w[a] = uint16_t((uint32_t(in.pos[a]) & frac_mask) >> (f - cfg.weight_bits));
+    const int32_t b = out.base[a];
     for (int d = 0; d < 2; ++d) {
       ok[a][d] = b + d >= 0 && b + d < in.dims[a];
       half[a][d] = uint32_t((b + d) >> 1);

@@ -7,15 +7,9 @@ namespace leapcast::dp {
 
 SkipAddressOut skip_address(const SkipAddressIn& in, const DatapathConfig& cfg) {
   SkipAddressOut out;
-  const int f = cfg.pos_frac_bits;
   Vec3i32 v{};
-  bool inside = true;
-  for (int a = 0; a < 3; ++a) {
-    v[a] = int32_t(floor_shift(int64_t(in.pos[a]) + (int64_t(1) << (f - 1)), f));
-    inside = inside && v[a] >= 0 && v[a] < in.dims[a];
-  }
-  out.inside = inside;
-  if (inside) {
+  out.inside = nearest_voxel(in.pos, in.dims, cfg, v);
+  if (out.inside) {
     out.bank = bank_of(v[0], v[1], v[2]);
     out.addr = bank_address(v[0], v[1], v[2], in.dims);
   }

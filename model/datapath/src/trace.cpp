@@ -34,24 +34,48 @@ Fetched fetch(const std::array<std::span<const uint16_t>, 8>& banks, const Vec3i
   return f;
 }
 
+// A cell's weights and corners, read from the banks or from their linear copy.
+struct Cell {
+  std::array<uint16_t, 3> w;
+  std::array<uint16_t, 8> corners;
+};
+
+template <bool kLinear>
+Cell fetch_cell(const PaddedGrid* grid, const std::array<std::span<const uint16_t>, 8>& banks,
+                const Vec3i32& pos, const Vec3i32& dims, const DatapathConfig& cfg) {
+  if constexpr (kLinear) {
+    const CellPos c = cell_of(pos, cfg);
+    if (grid->holds_cell(c.base)) {
+      const uint16_t* p = grid->at(c.base);
+      const int64_t y = grid->sy, z = grid->sz;
+      return {c.w, {p[0], p[1], p[y], p[y + 1], p[z], p[z + 1], p[y + z], p[y + z + 1]}};
+    }
+  }
+  const Fetched f = fetch(banks, pos, dims, cfg);
+  return {f.addr.w, f.corners};
+}
+
 // One ray, specialised on the effect set so that a disabled effect is not even a branch.
-template <LeapMode kLeap, ShadeMode kShade, GradMode kGrad, bool kErt>
+template <bool kLinear, LeapMode kLeap, ShadeMode kShade, GradMode kGrad, bool kErt>
 RayResult run(const FrameRegs& regs, const DatapathConfig& cfg, const DeviceMemory& mem,
               const RayState& ray) {
   RayResult res;
   Acc acc{};
   const int vf = cfg.value_frac_bits;
 
+  auto voxel_cell = [&](const Vec3i32& pos) {
+    return fetch_cell<kLinear>(mem.voxel_grid, mem.voxel_banks, pos, regs.dims, cfg);
+  };
   auto value_at = [&](const Vec3i32& pos) {
-    const Fetched f = fetch(mem.voxel_banks, pos, regs.dims, cfg);
-    return trilinear({f.corners, f.addr.w, vf}, cfg).value;
+    const Cell f = voxel_cell(pos);
+    return trilinear({f.corners, f.w, vf}, cfg).value;
   };
 
   // Returns true when the ray terminates.
   auto sample = [&](const Vec3i32& pos, uint32_t t) {
     ++res.samples;
-    const Fetched f = fetch(mem.voxel_banks, pos, regs.dims, cfg);
-    const uint32_t value = trilinear({f.corners, f.addr.w, vf}, cfg).value;
+    const Cell f = voxel_cell(pos);
+    const uint32_t value = trilinear({f.corners, f.w, vf}, cfg).value;
     const ClassifyOut cl = classify(mem.lut[lut_index(value, cfg)], cfg);
     if (cl.transparent) return false;
     ++res.shaded;
@@ -70,7 +94,7 @@ RayResult run(const FrameRegs& regs, const DatapathConfig& cfg, const DeviceMemo
         }
         g = gradient_central(gi);
       } else {
-        g = gradient_cell({f.corners, f.addr.w}, cfg);
+        g = gradient_cell({f.corners, f.w}, cfg);
       }
       const ShadeCosOut sc = shade_cosine({g, regs.grad_scale, ray.light}, cfg);
       ShadeIn si;
@@ -106,8 +130,8 @@ RayResult run(const FrameRegs& regs, const DatapathConfig& cfg, const DeviceMemo
         ++res.iterations;
         pin.t = uint32_t(t);
         const Vec3i32 pos = position_at(pin, cfg);
-        const Fetched d = fetch(mem.ds_banks, pos, regs.dims, cfg);
-        const uint32_t ds = trilinear({d.corners, d.addr.w, 0}, cfg).value;
+        const Cell d = fetch_cell<kLinear>(mem.ds_grid, mem.ds_banks, pos, regs.dims, cfg);
+        const uint32_t ds = trilinear({d.corners, d.w, 0}, cfg).value;
         const SkipOut so = skip({kLeap, true, uint16_t(ds), 0, regs.inv_step});
         if (so.advance > 0) {
           ++res.leaps;
@@ -123,9 +147,18 @@ RayResult run(const FrameRegs& regs, const DatapathConfig& cfg, const DeviceMemo
         pin.t = uint32_t(i << kTFrac);
         const Vec3i32 pos = position_at(pin, cfg);
         if constexpr (kLeap == LeapMode::kLossless) {
-          const SkipAddressOut sa = skip_address({pos, regs.dims}, cfg);
-          const uint16_t ds = sa.inside ? mem.ds_banks[sa.bank][sa.addr] : 0;
-          const SkipOut so = skip({kLeap, sa.inside, ds, regs.margin, regs.inv_step});
+          bool inside;
+          uint16_t ds = 0;
+          if constexpr (kLinear) {
+            Vec3i32 v;
+            inside = nearest_voxel(pos, regs.dims, cfg, v);
+            if (inside) ds = *mem.ds_grid->at(v);
+          } else {
+            const SkipAddressOut sa = skip_address({pos, regs.dims}, cfg);
+            inside = sa.inside;
+            if (inside) ds = mem.ds_banks[sa.bank][sa.addr];
+          }
+          const SkipOut so = skip({kLeap, inside, ds, regs.margin, regs.inv_step});
           if (so.advance > 0) {
             ++res.leaps;
             i += so.advance;
@@ -144,45 +177,50 @@ RayResult run(const FrameRegs& regs, const DatapathConfig& cfg, const DeviceMemo
 using RunFn = RayResult (*)(const FrameRegs&, const DatapathConfig&, const DeviceMemory&,
                             const RayState&);
 
-template <LeapMode L, ShadeMode S, GradMode G>
+template <bool K, LeapMode L, ShadeMode S, GradMode G>
 RunFn pick_ert(bool ert) {
-  return ert ? &run<L, S, G, true> : &run<L, S, G, false>;
+  return ert ? &run<K, L, S, G, true> : &run<K, L, S, G, false>;
 }
-template <LeapMode L, ShadeMode S>
+template <bool K, LeapMode L, ShadeMode S>
 RunFn pick_grad(const FrameFlags& f) {
-  return f.gradient == GradMode::kCell ? pick_ert<L, S, GradMode::kCell>(f.ert)
-                                       : pick_ert<L, S, GradMode::kCentral>(f.ert);
+  return f.gradient == GradMode::kCell ? pick_ert<K, L, S, GradMode::kCell>(f.ert)
+                                       : pick_ert<K, L, S, GradMode::kCentral>(f.ert);
 }
-template <LeapMode L>
+template <bool K, LeapMode L>
 RunFn pick_shade(const FrameFlags& f) {
   switch (f.shading) {
     case ShadeMode::kDiffuse:
-      return pick_grad<L, ShadeMode::kDiffuse>(f);
+      return pick_grad<K, L, ShadeMode::kDiffuse>(f);
     case ShadeMode::kPhong:
-      return pick_grad<L, ShadeMode::kPhong>(f);
+      return pick_grad<K, L, ShadeMode::kPhong>(f);
     case ShadeMode::kNone:
       break;
   }
   // Without shading the gradient method is irrelevant: one instantiation.
-  return pick_ert<L, ShadeMode::kNone, GradMode::kCentral>(f.ert);
+  return pick_ert<K, L, ShadeMode::kNone, GradMode::kCentral>(f.ert);
 }
-RunFn pick(const FrameFlags& f) {
+template <bool K>
+RunFn pick_leap(const FrameFlags& f) {
   switch (f.leap) {
     case LeapMode::kLossless:
-      return pick_shade<LeapMode::kLossless>(f);
+      return pick_shade<K, LeapMode::kLossless>(f);
     case LeapMode::kPaper:
-      return pick_shade<LeapMode::kPaper>(f);
+      return pick_shade<K, LeapMode::kPaper>(f);
     case LeapMode::kPure:
       break;
   }
-  return pick_shade<LeapMode::kPure>(f);
+  return pick_shade<K, LeapMode::kPure>(f);
+}
+RunFn pick(const FrameFlags& f, const DeviceMemory& mem) {
+  const bool linear = mem.voxel_grid && (f.leap == LeapMode::kPure || mem.ds_grid);
+  return linear ? pick_leap<true>(f) : pick_leap<false>(f);
 }
 
 }  // namespace
 
 RayResult trace_ray(const FrameRegs& regs, const DatapathConfig& cfg, const DeviceMemory& mem,
                     const RayState& ray) {
-  return pick(regs.flags)(regs, cfg, mem, ray);
+  return pick(regs.flags, mem)(regs, cfg, mem, ray);
 }
 
 RayResult trace_ray(const FrameRegs& regs, const DatapathConfig& cfg, const DeviceMemory& mem,

@@ -19,6 +19,18 @@ struct SkipAddressOut {
   uint32_t addr = 0;
 };
 SkipAddressOut skip_address(const SkipAddressIn& in, const DatapathConfig& cfg);
+// The layout-free part of skip_address: the nearest voxel floor(pos + 1/2), and whether it is
+// inside the volume.
+inline bool nearest_voxel(const Vec3i32& pos, const Vec3i32& dims, const DatapathConfig& cfg,
+                          Vec3i32& v) {
+  const int f = cfg.pos_frac_bits;
+  bool inside = true;
+  for (int a = 0; a < 3; ++a) {
+    v[a] = int32_t((int64_t(pos[a]) + (int64_t(1) << (f - 1))) >> f);
+    inside = inside && v[a] >= 0 && v[a] < dims[a];
+  }
+  return inside;
+}
 
 struct SkipIn {
   LeapMode mode = LeapMode::kPure;

@@ -15,11 +15,17 @@ namespace leapcast::dp {
 
 // The device memories as flat arrays: 8 voxel banks (12-bit values in 16-bit words), 8 distance
 // banks (Q10.6; may be empty in pure mode), the 4096-word classification LUT and the specular LUT.
+struct PaddedGrid;
 struct DeviceMemory {
   std::array<std::span<const uint16_t>, 8> voxel_banks{};
   std::array<std::span<const uint16_t>, 8> ds_banks{};
   std::span<const uint64_t> lut;
   std::span<const uint32_t> spec_lut;
+  // Optional linear copies of the banks (pad_banks), for software: trace_ray then reads a cell
+  // with one index instead of 8 bank addresses. The words, and so every result, are the same.
+  // Used only when voxel_grid is set and, in leap frames, ds_grid too.
+  const PaddedGrid* voxel_grid = nullptr;
+  const PaddedGrid* ds_grid = nullptr;
 };
 
 struct RayResult {
