@@ -4,3 +4,15 @@ target_include_directories(leapcast_hwsweep PUBLIC include)
 target_link_libraries(leapcast_hwsweep PUBLIC leapcast_driver PRIVATE leapcast_warnings)
 
 leapcast_add_test(hwsweep_test SOURCES hwsweep_test.cpp LIBS leapcast_hwsweep)
+
+# The CLI end to end (label cli: it runs the leapcast binary; with the hardware backends it also
+# renders one point on the systemc model).
+if(LEAPCAST_WITH_HW)
+  set(hwsweep_hw 1)
+else()
+  set(hwsweep_hw 0)
+endif()
+add_test(NAME hwsweep_cli_test
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:leapcast>
+          ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_test ${hwsweep_hw})
+set_tests_properties(hwsweep_cli_test PROPERTIES LABELS cli)
