@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <new>
 
 #include <sys/mman.h>
@@ -85,6 +86,120 @@ PaddedVolume pad_volume(const Volume& volume) {
     }
   });
   return out;
+}
+
+namespace {
+
+using Bytes16 = uint8_t __attribute__((vector_size(16)));
+
+Bytes16 load16(const uint8_t* p) {
+  Bytes16 v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+Bytes16 min16(Bytes16 a, Bytes16 b) {
+  return a < b ? a : b;
+}
+Bytes16 max16(Bytes16 a, Bytes16 b) {
+  return a > b ? a : b;
+}
+
+// One separable pass of the chessboard transform along an axis whose neighbours are `stride`
+// cells apart: out(p) = min over k of max(|k|, in(p + k * stride)), for one row of `width` (>= 64)
+// contiguous cells at position `line` of `count`. Lines beyond the grid read `cap_row`. Each
+// 64-cell chunk runs k only up to its own largest value: beyond that nothing can improve, so
+// tissue and the lumen finish after a few k and only wide empty space runs to the cap. The last
+// chunk overlaps the one before it when width is not a multiple of 64 (same values either way).
+void chessboard_pass(const uint8_t* in, uint8_t* out, ptrdiff_t stride, int count, int width,
+                     int line, const uint8_t* cap_row) {
+  constexpr int kChunk = 64, kVecs = kChunk / 16;
+  const uint8_t* row = in + ptrdiff_t(line) * stride;
+  uint8_t* dst = out + ptrdiff_t(line) * stride;
+  for (int c = 0; c < width; c += kChunk) {
+    const int x0 = std::min(c, width - kChunk);
+    Bytes16 best[kVecs], ero[kVecs];
+    Bytes16 m{};
+    for (int v = 0; v < kVecs; ++v) {
+      best[v] = ero[v] = load16(row + x0 + 16 * v);
+      m = max16(m, best[v]);
+    }
+    int top = 0;
+    for (int j = 0; j < 16; ++j) top = std::max(top, int(m[j]));
+    for (int k = 1; k < top; ++k) {
+      const uint8_t* lo = line - k >= 0 ? row - k * stride + x0 : cap_row;
+      const uint8_t* hi = line + k < count ? row + k * stride + x0 : cap_row;
+      Bytes16 kk;
+      for (int j = 0; j < 16; ++j) kk[j] = uint8_t(k);
+      Bytes16 mm{};
+      // ero is the minimum of `in` over lines line - k .. line + k.
+      for (int v = 0; v < kVecs; ++v) {
+        ero[v] = min16(ero[v], min16(load16(lo + 16 * v), load16(hi + 16 * v)));
+        best[v] = min16(best[v], max16(kk, ero[v]));
+        mm = max16(mm, best[v]);
+      }
+      top = 0;
+      for (int j = 0; j < 16; ++j) top = std::max(top, int(mm[j]));
+    }
+    std::memcpy(dst + x0, best, sizeof best);
+  }
+}
+
+// The same for rows narrower than one chunk (small test volumes).
+void chessboard_pass_narrow(const uint8_t* in, uint8_t* out, ptrdiff_t stride, int count, int width,
+                            int line, const uint8_t* cap_row) {
+  const uint8_t* row = in + ptrdiff_t(line) * stride;
+  uint8_t* dst = out + ptrdiff_t(line) * stride;
+  for (int x = 0; x < width; ++x) {
+    int best = row[x], ero = row[x];
+    for (int k = 1; k < best; ++k) {
+      const int lo = line - k >= 0 ? row[x - k * stride] : cap_row[x];
+      const int hi = line + k < count ? row[x + k * stride] : cap_row[x];
+      ero = std::min({ero, lo, hi});
+      best = std::min(best, std::max(k, ero));
+    }
+    dst[x] = uint8_t(best);
+  }
+}
+
+}  // namespace
+
+GridVector<uint8_t> cell_distance(const PaddedVolume& volume, int transparent_max) {
+  const PaddedLayout& L = volume.layout;
+  const int nx = L.padded.x, ny = L.padded.y, nz = L.padded.z;
+  const ptrdiff_t sy = L.stride_y, sz = L.stride_z;
+  const uint8_t cap = uint8_t(kCellDistanceCap);
+  GridVector<uint8_t> a(L.size()), b(L.size());
+  // x: the exact 1D distance by a forward and a backward sweep.
+  for_slices(nz, [&](int z) {
+    for (int y = 0; y < ny; ++y) {
+      const uint16_t* m = &volume.cell_max[size_t(z * sz + y * sy)];
+      uint8_t* o = &a[size_t(z * sz + y * sy)];
+      int d = cap;
+      for (int x = 0; x < nx; ++x) {
+        d = m[x] > transparent_max ? 0 : std::min(d + 1, int(cap));
+        o[x] = uint8_t(d);
+      }
+      d = cap;
+      for (int x = nx - 1; x >= 0; --x) {
+        d = m[x] > transparent_max ? 0 : std::min(d + 1, int(cap));
+        o[x] = uint8_t(std::min(int(o[x]), d));
+      }
+    }
+  });
+  // y within each slice (a -> b), then z across slices (b -> a).
+  const std::vector<uint8_t> cap_row(size_t(nx), cap);
+  const auto pass = nx >= 64 ? &chessboard_pass : &chessboard_pass_narrow;
+  for_slices(nz, [&](int z) {
+    for (int y = 0; y < ny; ++y) {
+      pass(&a[size_t(z * sz)], &b[size_t(z * sz)], sy, ny, nx, y, cap_row.data());
+    }
+  });
+  for_slices(nz, [&](int z) {
+    for (int y = 0; y < ny; ++y) {
+      pass(&b[size_t(y * sy)], &a[size_t(y * sy)], sz, nz, nx, z, cap_row.data());
+    }
+  });
+  return a;
 }
 
 PaddedDistance pad_distance(const DistanceField& field, double unit_mm) {

@@ -82,6 +82,15 @@ struct PaddedVolume {
 // The volume in the 12-bit renderer format (HU + 1024, clamped to 0..4095).
 PaddedVolume pad_volume(const Volume& volume);
 
+// The chessboard (L-infinity) distance, in cells, from each cell to the nearest cell that is not
+// in the TF's transparent prefix (cell_max > transparent_max), saturated at kCellDistanceCap;
+// cells beyond the grid count as transparent. Same layout as cell_max. A sample whose cell has
+// distance c >= 1 can skip every later sample of its ray that stays within c - 1 cells along each
+// axis: those all fall in transparent cells, so the skip is exact for every TF with this
+// transparent prefix, with a margin of one cell instead of 1.5 |h| of Ds.
+inline constexpr int kCellDistanceCap = 64;
+GridVector<uint8_t> cell_distance(const PaddedVolume& volume, int transparent_max);
+
 // Ds quantised to units of `unit_mm`, rounded down and saturated at 65535 units, so the decoded
 // distance never exceeds the true one: a leap planned from it is at most as long as from Ds.
 struct PaddedDistance {

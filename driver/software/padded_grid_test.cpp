@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <random>
 
 #include <gtest/gtest.h>
 
@@ -35,6 +37,42 @@ TEST(PaddedGrid, VolumeIsConvertedAndSurroundedByZeros) {
   }
   EXPECT_EQ(g.records[L.index(0, 0, 0)].v, 0);
   EXPECT_EQ(g.records[L.index(2, 1, 0)].v, 4095);
+}
+
+TEST(PaddedGrid, CellDistanceIsTheChessboardDistanceToTheNearestVisibleCell) {
+  std::mt19937 rng(7);
+  for (int trial = 0; trial < 4; ++trial) {
+    Volume v;
+    v.dims = {9 + 20 * trial, 7, 6 + 2 * trial};
+    v.hu.resize(size_t(v.dims.x) * v.dims.y * v.dims.z);
+    // Sparse dense voxels in air, so that distances of several cells occur.
+    for (auto& h : v.hu) h = int16_t(rng() % 40 == 0 ? 200 : -1000);
+    const PaddedVolume g = pad_volume(v);
+    const int transparent_max = voxel12(-500);
+    const GridVector<uint8_t> cd = cell_distance(g, transparent_max);
+    const PaddedLayout& L = g.layout;
+    const glm::ivec3 n = L.padded;
+    const auto at = [&](int x, int y, int z) {
+      return size_t(z * L.stride_z + y * L.stride_y + x);
+    };
+    for (int z = 0; z < n.z; ++z) {
+      for (int y = 0; y < n.y; ++y) {
+        for (int x = 0; x < n.x; ++x) {
+          int want = kCellDistanceCap;
+          for (int c = 0; c < n.z; ++c) {
+            for (int b = 0; b < n.y; ++b) {
+              for (int a = 0; a < n.x; ++a) {
+                if (g.cell_max[at(a, b, c)] <= transparent_max) continue;
+                want =
+                    std::min(want, std::max({std::abs(a - x), std::abs(b - y), std::abs(c - z)}));
+              }
+            }
+          }
+          ASSERT_EQ(int(cd[at(x, y, z)]), want) << x << "," << y << "," << z;
+        }
+      }
+    }
+  }
 }
 
 TEST(PaddedGrid, DistanceRoundsDownAndSaturates) {

@@ -32,6 +32,10 @@ struct FrameConstants {
   float ds_unit = 0.0f;  // mm per stored Ds unit (step / kDsUnitsPerStep)
   int margin_units = 0;  // lossless leap: the safety margin (1.5 |h| + rounding allowance), in
                          // Ds units rounded up
+  // Lossless leap: chessboard distance in cells to the nearest non-transparent cell (padded
+  // layout, see cell_distance()), and the float error allowance on a position difference, cells.
+  const uint8_t* cell_dist = nullptr;
+  float cell_slack = 1.0f;
   float lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};  // the open support box
   float grad_scale[3] = {1, 1, 1};             // central: 1 / (2 spacing_a), cell: 1 / spacing_a
   float ka = 0, kd = 0;
@@ -260,6 +264,13 @@ class RayWalker {
     i_ = ray.i0;
     t_ = float(ray.i0) * f.step;
     t_end_ = ray.i0 <= ray.i1 ? float(ray.i1) * f.step : -1.0f;
+    if constexpr (M == LeapMode::kLossless) {
+      // Index units per step along the ray's largest axis (never 0: d is a unit direction scaled
+      // by 1 / spacing).
+      const float adv =
+          f.step * std::max({std::fabs(ray.d[0]), std::fabs(ray.d[1]), std::fabs(ray.d[2])});
+      inv_cell_advance_ = 1.0f / adv;
+    }
   }
 
   // One loop trip; false once the ray is done (the trip that finds it done is not counted).
@@ -285,13 +296,22 @@ class RayWalker {
       const float t = float(i_) * f.step;
       detail::position(ray_, t, q);
       if constexpr (M == LeapMode::kLossless) {
-        // The voxel nearest p_i; q > 0, so truncating q + 0.5 rounds.
-        const int rx = int(q[0] + 0.5f), ry = int(q[1] + 0.5f), rz = int(q[2] + 0.5f);
-        // Integer from here on: Ds is stored in 1/kDsUnitsPerStep steps, rounded down, and the
-        // margin rounded up, so k * step <= Ds - margin holds exactly.
-        const int room = int(f.ds[rz * f.sz + ry * f.sy + rx]) - f.margin_units;
-        if (room >= kDsUnitsPerStep) {
-          const int k = room >> kDsUnitsPerStepLog2;
+        // Near the wall, the cell distance c of q's cell: samples i .. i + k - 1 lie within
+        // (k - 1) * adv cells of q along each axis, so all of them are in transparent cells when
+        // that is at most c - 1 (c >= 1: q's own cell is transparent). Its margin is one cell.
+        const int c = f.cell_dist[int(q[2]) * f.sz + int(q[1]) * f.sy + int(q[0])];
+        const float x = (float(c - 1) - f.cell_slack) * inv_cell_advance_;
+        int k = x >= 1.0f ? int(x) + 1 : 0;
+        if (c == kCellDistanceCap) [[unlikely]] {
+          // Deep in empty space the cell distance saturates and Ds may reach further. The voxel
+          // nearest p_i; q > 0, so truncating q + 0.5 rounds. Integer from here on: Ds is stored
+          // in 1/kDsUnitsPerStep steps, rounded down, and the margin rounded up, so
+          // k * step <= Ds - margin holds exactly.
+          const int rx = int(q[0] + 0.5f), ry = int(q[1] + 0.5f), rz = int(q[2] + 0.5f);
+          const int room = int(f.ds[rz * f.sz + ry * f.sy + rx]) - f.margin_units;
+          if (room >= kDsUnitsPerStep) k = std::max(k, room >> kDsUnitsPerStepLog2);
+        }
+        if (k >= 2) {
           acc_.skipped += uint64_t(std::min(k, ray_.i1 + 1 - i_));
           i_ += k;
           ++acc_.leaps;
@@ -342,6 +362,7 @@ class RayWalker {
   uint32_t iterations_ = 0;
   int i_ = 0;
   float t_ = 0.0f, t_end_ = -1.0f;
+  float inv_cell_advance_ = 0.0f;
 };
 
 // Casts one ray over its sample indices [i0, i1] with the given method.

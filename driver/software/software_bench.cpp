@@ -71,6 +71,9 @@ int main(int argc, char** argv) {
           fx.shading = shading;
           r.set_effects(fx);
           Frame f = r.render(cam, size, size);  // warm-up: builds the LUT and the padded field
+          if (f.stats.counters["cell_distance_ms"] > 0) {
+            std::printf("(cell distance built in %.1f ms)\n", f.stats.counters["cell_distance_ms"]);
+          }
           double best = 1e30;
           const double cpu0 = cpu_ms();
           for (int k = 0; k < repeats; ++k) {

@@ -223,8 +223,8 @@ TaskFn pick_ert(bool ert) {
 template <Shading S, Gradient G>
 TaskFn pick_mode(LeapMode m, bool ert) {
   switch (m) {
-    case LeapMode::kPure:
     case LeapMode::kZbuffer:  // pure sampling from a per-ray start (job.start_after)
+    case LeapMode::kPure:
       return pick_ert<S, G, LeapMode::kPure>(ert);
     case LeapMode::kLossless:
       return pick_ert<S, G, LeapMode::kLossless>(ert);
@@ -257,8 +257,8 @@ TaskFn pick_kernel(Shading s, Gradient g, LeapMode m, bool ert) {
 SoftwareRenderer::SoftwareRenderer(const RendererOptions& options)
     : partition_(parse_partition(options.params)),
       lanes_(parse_lanes(options.params)),
-      arena_(arena_threads(options.threads)),
       zbuffer_options_(ZbufferOptions::from_params(options.params)),
+      arena_(arena_threads(options.threads)),
       tf_(transfer_function_preset("wall")) {
   set_lighting(Lighting{});
 }
@@ -271,6 +271,8 @@ void SoftwareRenderer::set_volume(std::shared_ptr<const Volume> volume) {
   rebuilt_cache_.reset();
   padded_ds_source_ = nullptr;
   padded_ds_ = PaddedDistance{};
+  cell_dist_ = {};
+  cell_dist_tmax_ = -2;
   first_dense_.clear();
   plan_dirty_ = true;
 }
@@ -390,6 +392,7 @@ Frame SoftwareRenderer::render_impl(const Camera& camera, int width, int height,
   f.inv_mean_spacing = float(3.0 / (vol.spacing_mm.x + vol.spacing_mm.y + vol.spacing_mm.z));
 
   const LeapMode mode = plan_.mode;
+  double cell_dist_ms = 0.0;  // building the cell distance for a new transparent prefix
   if (mode != LeapMode::kPure) {
     f.ds = padded_ds_.units.data();
     f.ds_unit = float(padded_ds_.unit_mm);
@@ -404,6 +407,20 @@ Frame SoftwareRenderer::render_impl(const Camera& camera, int width, int height,
     const double allowance =
         16.0 * double(FLT_EPSILON) * (coord * max_sp * std::sqrt(3.0) + padded_ds_.max_mm + h);
     f.margin_units = int(std::ceil((1.5 * h + allowance) / padded_ds_.unit_mm));
+    if (mode == LeapMode::kLossless) {
+      if (cell_dist_tmax_ != transparent_max_ || cell_dist_.size() != voxels_.cell_max.size()) {
+        const auto t0 = std::chrono::steady_clock::now();
+        cell_dist_ = cell_distance(voxels_, transparent_max_);
+        cell_dist_ms =
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+                .count();
+        cell_dist_tmax_ = transparent_max_;
+      }
+      f.cell_dist = cell_dist_.data();
+      // The same ulps, on a difference of two positions in index units, plus 1/256 cell for the
+      // float rounding of the leap length computed from it.
+      f.cell_slack = float(1.0 / 256.0 + 16.0 * double(FLT_EPSILON) * coord);
+    }
   }
 
   // Biopsy reuse is lossless when the rays are the same and every value the previous TF kept
@@ -425,6 +442,17 @@ Frame SoftwareRenderer::render_impl(const Camera& camera, int width, int height,
     job.first_dense = next_first_dense.data();
     if (reused) job.start_after = first_dense_.data();
   }
+  // The paper's Z-buffer comparator: each ray starts at its pixel's rasterised surface depth.
+  std::vector<int> zbuffer_start;
+  ZbufferTimes zt;
+  if (effects_.leap == LeapMode::kZbuffer) {
+    arena_.execute([&] {
+      zbuffer_start =
+          zbuffer_.start_indices(volume_, transparent_max_, camera, width, height, effects_.step_mm,
+                                 zbuffer_options_, job.start_after, &zt);
+    });
+    job.start_after = zbuffer_start.data();
+  }
 
   Frame frame;
   frame.image = Image(width, height);
@@ -437,17 +465,6 @@ Frame SoftwareRenderer::render_impl(const Camera& camera, int width, int height,
   const TaskFn kernel = pick_kernel(effects_.shading, effects_.gradient, mode, ert);
   const std::vector<PixelSet> tasks = partition_image(partition_, width, height);
   std::vector<RayStats> task_stats(tasks.size());
-  // The paper's Z-buffer comparator: each ray starts at its pixel's rasterised surface depth.
-  std::vector<int> zbuffer_start;
-  ZbufferTimes zt;
-  if (effects_.leap == LeapMode::kZbuffer) {
-    arena_.execute([&] {
-      zbuffer_start =
-          zbuffer_.start_indices(volume_, transparent_max_, camera, width, height, effects_.step_mm,
-                                 zbuffer_options_, job.start_after, &zt);
-    });
-    job.start_after = zbuffer_start.data();
-  }
   arena_.execute([&] {
     tbb::parallel_for(tbb::blocked_range<size_t>(0, tasks.size(), 1),
                       [&](const tbb::blocked_range<size_t>& r) {
@@ -481,6 +498,13 @@ Frame SoftwareRenderer::render_impl(const Camera& camera, int width, int height,
   st.counters["skipped_samples"] = double(total.skipped);
   st.counters["biopsy_reused"] = reused ? 1.0 : 0.0;
   st.counters["tasks"] = double(tasks.size());
+  st.counters["cell_distance_ms"] = cell_dist_ms;
+  if (effects_.leap == LeapMode::kZbuffer) {
+    st.method = "zbuffer";
+    st.counters["zbuffer_mesh_ms"] = zt.mesh_ms;
+    st.counters["zbuffer_raster_ms"] = zt.raster_ms;
+    st.counters["zbuffer_triangles"] = double(zt.triangles);
+  }
   st.ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_start).count();
   return frame;
@@ -493,11 +517,5 @@ namespace leapcast {
 std::unique_ptr<Renderer> make_software_renderer(const RendererOptions& options) {
   return std::make_unique<software::SoftwareRenderer>(options);
 }
-  if (effects_.leap == LeapMode::kZbuffer) {
-    st.method = "zbuffer";
-    st.counters["zbuffer_mesh_ms"] = zt.mesh_ms;
-    st.counters["zbuffer_raster_ms"] = zt.raster_ms;
-    st.counters["zbuffer_triangles"] = double(zt.triangles);
-  }
 
 }  // namespace leapcast

@@ -69,6 +69,9 @@ class SoftwareRenderer final : public Renderer {
   const DistanceField* padded_ds_source_ = nullptr;
   double padded_ds_step_ = 0.0;
   PaddedDistance padded_ds_;
+  // Lossless leap: cell_distance() of voxels_ for the TF's transparent prefix cell_dist_tmax_.
+  GridVector<uint8_t> cell_dist_;
+  int cell_dist_tmax_ = -2;
 
   // Biopsy reuse: the first possibly visible sample of every ray of the previous frame, valid for
   // the same rays and a TF whose transparent prefix is at least as long.
@@ -81,8 +84,8 @@ class SoftwareRenderer final : public Renderer {
   };
   ReuseKey reuse_key_;
   std::vector<int> first_dense_;
+
+  Zbuffer zbuffer_;  // method zbuffer: the surface and its depth image, kept across frames
 };
 
 }  // namespace leapcast::software
-
-  Zbuffer zbuffer_;  // method zbuffer: the surface and its depth image, kept across frames
