@@ -101,8 +101,15 @@ ReferenceRenderer::ReferenceRenderer(const RendererOptions& options)
         throw InputError("reference: step_mm must be in [0.001, 10], got " + value);
       }
       fixed_step_mm_ = v;
+    } else if (name == "early_termination") {
+      const double v = parse_number(name, value);
+      if (!(v > 0.0 && v <= 1.0)) {
+        throw InputError("reference: early_termination must be in (0, 1], got " + value);
+      }
+      stop_at_ = v;
     } else {
-      throw InputError("reference: unknown option '" + name + "' (valid: oversample, step_mm)");
+      throw InputError("reference: unknown option '" + name +
+                       "' (valid: oversample, step_mm, early_termination)");
     }
   }
 }
@@ -127,6 +134,9 @@ void ReferenceRenderer::set_lighting(const Lighting& lighting) {
 
 void ReferenceRenderer::set_effects(const Effects& effects) {
   effects.validate();
+  if (effects.leap == LeapMode::kZbuffer) {
+    throw InputError("reference: method 'zbuffer' is implemented by the software backend only");
+  }
   effects_ = effects;
 }
 
@@ -134,9 +144,6 @@ double ReferenceRenderer::step_mm() const {
   return fixed_step_mm_ > 0.0 ? fixed_step_mm_ : effects_.step_mm / oversample_;
 }
 
-  if (effects.leap == LeapMode::kZbuffer) {
-    throw InputError("reference: method 'zbuffer' is implemented by the software backend only");
-  }
 Frame ReferenceRenderer::render(const Camera& camera, int width, int height) {
   const auto t0 = std::chrono::steady_clock::now();
   if (!volume_) throw std::logic_error("reference: render() called before set_volume()");
@@ -155,6 +162,7 @@ Frame ReferenceRenderer::render(const Camera& camera, int width, int height) {
   const Effects fx = effects_;
   const Lighting li = lighting_;
   const TransferFunction& tf = tf_;
+  const double stop_at = stop_at_ < 1.0 ? stop_at_ : kOpaque;
 
   Frame frame;
   frame.image = Image(width, height);
@@ -187,7 +195,7 @@ Frame ReferenceRenderer::render(const Camera& camera, int width, int height) {
     while (i1 >= i0 && !inside(pos(i1))) --i1;
     double C[3] = {0, 0, 0}, A = 0.0;
     bool hit = false;
-    for (int64_t i = i0; i <= i1 && A < kOpaque; ++i) {
+    for (int64_t i = i0; i <= i1 && A < stop_at; ++i) {
       const glm::dvec3 q = pos(i);
       ++tot.samples;
       const double v = grid.sample(q);

@@ -16,7 +16,10 @@
 namespace leapcast::reference {
 
 // RendererOptions::params: "oversample" = N (the step is the scene's step / N, default 8) or
-// "step_mm" = S (an absolute step, which wins over oversample). Anything else is an InputError.
+// "step_mm" = S (an absolute step, which wins over oversample), "early_termination" = T in (0, 1]
+// (stop once A >= T, as docs/rendering-model.md step 7: the truth of a renderer with early
+// termination, so that its effect can be told apart from the other approximations; default 1 =
+// off, the Effects' threshold is still ignored). Anything else is an InputError.
 class ReferenceRenderer final : public Renderer {
  public:
   explicit ReferenceRenderer(const RendererOptions& options);
@@ -36,6 +39,7 @@ class ReferenceRenderer final : public Renderer {
   tbb::task_arena arena_;
   int oversample_ = 8;
   double fixed_step_mm_ = 0.0;  // > 0: params "step_mm"
+  double stop_at_ = 1.0;        // params "early_termination"; 1: run until opaque
   std::shared_ptr<const Volume> volume_;
   TransferFunction tf_ = transfer_function_preset("wall");
   Lighting lighting_;

@@ -70,12 +70,32 @@ TEST(ReferenceRenderer, ThreadCountDoesNotChangeTheImage) {
             render("reference", Effects{}, two).image.rgba);
 }
 
+TEST(ReferenceRenderer, EarlyTerminationIsOptInAndStopsAtItsThreshold) {
+  Effects e;
+  e.early_termination = 0.5;  // ignored: the truth runs until opaque unless asked otherwise
+  RendererOptions o;
+  o.params["early_termination"] = "0.9";
+  const Frame full = render("reference", e);
+  const Frame ert = render("reference", e, o);
+  EXPECT_GT(ert.stats.samples, 0u);
+  EXPECT_LT(ert.stats.samples, full.stats.samples);
+  for (int y = 0; y < 32; ++y)
+    for (int x = 0; x < 32; ++x) {
+      EXPECT_EQ(full.image.pixel(x, y)[3], 255) << x << "," << y;
+      EXPECT_GE(ert.image.pixel(x, y)[3], 229) << x << "," << y;  // 0.9 * 255 rounded
+    }
+}
+
 TEST(ReferenceRenderer, AbsoluteStepWinsAndBadOptionsAreInputErrors) {
   RendererOptions o;
   o.params["step_mm"] = "0.1";
   EXPECT_DOUBLE_EQ(render("reference", Effects{}, o).stats.counters.at("step_mm"), 0.1);
   for (const auto& [name, value] :
-       std::map<std::string, std::string>{{"lanes", "2"}, {"oversample", "0"}, {"step_mm", "x"}}) {
+       std::vector<std::pair<std::string, std::string>>{{"lanes", "2"},
+                                                        {"oversample", "0"},
+                                                        {"step_mm", "x"},
+                                                        {"early_termination", "0"},
+                                                        {"early_termination", "1.5"}}) {
     RendererOptions bad;
     bad.params[name] = value;
     EXPECT_THROW(make_renderer("reference", bad), InputError) << name;

@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <set>
 
 #include "leapcast/accuracy/metrics.hpp"
 #include "leapcast/accuracy/plot.hpp"
@@ -45,6 +47,60 @@ TEST(Plot, DrawsPointsInTheirColourInsideTheAxes) {
   EXPECT_EQ(coloured, 49u);  // one 7x7 marker
 }
 
+TEST(Plot, NoTwoSeriesBelowSeventyShareColourAndShape) {
+  std::set<std::pair<int, int>> seen;
+  for (int s = 0; s < 70; ++s) {
+    const auto c = series_colour(s);
+    EXPECT_TRUE(seen.insert({c[0] * 65536 + c[1] * 256 + c[2], series_marker(s)}).second) << s;
+  }
+}
+
+TEST(Plot, LegendLabelsAndOutlinesAreDrawn) {
+  PlotSpec spec;
+  spec.width = 400;
+  spec.height = 300;
+  spec.legend = {"", "", "", "", "", "five"};
+  spec.x_label = "ms";
+  spec.y_label = "PSNR dB";
+  spec.marker_shapes = true;
+  const auto count = [](const Image& img, std::array<uint8_t, 3> c) {
+    size_t n = 0;
+    for (int y = 0; y < img.height; ++y)
+      for (int x = 0; x < img.width; ++x) {
+        const uint8_t* p = img.pixel(x, y);
+        n += p[0] == c[0] && p[1] == c[1] && p[2] == c[2];
+      }
+    return n;
+  };
+  PlotSpec plain;
+  plain.marker_shapes = true;
+  const Image bare = plot({{1.0, 10.0, 5}}, plain);
+  const Image with = plot({{1.0, 10.0, 5}}, spec);
+  // The point's marker and the legend's: twice the colour of one marker.
+  EXPECT_EQ(count(with, series_colour(5)), 2 * count(bare, series_colour(5)));
+  EXPECT_GT(count(with, {0, 0, 0}), count(bare, {0, 0, 0}));  // label text
+  const Image ringed = plot({{1.0, 10.0, 5, true}}, plain);
+  EXPECT_EQ(count(ringed, series_colour(5)), count(bare, series_colour(5)));
+  EXPECT_GT(count(ringed, {0, 0, 0}), count(bare, {0, 0, 0}));
+}
+
+TEST(Plot, TextIsDrawnAcrossOrUp) {
+  Image a(60, 60), b(60, 60);
+  draw_plot_text(a, 2, 2, "Ab1", {9, 9, 9});
+  draw_plot_text(b, 2, 50, "Ab1", {9, 9, 9}, 1, true);
+  int ax = 0, ay = 0, bx = 0, by = 0;
+  for (int y = 0; y < 60; ++y)
+    for (int x = 0; x < 60; ++x) {
+      if (a.pixel(x, y)[0] == 9) ax = std::max(ax, x), ay = std::max(ay, y);
+      if (b.pixel(x, y)[0] == 9) bx = std::max(bx, x), by = std::max(by, y);
+    }
+  EXPECT_EQ(plot_text_width("Ab1"), 18);
+  EXPECT_GT(ax, 12);  // three glyphs side by side
+  EXPECT_LE(ay, 8);
+  EXPECT_LE(bx, 8);  // rotated: one glyph wide, three tall
+  EXPECT_GT(by, 40);
+}
+
 TEST(Study, MeasuresSettingsAgainstTheTruth) {
   auto v = std::make_shared<Volume>();
   v->dims = {12, 12, 12};
@@ -59,32 +115,59 @@ TEST(Study, MeasuresSettingsAgainstTheTruth) {
   s.camera.look_at = {5.6, 5.4, 10};
   std::vector<Setting> settings;
   for (const Setting& st : default_settings()) {
-    if ((st.knob == "default" || st.knob == "leap" || st.knob == "step") &&
+    if ((st.knob == "default" || st.knob == "leap" || st.knob == "step" || st.knob == "ert") &&
         st.backend == "software")
       settings.push_back(st);
   }
-  ASSERT_GE(settings.size(), 4u);
+  for (const Setting& st : default_settings()) {
+    if (st.knob == "default" && st.backend == "exact") settings.push_back(st);
+  }
+  ASSERT_GE(settings.size(), 5u);
   StudyOptions o;
   o.size = 16;
   o.frames = 1;
   o.truth_step_mm = 0.05;
   const std::vector<Row> rows = run_study({s}, settings, o);
-  ASSERT_EQ(rows.size(), settings.size());
+  std::set<std::string> truth_erts;
+  size_t measured = 0;
   double pure = 0, leap = 0, coarse = 0, fine = 0;
   bool any_front = false;
   for (const Row& r : rows) {
     EXPECT_GT(r.psnr_db, 15.0) << r.knob << " " << r.value;
+    if (r.backend == "reference") {
+      // Early termination's own error: the truth with it against the truth without it.
+      EXPECT_EQ(r.knob, "truth_ert");
+      EXPECT_TRUE(std::isfinite(r.psnr_db));
+      EXPECT_FALSE(r.pareto);
+      truth_erts.insert(r.value);
+      continue;
+    }
+    ++measured;
     any_front = any_front || r.pareto;
+    ASSERT_FALSE(std::isnan(r.psnr_matched_db));
+    if (r.early_termination >= 1.0) {
+      EXPECT_EQ(r.psnr_matched_db, r.psnr_db) << r.knob << " " << r.value;
+    } else if (r.early_termination <= 0.95 && (r.knob == "default" || r.knob == "ert")) {
+      // At the default step, dropping 5 % or more of the light is most of the error.
+      EXPECT_GT(r.psnr_matched_db, r.psnr_db) << r.knob << " " << r.value;
+    }
+    if (r.backend == "exact") {
+      EXPECT_GT(r.psnr_vs_float_db, 30.0);  // fixed point alone is a small error
+      continue;
+    }
+    EXPECT_TRUE(std::isnan(r.psnr_vs_float_db));
     if (r.knob == "default") leap = r.psnr_db;
     if (r.value == "pure") pure = r.psnr_db;
-    if (r.value == "1") coarse = r.psnr_db;
-    if (r.value == "0.0625") fine = r.psnr_db;
+    if (r.knob == "step" && r.value == "1") coarse = r.psnr_db;
+    if (r.knob == "step" && r.value == "0.0625") fine = r.psnr_db;
   }
+  EXPECT_EQ(measured, settings.size());
+  EXPECT_EQ(truth_erts, (std::set<std::string>{"0.8", "0.9", "0.95", "0.99", "0.999"}));
   EXPECT_EQ(pure, leap);  // lossless leaping changes nothing
   EXPECT_GT(fine, coarse);
   EXPECT_TRUE(any_front);
   EXPECT_NE(rows_csv(rows).find("slab,default,default,software,"), std::string::npos);
-  EXPECT_EQ(pareto_plot(rows, "slab").width, 720);
+  EXPECT_EQ(pareto_plot(rows, "slab").width, 1000);
 }
 
 }  // namespace

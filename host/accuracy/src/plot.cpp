@@ -1,6 +1,7 @@
 #include "leapcast/accuracy/plot.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 
@@ -8,47 +9,109 @@ namespace leapcast::accuracy {
 
 namespace {
 
-// 3x5 glyphs, one row per 3 bits (MSB left): digits, '.', '-', 'e'.
-int glyph_row(char c, int row) {
-  static const char* digits[10] = {"75557", "26227", "71747", "71717", "55711",
-                                   "74717", "74757", "71111", "75757", "75717"};
-  if (c >= '0' && c <= '9') return digits[c - '0'][row] - '0';
-  if (c == '.') return row == 4 ? 2 : 0;
-  if (c == '-') return row == 2 ? 7 : 0;
-  return 0;
+// 5x7 glyphs, rows top to bottom, 5 bits each, most significant bit leftmost (the same letter
+// forms as the viewer's HUD font, host/app/hud_font.cpp, which this library cannot depend on).
+struct Glyph {
+  char c;
+  uint8_t rows[7];
+};
+
+constexpr Glyph kGlyphs[] = {
+    {'0', {14, 17, 19, 21, 25, 17, 14}}, {'1', {4, 12, 4, 4, 4, 4, 14}},
+    {'2', {14, 17, 1, 2, 4, 8, 31}},     {'3', {31, 2, 4, 2, 1, 17, 14}},
+    {'4', {2, 6, 10, 18, 31, 2, 2}},     {'5', {31, 16, 30, 1, 1, 17, 14}},
+    {'6', {6, 8, 16, 30, 17, 17, 14}},   {'7', {31, 1, 2, 4, 8, 8, 8}},
+    {'8', {14, 17, 17, 14, 17, 17, 14}}, {'9', {14, 17, 17, 15, 1, 2, 12}},
+    {'A', {14, 17, 17, 31, 17, 17, 17}}, {'B', {30, 17, 17, 30, 17, 17, 30}},
+    {'C', {14, 17, 16, 16, 16, 17, 14}}, {'D', {28, 18, 17, 17, 17, 18, 28}},
+    {'E', {31, 16, 16, 30, 16, 16, 31}}, {'F', {31, 16, 16, 30, 16, 16, 16}},
+    {'G', {14, 17, 16, 23, 17, 17, 15}}, {'H', {17, 17, 17, 31, 17, 17, 17}},
+    {'I', {14, 4, 4, 4, 4, 4, 14}},      {'J', {7, 2, 2, 2, 2, 18, 12}},
+    {'K', {17, 18, 20, 24, 20, 18, 17}}, {'L', {16, 16, 16, 16, 16, 16, 31}},
+    {'M', {17, 27, 21, 21, 17, 17, 17}}, {'N', {17, 17, 25, 21, 19, 17, 17}},
+    {'O', {14, 17, 17, 17, 17, 17, 14}}, {'P', {30, 17, 17, 30, 16, 16, 16}},
+    {'Q', {14, 17, 17, 17, 21, 18, 13}}, {'R', {30, 17, 17, 30, 20, 18, 17}},
+    {'S', {15, 16, 16, 14, 1, 1, 30}},   {'T', {31, 4, 4, 4, 4, 4, 4}},
+    {'U', {17, 17, 17, 17, 17, 17, 14}}, {'V', {17, 17, 17, 17, 17, 10, 4}},
+    {'W', {17, 17, 17, 21, 21, 21, 10}}, {'X', {17, 17, 10, 4, 10, 17, 17}},
+    {'Y', {17, 17, 17, 10, 4, 4, 4}},    {'Z', {31, 1, 2, 4, 8, 16, 31}},
+    {'.', {0, 0, 0, 0, 0, 12, 12}},      {':', {0, 12, 12, 0, 12, 12, 0}},
+    {'-', {0, 0, 0, 31, 0, 0, 0}},       {'+', {0, 4, 4, 31, 4, 4, 0}},
+    {'/', {0, 1, 2, 4, 8, 16, 0}},       {'%', {24, 25, 2, 4, 8, 19, 3}},
+    {'=', {0, 0, 31, 0, 31, 0, 0}},      {'(', {2, 4, 8, 8, 8, 4, 2}},
+    {')', {8, 4, 2, 2, 2, 4, 8}},        {',', {0, 0, 0, 0, 12, 4, 8}},
+    {'_', {0, 0, 0, 0, 0, 0, 31}},       {'>', {8, 4, 2, 1, 2, 4, 8}},
+    {'<', {2, 4, 8, 16, 8, 4, 2}},       {'^', {4, 10, 17, 0, 0, 0, 0}},
+    {'[', {14, 8, 8, 8, 8, 8, 14}},      {']', {14, 2, 2, 2, 2, 2, 14}},
+    {'*', {0, 4, 21, 14, 21, 4, 0}},     {'#', {10, 10, 31, 10, 31, 10, 10}},
+};
+
+const Glyph* find_glyph(char c) {
+  const char u = char(std::toupper(static_cast<unsigned char>(c)));
+  for (const Glyph& g : kGlyphs)
+    if (g.c == u) return &g;
+  return nullptr;
 }
 
-struct Canvas {
-  Image img;
-  void put(int x, int y, std::array<uint8_t, 3> c) {
-    if (x < 0 || y < 0 || x >= img.width || y >= img.height) return;
-    uint8_t* p = img.pixel(x, y);
-    p[0] = c[0];
-    p[1] = c[1];
-    p[2] = c[2];
-    p[3] = 255;
-  }
-  void line(int x0, int y0, int x1, int y1, std::array<uint8_t, 3> c) {
-    const int n = std::max(std::abs(x1 - x0), std::abs(y1 - y0));
-    for (int i = 0; i <= n; ++i) {
-      const double t = n ? double(i) / n : 0.0;
-      put(int(std::lround(x0 + t * (x1 - x0))), int(std::lround(y0 + t * (y1 - y0))), c);
+using Rgb = std::array<uint8_t, 3>;
+
+void put(Image& img, int x, int y, Rgb c) {
+  if (x < 0 || y < 0 || x >= img.width || y >= img.height) return;
+  uint8_t* p = img.pixel(x, y);
+  p[0] = c[0];
+  p[1] = c[1];
+  p[2] = c[2];
+  p[3] = 255;
+}
+
+void line(Image& img, int x0, int y0, int x1, int y1, Rgb c, int thick = 1) {
+  const int n = std::max(std::abs(x1 - x0), std::abs(y1 - y0));
+  for (int i = 0; i <= n; ++i) {
+    const double t = n ? double(i) / n : 0.0;
+    const int x = int(std::lround(x0 + t * (x1 - x0))), y = int(std::lround(y0 + t * (y1 - y0)));
+    for (int d = 0; d < thick; ++d) {
+      put(img, x, y + d, c);
+      put(img, x + d, y, c);
     }
   }
-  void text(int x, int y, const std::string& s, std::array<uint8_t, 3> c, int scale = 2) {
-    for (char ch : s) {
-      for (int r = 0; r < 5; ++r) {
-        const int bits = glyph_row(ch, r);
-        for (int b = 0; b < 3; ++b) {
-          if (!(bits & (4 >> b))) continue;
-          for (int dy = 0; dy < scale; ++dy)
-            for (int dx = 0; dx < scale; ++dx) put(x + b * scale + dx, y + r * scale + dy, c);
-        }
+}
+
+// Whether (dx, dy) is inside a marker: radius 3 (7x7 box), 4 for the shapes that look smaller
+// than a square.
+bool in_marker(int shape, int dx, int dy) {
+  const int ax = std::abs(dx), ay = std::abs(dy);
+  switch (shape) {
+    case 1:
+      return dx * dx + dy * dy <= 17;  // circle
+    case 2:
+      return dy >= -4 && dy <= 3 && 2 * ax <= dy + 4;  // triangle up
+    case 3:
+      return ax + ay <= 4;  // diamond
+    case 4:
+      return dy <= 4 && dy >= -3 && 2 * ax <= 4 - dy;  // triangle down
+    case 5:
+      return (ax <= 1 && ay <= 4) || (ay <= 1 && ax <= 4);  // plus
+    case 6:
+      return std::abs(ax - ay) <= 1 && ax <= 4;  // cross
+    default:
+      return ax <= 3 && ay <= 3;  // square
+  }
+}
+
+// With an outline, the pixels around the shape (8-neighbours not in it) are drawn black.
+void marker(Image& img, int cx, int cy, int shape, Rgb c, bool outline = false) {
+  for (int dy = -5; dy <= 5; ++dy)
+    for (int dx = -5; dx <= 5; ++dx) {
+      if (in_marker(shape, dx, dy)) {
+        put(img, cx + dx, cy + dy, c);
+      } else if (outline) {
+        bool near = false;
+        for (int ey = -1; ey <= 1 && !near; ++ey)
+          for (int ex = -1; ex <= 1 && !near; ++ex) near = in_marker(shape, dx + ex, dy + ey);
+        if (near) put(img, cx + dx, cy + dy, {0, 0, 0});
       }
-      x += 4 * scale;
     }
-  }
-};
+}
 
 std::string number(double v) {
   char buf[32];
@@ -62,6 +125,32 @@ std::string number(double v) {
 
 }  // namespace
 
+int plot_text_width(const std::string& text, int scale) {
+  return int(text.size()) * 6 * scale;
+}
+
+void draw_plot_text(Image& img, int x, int y, const std::string& text, Rgb colour, int scale,
+                    bool vertical) {
+  for (size_t i = 0; i < text.size(); ++i) {
+    const Glyph* g = find_glyph(text[i]);
+    if (!g) continue;
+    for (int r = 0; r < 7; ++r)
+      for (int c = 0; c < 5; ++c) {
+        if (!(g->rows[r] & (16 >> c))) continue;
+        for (int sy = 0; sy < scale; ++sy)
+          for (int sx = 0; sx < scale; ++sx) {
+            const int u = int(i) * 6 * scale + c * scale + sx;  // along the text
+            const int v = r * scale + sy;                       // across it, top to bottom
+            if (vertical) {
+              put(img, x + v, y - u, colour);
+            } else {
+              put(img, x + u, y + v, colour);
+            }
+          }
+      }
+  }
+}
+
 std::array<uint8_t, 3> series_colour(int series) {
   static const std::array<uint8_t, 3> palette[] = {
       {31, 119, 180}, {255, 127, 14},  {44, 160, 44},   {214, 39, 40},  {148, 103, 189},
@@ -69,11 +158,34 @@ std::array<uint8_t, 3> series_colour(int series) {
   return palette[((series % 10) + 10) % 10];
 }
 
+int series_marker(int series) {
+  const int s = std::max(series, 0);
+  return (s + s / 10) % 7;
+}
+
 Image plot(const std::vector<PlotPoint>& points, const PlotSpec& spec) {
-  Canvas cv{Image(spec.width, spec.height)};
-  for (size_t i = 0; i < cv.img.rgba.size(); ++i) cv.img.rgba[i] = 255;
-  const int left = 70, right = 20, top = 20, bottom = 50;
-  const int pw = spec.width - left - right, ph = spec.height - top - bottom;
+  Image img(spec.width, spec.height);
+  for (size_t i = 0; i < img.rgba.size(); ++i) img.rgba[i] = 255;
+  const Rgb black{0, 0, 0}, grey{200, 200, 200}, dark{110, 110, 110};
+  constexpr int kScale = 2, kGlyphH = 7 * kScale;
+  std::vector<int> named;
+  size_t longest =
+      std::max(spec.line.empty() ? 0 : spec.line_label.size(), spec.outline_label.size());
+  for (size_t i = 0; i < spec.legend.size(); ++i) {
+    if (spec.legend[i].empty()) continue;
+    named.push_back(int(i));
+    longest = std::max(longest, spec.legend[i].size());
+  }
+  const bool has_legend = !named.empty() || !spec.outline_label.empty();
+  const bool annotated =
+      has_legend || !spec.title.empty() || !spec.x_label.empty() || !spec.y_label.empty();
+  const int legend_w = has_legend ? 40 + plot_text_width(std::string(longest, 'x'), kScale) : 0;
+  const int left = 70 + (spec.y_label.empty() ? 0 : kGlyphH + 10);
+  const int right = 20 + legend_w + (annotated && !spec.y_marks.empty() ? 60 : 0);
+  const int top = 20 + (spec.title.empty() ? 0 : kGlyphH + 14);
+  const int bottom = 50 + (spec.x_label.empty() ? 0 : kGlyphH + 12);
+  const int pw = std::max(spec.width - left - right, 10),
+            ph = std::max(spec.height - top - bottom, 10);
   const auto fx = [&](double x) { return spec.log_x ? std::log10(std::max(x, 1e-12)) : x; };
   double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
   for (const PlotPoint& p : points) {
@@ -100,46 +212,83 @@ Image plot(const std::vector<PlotPoint>& points, const PlotSpec& spec) {
   const auto sy = [&](double y) {
     return top + ph - int(std::lround((std::clamp(y, y0, y1) - y0) / (y1 - y0) * ph));
   };
-  const std::array<uint8_t, 3> black{0, 0, 0}, grey{200, 200, 200};
   for (double m : spec.y_marks) {
-    if (m > y0 && m < y1) cv.line(left, sy(m), left + pw, sy(m), grey);
+    if (!(m > y0 && m < y1)) continue;
+    line(img, left, sy(m), left + pw, sy(m), grey);
+    if (annotated) {
+      draw_plot_text(img, left + pw + 6, sy(m) - kGlyphH / 2, number(m) + " dB", dark, kScale);
+    }
   }
-  cv.line(left, top + ph, left + pw, top + ph, black);
-  cv.line(left, top, left, top + ph, black);
+  line(img, left, top + ph, left + pw, top + ph, black);
+  line(img, left, top, left, top + ph, black);
+  const auto tick_label = [&](int x, double v) {
+    const std::string s = number(v);
+    draw_plot_text(img, x - plot_text_width(s, kScale) / 2, top + ph + 12, s, black, kScale);
+  };
   if (spec.log_x) {
     for (int d = int(x0); d <= int(x1); ++d) {
       const int x = left + int(std::lround((d - x0) / (x1 - x0) * pw));
-      cv.line(x, top + ph, x, top + ph + 6, black);
-      cv.text(x - 10, top + ph + 12, number(std::pow(10.0, d)), black);
+      line(img, x, top + ph, x, top + ph + 6, black);
+      tick_label(x, std::pow(10.0, d));
       for (int k = 2; k < 10 && d < int(x1); ++k) {
         const int xm = left + int(std::lround((d + std::log10(k) - x0) / (x1 - x0) * pw));
-        cv.line(xm, top + ph, xm, top + ph + 3, black);
+        line(img, xm, top + ph, xm, top + ph + 3, black);
       }
     }
   } else {
     for (int k = 0; k <= 5; ++k) {
-      const double v = x0 + (x1 - x0) * k / 5;
       const int x = left + pw * k / 5;
-      cv.line(x, top + ph, x, top + ph + 6, black);
-      cv.text(x - 10, top + ph + 12, number(v), black);
+      line(img, x, top + ph, x, top + ph + 6, black);
+      tick_label(x, x0 + (x1 - x0) * k / 5);
     }
   }
   for (int k = 0; k <= 5; ++k) {
     const double v = y0 + (y1 - y0) * k / 5;
     const int y = sy(v);
-    cv.line(left - 6, y, left, y, black);
-    cv.text(8, y - 5, number(v), black);
+    line(img, left - 6, y, left, y, black);
+    const std::string s = number(v);
+    draw_plot_text(img, left - 10 - plot_text_width(s, kScale), y - kGlyphH / 2, s, black, kScale);
+  }
+  if (!spec.title.empty()) {
+    draw_plot_text(img, left + (pw - plot_text_width(spec.title, kScale)) / 2, 14, spec.title,
+                   black, kScale);
+  }
+  if (!spec.x_label.empty()) {
+    draw_plot_text(img, left + (pw - plot_text_width(spec.x_label, kScale)) / 2,
+                   top + ph + 12 + kGlyphH + 12, spec.x_label, black, kScale);
+  }
+  if (!spec.y_label.empty()) {
+    draw_plot_text(img, 8, top + (ph + plot_text_width(spec.y_label, kScale)) / 2, spec.y_label,
+                   black, kScale, true);
   }
   for (size_t i = 1; i < spec.line.size(); ++i) {
-    cv.line(sx(spec.line[i - 1].x), sy(spec.line[i - 1].y), sx(spec.line[i].x), sy(spec.line[i].y),
-            black);
+    line(img, sx(spec.line[i - 1].x), sy(spec.line[i - 1].y), sx(spec.line[i].x),
+         sy(spec.line[i].y), black, 2);
   }
   for (const PlotPoint& p : points) {
-    const int cx = sx(p.x), cy = sy(p.y);
-    for (int dy = -3; dy <= 3; ++dy)
-      for (int dx = -3; dx <= 3; ++dx) cv.put(cx + dx, cy + dy, series_colour(p.series));
+    const int shape = spec.marker_shapes ? series_marker(p.series) : 0;
+    marker(img, sx(p.x), sy(p.y), shape, series_colour(p.series), p.outline);
   }
-  return cv.img;
+  if (has_legend) {
+    const int lx = spec.width - 10 - legend_w, row = kGlyphH + 8;
+    int ly = top;
+    for (int s : named) {
+      const int shape = spec.marker_shapes ? series_marker(s) : 0;
+      marker(img, lx + 10, ly + kGlyphH / 2, shape, series_colour(s));
+      draw_plot_text(img, lx + 26, ly, spec.legend[size_t(s)], black, kScale);
+      ly += row;
+    }
+    if (!spec.outline_label.empty()) {
+      marker(img, lx + 10, ly + kGlyphH / 2, 0, {190, 190, 190}, true);
+      draw_plot_text(img, lx + 26, ly, spec.outline_label, black, kScale);
+      ly += row;
+    }
+    if (!spec.line.empty()) {
+      line(img, lx + 2, ly + kGlyphH / 2, lx + 18, ly + kGlyphH / 2, black, 2);
+      draw_plot_text(img, lx + 26, ly, spec.line_label, black, kScale);
+    }
+  }
+  return img;
 }
 
 }  // namespace leapcast::accuracy

@@ -7,6 +7,7 @@
 
 #include "leapcast/accuracy/metrics.hpp"
 #include "leapcast/accuracy/plot.hpp"
+#include "leapcast/hw/config.hpp"
 
 namespace leapcast::accuracy {
 
@@ -42,12 +43,45 @@ bool has_backend(const std::string& name) {
   return std::find(n.begin(), n.end(), name) != n.end();
 }
 
+// Early termination at t >= 1 never fires: one truth serves them all.
+double ert_key(double t) {
+  return t >= 1.0 ? 1.0 : t;
+}
+
+// The effects that change the image or the cycles.
+std::string effects_key(const Effects& fx) {
+  return fmt(fx.step_mm, "%.17g") + " " + to_string(fx.leap) + " " +
+         fmt(ert_key(fx.early_termination), "%.17g") + " " + to_string(fx.gradient) + " " +
+         to_string(fx.shading);
+}
+
+std::string psnr_text(double db) {
+  if (std::isnan(db)) return "";
+  return std::isinf(db) ? std::string("inf") : fmt(db, "%.2f");
+}
+
+void mark_front(std::vector<Row>& rows, size_t first, bool matched) {
+  std::vector<double> cost, err;
+  std::vector<size_t> index;
+  for (size_t i = first; i < rows.size(); ++i) {
+    if (rows[i].backend == "reference") continue;
+    const double db = matched ? rows[i].psnr_matched_db : rows[i].psnr_db;
+    if (std::isnan(db)) continue;
+    cost.push_back(rows[i].ms);
+    err.push_back(-std::min(db, kIdenticalDb));
+    index.push_back(i);
+  }
+  for (size_t k : pareto_front(cost, err)) {
+    (matched ? rows[index[k]].pareto_matched : rows[index[k]].pareto) = true;
+  }
+}
+
 }  // namespace
 
 std::vector<std::string> knob_names() {
   return {"default",         "step",           "leap",           "pos_frac_bits", "weight_bits",
           "value_frac_bits", "lut_color_bits", "lut_alpha_bits", "acc_frac_bits", "ert",
-          "gradient"};
+          "gradient",        "combined"};
 }
 
 std::vector<Setting> default_settings() {
@@ -64,7 +98,7 @@ std::vector<Setting> default_settings() {
   };
   for (const char* b : {"software", "exact"}) {
     add("default", "default", b, Effects{});
-    for (double step : {1.0, 0.5, 0.125, 0.0625}) {
+    for (double step : {1.0, 0.5, 0.125, 0.0625, 0.03125}) {
       Effects e;
       e.step_mm = step;
       add("step", fmt(step, "%g"), b, e);
@@ -74,7 +108,7 @@ std::vector<Setting> default_settings() {
       e.leap = m;
       add("leap", to_string(m), b, e);
     }
-    for (double ert : {0.8, 0.9, 0.99, 1.0}) {
+    for (double ert : {0.8, 0.9, 0.99, 0.999, 1.0}) {
       Effects e;
       e.early_termination = ert;
       add("ert", fmt(ert, "%g"), b, e);
@@ -82,6 +116,14 @@ std::vector<Setting> default_settings() {
     Effects cell;
     cell.gradient = Gradient::kCell;
     add("gradient", "cell", b, cell);
+    for (double ert : {0.99, 1.0}) {
+      for (double step : {0.125, 0.0625}) {
+        Effects e;
+        e.step_mm = step;
+        e.early_termination = ert;
+        add("combined", "step " + fmt(step, "%g") + " ert " + fmt(ert, "%g"), b, e);
+      }
+    }
   }
   const std::map<std::string, std::vector<int>> widths = {
       {"pos_frac_bits", {8, 10, 12, 20}},     {"weight_bits", {2, 4, 6, 8, 12}},
@@ -90,8 +132,16 @@ std::vector<Setting> default_settings() {
   for (const std::string& knob : knob_names()) {
     auto it = widths.find(knob);
     if (it == widths.end()) continue;
-    for (int w : it->second)
-      add(knob, std::to_string(w), "exact", Effects{}, {{knob, std::to_string(w)}});
+    for (int w : it->second) {
+      std::map<std::string, std::string> params{{knob, std::to_string(w)}};
+      std::string value = std::to_string(w);
+      // The weights are the top bits of the position fraction: they cannot be wider.
+      if (knob == "pos_frac_bits" && w < hw::kWeightBits) {
+        params["weight_bits"] = value;
+        value += " (weights " + value + ")";
+      }
+      add(knob, value, "exact", Effects{}, std::move(params));
+    }
   }
   return out;
 }
@@ -101,62 +151,127 @@ std::vector<Row> run_study(const std::vector<StudyScene>& scenes,
                            const StudyProgress& progress) {
   if (o.size < 1 || o.size > 4096) throw InputError("accuracy: size must be in [1, 4096]");
   if (o.frames < 1 || o.frames > 100) throw InputError("accuracy: frames must be in [1, 100]");
+  if (o.cycles_size < 0 || o.cycles_size > 4096) {
+    throw InputError("accuracy: cycles size must be in [0, 4096]");
+  }
+  if (o.interleave < 1) throw InputError("accuracy: interleave must be at least 1");
   const bool model_cycles = o.cycles_size > 0 && has_backend("systemc");
   std::vector<Row> rows;
   for (const StudyScene& s : scenes) {
-    if (progress) progress(s.name + ": ground truth");
-    RendererOptions ro;
-    ro.threads = o.threads;
-    ro.params["step_mm"] = fmt(o.truth_step_mm, "%.17g");
-    Effects truth_fx;  // its step and leap mode are ignored; shading and gradient are the defaults
-    const Frame truth = make(s, "reference", ro, truth_fx)->render(s.camera, o.size, o.size);
+    // Truths by early-termination threshold; 1 is the ground truth.
+    std::map<double, Frame> truths;
+    const auto truth = [&](double ert) -> const Frame& {
+      const double key = ert_key(ert);
+      auto it = truths.find(key);
+      if (it != truths.end()) return it->second;
+      if (progress) progress(s.name + ": ground truth, early termination " + fmt(key, "%g"));
+      RendererOptions ro;
+      ro.threads = o.threads;
+      ro.params["step_mm"] = fmt(o.truth_step_mm, "%.17g");
+      if (key < 1.0) ro.params["early_termination"] = fmt(key, "%.17g");
+      // Its step and leap mode are ignored; shading and gradient are the defaults.
+      Frame f = make(s, "reference", ro, Effects{})->render(s.camera, o.size, o.size);
+      return truths.emplace(key, std::move(f)).first->second;
+    };
+    const Frame& full = truth(1.0);
     std::map<std::string, double> cycles_cache;
+    const auto cycles_of = [&](const Effects& fx) {
+      // Cycles depend on the effects, not on the datapath widths (the RTL has fixed widths).
+      const std::string key = effects_key(fx);
+      auto it = cycles_cache.find(key);
+      if (it == cycles_cache.end()) {
+        if (progress) progress(s.name + ": systemc cycles, " + key);
+        auto hw = make(s, "systemc", {}, fx);
+        const Frame hf = hw->render(s.camera, o.cycles_size, o.cycles_size);
+        const double scale = double(o.size) * o.size / (double(o.cycles_size) * o.cycles_size);
+        it = cycles_cache.emplace(key, hf.stats.counters.at("cycles") * scale).first;
+      }
+      return it->second;
+    };
+    // Float images by effects, for the exact rows' fixed-point-only error.
+    std::map<std::string, Image> float_images;
     const size_t first = rows.size();
-    for (const Setting& st : settings) {
-      if (progress) progress(s.name + ": " + st.backend + " " + st.knob + "=" + st.value);
-      RendererOptions opt = st.options;
-      opt.threads = o.threads;
-      auto r = make(s, st.backend, opt, st.effects);
-      std::vector<double> ms;
-      Frame f;
+    for (size_t c0 = 0; c0 < settings.size(); c0 += size_t(o.interleave)) {
+      const size_t c1 = std::min(settings.size(), c0 + size_t(o.interleave));
+      std::vector<std::unique_ptr<Renderer>> rs;
+      std::vector<Frame> frames(c1 - c0);
+      std::vector<std::vector<double>> ms(c1 - c0);
+      for (size_t i = c0; i < c1; ++i) {
+        const Setting& st = settings[i];
+        if (progress) progress(s.name + ": " + st.backend + " " + st.knob + "=" + st.value);
+        RendererOptions opt = st.options;
+        opt.threads = o.threads;
+        rs.push_back(make(s, st.backend, opt, st.effects));
+        // Untimed: the first frame builds the backend's memory images.
+        frames[i - c0] = rs.back()->render(s.camera, o.size, o.size);
+      }
+      // Timed frames alternate between the settings so that load changes hit them alike.
       for (int k = 0; k < o.frames; ++k) {
-        f = r->render(s.camera, o.size, o.size);
-        ms.push_back(f.stats.ms);
-      }
-      Row row;
-      row.scene = s.name;
-      row.knob = st.knob;
-      row.value = st.value;
-      row.backend = st.backend;
-      const ImageError e = compare(truth.image, f.image);
-      row.psnr_db = e.psnr_db;
-      row.max_abs = e.max_abs;
-      row.pct_over_1lsb = e.pct_over_1lsb;
-      row.ms = median(ms);
-      row.iterations_per_ray = f.stats.mean_iterations_per_ray();
-      row.samples_per_ray = f.stats.rays ? double(f.stats.samples) / double(f.stats.rays) : 0.0;
-      if (model_cycles && st.backend == "exact") {
-        // Cycles depend on the effects, not on the datapath widths (the RTL has fixed widths).
-        const std::string key = fmt(st.effects.step_mm, "%.17g") + to_string(st.effects.leap) +
-                                fmt(st.effects.early_termination, "%.17g") +
-                                to_string(st.effects.gradient);
-        auto it = cycles_cache.find(key);
-        if (it == cycles_cache.end()) {
-          auto hw = make(s, "systemc", {}, st.effects);
-          const Frame hf = hw->render(s.camera, o.cycles_size, o.cycles_size);
-          const double scale = double(o.size) * o.size / (double(o.cycles_size) * o.cycles_size);
-          it = cycles_cache.emplace(key, hf.stats.counters.at("cycles") * scale).first;
+        for (size_t j = 0; j < rs.size(); ++j) {
+          frames[j] = rs[j]->render(s.camera, o.size, o.size);
+          ms[j].push_back(frames[j].stats.ms);
         }
-        row.cycles = it->second;
       }
-      rows.push_back(row);
+      for (size_t i = c0; i < c1; ++i) {
+        const Setting& st = settings[i];
+        const Frame& f = frames[i - c0];
+        Row row;
+        row.scene = s.name;
+        row.knob = st.knob;
+        row.value = st.value;
+        row.backend = st.backend;
+        row.early_termination = ert_key(st.effects.early_termination);
+        const ImageError e = compare(full.image, f.image);
+        row.psnr_db = e.psnr_db;
+        row.max_abs = e.max_abs;
+        row.pct_over_1lsb = e.pct_over_1lsb;
+        if (o.matched_truth) {
+          const ImageError m = compare(truth(st.effects.early_termination).image, f.image);
+          row.psnr_matched_db = m.psnr_db;
+          row.max_abs_matched = m.max_abs;
+          row.pct_matched = m.pct_over_1lsb;
+        }
+        row.ms = median(ms[i - c0]);
+        row.iterations_per_ray = f.stats.mean_iterations_per_ray();
+        row.samples_per_ray = f.stats.rays ? double(f.stats.samples) / double(f.stats.rays) : 0.0;
+        if (model_cycles) row.cycles = cycles_of(st.effects);
+        if (st.backend == "software" && st.options.params.empty()) {
+          float_images.emplace(effects_key(st.effects), f.image);
+        } else if (st.backend == "exact") {
+          auto fl = float_images.find(effects_key(st.effects));
+          if (fl != float_images.end()) {
+            const ImageError d = compare(fl->second, f.image);
+            row.psnr_vs_float_db = d.psnr_db;
+            row.max_abs_vs_float = d.max_abs;
+          }
+        }
+        rows.push_back(row);
+      }
     }
-    std::vector<double> cost, err;
-    for (size_t i = first; i < rows.size(); ++i) {
-      cost.push_back(rows[i].ms);
-      err.push_back(-std::min(rows[i].psnr_db, kIdenticalDb));
+    if (o.matched_truth) {
+      for (const auto& [ert, f] : truths) {
+        if (ert >= 1.0) continue;
+        Row row;
+        row.scene = s.name;
+        row.knob = "truth_ert";
+        row.value = fmt(ert, "%g");
+        row.backend = "reference";
+        row.early_termination = ert;
+        const ImageError e = compare(full.image, f.image);
+        row.psnr_db = e.psnr_db;
+        row.max_abs = e.max_abs;
+        row.pct_over_1lsb = e.pct_over_1lsb;
+        row.psnr_matched_db = std::numeric_limits<double>::infinity();
+        row.max_abs_matched = 0;
+        row.pct_matched = 0.0;
+        row.ms = f.stats.ms;
+        row.iterations_per_ray = f.stats.mean_iterations_per_ray();
+        row.samples_per_ray = f.stats.rays ? double(f.stats.samples) / double(f.stats.rays) : 0.0;
+        rows.push_back(row);
+      }
     }
-    for (size_t i : pareto_front(cost, err)) rows[first + i].pareto = true;
+    mark_front(rows, first, false);
+    if (o.matched_truth) mark_front(rows, first, true);
   }
   return rows;
 }
@@ -164,47 +279,74 @@ std::vector<Row> run_study(const std::vector<StudyScene>& scenes,
 std::string rows_csv(const std::vector<Row>& rows) {
   std::ostringstream os;
   os << "scene,knob,value,backend,psnr_db,max_abs,pct_over_1lsb,ms_median,iterations_per_ray,"
-        "samples_per_ray,cycles,pareto\n";
+        "samples_per_ray,cycles,pareto,early_termination,psnr_matched_db,max_abs_matched,"
+        "pct_matched,pareto_matched,psnr_vs_float_db,max_abs_vs_float\n";
   for (const Row& r : rows) {
     os << r.scene << ',' << r.knob << ',' << r.value << ',' << r.backend << ','
-       << (std::isinf(r.psnr_db) ? std::string("inf") : fmt(r.psnr_db, "%.2f")) << ',' << r.max_abs
-       << ',' << fmt(r.pct_over_1lsb, "%.3f") << ',' << fmt(r.ms, "%.3f") << ','
-       << fmt(r.iterations_per_ray, "%.2f") << ',' << fmt(r.samples_per_ray, "%.2f") << ','
+       << psnr_text(r.psnr_db) << ',' << r.max_abs << ',' << fmt(r.pct_over_1lsb, "%.3f") << ','
+       << fmt(r.ms, "%.3f") << ',' << fmt(r.iterations_per_ray, "%.2f") << ','
+       << fmt(r.samples_per_ray, "%.2f") << ','
        << (r.cycles < 0 ? std::string("") : fmt(r.cycles, "%.0f")) << ',' << (r.pareto ? 1 : 0)
-       << '\n';
+       << ',' << fmt(r.early_termination, "%g") << ',' << psnr_text(r.psnr_matched_db) << ','
+       << (r.max_abs_matched < 0 ? std::string("") : std::to_string(r.max_abs_matched)) << ','
+       << (std::isnan(r.pct_matched) ? std::string("") : fmt(r.pct_matched, "%.3f")) << ','
+       << (r.pareto_matched ? 1 : 0) << ',' << psnr_text(r.psnr_vs_float_db) << ','
+       << (r.max_abs_vs_float < 0 ? std::string("") : std::to_string(r.max_abs_vs_float)) << '\n';
   }
   return os.str();
 }
 
 std::string rows_markdown(const std::vector<Row>& rows) {
   std::ostringstream os;
-  os << "| scene | knob | value | backend | PSNR dB | max abs | % > 1 LSB | ms/frame | iter/ray | "
-        "samples/ray | cycles | Pareto |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  os << "| scene | knob | value | backend | PSNR dB | max abs | % > 1 LSB | PSNR dB, same ERT | "
+        "max abs, same ERT | PSNR dB vs float | ms/frame | iter/ray | samples/ray | cycles | "
+        "Pareto |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const Row& r : rows) {
+    const std::string front = std::string(r.pareto ? "yes" : "") +
+                              (r.pareto && r.pareto_matched ? ", " : "") +
+                              (r.pareto_matched ? "same ERT" : "");
     os << "| " << r.scene << " | " << r.knob << " | " << r.value << " | " << r.backend << " | "
-       << (std::isinf(r.psnr_db) ? std::string("inf") : fmt(r.psnr_db, "%.2f")) << " | "
-       << r.max_abs << " | " << fmt(r.pct_over_1lsb, "%.2f") << " | " << fmt(r.ms, "%.2f") << " | "
+       << psnr_text(r.psnr_db) << " | " << r.max_abs << " | " << fmt(r.pct_over_1lsb, "%.2f")
+       << " | " << psnr_text(r.psnr_matched_db) << " | "
+       << (r.max_abs_matched < 0 ? std::string("") : std::to_string(r.max_abs_matched)) << " | "
+       << psnr_text(r.psnr_vs_float_db) << " | " << fmt(r.ms, "%.2f") << " | "
        << fmt(r.iterations_per_ray, "%.1f") << " | " << fmt(r.samples_per_ray, "%.1f") << " | "
-       << (r.cycles < 0 ? std::string("-") : fmt(r.cycles, "%.3g")) << " | "
-       << (r.pareto ? "yes" : "") << " |\n";
+       << (r.cycles < 0 ? std::string("-") : fmt(r.cycles, "%.3g")) << " | " << front << " |\n";
   }
   return os.str();
 }
 
-Image pareto_plot(const std::vector<Row>& rows, const std::string& scene) {
+Image pareto_plot(const std::vector<Row>& rows, const std::string& scene, PlotCost cost,
+                  PlotTruth truth) {
   const std::vector<std::string> knobs = knob_names();
+  const bool matched = truth == PlotTruth::kMatched;
   std::vector<PlotPoint> pts;
   PlotSpec spec;
+  spec.width = 1000;
+  spec.height = 620;
   spec.y_marks = {40.0, 50.0};
-  std::vector<const Row*> front;
+  spec.marker_shapes = true;
+  spec.legend = knobs;
+  spec.outline_label = "exact (fixed point)";
+  spec.title = scene + (matched ? ": PSNR against the truth with the same early termination"
+                                : ": PSNR against the ground truth");
+  spec.x_label = cost == PlotCost::kMs ? "software ms per frame (median, log scale)"
+                                       : "modelled accelerator cycles per frame (log scale)";
+  spec.y_label = matched ? "PSNR dB, same early termination" : "PSNR dB (99 = identical)";
+  std::vector<double> xs, err;
   for (const Row& r : rows) {
-    if (r.scene != scene) continue;
+    if (r.scene != scene || r.backend == "reference") continue;
+    if (cost == PlotCost::kCycles && r.backend != "exact") continue;  // the accelerator's images
+    const double db = matched ? r.psnr_matched_db : r.psnr_db;
+    const double x = cost == PlotCost::kMs ? r.ms : r.cycles;
+    if (std::isnan(db) || !(x > 0.0)) continue;
     const int series = int(std::find(knobs.begin(), knobs.end(), r.knob) - knobs.begin());
-    pts.push_back({r.ms, std::min(r.psnr_db, kIdenticalDb), series});
-    if (r.pareto) front.push_back(&r);
+    pts.push_back({x, std::min(db, kIdenticalDb), series, r.backend == "exact"});
+    xs.push_back(x);
+    err.push_back(-std::min(db, kIdenticalDb));
   }
-  std::sort(front.begin(), front.end(), [](const Row* a, const Row* b) { return a->ms < b->ms; });
-  for (const Row* r : front) spec.line.push_back({r->ms, std::min(r->psnr_db, kIdenticalDb), 0});
+  for (size_t i : pareto_front(xs, err)) spec.line.push_back({xs[i], -err[i], 0});
   return plot(pts, spec);
 }
 
