@@ -61,7 +61,9 @@ struct Cell {
 
 // How the Z-buffer start compares with pure, over the views of one phantom and size.
 struct ZAccuracy {
-  bool identical = true;            // default margin: every image equal to pure
+  bool identical = true;   // default margin: every image equal to pure
+  size_t diff_pixels = 0;  // default margin: pixels differing from pure
+  int max_diff = 0;
   size_t exact_diff_pixels = 0;     // the paper's start at the depth itself
   int exact_max_diff = 0;           // largest channel difference (0..255)
   double exact_psnr_db = INFINITY;  // worst view
@@ -120,36 +122,48 @@ void write_surface_images(const std::string& dir, const std::string& kind, const
   }
 }
 
-Image plot_times(const std::vector<Cell>& cells, const std::vector<std::string>& phantoms,
-                 const std::vector<int>& threads) {
+RendererOptions zbuffer_options(const BenchArgs& a) {
+  RendererOptions ro;
+  if (!a.zbuffer_margin.empty()) ro.params["zbuffer_margin"] = a.zbuffer_margin;
+  if (!a.zbuffer_dilate.empty()) ro.params["zbuffer_dilate"] = a.zbuffer_dilate;
+  return ro;
+}
+
+// Each configuration (phantom, size, threads) is one point per method at (Pure's ray time, the
+// method's ray time): points under the diagonal are faster than Pure.
+Image plot_times(const std::vector<Cell>& cells, const std::vector<std::string>& phantoms) {
   std::vector<accuracy::PlotPoint> pts;
   std::vector<std::string> legend;
+  double hi = 0.0;
   for (size_t p = 0; p < phantoms.size(); ++p) {
-    for (int m = 0; m < kMethods; ++m) {
-      for (size_t t = 0; t < threads.size(); ++t) {
-        const int series = int((p * kMethods + size_t(m)) * threads.size() + t);
-        legend.resize(size_t(series) + 1);
-        legend[size_t(series)] = phantoms[p] + " " + kPaperNames[m] + " " +
-                                 std::to_string(threads[t]) +
-                                 (threads[t] == 1 ? " thread" : " threads");
-        for (const Cell& c : cells) {
-          if (c.phantom == phantoms[p] && c.method == kNames[m] && c.threads == threads[t]) {
-            pts.push_back({double(c.size) * double(c.size), c.median_ray_ms, series, false});
-          }
-        }
-      }
+    for (int m = 1; m < kMethods; ++m) {
+      legend.push_back(phantoms[p] + " " + kPaperNames[m]);
+    }
+  }
+  for (size_t i = 0; i + 2 < cells.size(); i += 3) {
+    const size_t p =
+        size_t(std::find(phantoms.begin(), phantoms.end(), cells[i].phantom) - phantoms.begin());
+    for (int m = 1; m < kMethods; ++m) {
+      const Cell& c = cells[i + size_t(m)];
+      pts.push_back({cells[i].median_ray_ms, c.median_ray_ms, int(p) * (kMethods - 1) + m - 1,
+                     c.threads > 1});
+      hi = std::max(hi, cells[i].median_ray_ms);
     }
   }
   accuracy::PlotSpec spec;
   spec.width = 900;
   spec.height = 540;
-  spec.log_x = true;
-  spec.title = "leapcast bench: ray time per frame";
-  spec.x_label = "rays per frame (image pixels)";
-  spec.y_label = "median ray time ms";
+  spec.log_x = false;
+  spec.y_min = 0.0;
+  spec.y_max = hi * 1.05;
+  spec.line = {{0.0, 0.0, 0, false}, {hi, hi, 0, false}};
+  spec.line_label = "as fast as Pure";
+  spec.title = "leapcast bench: ray time per frame against Pure";
+  spec.x_label = "Pure ray time ms";
+  spec.y_label = "method ray time ms";
   spec.legend = legend;
-  spec.line_label = "";
   spec.marker_shapes = true;
+  spec.outline_label = "2 threads";
   return accuracy::plot(pts, spec);
 }
 
@@ -200,7 +214,7 @@ int run_bench(const BenchArgs& a) {
     for (int size : sizes) {
       // Image agreement of the Z-buffer start with pure (not timed).
       {
-        RendererOptions plain, exact;
+        RendererOptions plain = zbuffer_options(a), exact;
         exact.params["zbuffer_exact"] = "1";
         auto rp = make_renderer("software", plain);
         auto re = make_renderer("software", exact);
@@ -222,6 +236,7 @@ int run_bench(const BenchArgs& a) {
           const Frame z = rp->render(v.camera, size, size);
           const Frame ze = re->render(v.camera, size, size);
           acc.identical = acc.identical && z.image.rgba == pure.image.rgba;
+          compare(pure.image, z.image, &acc.diff_pixels, &acc.max_diff);
           compare(pure.image, ze.image, &acc.exact_diff_pixels, &acc.exact_max_diff);
           acc.exact_psnr_db = std::min(acc.exact_psnr_db, psnr_rgb(pure.image, ze.image));
           acc.pixels += size_t(size) * size_t(size);
@@ -236,7 +251,7 @@ int run_bench(const BenchArgs& a) {
       }
 
       for (int t : threads) {
-        RendererOptions ro;
+        RendererOptions ro = zbuffer_options(a);
         ro.threads = t;
         auto r = make_renderer("software", ro);
         r->set_volume(volume);
@@ -398,15 +413,16 @@ int run_bench(const BenchArgs& a) {
   }
   md << "\nZ-buffer images against pure (all views): default start (one cell diagonal before the "
         "3x3-dilated depth) and the paper's start at the depth itself:\n\n"
-     << "| data | image | default = pure | paper's start: pixels differing | max channel "
-        "difference | worst PSNR dB |\n|---|---|---|---|---|---|\n";
+     << "| data | image | default start = pure | default: pixels differing, max channel "
+        "difference | paper's start: pixels differing | max channel difference | worst PSNR dB "
+        "|\n|---|---|---|---|---|---|---|\n";
   for (size_t i = 0; i < accs.size(); ++i) {
     const ZAccuracy& z = accs[i];
     char line[240];
-    std::snprintf(line, sizeof line, "| %s | %d² | %s | %zu of %zu | %d | %.1f |\n",
+    std::snprintf(line, sizeof line, "| %s | %d² | %s | %zu, %d | %zu of %zu | %d | %.1f |\n",
                   acc_keys[i].first.c_str(), acc_keys[i].second,
-                  z.identical ? "bit-identical" : "differs", z.exact_diff_pixels, z.pixels,
-                  z.exact_max_diff, z.exact_psnr_db);
+                  z.identical ? "bit-identical" : "differs", z.diff_pixels, z.max_diff,
+                  z.exact_diff_pixels, z.pixels, z.exact_max_diff, z.exact_psnr_db);
     md << line;
   }
   if (!hw.empty()) {
@@ -434,7 +450,7 @@ int run_bench(const BenchArgs& a) {
     if (!hw.empty()) {
       imageio::write_text_file((fs::path(a.out_dir) / "bench_hw.csv").string(), hwcsv.str());
     }
-    imageio::write_image(plot_times(cells, a.phantoms, threads),
+    imageio::write_image(plot_times(cells, a.phantoms),
                          (fs::path(a.out_dir) / "bench.png").string());
   }
   std::printf("\n%s", md.str().c_str());

@@ -63,9 +63,10 @@ struct BenchArgs {
   std::string out_dir;
   bool small = false;
   bool quiet = false;
-  bool hw = false;                           // also the systemc model at 4, 9 and 16 pipelines
-  std::vector<std::string> hw_sizes{"256"};  // image sizes for --hw
-  bool mesh = false;                         // also write each phantom's surface as PLY
+  bool hw = false;                             // also the systemc model at 4, 9 and 16 pipelines
+  std::vector<std::string> hw_sizes{"256"};    // image sizes for --hw
+  bool mesh = false;                           // also write each phantom's surface as PLY
+  std::string zbuffer_margin, zbuffer_dilate;  // software params for method zbuffer (text)
 };
 int run_bench(const BenchArgs& a);
 
@@ -110,36 +111,6 @@ struct ViewArgs {
   int threads = 0;
 };
 int run_view(const ViewArgs& a);
-
-// leapcast hwsweep plan | point | merge (cmd_hwsweep.cpp, docs/design-space.md).
-struct HwSweepArgs {
-  std::string mode;  // plan, point or merge
-  // plan and point: the frame every point renders, and where the shared prepared phantom lives
-  std::string phantom = "colon";
-  bool small = false;
-  int size = 128;
-  std::vector<std::string> views;  // empty: all the phantom's standard views
-  std::string prep_dir = "hwsweep-prep";
-  std::string backend = "systemc";
-  int threads = 1;
-  // plan
-  std::vector<std::string> grid;  // "axis=v1,v2,..."
-  std::string results_dir = "results";
-  std::string program;  // the leapcast the jobs call (default: this one)
-  bool prep_now = false;
-  bool missing = false;  // only points without a result file
-  // point
-  int id = 0;
-  std::vector<std::string> assignments;  // "axis=value"
-  // merge
-  std::string dir;
-  std::string plot;
-  std::string md;
-  int expect = 0;
-  std::string out;  // plan: job list; point: result CSV; merge: merged CSV
-  bool quiet = false;
-};
-int run_hwsweep(const HwSweepArgs& a);
 
 // leapcast hwsweep plan | point | merge (cmd_hwsweep.cpp, docs/design-space.md).
 struct HwSweepArgs {

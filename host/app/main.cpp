@@ -87,6 +87,8 @@ int main(int argc, char** argv) {
   be->add_flag("--hw", bench.hw, "Also model the accelerator (systemc) at 4, 9, 16 pipelines");
   be->add_option("--hw-sizes", bench.hw_sizes, "Image sizes for --hw")->delimiter(',');
   be->add_flag("--mesh", bench.mesh, "Also write each phantom's Marching Cubes surface (PLY)");
+  be->add_option("--zbuffer-margin", bench.zbuffer_margin, "Z-buffer start margin, mm");
+  be->add_option("--zbuffer-dilate", bench.zbuffer_dilate, "Z-buffer depth dilation, pixels");
 
   AccuracyArgs accuracy;
   auto* ac = app.add_subcommand("accuracy", "Sweep every accuracy knob against the ground truth");
@@ -126,39 +128,6 @@ int main(int argc, char** argv) {
   vw->add_option("--screenshot", view.screenshot, "Screenshot path");
   vw->add_option("--max-frames", view.max_frames, "Quit after this many frames");
   vw->add_option("--threads", view.threads, "Threads (0: all)");
-
-  HwSweepArgs hws;
-  auto* hs = app.add_subcommand("hwsweep", "Accelerator design-space sweep as independent jobs");
-  hs->require_subcommand(1);
-  const auto add_frame_options = [&](CLI::App* c) {
-    c->add_option("--phantom", hws.phantom, "pipe or colon");
-    c->add_flag("--small", hws.small, "Half-size phantom");
-    c->add_option("--size", hws.size, "Image side");
-    c->add_option("--views", hws.views, "Views (default: all of the phantom's)")->delimiter(',');
-    c->add_option("--prep-dir", hws.prep_dir, "Folder of the shared prepared phantom");
-    c->add_option("--backend", hws.backend, "systemc or rtl");
-    c->add_flag("--quiet", hws.quiet, "No progress output");
-  };
-  auto* hs_plan = hs->add_subcommand("plan", "Write one command line per grid point");
-  add_frame_options(hs_plan);
-  hs_plan->add_option("--grid", hws.grid, "Axis NAME=V1,V2,... (repeatable)")->required();
-  hs_plan->add_option("--results", hws.results_dir, "Folder the points write into");
-  hs_plan->add_option("--program", hws.program, "leapcast executable the jobs run");
-  hs_plan->add_flag("--prep", hws.prep_now, "Prepare the phantom now, not in the first job");
-  hs_plan->add_flag("--missing", hws.missing, "Only points without a result file");
-  hs_plan->add_option("-o,--out", hws.out, "Job list")->required();
-  auto* hs_point = hs->add_subcommand("point", "Run one point and write its CSV row");
-  add_frame_options(hs_point);
-  hs_point->add_option("--id", hws.id, "Point number")->required();
-  hs_point->add_option("--threads", hws.threads, "Threads (0: all)");
-  hs_point->add_option("assignments", hws.assignments, "Knobs NAME=VALUE");
-  hs_point->add_option("-o,--out", hws.out, "Result CSV")->required();
-  auto* hs_merge = hs->add_subcommand("merge", "Gather point CSVs into one CSV and a plot");
-  hs_merge->add_option("results", hws.dir, "Folder of point-*.csv")->required();
-  hs_merge->add_option("-o,--out", hws.out, "Merged CSV")->required();
-  hs_merge->add_option("--plot", hws.plot, "Plot image (.png)");
-  hs_merge->add_option("--md", hws.md, "Markdown table");
-  hs_merge->add_option("--expect", hws.expect, "Fail unless points 1..N are all there");
 
   HwSweepArgs hws;
   auto* hs = app.add_subcommand("hwsweep", "Accelerator design-space sweep as independent jobs");
