@@ -1,5 +1,6 @@
 // leapcast accuracy: every accuracy knob against the double-precision ground truth, with its cost.
 // A study, not a test: it prints and writes figures and asserts nothing about time.
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 
@@ -76,9 +77,20 @@ int run_accuracy(const AccuracyArgs& a) {
     imageio::write_text_file((fs::path(a.out_dir) / "accuracy.csv").string(),
                              accuracy::rows_csv(rows));
     imageio::write_text_file((fs::path(a.out_dir) / "accuracy.md").string(), md);
+    const bool have_cycles =
+        std::any_of(rows.begin(), rows.end(), [](const accuracy::Row& r) { return r.cycles > 0; });
     for (const auto& s : scenes) {
-      imageio::write_image(accuracy::pareto_plot(rows, s.name),
-                           (fs::path(a.out_dir) / ("pareto_" + s.name + ".png")).string());
+      const auto png = [&](const std::string& stem) {
+        return (fs::path(a.out_dir) / (stem + "_" + s.name + ".png")).string();
+      };
+      imageio::write_image(accuracy::pareto_plot(rows, s.name), png("pareto"));
+      imageio::write_image(accuracy::pareto_plot(rows, s.name, accuracy::PlotCost::kMs,
+                                                 accuracy::PlotTruth::kMatched),
+                           png("pareto_same_ert"));
+      if (have_cycles) {
+        imageio::write_image(accuracy::pareto_plot(rows, s.name, accuracy::PlotCost::kCycles),
+                             png("pareto_cycles"));
+      }
     }
   }
   std::printf("%s", md.c_str());
