@@ -274,7 +274,8 @@ class RayWalker {
   }
 
   // One loop trip; false once the ray is done (the trip that finds it done is not counted).
-  bool step(const FrameConstants& f) {
+  // Forced inline: as a call, every trip loaded and stored the walker's state through `this`.
+  [[gnu::always_inline]] inline bool step(const FrameConstants& f) {
     float q[3];
     if constexpr (M == LeapMode::kPaper) {
       if (t_ > t_end_) return false;
@@ -337,8 +338,8 @@ class RayWalker {
       ++st.rays_hit;
       // In fixed point of 1/65536 step, so that the sum is exact and independent of the order
       // in which rays finish.
-      st.hit_distance_fixed +=
-          uint64_t(std::llround(double(acc_.hit_t) / double(f.step) * 65536.0));
+      // hit_t >= 0, so adding 0.5 and truncating rounds like llround, without its libm call.
+      st.hit_distance_fixed += uint64_t(double(acc_.hit_t) / double(f.step) * 65536.0 + 0.5);
     }
     RayResult out;
     out.rgba[0] = acc_.r;

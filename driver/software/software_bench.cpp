@@ -31,9 +31,12 @@ int main(int argc, char** argv) {
   // "away" points the camera out of the volume (per-ray setup cost only).
   const std::string scenario = argc > 4 ? argv[4] : "";
   const std::string lanes = argc > 5 ? argv[5] : "1";
+  // Optional: "big" makes a patient-sized volume (512x512x400 voxels, 0.5 x 0.5 x 1 mm), so
+  // that the grids are far larger than the caches, as in the colon phantom.
+  const bool big = argc > 6 && std::string(argv[6]) == "big";
   software::testing::TubeSpec spec;
   // The paper's pipe: 20 mm radius, 0.5 x 0.5 x 1 mm voxels.
-  spec.dims = {192, 192, 200};
+  spec.dims = big ? glm::ivec3(512, 512, 400) : glm::ivec3(192, 192, 200);
   spec.spacing_mm = {0.5, 0.5, 1.0};
   spec.radius_mm = 20.0;
   const auto scene = software::testing::make_tube(spec);
