@@ -78,6 +78,9 @@ def read_nrrd(path):
     for k, v in want.items():
         if fields.get(k) != v:
             fail("%s: %s is '%s', this script reads only %s" % (path, k, fields.get(k), v))
+    for k in ("sizes", "space directions"):
+        if k not in fields:
+            fail("%s: no '%s' field" % (path, k))
     dims = [int(x) for x in fields["sizes"].split()]
     vecs = [[float(c) for c in v.strip("()").split(",")]
             for v in fields["space directions"].replace(") (", ")|(").split("|")]
@@ -238,7 +241,10 @@ class VtkPeer:
         m.SetImageSampleDistance(1.0)
         m.SetMinimumImageSampleDistance(1.0)
         m.SetMaximumImageSampleDistance(1.0)
-        m.SetIntermixIntersectingGeometry(0)
+        # Off, VTK 9.1 casts the rays but shows nothing from some eyes inside the volume (the
+        # colon phantom's view); on, it reads the empty depth buffer (far plane, clips nothing)
+        # and shows the image. On the pipe both give the same image, bit for bit, in the same time.
+        m.SetIntermixIntersectingGeometry(1)
         self.mapper = m
 
         vol = vtk.vtkVolume()
