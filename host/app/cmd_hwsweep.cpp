@@ -351,16 +351,32 @@ double nice_step(double range) {
 }
 
 Image sweep_plot(const Table& t) {
-  const std::vector<std::string> lats = sorted_values(t, "mem_latency");
+  // Panel columns: the memory latency, or if it is fixed the first other knob that varies; panel
+  // rows: every combination of the remaining knobs.
+  std::string col_knob = "mem_latency";
+  for (const char* k : {"mem_latency", "banks", "mem_ports", "skip_unit"}) {
+    if (sorted_values(t, k).size() > 1) {
+      col_knob = k;
+      break;
+    }
+  }
+  std::vector<std::string> row_knobs;
+  for (const char* k : {"skip_unit", "banks", "mem_ports", "mem_latency"})
+    if (k != col_knob) row_knobs.push_back(k);
+  const std::vector<std::string> lats = sorted_values(t, col_knob);
   const std::vector<std::string> pipes = sorted_values(t, "pipelines");
   const std::vector<std::string> rays = sorted_values(t, "rays_in_flight");
-  std::vector<std::string> rows;  // "skip_unit|banks|mem_ports"
-  for (const std::string& s : sorted_values(t, "skip_unit"))
-    for (const std::string& b : sorted_values(t, "banks"))
-      for (const std::string& p : sorted_values(t, "mem_ports"))
-        rows.push_back(s + "|" + b + "|" + p);
+  std::vector<std::string> rows{""};
+  for (const std::string& k : row_knobs) {
+    std::vector<std::string> next;
+    for (const std::string& r : rows)
+      for (const std::string& v : sorted_values(t, k)) next.push_back(r + "|" + v);
+    rows = next;
+  }
   const auto row_key = [&](size_t i) {
-    return t.at(i, "skip_unit") + "|" + t.at(i, "banks") + "|" + t.at(i, "mem_ports");
+    std::string key;
+    for (const std::string& k : row_knobs) key += "|" + t.at(i, k);
+    return key;
   };
   // Keep only panel rows that hold points.
   std::vector<std::string> used;
@@ -424,8 +440,7 @@ Image sweep_plot(const Table& t) {
       const int ox = int(ci) * panel_w + pl, oy = title_h + int(ri) * panel_h + pt;
       const std::string& rk = rows[ri];
       size_t first = 0;
-      while (first < t.rows.size() &&
-             (t.at(first, "mem_latency") != lats[ci] || row_key(first) != rk))
+      while (first < t.rows.size() && (t.at(first, col_knob) != lats[ci] || row_key(first) != rk))
         ++first;
       if (first == t.rows.size()) continue;
       label(img, ox, oy - 42, panel_title(first), black, 2);
@@ -450,7 +465,7 @@ Image sweep_plot(const Table& t) {
         int px = -1, py = -1;
         for (size_t k = 0; k < pipes.size(); ++k) {
           for (size_t i = 0; i < t.rows.size(); ++i) {
-            if (t.at(i, "mem_latency") != lats[ci] || row_key(i) != rk ||
+            if (t.at(i, col_knob) != lats[ci] || row_key(i) != rk ||
                 t.at(i, "pipelines") != pipes[k] || t.at(i, "rays_in_flight") != rays[s])
               continue;
             const int x = sx(k), y = sy(t.number(i, "fps_modelled"));
