@@ -19,7 +19,7 @@ namespace leapcast::software {
 // params: "partition" = "tiles" (default) or "interleaved"; "tile" = "WxH" (default 16x16);
 // "interleave" = "PXxPY" (default 4x4, the paper's 16 processors); "lanes" = rays each thread
 // keeps in flight at once, 1 to 8 (default 1); for method zbuffer, "zbuffer_margin" (mm before the
-// depth, default one cell diagonal), "zbuffer_dilate" (pixels, default 1), "zbuffer_exact" = 1 (the
+// depth, default one cell diagonal), "zbuffer_dilate" (pixels, default 2), "zbuffer_exact" = 1 (the
 // paper's start at the depth itself), see zbuffer.hpp.
 class SoftwareRenderer final : public Renderer {
  public:

@@ -20,8 +20,9 @@ struct ZbufferOptions {
   // the ray misses.
   double margin_mm = -1.0;
   // The depth of a pixel is the nearest over the (2r+1)^2 pixels around it, so rays that pass
-  // just outside a silhouette still start before the wall they graze.
-  int dilate = 1;
+  // just outside a silhouette still start before the wall they graze. With r = 1 one pixel of the
+  // pipe's 512^2 view came out one level off pure; r = 2 matched on every view measured.
+  int dilate = 2;
   // The paper's way: start at the first step at or beyond the depth itself, no margin, no
   // dilation (not lossless; a measure of what the margin buys).
   bool exact_depth = false;
