@@ -167,8 +167,17 @@ TEST(Exact, AgreesWithTheFloatBackend) {
     // The bound documented in docs/architecture.md ("Accuracy").
     EXPECT_GE(psnr, 45.0);
     EXPECT_NEAR(double(a.stats.rays_hit), double(b.stats.rays_hit), 0.01 * 96 * 96);
-    // The backends' margins differ by their rounding allowances, so leaps end a little apart.
-    EXPECT_NEAR(double(a.stats.samples), double(b.stats.samples), 0.03 * double(a.stats.samples));
+    // Leap sample counts are each backend's own (software leaps on a cell-level chessboard
+    // distance since e60ac48, exact on Ds with a 1.5|h| margin); pure frames visit the same
+    // positions up to float-versus-fixed-point ray clipping.
+    Effects pure = fx;
+    pure.leap = LeapMode::kPure;
+    soft->set_effects(pure);
+    ex.set_effects(pure);
+    const Frame pa = soft->render(cam, 96, 96);
+    const Frame pb = ex.render(cam, 96, 96);
+    EXPECT_NEAR(double(pa.stats.samples), double(pb.stats.samples),
+                0.01 * double(pa.stats.samples));
   }
 }
 

@@ -73,16 +73,4 @@ RayState ray_setup(const RaySetupIn& in, const DatapathConfig& cfg) {
   return ray;
 }
 
-Vec3i32 position_at(const PositionIn& in, const DatapathConfig& cfg) {
-  Vec3i32 p{};
-  const int s = 32 - cfg.pos_frac_bits;
-  for (int a = 0; a < 3; ++a) {
-    // Two's-complement wrap-around arithmetic (as the hardware adder does); exact in range.
-    const uint64_t x =
-        (uint64_t(in.origin[a]) << 8) + uint64_t(in.t) * uint64_t(int64_t(in.inc[a]));
-    p[a] = int32_t(floor_shift(int64_t(x), s));
-  }
-  return p;
-}
-
 }  // namespace leapcast::dp

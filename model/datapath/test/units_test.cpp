@@ -49,6 +49,20 @@ TEST(Fixed, IsqrtIsExactFloor) {
     EXPECT_LE(r * r, x);
     const unsigned __int128 r1 = static_cast<unsigned __int128>(r + 1);
     EXPECT_GT(r1 * r1, static_cast<unsigned __int128>(x));
+    ASSERT_EQ(r, isqrt64_bitserial(x)) << x;
+  }
+  // Perfect squares and their neighbours, where a rounded double root is most often off by one.
+  for (uint64_t k : {uint64_t(1), uint64_t(3), uint64_t(0xFFFF), uint64_t(0x10000),
+                     uint64_t(0xB504F333), uint64_t(0xFFFFFFFE), uint64_t(0xFFFFFFFF)}) {
+    for (uint64_t x : {k * k - 1, k * k, k * k + 1, k * k + 2 * k, k * k + 2 * k + 1}) {
+      if (x > k * k + 2 * k && k == 0xFFFFFFFF) continue;  // (k + 1)^2 overflows
+      ASSERT_EQ(isqrt64(x), isqrt64_bitserial(x)) << x;
+    }
+  }
+  for (int n = 0; n < 200000; ++n) {
+    const uint64_t k = rng() >> 32;
+    const uint64_t x = k * k + (rng() % 3) - 1;
+    ASSERT_EQ(isqrt64(x), isqrt64_bitserial(x)) << x;
   }
 }
 

@@ -43,7 +43,7 @@ struct CellPos {
   Vec3i32 base{0, 0, 0};
   std::array<uint16_t, 3> w{0, 0, 0};
 };
-inline CellPos cell_of(const Vec3i32& pos, const DatapathConfig& cfg) {
+[[gnu::always_inline]] inline CellPos cell_of(const Vec3i32& pos, const DatapathConfig& cfg) {
   CellPos c;
   const int f = cfg.pos_frac_bits;
   const uint32_t frac_mask = (uint32_t(1) << f) - 1;

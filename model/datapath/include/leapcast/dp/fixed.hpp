@@ -2,7 +2,9 @@
 // units pass them) and describe operations a hardware block performs the same way.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
+#include <type_traits>
 
 namespace leapcast::dp {
 
@@ -34,8 +36,8 @@ constexpr int64_t floor_shift(int64_t x, int s) {
   return x >> s;
 }
 
-// floor(sqrt(x)), exact for every 64-bit x (bit-serial restoring square root).
-constexpr uint64_t isqrt64(uint64_t x) {
+// floor(sqrt(x)) by the bit-serial restoring square root the RTL's leapcast_isqrt implements.
+constexpr uint64_t isqrt64_bitserial(uint64_t x) {
   uint64_t root = 0;
   uint64_t bit = uint64_t(1) << 62;
   while (bit > x) bit >>= 2;
@@ -49,6 +51,16 @@ constexpr uint64_t isqrt64(uint64_t x) {
     bit >>= 2;
   }
   return root;
+}
+
+// floor(sqrt(x)), exact for every 64-bit x: the same function as isqrt64_bitserial, computed
+// at run time from the double square root (within a few units) and corrected in 128 bits.
+constexpr uint64_t isqrt64(uint64_t x) {
+  if (std::is_constant_evaluated()) return isqrt64_bitserial(x);
+  uint64_t r = uint64_t(std::sqrt(double(x)));
+  while (static_cast<unsigned __int128>(r) * r > x) --r;
+  while (static_cast<unsigned __int128>(r + 1) * (r + 1) <= x) ++r;
+  return r;
 }
 
 // Widens an unsigned from_bits-bit value to to_bits by repeating its bit pattern, so 0 maps to 0

@@ -43,6 +43,16 @@ struct PositionIn {
   Vec3i32 inc{0, 0, 0};
   uint32_t t = 0;
 };
-Vec3i32 position_at(const PositionIn& in, const DatapathConfig& cfg);
+[[gnu::always_inline]] inline Vec3i32 position_at(const PositionIn& in, const DatapathConfig& cfg) {
+  Vec3i32 p{};
+  const int s = 32 - cfg.pos_frac_bits;
+  for (int a = 0; a < 3; ++a) {
+    // Two's-complement wrap-around arithmetic (as the hardware adder does); exact in range.
+    const uint64_t x =
+        (uint64_t(in.origin[a]) << 8) + uint64_t(in.t) * uint64_t(int64_t(in.inc[a]));
+    p[a] = int32_t(int64_t(x) >> s);  // floor: arithmetic shift (C++20)
+  }
+  return p;
+}
 
 }  // namespace leapcast::dp
