@@ -12,7 +12,7 @@ namespace {
 
 void add_render_options(CLI::App& c, leapcast::app::RenderArgs& a) {
   c.add_option("--backend", a.backend, "Backend (software, exact, systemc, rtl)");
-  c.add_option("--method", a.method, "pure, leap or paper");
+  c.add_option("--method", a.method, "pure, leap, paper or zbuffer (software only)");
   c.add_option("--size", a.size, "Image size WxH");
   c.add_option("--threads", a.threads, "Threads (0: all)");
   c.add_option("--stats", a.stats, "Write frame stats as JSON");
