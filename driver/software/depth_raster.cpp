@@ -129,7 +129,8 @@ void raster_polygon(const View& v, const glm::dvec3* poly, int n, const glm::dve
 
 }  // namespace
 
-DepthImage rasterise_depth(const Mesh& mesh, const Camera& camera, int width, int height) {
+DepthImage rasterise_depth(const Mesh& mesh, const Camera& camera, int width, int height,
+                           bool cull_back) {
   const View v = make_view(camera, width, height);
   const size_t npix = size_t(width) * size_t(height);
   std::vector<glm::dvec3> cam(mesh.vertices.size());
@@ -157,6 +158,7 @@ DepthImage rasterise_depth(const Mesh& mesh, const Camera& camera, int width, in
                         // the world normal mirrored: the triangle faces the eye at the origin when
                         // k > 0.
                         const uint8_t front = k > 0.0 ? 1 : 0;
+                        if (cull_back && !front) continue;
                         // Clip against z = kNear (Sutherland-Hodgman, one plane): at most 4
                         // vertices.
                         glm::dvec3 poly[4];

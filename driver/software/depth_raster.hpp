@@ -30,7 +30,10 @@ struct DepthImage {
 // eye; depth is the exact intersection of the pixel's ray with the triangle's plane. Parallel
 // over triangles (oneTBB, caller's arena) with one buffer per thread, merged by nearest depth
 // and then lowest triangle index, so the result does not depend on the thread count.
-DepthImage rasterise_depth(const Mesh& mesh, const Camera& camera, int width, int height);
+// cull_back skips triangles seen from behind. For a closed, oriented mesh and an eye outside it
+// (on the low-value side) that changes nothing: the first surface a ray meets faces it.
+DepthImage rasterise_depth(const Mesh& mesh, const Camera& camera, int width, int height,
+                           bool cull_back = false);
 
 // A surface-shaded picture of the mesh as the paper's Fig. 2a/3a: the headlight model of
 // docs/rendering-model.md (c = |N.L| with L along the ray) on the colour `rgb`, with normals

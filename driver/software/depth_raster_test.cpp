@@ -144,6 +144,12 @@ TEST(DepthRaster, InsideACavityEveryPixelSeesAFrontFace) {
     EXPECT_EQ(d.front[i], 1) << i;
     EXPECT_LT(d.depth[i], 15.0 + glm::length(cam.position) + 0.1);
   }
+  // From outside the region every nearest face is a front face, so culling back faces changes
+  // nothing.
+  const DepthImage culled = rasterise_depth(m, cam, 50, 40, true);
+  EXPECT_EQ(culled.depth, d.depth);
+  EXPECT_EQ(culled.triangle, d.triangle);
+  EXPECT_EQ(culled.front, d.front);
 }
 
 TEST(DepthRaster, ResultDoesNotDependOnTheThreadCount) {

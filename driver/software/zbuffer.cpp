@@ -30,6 +30,25 @@ double parse_double(const std::string& name, const std::string& value) {
   return v;
 }
 
+// True when the eye's cell and its 26 neighbours have every corner at or below the threshold: no
+// triangle lies within a cell of the eye, so it is outside the closed mesh, only front faces can
+// be nearest, and none is so near that the rasteriser's near clip could drop it.
+bool eye_outside(const Volume& v, const glm::dvec3& eye, int transparent_max) {
+  const glm::dvec3 q = v.index_of_world(eye);
+  for (int a = 0; a < 3; ++a) {
+    if (!(q[a] > -2.0 && q[a] < double(v.dims[a]) + 1.0)) return true;  // a cell beyond the box
+  }
+  const int bx = int(std::floor(q.x)), by = int(std::floor(q.y)), bz = int(std::floor(q.z));
+  for (int z = bz - 1; z <= bz + 2; ++z) {
+    for (int y = by - 1; y <= by + 2; ++y) {
+      for (int x = bx - 1; x <= bx + 2; ++x) {
+        if (v.contains(x, y, z) && int(voxel12(v.at(x, y, z))) > transparent_max) return false;
+      }
+    }
+  }
+  return true;
+}
+
 }  // namespace
 
 ZbufferOptions ZbufferOptions::from_params(const std::map<std::string, std::string>& params) {
@@ -84,7 +103,8 @@ std::vector<int> Zbuffer::start_indices(const std::shared_ptr<const Volume>& vol
   t.vertices = mesh_->vertices.size();
 
   const auto t1 = std::chrono::steady_clock::now();
-  depth_ = rasterise_depth(*mesh_, camera, width, height);
+  depth_ = rasterise_depth(*mesh_, camera, width, height,
+                           eye_outside(*volume, camera.position, transparent_max));
   const double margin =
       options.exact_depth
           ? 0.0
