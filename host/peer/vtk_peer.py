@@ -241,9 +241,9 @@ class VtkPeer:
         m.SetImageSampleDistance(1.0)
         m.SetMinimumImageSampleDistance(1.0)
         m.SetMaximumImageSampleDistance(1.0)
-        # Off, VTK 9.1 casts the rays but shows nothing from some eyes inside the volume (the
-        # colon phantom's view); on, it reads the empty depth buffer (far plane, clips nothing)
-        # and shows the image. On the pipe both give the same image, bit for bit, in the same time.
+        # Off, VTK 9.1 shows an empty image from some eyes inside the volume (the colon
+        # phantom's view); on, it reads the empty depth buffer (far plane, clips nothing) and
+        # shows the image. On the pipe (256², unshaded) both gave the same image, bit for bit.
         m.SetIntermixIntersectingGeometry(1)
         self.mapper = m
 
