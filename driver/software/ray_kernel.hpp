@@ -300,7 +300,12 @@ class RayWalker {
         // Near the wall, the cell distance c of q's cell: samples i .. i + k - 1 lie within
         // (k - 1) * adv cells of q along each axis, so all of them are in transparent cells when
         // that is at most c - 1 (c >= 1: q's own cell is transparent). Its margin is one cell.
-        const int c = f.cell_dist[int(q[2]) * f.sz + int(q[1]) * f.sy + int(q[0])];
+        const ptrdiff_t cell = int(q[2]) * f.sz + int(q[1]) * f.sy + int(q[0]);
+        // A trip that does not leap samples this cell: start its cell_max and record loads now,
+        // so that their misses overlap the cell distance's instead of following it.
+        __builtin_prefetch(f.cell_max + cell);
+        __builtin_prefetch(f.vox + cell);
+        const int c = f.cell_dist[cell];
         const float x = (float(c - 1) - f.cell_slack) * inv_cell_advance_;
         int k = x >= 1.0f ? int(x) + 1 : 0;
         if (c == kCellDistanceCap) [[unlikely]] {
