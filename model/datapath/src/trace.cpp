@@ -41,8 +41,10 @@ struct Cell {
 };
 
 template <bool kLinear>
-[[gnu::always_inline]] inline Cell fetch_cell(const PaddedGrid* grid, const std::array<std::span<const uint16_t>, 8>& banks,
-                const Vec3i32& pos, const Vec3i32& dims, const DatapathConfig& cfg) {
+[[gnu::always_inline]] inline Cell fetch_cell(const PaddedGrid* grid,
+                                              const std::array<std::span<const uint16_t>, 8>& banks,
+                                              const Vec3i32& pos, const Vec3i32& dims,
+                                              const DatapathConfig& cfg) {
   if constexpr (kLinear) {
     const CellPos c = cell_of(pos, cfg);
     if (grid->holds_cell(c.base)) {
