@@ -17,8 +17,9 @@
 namespace leapcast::hwdriver {
 
 // RendererOptions::params: pipelines, rays_in_flight, voxel_mem_latency, ds_mem_latency,
-// lut_latency, banks, mem_ports, clock_mhz, quantum (integers), skip_unit (on/off), trace (a VCD
-// path; only on the first hardware renderer of a process). Anything else is an InputError.
+// lut_latency, banks, mem_ports, clock_mhz, quantum (integers), skip_unit, cell_reuse,
+// gradient_block (on/off), trace (a VCD path; only on the first hardware renderer of a process).
+// Anything else is an InputError.
 sc::SimConfig sim_config_from(const RendererOptions& options, std::string* trace_path);
 
 class HwRenderer final : public Renderer {
