@@ -181,7 +181,7 @@ Image plot(const std::vector<PlotPoint>& points, const PlotSpec& spec) {
       has_legend || !spec.title.empty() || !spec.x_label.empty() || !spec.y_label.empty();
   const int legend_w = has_legend ? 40 + plot_text_width(std::string(longest, 'x'), kScale) : 0;
   const int left = 70 + (spec.y_label.empty() ? 0 : kGlyphH + 10);
-  const int right = 20 + legend_w + (annotated && !spec.y_marks.empty() ? 60 : 0);
+  const int right = 20 + legend_w + (annotated && !spec.y_marks.empty() ? 76 : 0);
   const int top = 20 + (spec.title.empty() ? 0 : kGlyphH + 14);
   const int bottom = 50 + (spec.x_label.empty() ? 0 : kGlyphH + 12);
   const int pw = std::max(spec.width - left - right, 10),

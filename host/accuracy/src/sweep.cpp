@@ -116,8 +116,8 @@ std::vector<Setting> default_settings() {
     Effects cell;
     cell.gradient = Gradient::kCell;
     add("gradient", "cell", b, cell);
-    for (double ert : {0.99, 1.0}) {
-      for (double step : {0.125, 0.0625}) {
+    for (double step : {0.125, 0.0625}) {
+      for (double ert : {0.99, 0.999, 1.0}) {
         Effects e;
         e.step_mm = step;
         e.early_termination = ert;

@@ -32,8 +32,8 @@ struct Setting {
 
 // The defaults (Effects{} on software and exact) and, for each knob, its values on the backends
 // it applies to. Fixed-point widths apply to exact only. Knob "combined" changes several effects
-// at once (finer step with early termination off or at 0.99): the settings that approach the
-// truth.
+// at once (a finer step with early termination at 0.99, 0.999 or off): the settings that
+// approach the truth.
 std::vector<Setting> default_settings();
 
 struct StudyOptions {
