@@ -92,26 +92,34 @@ void raster_polygon(const View& v, const glm::dvec3* poly, int n, const glm::dve
   }
   if (area == 0.0) return;
   const double sign = area > 0 ? 1.0 : -1.0;
-  // Edge functions and the plane's n.(sx, sy, 1) are affine in the pixel position: step them.
-  double ex[4], ey[4], e0[4];
+  // Each edge from its lexicographically smaller end, so that the polygon on the other side of a
+  // shared edge computes exactly the opposite value: with the inclusive test no pixel centre falls
+  // between them (a crack would show the next surface and start the ray too late).
+  glm::dvec2 eo[4], ed[4];
+  double es[4];
   for (int i = 0; i < n; ++i) {
     const glm::dvec2 &a = p[i], &b = p[(i + 1) % n];
-    ex[i] = -sign * (b.y - a.y);
-    ey[i] = sign * (b.x - a.x);
-    e0[i] = sign * ((b.x - a.x) * (0.5 - a.y) - (b.y - a.y) * (0.5 - a.x));
+    const bool swap = b.x < a.x || (b.x == a.x && b.y < a.y);
+    eo[i] = swap ? b : a;
+    ed[i] = swap ? a - b : b - a;
+    es[i] = swap ? -sign : sign;
   }
+  // n.(sx, sy, 1) is affine in the pixel position: step it.
   const glm::dvec3 d00 = v.pixel_dir(0, 0);
   const double ndx = normal.x * 2.0 * v.sx_scale / v.w, ndy = -normal.y * 2.0 * v.sy_scale / v.h;
   const double nd0 = glm::dot(normal, d00);
   for (int y = y0; y <= y1; ++y) {
-    double e[4];
-    for (int i = 0; i < n; ++i) e[i] = e0[i] + ey[i] * y + ex[i] * x0;
+    const double cy = y + 0.5;
     double nd = nd0 + ndy * y + ndx * x0;
     float* depth = buf.depth.data() + size_t(y) * size_t(v.w);
     int32_t* tris = buf.tri.data() + size_t(y) * size_t(v.w);
     uint8_t* fronts = buf.front.data() + size_t(y) * size_t(v.w);
     for (int x = x0; x <= x1; ++x) {
-      bool in = e[0] >= 0.0 && e[1] >= 0.0 && e[2] >= 0.0 && (n == 3 || e[3] >= 0.0);
+      const double cx = x + 0.5;
+      bool in = true;
+      for (int i = 0; i < n && in; ++i) {
+        in = es[i] * (ed[i].x * (cy - eo[i].y) - ed[i].y * (cx - eo[i].x)) >= 0.0;
+      }
       if (in && nd != 0.0) {
         const double z = k / nd;
         const float zf = float(z);
@@ -121,7 +129,6 @@ void raster_polygon(const View& v, const glm::dvec3* poly, int n, const glm::dve
           fronts[x] = front;
         }
       }
-      for (int i = 0; i < n; ++i) e[i] += ex[i];
       nd += ndx;
     }
   }
@@ -154,20 +161,21 @@ DepthImage rasterise_depth(const Mesh& mesh, const Camera& camera, int width, in
                         const glm::dvec3 normal = glm::cross(c[1] - c[0], c[2] - c[0]);
                         const double k = glm::dot(normal, c[0]);
                         // (right, up, forward) is a left-handed frame (right = forward x up), so
-                        // this normal is
-                        // the world normal mirrored: the triangle faces the eye at the origin when
-                        // k > 0.
+                        // this normal is the world normal mirrored: the triangle faces the eye at
+                        // the origin when k > 0.
                         const uint8_t front = k > 0.0 ? 1 : 0;
                         if (cull_back && !front) continue;
-                        // Clip against z = kNear (Sutherland-Hodgman, one plane): at most 4
-                        // vertices.
+                        // Clip at z = kNear (Sutherland-Hodgman, one plane): at most 4 vertices.
                         glm::dvec3 poly[4];
                         int n = 0;
                         for (int i = 0; i < 3; ++i) {
                           const glm::dvec3 &a = c[i], &b = c[(i + 1) % 3];
                           const bool ain = a.z >= kNear, bin = b.z >= kNear;
                           if (ain) poly[n++] = a;
-                          if (ain != bin) poly[n++] = a + (b - a) * ((kNear - a.z) / (b.z - a.z));
+                          // From the end in front, so that the triangle across this edge gets
+                          // the same point.
+                          const glm::dvec3 &f = ain ? a : b, &o = ain ? b : a;
+                          if (ain != bin) poly[n++] = f + (o - f) * ((kNear - f.z) / (o.z - f.z));
                         }
                         if (n >= 3) raster_polygon(v, poly, n, normal, k, int32_t(t), front, buf);
                       }
