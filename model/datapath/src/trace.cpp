@@ -58,9 +58,17 @@ template <bool kLinear>
 }
 
 // One ray, specialised on the effect set so that a disabled effect is not even a branch.
-template <bool kLinear, LeapMode kLeap, ShadeMode kShade, GradMode kGrad, bool kErt>
-RayResult run(const FrameRegs& regs, const DatapathConfig& cfg, const DeviceMemory& mem,
+// How a ray reads the memories, and whether the widths are the defaults: with kLinearDefault
+// the unit functions inline against a constant DatapathConfig, so every shift and mask is an
+// immediate (the same functions, the same values).
+enum class Path { kBanked, kLinear, kLinearDefault };
+constexpr DatapathConfig kDefaultConfig{};
+
+template <Path kPath, LeapMode kLeap, ShadeMode kShade, GradMode kGrad, bool kErt>
+RayResult run(const FrameRegs& regs, const DatapathConfig& runtime_cfg, const DeviceMemory& mem,
               const RayState& ray) {
+  constexpr bool kLinear = kPath != Path::kBanked;
+  const DatapathConfig& cfg = kPath == Path::kLinearDefault ? kDefaultConfig : runtime_cfg;
   RayResult res;
   Acc acc{};
   const int vf = cfg.value_frac_bits;
@@ -179,16 +187,16 @@ RayResult run(const FrameRegs& regs, const DatapathConfig& cfg, const DeviceMemo
 using RunFn = RayResult (*)(const FrameRegs&, const DatapathConfig&, const DeviceMemory&,
                             const RayState&);
 
-template <bool K, LeapMode L, ShadeMode S, GradMode G>
+template <Path K, LeapMode L, ShadeMode S, GradMode G>
 RunFn pick_ert(bool ert) {
   return ert ? &run<K, L, S, G, true> : &run<K, L, S, G, false>;
 }
-template <bool K, LeapMode L, ShadeMode S>
+template <Path K, LeapMode L, ShadeMode S>
 RunFn pick_grad(const FrameFlags& f) {
   return f.gradient == GradMode::kCell ? pick_ert<K, L, S, GradMode::kCell>(f.ert)
                                        : pick_ert<K, L, S, GradMode::kCentral>(f.ert);
 }
-template <bool K, LeapMode L>
+template <Path K, LeapMode L>
 RunFn pick_shade(const FrameFlags& f) {
   switch (f.shading) {
     case ShadeMode::kDiffuse:
@@ -201,7 +209,7 @@ RunFn pick_shade(const FrameFlags& f) {
   // Without shading the gradient method is irrelevant: one instantiation.
   return pick_ert<K, L, ShadeMode::kNone, GradMode::kCentral>(f.ert);
 }
-template <bool K>
+template <Path K>
 RunFn pick_leap(const FrameFlags& f) {
   switch (f.leap) {
     case LeapMode::kLossless:
@@ -213,16 +221,17 @@ RunFn pick_leap(const FrameFlags& f) {
   }
   return pick_shade<K, LeapMode::kPure>(f);
 }
-RunFn pick(const FrameFlags& f, const DeviceMemory& mem) {
+RunFn pick(const FrameFlags& f, const DeviceMemory& mem, const DatapathConfig& cfg) {
   const bool linear = mem.voxel_grid && (f.leap == LeapMode::kPure || mem.ds_grid);
-  return linear ? pick_leap<true>(f) : pick_leap<false>(f);
+  if (!linear) return pick_leap<Path::kBanked>(f);
+  return cfg == kDefaultConfig ? pick_leap<Path::kLinearDefault>(f) : pick_leap<Path::kLinear>(f);
 }
 
 }  // namespace
 
 RayResult trace_ray(const FrameRegs& regs, const DatapathConfig& cfg, const DeviceMemory& mem,
                     const RayState& ray) {
-  return pick(regs.flags, mem)(regs, cfg, mem, ray);
+  return pick(regs.flags, mem, cfg)(regs, cfg, mem, ray);
 }
 
 RayResult trace_ray(const FrameRegs& regs, const DatapathConfig& cfg, const DeviceMemory& mem,
