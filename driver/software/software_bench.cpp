@@ -34,6 +34,7 @@ int main(int argc, char** argv) {
   // Optional: "big" makes a patient-sized volume (512x512x400 voxels, 0.5 x 0.5 x 1 mm), so
   // that the grids are far larger than the caches, as in the colon phantom.
   const bool big = argc > 6 && std::string(argv[6]) == "big";
+  const std::string tile = argc > 7 ? argv[7] : "16x16";
   software::testing::TubeSpec spec;
   // The paper's pipe: 20 mm radius, 0.5 x 0.5 x 1 mm voxels.
   spec.dims = big ? glm::ivec3(512, 512, 400) : glm::ivec3(192, 192, 200);
@@ -65,7 +66,8 @@ int main(int argc, char** argv) {
               (only != to_string(mode) || size != 512 || threads != 1 || partition != "tiles")) {
             continue;
           }
-          software::SoftwareRenderer r({threads, {{"partition", partition}, {"lanes", lanes}}});
+          software::SoftwareRenderer r(
+              {threads, {{"partition", partition}, {"lanes", lanes}, {"tile", tile}}});
           r.set_volume(scene.volume);
           r.set_distance_field(scene.field);
           if (scenario == "clear") r.set_transfer_function(clear);
