@@ -250,8 +250,8 @@ Image plot(const std::vector<PlotPoint>& points, const PlotSpec& spec) {
     draw_plot_text(img, left - 10 - plot_text_width(s, kScale), y - kGlyphH / 2, s, black, kScale);
   }
   if (!spec.title.empty()) {
-    draw_plot_text(img, left + (pw - plot_text_width(spec.title, kScale)) / 2, 14, spec.title,
-                   black, kScale);
+    draw_plot_text(img, std::max(4, left + (pw - plot_text_width(spec.title, kScale)) / 2), 14,
+                   spec.title, black, kScale);
   }
   if (!spec.x_label.empty()) {
     draw_plot_text(img, left + (pw - plot_text_width(spec.x_label, kScale)) / 2,

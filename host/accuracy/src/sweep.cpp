@@ -329,7 +329,7 @@ Image pareto_plot(const std::vector<Row>& rows, const std::string& scene, PlotCo
   spec.marker_shapes = true;
   spec.legend = knobs;
   spec.outline_label = "exact (fixed point)";
-  spec.title = scene + (matched ? ": PSNR against the truth with the same early termination"
+  spec.title = scene + (matched ? ": PSNR against the truth with the same ERT"
                                 : ": PSNR against the ground truth");
   spec.x_label = cost == PlotCost::kMs ? "software ms per frame (median, log scale)"
                                        : "modelled accelerator cycles per frame (log scale)";
