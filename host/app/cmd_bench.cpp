@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -411,8 +412,12 @@ int run_bench(const BenchArgs& a) {
                   c.triangles, c.mesh_ms);
     md << line;
   }
-  md << "\nZ-buffer images against pure (all views): default start (one cell diagonal before the "
-        "3x3-dilated depth) and the paper's start at the depth itself:\n\n"
+  const int dilate = a.zbuffer_dilate.empty() ? 2 : std::atoi(a.zbuffer_dilate.c_str());
+  const std::string margin =
+      a.zbuffer_margin.empty() ? "one cell diagonal" : a.zbuffer_margin + " mm";
+  md << "\nZ-buffer images against pure (all views): the start used above (" << margin
+     << " before the nearest depth of " << 2 * dilate + 1 << "x" << 2 * dilate + 1
+     << " pixels) and the paper's start at the depth itself:\n\n"
      << "| data | image | default start = pure | default: pixels differing, max channel "
         "difference | paper's start: pixels differing | max channel difference | worst PSNR dB "
         "|\n|---|---|---|---|---|---|---|\n";
