@@ -323,6 +323,12 @@ class RayWalker {
           ++acc_.leaps;
           return true;
         }
+        if (c >= 1) {
+          // The cell is transparent: what sample() would decide from cell_max, without the load.
+          ++acc_.samples;
+          ++i_;
+          return true;
+        }
       }
       if (detail::sample<S, G, kErt>(f, ray_, q, t, i_, acc_)) return finish();
       ++i_;
