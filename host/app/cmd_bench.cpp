@@ -18,6 +18,7 @@
 #include "leapcast/prep/prep.hpp"
 #include "leapcast/renderer.hpp"
 #include "marching_cubes.hpp"
+#include "mesh_file.hpp"
 #include "progress.hpp"
 #include "views.hpp"
 
@@ -88,23 +89,6 @@ void compare(const Image& a, const Image& b, size_t* diff_pixels, int* max_diff)
   }
 }
 
-std::string ply(const software::Mesh& m) {
-  std::ostringstream o;
-  o << "ply\nformat binary_little_endian 1.0\ncomment leapcast Marching Cubes, world mm\n"
-    << "element vertex " << m.vertices.size() << "\nproperty float x\nproperty float y\n"
-    << "property float z\nelement face " << m.triangles.size()
-    << "\nproperty list uchar int vertex_indices\nend_header\n";
-  std::string s = o.str();
-  s.reserve(s.size() + m.vertices.size() * 12 + m.triangles.size() * 13);
-  for (const glm::vec3& v : m.vertices) s.append(reinterpret_cast<const char*>(&v), 12);
-  for (const glm::uvec3& t : m.triangles) {
-    s.push_back(char(3));
-    const int32_t idx[3] = {int32_t(t.x), int32_t(t.y), int32_t(t.z)};
-    s.append(reinterpret_cast<const char*>(idx), 12);
-  }
-  return s;
-}
-
 // The surface the Z-buffer method starts from, shaded with the headlight (the paper's Fig. 2a/3a),
 // beside the volume rendering of the same view.
 void write_surface_images(const std::string& dir, const std::string& kind, const Volume& volume,
@@ -119,7 +103,7 @@ void write_surface_images(const std::string& dir, const std::string& kind, const
   imageio::write_image(software::shade_mesh(mesh, depth, camera, Lighting{}, rgb),
                        (fs::path(dir) / (kind + "_surface.png")).string());
   if (write_mesh) {
-    imageio::write_text_file((fs::path(dir) / (kind + "_mesh.ply")).string(), ply(mesh));
+    imageio::write_text_file((fs::path(dir) / (kind + "_mesh.ply")).string(), mesh_ply(mesh));
   }
 }
 

@@ -70,6 +70,16 @@ struct BenchArgs {
 };
 int run_bench(const BenchArgs& a);
 
+struct MeshArgs {
+  std::string scene;
+  std::string out;  // PLY
+  std::string png;  // surface-shaded picture at the scene's camera
+  std::string size, tf;
+  int threads = 0;
+  bool quiet = false;
+};
+int run_mesh(const MeshArgs& a);
+
 struct AccuracyArgs {
   std::vector<std::string> scenes{"pipe", "colon", "chest"};
   std::string chest = "../shared/data/chest_ct_dicom";

@@ -90,6 +90,16 @@ int main(int argc, char** argv) {
   be->add_option("--zbuffer-margin", bench.zbuffer_margin, "Z-buffer start margin, mm");
   be->add_option("--zbuffer-dilate", bench.zbuffer_dilate, "Z-buffer depth dilation, pixels");
 
+  MeshArgs mesh;
+  auto* me = app.add_subcommand("mesh", "Marching Cubes surface of a scene at its TF threshold");
+  me->add_option("scene", mesh.scene, "Scene JSON")->required();
+  me->add_option("-o,--out", mesh.out, "Mesh (.ply)");
+  me->add_option("--png", mesh.png, "Surface-shaded image at the scene's camera");
+  me->add_option("--size", mesh.size, "Image size WxH (overrides the scene)");
+  me->add_option("--tf", mesh.tf, "Transfer function preset (overrides the scene)");
+  me->add_option("--threads", mesh.threads, "Threads (0: all)");
+  me->add_flag("--quiet", mesh.quiet, "No progress output");
+
   AccuracyArgs accuracy;
   auto* ac = app.add_subcommand("accuracy", "Sweep every accuracy knob against the ground truth");
   ac->add_option("--scenes", accuracy.scenes, "pipe, colon, chest")->delimiter(',');
@@ -172,6 +182,7 @@ int main(int argc, char** argv) {
     if (*info) return run_info(info_path);
     if (*pr) return run_prep(prep);
     if (*re) return run_render(render);
+    if (*me) return run_mesh(mesh);
     if (*de) return run_demo(demo);
     if (*be) return run_bench(bench);
     if (*fl) return run_fly(fly);
