@@ -271,8 +271,7 @@ void SoftwareRenderer::set_volume(std::shared_ptr<const Volume> volume) {
   rebuilt_cache_.reset();
   padded_ds_source_ = nullptr;
   padded_ds_ = PaddedDistance{};
-  cell_dist_ = {};
-  cell_dist_tmax_ = -2;
+  cell_dists_.clear();
   first_dense_.clear();
   plan_dirty_ = true;
 }
@@ -393,6 +392,7 @@ Frame SoftwareRenderer::render_impl(const Camera& camera, int width, int height,
 
   const LeapMode mode = plan_.mode;
   double cell_dist_ms = 0.0;  // building the cell distance for a new transparent prefix
+  bool cell_dist_built = false;
   if (mode != LeapMode::kPure) {
     f.ds = padded_ds_.units.data();
     f.ds_unit = float(padded_ds_.unit_mm);
@@ -408,15 +408,21 @@ Frame SoftwareRenderer::render_impl(const Camera& camera, int width, int height,
         16.0 * double(FLT_EPSILON) * (coord * max_sp * std::sqrt(3.0) + padded_ds_.max_mm + h);
     f.margin_units = int(std::ceil((1.5 * h + allowance) / padded_ds_.unit_mm));
     if (mode == LeapMode::kLossless) {
-      if (cell_dist_tmax_ != transparent_max_ || cell_dist_.size() != voxels_.cell_max.size()) {
+      auto hit = std::find_if(cell_dists_.begin(), cell_dists_.end(), [&](const CellDistance& c) {
+        return c.transparent_max == transparent_max_;
+      });
+      if (hit == cell_dists_.end()) {
         const auto t0 = std::chrono::steady_clock::now();
-        cell_dist_ = cell_distance(voxels_, transparent_max_);
+        if (cell_dists_.size() >= kCellDistanceCache) cell_dists_.pop_back();
+        cell_dists_.push_back({transparent_max_, cell_distance(voxels_, transparent_max_)});
         cell_dist_ms =
             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
                 .count();
-        cell_dist_tmax_ = transparent_max_;
+        cell_dist_built = true;
+        hit = cell_dists_.end() - 1;
       }
-      f.cell_dist = cell_dist_.data();
+      std::rotate(cell_dists_.begin(), hit, hit + 1);
+      f.cell_dist = cell_dists_.front().field.data();
       // The same ulps, on a difference of two positions in index units, plus 1/256 cell for the
       // float rounding of the leap length computed from it.
       f.cell_slack = float(1.0 / 256.0 + 16.0 * double(FLT_EPSILON) * coord);
@@ -499,6 +505,7 @@ Frame SoftwareRenderer::render_impl(const Camera& camera, int width, int height,
   st.counters["biopsy_reused"] = reused ? 1.0 : 0.0;
   st.counters["tasks"] = double(tasks.size());
   st.counters["cell_distance_ms"] = cell_dist_ms;
+  st.counters["cell_distance_built"] = cell_dist_built ? 1.0 : 0.0;
   if (effects_.leap == LeapMode::kZbuffer) {
     st.method = "zbuffer";
     st.counters["zbuffer_mesh_ms"] = zt.mesh_ms;

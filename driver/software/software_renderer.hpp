@@ -69,9 +69,15 @@ class SoftwareRenderer final : public Renderer {
   const DistanceField* padded_ds_source_ = nullptr;
   double padded_ds_step_ = 0.0;
   PaddedDistance padded_ds_;
-  // Lossless leap: cell_distance() of voxels_ for the TF's transparent prefix cell_dist_tmax_.
-  GridVector<uint8_t> cell_dist_;
-  int cell_dist_tmax_ = -2;
+  // Lossless leap: cell_distance() of voxels_ for the last few transparent prefixes, most
+  // recently used first. Building one takes seconds on a patient-sized volume, and interactive
+  // work toggles between a few TFs (wall, biopsy), so a toggle back must not rebuild.
+  struct CellDistance {
+    int transparent_max = -2;
+    GridVector<uint8_t> field;
+  };
+  static constexpr size_t kCellDistanceCache = 3;
+  std::vector<CellDistance> cell_dists_;
 
   // Biopsy reuse: the first possibly visible sample of every ray of the previous frame, valid for
   // the same rays and a TF whose transparent prefix is at least as long.

@@ -326,6 +326,25 @@ TEST(SoftwareRenderer, BiopsyReuseStartsAtThePreviousHitLosslessly) {
   EXPECT_EQ(r.render(moved, 40, 32).stats.counters.at("biopsy_reused"), 0.0);
 }
 
+TEST(SoftwareRenderer, TogglingBackToAKnownTfReusesItsCellDistance) {
+  const Camera cam = lumen_poses(22, 1)[0];
+  SoftwareRenderer r({});
+  r.set_volume(tube().volume);
+  r.set_distance_field(tube().field);
+  const auto built = [&](const char* tf) {
+    r.set_transfer_function(transfer_function_preset(tf));
+    return r.render(cam, 24, 16).stats.counters.at("cell_distance_built");
+  };
+  EXPECT_EQ(built("wall"), 1.0);
+  EXPECT_EQ(built("bone"), 1.0);    // another transparent prefix
+  EXPECT_EQ(built("biopsy"), 0.0);  // transparent up to the same value as wall
+  EXPECT_EQ(built("wall"), 0.0);
+  EXPECT_EQ(built("bone"), 0.0);
+  const Rendered fresh = render(cam, Effects{}, 24, 16, transfer_function_preset("bone"));
+  r.set_transfer_function(transfer_function_preset("bone"));
+  EXPECT_EQ(r.render(cam, 24, 16).image.rgba, fresh.frame.image.rgba);
+}
+
 TEST(SoftwareRenderer, CountsAreConsistent) {
   Effects fx;
   fx.early_termination = 0.9;
