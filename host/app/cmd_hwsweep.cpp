@@ -19,9 +19,9 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
-#include "hud_font.hpp"
 #include "leapcast/accuracy/plot.hpp"
 #include "leapcast/hwsweep/hwsweep.hpp"
+#include "leapcast/imageio/draw.hpp"
 #include "leapcast/imageio/image_file.hpp"
 #include "leapcast/io/volume_io.hpp"
 #include "leapcast/prep/phantom.hpp"
@@ -294,37 +294,11 @@ int run_point(const HwSweepArgs& a) {
 // ---- the plot: modelled fps against pipelines, one line per rays-in-flight value, one panel per
 // memory latency (columns) and per skip unit / banks / ports setting (rows).
 
-using Rgb = std::array<uint8_t, 3>;
+using imageio::Rgb;
+using imageio::text_width;
 
-void put(Image& img, int x, int y, Rgb c) {
-  if (x < 0 || y < 0 || x >= img.width || y >= img.height) return;
-  uint8_t* p = img.pixel(x, y);
-  p[0] = c[0];
-  p[1] = c[1];
-  p[2] = c[2];
-  p[3] = 255;
-}
-
-void line(Image& img, int x0, int y0, int x1, int y1, Rgb c, int width = 1) {
-  const int n = std::max(std::abs(x1 - x0), std::abs(y1 - y0));
-  for (int i = 0; i <= n; ++i) {
-    const double t = n ? double(i) / n : 0.0;
-    const int x = int(std::lround(x0 + t * (x1 - x0))), y = int(std::lround(y0 + t * (y1 - y0)));
-    for (int d = 0; d < width; ++d) {
-      put(img, x, y + d, c);
-      put(img, x + d, y, c);
-    }
-  }
-}
-
-// Text in colour c without the HUD font's backing box: drawn white on black into a scratch
-// image and copied where the glyphs are.
 void label(Image& img, int x, int y, const std::string& s, Rgb c, int scale = 2) {
-  Image tmp(text_width(s, scale) + 2 * scale, 9 * scale);
-  draw_text(tmp, scale, scale, s, scale, 0xffffff);
-  for (int yy = 0; yy < tmp.height; ++yy)
-    for (int xx = 0; xx < tmp.width; ++xx)
-      if (tmp.pixel(xx, yy)[0] > 128) put(img, x + xx - scale, y + yy - scale, c);
+  imageio::draw_text(img, x, y, s, c, scale);
 }
 
 std::vector<std::string> sorted_values(const Table& t, const std::string& col) {
@@ -447,16 +421,16 @@ Image sweep_plot(const Table& t) {
       const auto sx = [&](size_t k) { return ox + int((k + 0.5) * pw / double(pipes.size())); };
       const auto sy = [&](double v) { return oy + ph - int(std::lround(v / y_top * ph)); };
       for (double v = 0; v <= y_top + 1e-9; v += step) {
-        line(img, ox, sy(v), ox + pw, sy(v), grey);
+        imageio::draw_line(img, ox, sy(v), ox + pw, sy(v), grey);
         char buf[32];
         std::snprintf(buf, sizeof buf, step < 1 ? "%.1f" : "%.0f", v);
         label(img, ox - 10 - text_width(buf, 1) * 2, sy(v) - 6, buf, dark, 2);
       }
-      line(img, ox, oy, ox, oy + ph, black);
-      line(img, ox, oy + ph, ox + pw, oy + ph, black);
+      imageio::draw_line(img, ox, oy, ox, oy + ph, black);
+      imageio::draw_line(img, ox, oy + ph, ox + pw, oy + ph, black);
       label(img, ox - 52, oy - 28, "fps", dark, 2);
       for (size_t k = 0; k < pipes.size(); ++k) {
-        line(img, sx(k), oy + ph, sx(k), oy + ph + 5, black);
+        imageio::draw_line(img, sx(k), oy + ph, sx(k), oy + ph + 5, black);
         label(img, sx(k) - text_width(pipes[k], 2) / 2, oy + ph + 10, pipes[k], black, 2);
       }
       label(img, ox + pw / 2 - text_width("pipelines", 2) / 2, oy + ph + 30, "pipelines", dark, 2);
@@ -469,9 +443,9 @@ Image sweep_plot(const Table& t) {
                 t.at(i, "pipelines") != pipes[k] || t.at(i, "rays_in_flight") != rays[s])
               continue;
             const int x = sx(k), y = sy(t.number(i, "fps_modelled"));
-            if (px >= 0) line(img, px, py, x, y, c, 2);
+            if (px >= 0) imageio::draw_line(img, px, py, x, y, c, 2);
             for (int dy = -3; dy <= 3; ++dy)
-              for (int dx = -3; dx <= 3; ++dx) put(img, x + dx, y + dy, c);
+              for (int dx = -3; dx <= 3; ++dx) imageio::put_pixel(img, x + dx, y + dy, c);
             px = x;
             py = y;
           }
@@ -484,9 +458,9 @@ Image sweep_plot(const Table& t) {
   for (size_t s = 0; s < rays.size(); ++s) {
     const int y = ly + 28 + int(s) * 24;
     const Rgb c = accuracy::series_colour(int(s));
-    line(img, lx, y + 6, lx + 30, y + 6, c, 2);
+    imageio::draw_line(img, lx, y + 6, lx + 30, y + 6, c, 2);
     for (int dy = -3; dy <= 3; ++dy)
-      for (int dx = -3; dx <= 3; ++dx) put(img, lx + 15 + dx, y + 6 + dy, c);
+      for (int dx = -3; dx <= 3; ++dx) imageio::put_pixel(img, lx + 15 + dx, y + 6 + dy, c);
     label(img, lx + 40, y, rays[s], black, 2);
   }
   return img;

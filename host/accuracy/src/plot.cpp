@@ -1,80 +1,17 @@
 #include "leapcast/accuracy/plot.hpp"
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+
+#include "leapcast/imageio/draw.hpp"
 
 namespace leapcast::accuracy {
 
 namespace {
 
-// 5x7 glyphs, rows top to bottom, 5 bits each, most significant bit leftmost (the same letter
-// forms as the viewer's HUD font, host/app/hud_font.cpp, which this library cannot depend on).
-struct Glyph {
-  char c;
-  uint8_t rows[7];
-};
-
-constexpr Glyph kGlyphs[] = {
-    {'0', {14, 17, 19, 21, 25, 17, 14}}, {'1', {4, 12, 4, 4, 4, 4, 14}},
-    {'2', {14, 17, 1, 2, 4, 8, 31}},     {'3', {31, 2, 4, 2, 1, 17, 14}},
-    {'4', {2, 6, 10, 18, 31, 2, 2}},     {'5', {31, 16, 30, 1, 1, 17, 14}},
-    {'6', {6, 8, 16, 30, 17, 17, 14}},   {'7', {31, 1, 2, 4, 8, 8, 8}},
-    {'8', {14, 17, 17, 14, 17, 17, 14}}, {'9', {14, 17, 17, 15, 1, 2, 12}},
-    {'A', {14, 17, 17, 31, 17, 17, 17}}, {'B', {30, 17, 17, 30, 17, 17, 30}},
-    {'C', {14, 17, 16, 16, 16, 17, 14}}, {'D', {28, 18, 17, 17, 17, 18, 28}},
-    {'E', {31, 16, 16, 30, 16, 16, 31}}, {'F', {31, 16, 16, 30, 16, 16, 16}},
-    {'G', {14, 17, 16, 23, 17, 17, 15}}, {'H', {17, 17, 17, 31, 17, 17, 17}},
-    {'I', {14, 4, 4, 4, 4, 4, 14}},      {'J', {7, 2, 2, 2, 2, 18, 12}},
-    {'K', {17, 18, 20, 24, 20, 18, 17}}, {'L', {16, 16, 16, 16, 16, 16, 31}},
-    {'M', {17, 27, 21, 21, 17, 17, 17}}, {'N', {17, 17, 25, 21, 19, 17, 17}},
-    {'O', {14, 17, 17, 17, 17, 17, 14}}, {'P', {30, 17, 17, 30, 16, 16, 16}},
-    {'Q', {14, 17, 17, 17, 21, 18, 13}}, {'R', {30, 17, 17, 30, 20, 18, 17}},
-    {'S', {15, 16, 16, 14, 1, 1, 30}},   {'T', {31, 4, 4, 4, 4, 4, 4}},
-    {'U', {17, 17, 17, 17, 17, 17, 14}}, {'V', {17, 17, 17, 17, 17, 10, 4}},
-    {'W', {17, 17, 17, 21, 21, 21, 10}}, {'X', {17, 17, 10, 4, 10, 17, 17}},
-    {'Y', {17, 17, 17, 10, 4, 4, 4}},    {'Z', {31, 1, 2, 4, 8, 16, 31}},
-    {'.', {0, 0, 0, 0, 0, 12, 12}},      {':', {0, 12, 12, 0, 12, 12, 0}},
-    {'-', {0, 0, 0, 31, 0, 0, 0}},       {'+', {0, 4, 4, 31, 4, 4, 0}},
-    {'/', {0, 1, 2, 4, 8, 16, 0}},       {'%', {24, 25, 2, 4, 8, 19, 3}},
-    {'=', {0, 0, 31, 0, 31, 0, 0}},      {'(', {2, 4, 8, 8, 8, 4, 2}},
-    {')', {8, 4, 2, 2, 2, 4, 8}},        {',', {0, 0, 0, 0, 12, 4, 8}},
-    {'_', {0, 0, 0, 0, 0, 0, 31}},       {'>', {8, 4, 2, 1, 2, 4, 8}},
-    {'<', {2, 4, 8, 16, 8, 4, 2}},       {'^', {4, 10, 17, 0, 0, 0, 0}},
-    {'[', {14, 8, 8, 8, 8, 8, 14}},      {']', {14, 2, 2, 2, 2, 2, 14}},
-    {'*', {0, 4, 21, 14, 21, 4, 0}},     {'#', {10, 10, 31, 10, 31, 10, 10}},
-};
-
-const Glyph* find_glyph(char c) {
-  const char u = char(std::toupper(static_cast<unsigned char>(c)));
-  for (const Glyph& g : kGlyphs)
-    if (g.c == u) return &g;
-  return nullptr;
-}
-
-using Rgb = std::array<uint8_t, 3>;
-
-void put(Image& img, int x, int y, Rgb c) {
-  if (x < 0 || y < 0 || x >= img.width || y >= img.height) return;
-  uint8_t* p = img.pixel(x, y);
-  p[0] = c[0];
-  p[1] = c[1];
-  p[2] = c[2];
-  p[3] = 255;
-}
-
-void line(Image& img, int x0, int y0, int x1, int y1, Rgb c, int thick = 1) {
-  const int n = std::max(std::abs(x1 - x0), std::abs(y1 - y0));
-  for (int i = 0; i <= n; ++i) {
-    const double t = n ? double(i) / n : 0.0;
-    const int x = int(std::lround(x0 + t * (x1 - x0))), y = int(std::lround(y0 + t * (y1 - y0)));
-    for (int d = 0; d < thick; ++d) {
-      put(img, x, y + d, c);
-      put(img, x + d, y, c);
-    }
-  }
-}
+using Rgb = imageio::Rgb;
 
 // Whether (dx, dy) is inside a marker: radius 3 (7x7 box), 4 for the shapes that look smaller
 // than a square.
@@ -103,12 +40,12 @@ void marker(Image& img, int cx, int cy, int shape, Rgb c, bool outline = false) 
   for (int dy = -5; dy <= 5; ++dy)
     for (int dx = -5; dx <= 5; ++dx) {
       if (in_marker(shape, dx, dy)) {
-        put(img, cx + dx, cy + dy, c);
+        imageio::put_pixel(img, cx + dx, cy + dy, c);
       } else if (outline) {
         bool near = false;
         for (int ey = -1; ey <= 1 && !near; ++ey)
           for (int ex = -1; ex <= 1 && !near; ++ex) near = in_marker(shape, dx + ex, dy + ey);
-        if (near) put(img, cx + dx, cy + dy, {0, 0, 0});
+        if (near) imageio::put_pixel(img, cx + dx, cy + dy, {0, 0, 0});
       }
     }
 }
@@ -126,29 +63,12 @@ std::string number(double v) {
 }  // namespace
 
 int plot_text_width(const std::string& text, int scale) {
-  return int(text.size()) * 6 * scale;
+  return imageio::text_width(text, scale);
 }
 
 void draw_plot_text(Image& img, int x, int y, const std::string& text, Rgb colour, int scale,
                     bool vertical) {
-  for (size_t i = 0; i < text.size(); ++i) {
-    const Glyph* g = find_glyph(text[i]);
-    if (!g) continue;
-    for (int r = 0; r < 7; ++r)
-      for (int c = 0; c < 5; ++c) {
-        if (!(g->rows[r] & (16 >> c))) continue;
-        for (int sy = 0; sy < scale; ++sy)
-          for (int sx = 0; sx < scale; ++sx) {
-            const int u = int(i) * 6 * scale + c * scale + sx;  // along the text
-            const int v = r * scale + sy;                       // across it, top to bottom
-            if (vertical) {
-              put(img, x + v, y - u, colour);
-            } else {
-              put(img, x + u, y + v, colour);
-            }
-          }
-      }
-  }
+  imageio::draw_text(img, x, y, text, colour, scale, vertical);
 }
 
 std::array<uint8_t, 3> series_colour(int series) {
@@ -214,13 +134,13 @@ Image plot(const std::vector<PlotPoint>& points, const PlotSpec& spec) {
   };
   for (double m : spec.y_marks) {
     if (!(m > y0 && m < y1)) continue;
-    line(img, left, sy(m), left + pw, sy(m), grey);
+    imageio::draw_line(img, left, sy(m), left + pw, sy(m), grey);
     if (annotated) {
       draw_plot_text(img, left + pw + 6, sy(m) - kGlyphH / 2, number(m) + " dB", dark, kScale);
     }
   }
-  line(img, left, top + ph, left + pw, top + ph, black);
-  line(img, left, top, left, top + ph, black);
+  imageio::draw_line(img, left, top + ph, left + pw, top + ph, black);
+  imageio::draw_line(img, left, top, left, top + ph, black);
   const auto tick_label = [&](int x, double v) {
     const std::string s = number(v);
     draw_plot_text(img, x - plot_text_width(s, kScale) / 2, top + ph + 12, s, black, kScale);
@@ -228,24 +148,24 @@ Image plot(const std::vector<PlotPoint>& points, const PlotSpec& spec) {
   if (spec.log_x) {
     for (int d = int(x0); d <= int(x1); ++d) {
       const int x = left + int(std::lround((d - x0) / (x1 - x0) * pw));
-      line(img, x, top + ph, x, top + ph + 6, black);
+      imageio::draw_line(img, x, top + ph, x, top + ph + 6, black);
       tick_label(x, std::pow(10.0, d));
       for (int k = 2; k < 10 && d < int(x1); ++k) {
         const int xm = left + int(std::lround((d + std::log10(k) - x0) / (x1 - x0) * pw));
-        line(img, xm, top + ph, xm, top + ph + 3, black);
+        imageio::draw_line(img, xm, top + ph, xm, top + ph + 3, black);
       }
     }
   } else {
     for (int k = 0; k <= 5; ++k) {
       const int x = left + pw * k / 5;
-      line(img, x, top + ph, x, top + ph + 6, black);
+      imageio::draw_line(img, x, top + ph, x, top + ph + 6, black);
       tick_label(x, x0 + (x1 - x0) * k / 5);
     }
   }
   for (int k = 0; k <= 5; ++k) {
     const double v = y0 + (y1 - y0) * k / 5;
     const int y = sy(v);
-    line(img, left - 6, y, left, y, black);
+    imageio::draw_line(img, left - 6, y, left, y, black);
     const std::string s = number(v);
     draw_plot_text(img, left - 10 - plot_text_width(s, kScale), y - kGlyphH / 2, s, black, kScale);
   }
@@ -262,8 +182,8 @@ Image plot(const std::vector<PlotPoint>& points, const PlotSpec& spec) {
                    black, kScale, true);
   }
   for (size_t i = 1; i < spec.line.size(); ++i) {
-    line(img, sx(spec.line[i - 1].x), sy(spec.line[i - 1].y), sx(spec.line[i].x),
-         sy(spec.line[i].y), black, 2);
+    imageio::draw_line(img, sx(spec.line[i - 1].x), sy(spec.line[i - 1].y), sx(spec.line[i].x),
+                       sy(spec.line[i].y), black, 2);
   }
   for (const PlotPoint& p : points) {
     const int shape = spec.marker_shapes ? series_marker(p.series) : 0;
@@ -284,7 +204,7 @@ Image plot(const std::vector<PlotPoint>& points, const PlotSpec& spec) {
       ly += row;
     }
     if (!spec.line.empty()) {
-      line(img, lx + 2, ly + kGlyphH / 2, lx + 18, ly + kGlyphH / 2, black, 2);
+      imageio::draw_line(img, lx + 2, ly + kGlyphH / 2, lx + 18, ly + kGlyphH / 2, black, 2);
       draw_plot_text(img, lx + 26, ly, spec.line_label, black, kScale);
     }
   }
