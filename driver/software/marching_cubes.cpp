@@ -185,11 +185,11 @@ uint32_t number_layer(const Grid& g, int gz, const uint16_t* cur, const uint16_t
 
 int cell_case(const Grid& g, const uint16_t* lo, const uint16_t* hi, size_t p) {
   const size_t nx = size_t(g.nx);
-  const uint16_t v[8] = {lo[p], lo[p + 1], lo[p + nx], lo[p + nx + 1],
-                         hi[p], hi[p + 1], hi[p + nx], hi[p + nx + 1]};
-  int c = 0;
-  for (int k = 0; k < 8; ++k) c |= (double(v[k]) > g.iso ? 1 : 0) << k;
-  return c;
+  // Bit k is corner (k & 1, (k >> 1) & 1, (k >> 2) & 1). Spelt out rather than looped over a
+  // local array: GCC 12's sanitizer build reports that array as uninitialised.
+  const auto in = [&](uint16_t v, int k) { return (double(v) > g.iso ? 1 : 0) << k; };
+  return in(lo[p], 0) | in(lo[p + 1], 1) | in(lo[p + nx], 2) | in(lo[p + nx + 1], 3) |
+         in(hi[p], 4) | in(hi[p + 1], 5) | in(hi[p + nx], 6) | in(hi[p + nx + 1], 7);
 }
 
 }  // namespace
