@@ -108,6 +108,20 @@ TEST(CorruptNifti, TruncatedGzip) {
   expect_input_error([&] { read_volume(path); }, path, {"truncated"});
 }
 
+TEST(CorruptNifti, HeaderPromisingMoreThanTheFileHoldsIsRefusedBeforeAllocating) {
+  // Found by fuzz_nii: a small file whose header claims gigabytes made the reader allocate them.
+  TempDir dir;
+  const std::string path = dir.file("big.nii");
+  write_nifti(sample(), path);
+  auto bytes = test::read_bytes(path);
+  for (int d = 1; d <= 3; ++d) {  // dim[1..3]: little-endian int16 at byte 40 + 2 d, now 1000
+    bytes[size_t(40 + 2 * d)] = 0xe8;
+    bytes[size_t(41 + 2 * d)] = 0x03;
+  }
+  test::write_bytes(path, bytes);
+  expect_input_error([&] { read_volume(path); }, path, {"truncated", "more than the"});
+}
+
 TEST(CorruptNifti, GarbledHeader) {
   TempDir dir;
   const std::string path = dir.file("g.nii");

@@ -92,6 +92,9 @@ class GzReader {
   GzReader(const GzReader&) = delete;
   GzReader& operator=(const GzReader&) = delete;
 
+  // Whether the file is a gzip stream (zlib passes a plain file through as it is).
+  bool compressed() const { return gzdirect(gz_) == 0; }
+
   // Reads up to n bytes; returns how many arrived. A broken gzip stream is an error.
   size_t read(void* dst, size_t n) {
     auto* out = static_cast<unsigned char*>(dst);
@@ -163,6 +166,15 @@ Volume read_nifti(const std::string& path) {
     fail(path, "the NIfTI file is truncated before its image data");
   }
   const size_t bytes = static_cast<size_t>(nim->nvox) * static_cast<size_t>(nim->nbyper);
+  // Refuse a header that promises more data than the file can hold before allocating for it: a
+  // corrupt header must not cost gigabytes. Deflate expands at most about 1032:1.
+  const auto file_bytes = static_cast<double>(std::filesystem::file_size(path, ec));
+  const double can_hold = in.compressed() ? (file_bytes + 64.0) * 1032.0 : file_bytes - offset;
+  if (!ec && static_cast<double>(bytes) > can_hold) {
+    fail(path, "the NIfTI image data is truncated: the header promises " + std::to_string(bytes) +
+                   " bytes, more than the " + std::to_string(static_cast<int64_t>(file_bytes)) +
+                   "-byte file can hold");
+  }
   const detail::ByteBuffer data = detail::allocate_bytes(bytes);
   const size_t got = in.read(data.get(), bytes);
   if (got != bytes) {
