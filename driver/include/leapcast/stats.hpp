@@ -1,9 +1,11 @@
 // What a frame reports besides its pixels.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <map>
 #include <string>
+#include <vector>
 
 namespace leapcast {
 
@@ -28,5 +30,13 @@ struct FrameStats {
   double mean_empty_vox() const { return rays_hit ? empty_vox_sum / double(rays_hit) : 0.0; }
   double mean_iterations_per_ray() const { return rays ? double(iterations) / double(rays) : 0.0; }
 };
+
+// The median of per-frame figures (the mean of the middle two for an even count, 0 for none): what
+// the benchmarks report, because single frames on a shared machine are noisy.
+inline double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n == 0 ? 0.0 : (n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]));
+}
 
 }  // namespace leapcast

@@ -15,12 +15,6 @@ namespace {
 
 constexpr double kIdenticalDb = 99.0;
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n == 0 ? 0.0 : (n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]));
-}
-
 std::unique_ptr<Renderer> make(const StudyScene& s, const std::string& backend,
                                const RendererOptions& o, const Effects& e) {
   auto r = make_renderer(backend, o);
