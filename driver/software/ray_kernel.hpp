@@ -60,7 +60,8 @@ struct Ray {
 struct RayStats {
   uint64_t rays = 0, iterations = 0, samples = 0, shaded = 0, leaps = 0, terminated_early = 0,
            rays_hit = 0, nonfinite = 0;
-  uint64_t skipped = 0;  // sample positions passed over by leaps (inside the ray's index range)
+  uint64_t skipped = 0;   // sample positions passed over by leaps (inside the ray's index range)
+  uint64_t ds_leaps = 0;  // lossless leaps that Ds made longer than the cell distance allowed
   // Sum of the eye-to-first-hit distances in 1/65536 steps.
   uint64_t hit_distance_fixed = 0;
 
@@ -74,6 +75,7 @@ struct RayStats {
     rays_hit += o.rays_hit;
     nonfinite += o.nonfinite;
     skipped += o.skipped;
+    ds_leaps += o.ds_leaps;
     hit_distance_fixed += o.hit_distance_fixed;
   }
 };
@@ -102,12 +104,16 @@ inline float lerp(float a, float b, float t) {
 
 // Trilinear interpolation of the cell whose lowest corner is c, of all four record lanes at once:
 // out = {value, s(p + e_x) - s(p - e_x), s(p + e_y) - s(p - e_y), s(p + e_z) - s(p - e_z)}.
-[[gnu::always_inline]] inline void trilinear4(const VoxelRecord* c, ptrdiff_t sy, ptrdiff_t sz,
-                                              float fx, float fy, float fz, float out[4]) {
+// With kCornerMax it also returns the largest value of the 8 corners, from the same loads.
+template <bool kCornerMax = false>
+[[gnu::always_inline]] inline int trilinear4(const VoxelRecord* c, ptrdiff_t sy, ptrdiff_t sz,
+                                             float fx, float fy, float fz, float out[4]) {
 #if defined(__SSE4_1__)
   // Each load takes the two x-neighbours of one cell edge (2 records of 4 int16).
-  const auto edge = [fx](const VoxelRecord* e) {
-    const __m128i both = _mm_loadu_si128(reinterpret_cast<const __m128i*>(e));
+  const auto load = [](const VoxelRecord* e) {
+    return _mm_loadu_si128(reinterpret_cast<const __m128i*>(e));
+  };
+  const auto edge = [fx](__m128i both) {
     const __m128 a = _mm_cvtepi32_ps(_mm_cvtepi16_epi32(both));
     const __m128 b = _mm_cvtepi32_ps(_mm_cvtepi16_epi32(_mm_srli_si128(both, 8)));
     return _mm_add_ps(a, _mm_mul_ps(_mm_set1_ps(fx), _mm_sub_ps(b, a)));
@@ -115,9 +121,16 @@ inline float lerp(float a, float b, float t) {
   const auto mix = [](__m128 a, __m128 b, float t) {
     return _mm_add_ps(a, _mm_mul_ps(_mm_set1_ps(t), _mm_sub_ps(b, a)));
   };
-  const __m128 c0 = mix(edge(c), edge(c + sy), fy);
-  const __m128 c1 = mix(edge(c + sz), edge(c + sz + sy), fy);
+  const __m128i e00 = load(c), e10 = load(c + sy), e01 = load(c + sz), e11 = load(c + sz + sy);
+  const __m128 c0 = mix(edge(e00), edge(e10), fy);
+  const __m128 c1 = mix(edge(e01), edge(e11), fy);
   _mm_storeu_ps(out, mix(c0, c1, fz));
+  if constexpr (kCornerMax) {
+    // The values are 16-bit lanes 0 and 4 of each edge.
+    const __m128i m = _mm_max_epi16(_mm_max_epi16(e00, e10), _mm_max_epi16(e01, e11));
+    return std::max(_mm_extract_epi16(m, 0), _mm_extract_epi16(m, 4));
+  }
+  return 0;
 #else
   const auto lane = [&](auto get) {
     const float c00 = lerp(float(get(c[0])), float(get(c[1])), fx);
@@ -130,6 +143,11 @@ inline float lerp(float a, float b, float t) {
   out[1] = lane([](const VoxelRecord& r) { return r.dx; });
   out[2] = lane([](const VoxelRecord& r) { return r.dy; });
   out[3] = lane([](const VoxelRecord& r) { return r.dz; });
+  if constexpr (kCornerMax) {
+    return std::max({c[0].v, c[1].v, c[sy].v, c[sy + 1].v, c[sz].v, c[sz + 1].v, c[sz + sy].v,
+                     c[sz + sy + 1].v});
+  }
+  return 0;
 #endif
 }
 
@@ -141,30 +159,40 @@ struct Accum {
   bool hit = false;
   bool terminated = false;
   float hit_t = 0.0f;
-  uint32_t samples = 0, shaded = 0, leaps = 0;
+  uint32_t samples = 0, shaded = 0, leaps = 0, ds_leaps = 0;
   uint64_t skipped = 0;
 };
 
 // Classifies, shades and composites one sample at q (t mm from the eye, index i). Returns true
 // when the ray terminates. Forced inline (with trilinear4): GCC kept both as calls, and the call
 // spilled the ray's state around every sample.
-template <Shading S, Gradient G, bool kErt>
+// kPlain: plain ray casting, as the paper's Pure: every sample is interpolated and classified
+// through the TF, with no per-cell occupancy test first. The corner maximum it still needs (to
+// clamp the interpolated value exactly as the occupancy path does, so the images agree bit for
+// bit) comes from the 8 corners it has just read.
+template <Shading S, Gradient G, bool kErt, bool kPlain = false>
 [[gnu::always_inline]] inline bool sample(const FrameConstants& f, const Ray& ray, const float q[3],
                                           float t, int i, Accum& acc) {
   const int bx = int(q[0]), by = int(q[1]), bz = int(q[2]);  // q > 0: truncation is floor
   const ptrdiff_t sy = f.sy, sz = f.sz;
   const ptrdiff_t base = bz * sz + by * sy + bx;
   ++acc.samples;
-  // All 8 corners in the TF's transparent prefix: the interpolated value is too, and its alpha
-  // is exactly 0. Deciding this from the integers (not the rounded float value) is what keeps
-  // pure and lossless leap in agreement on every sample a leap may skip.
-  const int vmax = f.cell_max[base];
-  if (vmax <= f.transparent_max) return false;
-  if (acc.first_dense < 0) acc.first_dense = i;
   const float fx = q[0] - float(bx), fy = q[1] - float(by), fz = q[2] - float(bz);
   const VoxelRecord* c = f.vox + base;
   float lanes[4];
-  trilinear4(c, sy, sz, fx, fy, fz, lanes);
+  int vmax;
+  if constexpr (kPlain) {
+    vmax = trilinear4<true>(c, sy, sz, fx, fy, fz, lanes);
+    if (vmax > f.transparent_max && acc.first_dense < 0) acc.first_dense = i;
+  } else {
+    // All 8 corners in the TF's transparent prefix: the interpolated value is too, and its alpha
+    // is exactly 0. Deciding this from the integers (not the rounded float value) is what keeps
+    // pure and lossless leap in agreement on every sample a leap may skip.
+    vmax = f.cell_max[base];
+    if (vmax <= f.transparent_max) return false;
+    if (acc.first_dense < 0) acc.first_dense = i;
+    trilinear4(c, sy, sz, fx, fy, fz, lanes);
+  }
   const float s = std::clamp(lanes[0], 0.0f, float(vmax));
   const int si = int(s);
   const float sf = s - float(si);
@@ -254,8 +282,10 @@ inline float interpolated_ds(const FrameConstants& f, const float q[3]) {
 // One ray in flight: its loop state and one loop trip at a time, so that a thread can keep
 // several rays going at once and overlap their memory latencies (each leap depends on the Ds it
 // has just read, so a single ray is one long chain of dependent loads).
-template <Shading S, Gradient G, LeapMode M, bool kErt>
+template <Shading S, Gradient G, LeapMode M, bool kErt, bool kPlain = false>
 class RayWalker {
+  static_assert(!kPlain || M == LeapMode::kPure, "plain sampling is a pure-mode variant");
+
  public:
   void start(const FrameConstants& f, const Ray& ray) {
     ray_ = ray;
@@ -271,6 +301,21 @@ class RayWalker {
           f.step * std::max({std::fabs(ray.d[0]), std::fabs(ray.d[1]), std::fabs(ray.d[2])});
       inv_cell_advance_ = 1.0f / adv;
     }
+  }
+
+  const Ray& ray() const { return ray_; }
+  int next_index() const { return i_; }
+  float inv_cell_advance() const { return inv_cell_advance_; }
+  // Continues a started ray at index i, after trips taken elsewhere (leap_packet) that added
+  // these counts; the walker then behaves as if it had taken them itself.
+  void resume(int i, uint32_t iterations, uint32_t leaps, uint32_t ds_leaps, uint32_t samples,
+              uint64_t skipped) {
+    i_ = i;
+    iterations_ += iterations;
+    acc_.leaps += leaps;
+    acc_.ds_leaps += ds_leaps;
+    acc_.samples += samples;
+    acc_.skipped += skipped;
   }
 
   // One loop trip; false once the ray is done (the trip that finds it done is not counted).
@@ -315,7 +360,10 @@ class RayWalker {
           // k * step <= Ds - margin holds exactly.
           const int rx = int(q[0] + 0.5f), ry = int(q[1] + 0.5f), rz = int(q[2] + 0.5f);
           const int room = int(f.ds[rz * f.sz + ry * f.sy + rx]) - f.margin_units;
-          if (room >= kDsUnitsPerStep) k = std::max(k, room >> kDsUnitsPerStepLog2);
+          if (room >= kDsUnitsPerStep && (room >> kDsUnitsPerStepLog2) > k) {
+            k = room >> kDsUnitsPerStepLog2;
+            ++acc_.ds_leaps;
+          }
         }
         if (k >= 2) {
           acc_.skipped += uint64_t(std::min(k, ray_.i1 + 1 - i_));
@@ -330,7 +378,7 @@ class RayWalker {
           return true;
         }
       }
-      if (detail::sample<S, G, kErt>(f, ray_, q, t, i_, acc_)) return finish();
+      if (detail::sample<S, G, kErt, kPlain>(f, ray_, q, t, i_, acc_)) return finish();
       ++i_;
       return true;
     }
@@ -344,6 +392,7 @@ class RayWalker {
     st.shaded += acc_.shaded;
     st.leaps += acc_.leaps;
     st.skipped += acc_.skipped;
+    st.ds_leaps += acc_.ds_leaps;
     st.terminated_early += acc_.terminated ? 1 : 0;
     if (acc_.hit) {
       ++st.rays_hit;

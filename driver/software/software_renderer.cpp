@@ -13,6 +13,7 @@
 #include <glm/geometric.hpp>
 
 #include "backends.hpp"
+#include "leap_packet.hpp"
 
 namespace leapcast::software {
 
@@ -57,6 +58,16 @@ Partition parse_partition(const std::map<std::string, std::string>& params) {
   return p;
 }
 
+// An on/off parameter: absent gives `fallback`.
+bool parse_switch(const std::map<std::string, std::string>& params, const std::string& name,
+                  bool fallback) {
+  const auto it = params.find(name);
+  if (it == params.end()) return fallback;
+  if (it->second == "on" || it->second == "1") return true;
+  if (it->second == "off" || it->second == "0") return false;
+  throw InputError("software: " + name + " must be on or off, got '" + it->second + "'");
+}
+
 int parse_lanes(const std::map<std::string, std::string>& params) {
   const auto it = params.find("lanes");
   if (it == params.end()) return 1;
@@ -83,6 +94,7 @@ struct FrameJob {
   const int* start_after = nullptr;  // biopsy reuse: previous frame's first dense sample
   int* first_dense = nullptr;        // biopsy reuse: this frame's first dense sample
   int lanes = 1;
+  bool packets = false;  // lossless leap: the leap trips of 16 rays at a time in SIMD lanes
 };
 
 bool inside(const FrameConstants& f, const float q[3]) {
@@ -162,11 +174,12 @@ void write_pixel(const FrameJob& job, int x, int y, const RayResult& res, RaySta
   if (job.first_dense) job.first_dense[pix] = res.first_dense;
 }
 
-template <Shading S, Gradient G, LeapMode M, bool kErt>
+template <Shading S, Gradient G, LeapMode M, bool kErt, bool kPlain>
 void render_task(const FrameJob& job, const PixelSet& ps, RayStats& st) {
+  using Walker = RayWalker<S, G, M, kErt, kPlain>;
   int next_x = ps.x0, next_y = ps.y0;
   // Starts the next pixel of the set on lane w; false when the set is exhausted.
-  const auto launch = [&](RayWalker<S, G, M, kErt>& w, int* px, int* py) {
+  const auto launch = [&](Walker& w, int* px, int* py) {
     if (next_y >= ps.y1 || next_x >= ps.x1) return false;
     *px = next_x;
     *py = next_y;
@@ -183,8 +196,44 @@ void render_task(const FrameJob& job, const PixelSet& ps, RayStats& st) {
     w.start(job.f, ray);
     return true;
   };
+  if constexpr (M == LeapMode::kLossless) {
+    if (job.packets) {
+      // Each ray's leaps up to the wall in SIMD lanes, then its samples (and any later leaps,
+      // after it grazes the wall) in the scalar walker.
+      Walker w[kPacketRays];
+      int px[kPacketRays], py[kPacketRays];
+      LeapPacket p;
+      for (;;) {
+        int n = 0;
+        while (n < kPacketRays && launch(w[n], &px[n], &py[n])) ++n;
+        if (n == 0) break;
+        for (int k = 0; k < kPacketRays; ++k) {
+          const bool used = k < n;
+          const Ray& r = w[used ? k : 0].ray();
+          p.ex[k] = r.e[0];
+          p.ey[k] = r.e[1];
+          p.ez[k] = r.e[2];
+          p.dx[k] = r.d[0];
+          p.dy[k] = r.d[1];
+          p.dz[k] = r.d[2];
+          p.inv_cell_advance[k] = w[used ? k : 0].inv_cell_advance();
+          p.i[k] = used ? w[k].next_index() : 1;
+          p.i1[k] = used ? r.i1 : 0;
+        }
+        leap_packet(job.f, p);
+        for (int k = 0; k < n; ++k) {
+          w[k].resume(p.i[k], uint32_t(p.iterations[k]), uint32_t(p.leaps[k]),
+                      uint32_t(p.ds_leaps[k]), uint32_t(p.samples[k]), uint64_t(p.skipped[k]));
+          while (w[k].step(job.f)) {
+          }
+          write_pixel(job, px[k], py[k], w[k].result(job.f, st), st);
+        }
+      }
+      return;
+    }
+  }
   if (job.lanes == 1) {
-    RayWalker<S, G, M, kErt> w;
+    Walker w;
     int x, y;
     while (launch(w, &x, &y)) {
       while (w.step(job.f)) {
@@ -194,7 +243,7 @@ void render_task(const FrameJob& job, const PixelSet& ps, RayStats& st) {
     return;
   }
   const int n = job.lanes;
-  RayWalker<S, G, M, kErt> lanes[kMaxLanes];
+  Walker lanes[kMaxLanes];
   int lx[kMaxLanes], ly[kMaxLanes];
   bool busy[kMaxLanes];
   int active = 0;
@@ -216,16 +265,17 @@ void render_task(const FrameJob& job, const PixelSet& ps, RayStats& st) {
 
 using TaskFn = void (*)(const FrameJob&, const PixelSet&, RayStats&);
 
-template <Shading S, Gradient G, LeapMode M>
+template <Shading S, Gradient G, LeapMode M, bool kPlain = false>
 TaskFn pick_ert(bool ert) {
-  return ert ? &render_task<S, G, M, true> : &render_task<S, G, M, false>;
+  return ert ? &render_task<S, G, M, true, kPlain> : &render_task<S, G, M, false, kPlain>;
 }
 template <Shading S, Gradient G>
-TaskFn pick_mode(LeapMode m, bool ert) {
+TaskFn pick_mode(LeapMode m, bool ert, bool occupancy) {
   switch (m) {
     case LeapMode::kZbuffer:  // pure sampling from a per-ray start (job.start_after)
     case LeapMode::kPure:
-      return pick_ert<S, G, LeapMode::kPure>(ert);
+      return occupancy ? pick_ert<S, G, LeapMode::kPure>(ert)
+                       : pick_ert<S, G, LeapMode::kPure, true>(ert);
     case LeapMode::kLossless:
       return pick_ert<S, G, LeapMode::kLossless>(ert);
     case LeapMode::kPaper:
@@ -234,20 +284,20 @@ TaskFn pick_mode(LeapMode m, bool ert) {
   throw std::logic_error("software: unknown leap mode");
 }
 template <Shading S>
-TaskFn pick_gradient(Gradient g, LeapMode m, bool ert) {
-  return g == Gradient::kCentral ? pick_mode<S, Gradient::kCentral>(m, ert)
-                                 : pick_mode<S, Gradient::kCell>(m, ert);
+TaskFn pick_gradient(Gradient g, LeapMode m, bool ert, bool occupancy) {
+  return g == Gradient::kCentral ? pick_mode<S, Gradient::kCentral>(m, ert, occupancy)
+                                 : pick_mode<S, Gradient::kCell>(m, ert, occupancy);
 }
 // One choice per frame; the loop below it has no test for a disabled effect.
-TaskFn pick_kernel(Shading s, Gradient g, LeapMode m, bool ert) {
+TaskFn pick_kernel(Shading s, Gradient g, LeapMode m, bool ert, bool occupancy) {
   switch (s) {
     // Without shading no gradient is computed, so one gradient variant suffices.
     case Shading::kNone:
-      return pick_mode<Shading::kNone, Gradient::kCentral>(m, ert);
+      return pick_mode<Shading::kNone, Gradient::kCentral>(m, ert, occupancy);
     case Shading::kDiffuse:
-      return pick_gradient<Shading::kDiffuse>(g, m, ert);
+      return pick_gradient<Shading::kDiffuse>(g, m, ert, occupancy);
     case Shading::kPhong:
-      return pick_gradient<Shading::kPhong>(g, m, ert);
+      return pick_gradient<Shading::kPhong>(g, m, ert, occupancy);
   }
   throw std::logic_error("software: unknown shading");
 }
@@ -257,6 +307,8 @@ TaskFn pick_kernel(Shading s, Gradient g, LeapMode m, bool ert) {
 SoftwareRenderer::SoftwareRenderer(const RendererOptions& options)
     : partition_(parse_partition(options.params)),
       lanes_(parse_lanes(options.params)),
+      packets_(parse_switch(options.params, "packets", true)),
+      occupancy_(parse_switch(options.params, "occupancy", true)),
       zbuffer_options_(ZbufferOptions::from_params(options.params)),
       arena_(arena_threads(options.threads)),
       tf_(transfer_function_preset("wall")) {
@@ -363,6 +415,8 @@ Frame SoftwareRenderer::render_impl(const Camera& camera, int width, int height,
   FrameJob job;
   job.basis = basis;
   job.lanes = lanes_;
+  // 32-bit byte offsets into the 2-byte Ds grid.
+  job.packets = packets_ && lanes_ == 1 && voxels_.layout.size() < (size_t(1) << 30);
   job.width = width;
   job.height = height;
   job.inv_spacing = 1.0 / vol.spacing_mm;
@@ -468,7 +522,7 @@ Frame SoftwareRenderer::render_impl(const Camera& camera, int width, int height,
     job.iterations = iterations->data();
   }
 
-  const TaskFn kernel = pick_kernel(effects_.shading, effects_.gradient, mode, ert);
+  const TaskFn kernel = pick_kernel(effects_.shading, effects_.gradient, mode, ert, occupancy_);
   const std::vector<PixelSet> tasks = partition_image(partition_, width, height);
   std::vector<RayStats> task_stats(tasks.size());
   arena_.execute([&] {
@@ -502,10 +556,13 @@ Frame SoftwareRenderer::render_impl(const Camera& camera, int width, int height,
       double(total.hit_distance_fixed) / 65536.0 * effects_.step_mm * double(f.inv_mean_spacing);
   st.counters["nonfinite_pixels"] = double(total.nonfinite);
   st.counters["skipped_samples"] = double(total.skipped);
+  st.counters["ds_leaps"] = double(total.ds_leaps);
   st.counters["biopsy_reused"] = reused ? 1.0 : 0.0;
   st.counters["tasks"] = double(tasks.size());
   st.counters["cell_distance_ms"] = cell_dist_ms;
   st.counters["cell_distance_built"] = cell_dist_built ? 1.0 : 0.0;
+  st.counters["leap_packets"] = mode == LeapMode::kLossless && job.packets ? 1.0 : 0.0;
+  st.counters["occupancy_test"] = occupancy_ ? 1.0 : 0.0;
   if (effects_.leap == LeapMode::kZbuffer) {
     st.method = "zbuffer";
     st.counters["zbuffer_mesh_ms"] = zt.mesh_ms;

@@ -38,8 +38,8 @@ class SoftwareRenderer final : public Renderer {
                                std::vector<uint32_t>* iterations);
 
   static std::vector<std::string> param_names() {
-    return {"partition",      "tile",           "interleave",   "lanes",
-            "zbuffer_margin", "zbuffer_dilate", "zbuffer_exact"};
+    return {"partition", "tile",           "interleave",     "lanes",        "packets",
+            "occupancy", "zbuffer_margin", "zbuffer_dilate", "zbuffer_exact"};
   }
 
  private:
@@ -48,6 +48,8 @@ class SoftwareRenderer final : public Renderer {
 
   Partition partition_;
   int lanes_ = 1;
+  bool packets_ = true;    // params "packets": SIMD leap trips (lossless leap)
+  bool occupancy_ = true;  // params "occupancy": pure and zbuffer test each cell's maximum first
   ZbufferOptions zbuffer_options_;
   tbb::task_arena arena_;
 

@@ -283,6 +283,75 @@ TEST(SoftwareRenderer, ThreadCountAndPartitionDoNotChangeTheFrame) {
   }
 }
 
+// The same frame, pixel for pixel and count for count, with the leap trips in SIMD packets or
+// one ray at a time, and with pure's occupancy test or plain sampling.
+void expect_same_frame(const Rendered& a, const Rendered& b) {
+  EXPECT_TRUE(a.frame.image.rgba == b.frame.image.rgba) << "images differ";
+  EXPECT_EQ(a.iterations, b.iterations);
+  EXPECT_EQ(a.frame.stats.iterations, b.frame.stats.iterations);
+  EXPECT_EQ(a.frame.stats.samples, b.frame.stats.samples);
+  EXPECT_EQ(a.frame.stats.shaded, b.frame.stats.shaded);
+  EXPECT_EQ(a.frame.stats.leaps, b.frame.stats.leaps);
+  EXPECT_EQ(a.frame.stats.rays_hit, b.frame.stats.rays_hit);
+  EXPECT_EQ(a.frame.stats.terminated_early, b.frame.stats.terminated_early);
+  EXPECT_EQ(a.frame.stats.empty_vox_sum, b.frame.stats.empty_vox_sum);
+  EXPECT_EQ(a.frame.stats.counters.at("skipped_samples"),
+            b.frame.stats.counters.at("skipped_samples"));
+}
+
+TEST(SoftwareRenderer, LeapPacketsAndPlainSamplingDoNotChangeTheFrame) {
+  const TransferFunction tf = transfer_function_preset("wall");
+  const RendererOptions scalar{1, {{"packets", "off"}}}, plain{1, {{"occupancy", "off"}}};
+  const auto cams = lumen_poses(31, 14);
+  ASSERT_GE(cams.size(), 20u);
+  for (size_t k = 0; k < cams.size(); ++k) {
+    SCOPED_TRACE("pose " + std::to_string(k));
+    Effects fx;
+    fx.shading = k % 3 == 0 ? Shading::kNone : (k % 3 == 1 ? Shading::kDiffuse : Shading::kPhong);
+    fx.early_termination = k % 2 ? 0.95 : 1.0;
+    const Rendered packed = render(cams[k], fx, 37, 29, tf, {1, {}});
+    EXPECT_EQ(packed.frame.stats.counters.at("leap_packets"), 1.0);
+    const Rendered single = render(cams[k], fx, 37, 29, tf, scalar);
+    EXPECT_EQ(single.frame.stats.counters.at("leap_packets"), 0.0);
+    expect_same_frame(packed, single);
+    const Rendered pure = render(cams[k], with_mode(fx, LeapMode::kPure), 37, 29, tf, {1, {}});
+    const Rendered pure_plain = render(cams[k], with_mode(fx, LeapMode::kPure), 37, 29, tf, plain);
+    EXPECT_EQ(pure_plain.frame.stats.counters.at("occupancy_test"), 0.0);
+    expect_same_frame(pure, pure_plain);
+    EXPECT_TRUE(pure.frame.image.rgba == packed.frame.image.rgba) << "leap differs from pure";
+  }
+  // A lumen wider than the cell distance's cap: 38 mm of 0.4 mm cells across, so even along the
+  // diagonals the axis is more than 64 cells from the wall. Rays across the lumen then start
+  // with leaps that Ds makes longer than the capped cell distance can, on the packet path too.
+  const testing::Scene wide = testing::make_tube({{210, 210, 100}, {0.4, 0.4, 1.0}, 38.0});
+  const glm::dvec3 across[3] = {{1, 0.1, 0.05}, {-1, 0.3, -0.1}, {0.2, 1, 0.02}};
+  for (int view = 0; view < 3; ++view) {
+    SCOPED_TRACE("wide tube view " + std::to_string(view));
+    Camera c;
+    c.position = glm::dvec3(wide.axis_mm.x, wide.axis_mm.y, 50.0);
+    c.look_at = c.position + across[view];
+    c.up = glm::dvec3(0, 0, 1);
+    c.fov_y_deg = 30 + 20 * view;
+    Rendered out[3];
+    const RendererOptions opts[3] = {{1, {}}, scalar, {1, {}}};
+    for (int m = 0; m < 3; ++m) {
+      SoftwareRenderer r(opts[m]);
+      r.set_volume(wide.volume);
+      r.set_distance_field(wide.field);
+      r.set_transfer_function(tf);
+      r.set_effects(with_mode(Effects{}, m == 2 ? LeapMode::kPure : LeapMode::kLossless));
+      out[m].frame = r.render_with_iterations(c, 33, 27, &out[m].iterations);
+    }
+    expect_same_frame(out[0], out[1]);
+    EXPECT_TRUE(out[0].frame.image.rgba == out[2].frame.image.rgba) << "leap differs from pure";
+    EXPECT_GT(out[0].frame.stats.counters.at("ds_leaps"), 0.0);
+    EXPECT_EQ(out[0].frame.stats.counters.at("ds_leaps"),
+              out[1].frame.stats.counters.at("ds_leaps"));
+  }
+  EXPECT_THROW(SoftwareRenderer({0, {{"packets", "maybe"}}}), InputError);
+  EXPECT_THROW(SoftwareRenderer({0, {{"occupancy", "2"}}}), InputError);
+}
+
 TEST(SoftwareRenderer, PaperLeapIsFasterAndClose) {
   uint64_t lossless_it = 0, paper_it = 0;
   for (const Camera& cam : lumen_poses(12, 4)) {

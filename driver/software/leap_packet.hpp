@@ -1,0 +1,40 @@
+// Lossless leaping for a packet of rays at once, with Highway SIMD (one ray per lane).
+#pragma once
+
+#include <cstdint>
+
+#include "ray_kernel.hpp"
+
+namespace leapcast::software {
+
+// Rays per packet: a multiple of every vector width Highway may pick here (4, 8 or 16 floats).
+inline constexpr int kPacketRays = 16;
+
+// The rays' state in structure-of-arrays form. Lanes [n, kPacketRays) must be empty (i > i1).
+struct LeapPacket {
+  alignas(64) float ex[kPacketRays], ey[kPacketRays], ez[kPacketRays];
+  alignas(64) float dx[kPacketRays], dy[kPacketRays], dz[kPacketRays];
+  alignas(64) float inv_cell_advance[kPacketRays];
+  alignas(64) int32_t i[kPacketRays], i1[kPacketRays];
+  // Out: what the trips taken here add to each ray's counters.
+  alignas(64) int32_t iterations[kPacketRays], leaps[kPacketRays], ds_leaps[kPacketRays],
+      samples[kPacketRays], skipped[kPacketRays];
+};
+
+// Runs each ray through the trips of RayWalker<..., LeapMode::kLossless, ...>::step that need no
+// sample: leaps, and samples its cell distance already calls transparent. A ray stops at its
+// first trip whose cell touches a possibly visible voxel (that trip is not taken: the scalar
+// walker resumes there and samples) or past i1. Positions, leap lengths and counts are the scalar
+// walker's, operation for operation in IEEE single precision, so resuming the walker gives the
+// image and the counters it would give alone.
+//
+// Why: each leap depends on the cell distance it has just loaded, so one ray is a chain of
+// dependent loads and conversions; a vector of rays runs as many chains in the same latency.
+//
+// Needs every padded grid to have fewer than 2^30 cells (32-bit byte offsets); the caller checks.
+void leap_packet(const FrameConstants& f, LeapPacket& p);
+
+// The instruction set Highway dispatched to on this machine (for the stats).
+const char* leap_packet_target();
+
+}  // namespace leapcast::software
