@@ -37,10 +37,15 @@ std::string load_average() {
   return buf;
 }
 
-constexpr int kMethods = 3;
-const LeapMode kModes[kMethods] = {LeapMode::kPure, LeapMode::kZbuffer, LeapMode::kLossless};
-const char* const kNames[kMethods] = {"pure", "zbuffer", "leap"};
-const char* const kPaperNames[kMethods] = {"Pure", "Z-buffer", "New"};
+// Pure is plain ray casting, as in the paper: every sample interpolated and classified. The
+// software backend's own pure first tests each sample's cell maximum (params "occupancy"), which
+// is already a per-cell empty-space test, so it is listed beside it as a stronger baseline.
+constexpr int kMethods = 4;
+constexpr int kPlain = 0, kPureOcc = 1, kZbuffer = 2, kLeap = 3;
+const LeapMode kModes[kMethods] = {LeapMode::kPure, LeapMode::kPure, LeapMode::kZbuffer,
+                                   LeapMode::kLossless};
+const char* const kNames[kMethods] = {"pure", "pure_occupancy", "zbuffer", "leap"};
+const char* const kPaperNames[kMethods] = {"Pure", "Pure + cell test", "Z-buffer", "New"};
 
 struct Cell {
   std::string phantom;
@@ -102,7 +107,7 @@ void write_surface_images(const std::string& dir, const std::string& kind, const
 }
 
 RendererOptions zbuffer_options(const BenchArgs& a) {
-  RendererOptions ro;
+  RendererOptions ro = renderer_options(0, a.params);
   if (!a.zbuffer_margin.empty()) ro.params["zbuffer_margin"] = a.zbuffer_margin;
   if (!a.zbuffer_dilate.empty()) ro.params["zbuffer_dilate"] = a.zbuffer_dilate;
   return ro;
@@ -119,7 +124,7 @@ Image plot_times(const std::vector<Cell>& cells, const std::vector<std::string>&
       legend.push_back(phantoms[p] + " " + kPaperNames[m]);
     }
   }
-  for (size_t i = 0; i + 2 < cells.size(); i += 3) {
+  for (size_t i = 0; i + kMethods - 1 < cells.size(); i += kMethods) {
     const size_t p =
         size_t(std::find(phantoms.begin(), phantoms.end(), cells[i].phantom) - phantoms.begin());
     for (int m = 1; m < kMethods; ++m) {
@@ -232,11 +237,16 @@ int run_bench(const BenchArgs& a) {
       for (int t : threads) {
         RendererOptions ro = zbuffer_options(a);
         ro.threads = t;
+        RendererOptions ro_plain = ro;
+        ro_plain.params["occupancy"] = "off";
         auto r = make_renderer("software", ro);
-        r->set_volume(volume);
-        r->set_distance_field(field);
-        r->set_transfer_function(tf);
-        r->set_lighting(Lighting{});
+        auto r_plain = make_renderer("software", ro_plain);
+        for (Renderer* x : {r.get(), r_plain.get()}) {
+          x->set_volume(volume);
+          x->set_distance_field(field);
+          x->set_transfer_function(tf);
+          x->set_lighting(Lighting{});
+        }
         std::vector<double> ms[kMethods], ray_ms[kMethods], raster_ms[kMethods];
         FrameStats total[kMethods];
         double mesh_ms = 0.0, triangles = 0.0;
@@ -247,8 +257,9 @@ int run_bench(const BenchArgs& a) {
             for (int m = 0; m < kMethods; ++m) {
               Effects e;
               e.leap = kModes[m];
-              r->set_effects(e);
-              const Frame fr = r->render(v.camera, size, size);
+              Renderer* rm = m == kPlain ? r_plain.get() : r.get();
+              rm->set_effects(e);
+              const Frame fr = rm->render(v.camera, size, size);
               const auto counter = [&](const char* name) {
                 const auto it = fr.stats.counters.find(name);
                 return it == fr.stats.counters.end() ? 0.0 : it->second;
@@ -295,14 +306,17 @@ int run_bench(const BenchArgs& a) {
           c.empty_vox = total[m].mean_empty_vox();
           cells.push_back(c);
         }
-        const Cell* c3 = &cells[cells.size() - 3];
+        const Cell* c4 = &cells[cells.size() - kMethods];
+        const double leap_ms = std::max(c4[kLeap].median_ray_ms, 1e-9);
         std::printf(
-            "%-6s %4d^2 %d thr  pure %8.2f  zbuffer %8.2f (+%.2f raster)  leap %8.2f ms  "
-            "leap/zbuffer %.2fx  pure/leap %.2fx  jumps/ray %.2f  empty %.1f vox\n",
-            kind.c_str(), size, t, c3[0].median_ray_ms, c3[1].median_ray_ms, c3[1].median_raster_ms,
-            c3[2].median_ray_ms, c3[2].median_ray_ms / std::max(c3[1].median_ray_ms, 1e-9),
-            c3[0].median_ray_ms / std::max(c3[2].median_ray_ms, 1e-9), c3[2].leaps_per_ray,
-            c3[2].empty_vox);
+            "%-6s %4d^2 %d thr  pure %8.2f  pure+cell %8.2f  zbuffer %8.2f (+%.2f raster)  "
+            "leap %8.2f ms  pure/leap %.2fx  pure+cell/leap %.2fx  leap/zbuffer %.2fx  "
+            "jumps/ray %.2f  empty %.1f vox\n",
+            kind.c_str(), size, t, c4[kPlain].median_ray_ms, c4[kPureOcc].median_ray_ms,
+            c4[kZbuffer].median_ray_ms, c4[kZbuffer].median_raster_ms, c4[kLeap].median_ray_ms,
+            c4[kPlain].median_ray_ms / leap_ms, c4[kPureOcc].median_ray_ms / leap_ms,
+            leap_ms / std::max(c4[kZbuffer].median_ray_ms, 1e-9), c4[kLeap].leaps_per_ray,
+            c4[kLeap].empty_vox);
         std::fflush(stdout);
       }
     }
@@ -310,7 +324,7 @@ int run_bench(const BenchArgs& a) {
     if (a.hw) {
       // Cycles are deterministic: one frame per point, first view only.
       for (int size : hw_sizes) {
-        for (int m : {0, 2}) {
+        for (int m : {kPlain, kLeap}) {
           for (int pipes : {4, 9, 16}) {
             RendererOptions ro;
             ro.params["pipelines"] = std::to_string(pipes);
@@ -365,20 +379,26 @@ int run_bench(const BenchArgs& a) {
   for (size_t i = 0; i < volumes.size(); ++i) md << (i ? ", " : "") << volumes[i];
   md << ".\n\nRay time in ms per frame (Z-buffer without its rasterisation, which is listed "
         "separately, as the paper's table leaves out its surface rendering).\n\n"
-     << "| data | image | threads | Pure | Z-buffer | New (leap) | raster | New/Z-buffer | "
-        "Pure/New | empty vox | jumps/ray | samples/ray pure, zbuffer, leap |\n"
-     << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
-  for (size_t i = 0; i + 2 < cells.size(); i += 3) {
-    const Cell &p = cells[i], &z = cells[i + 1], &l = cells[i + 2];
-    char line[400];
+     << "Pure is plain ray casting, as in the paper (every sample interpolated and classified); "
+        "Pure + cell test is the software backend's default pure, which first tests each "
+        "sample's cell maximum and so already skips empty cells one sample at a time.\n\n"
+     << "| data | image | threads | Pure | Pure + cell test | Z-buffer | New (leap) | raster | "
+        "New/Z-buffer | Pure/New | (Pure + cell test)/New | empty vox | jumps/ray | samples/ray "
+        "pure, zbuffer, leap |\n"
+     << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (size_t i = 0; i + kMethods - 1 < cells.size(); i += kMethods) {
+    const Cell &p = cells[i + kPlain], &o = cells[i + kPureOcc], &z = cells[i + kZbuffer],
+               &l = cells[i + kLeap];
+    const double leap_ms = std::max(l.median_ray_ms, 1e-9);
+    char line[480];
     std::snprintf(line, sizeof line,
-                  "| %s | %d² | %d | %.2f | %.2f | %.2f | %.2f | %.2fx | %.2fx | %.1f | %.2f | "
-                  "%.0f, %.0f, %.0f |\n",
-                  p.phantom.c_str(), p.size, p.threads, p.median_ray_ms, z.median_ray_ms,
-                  l.median_ray_ms, z.median_raster_ms,
-                  l.median_ray_ms / std::max(z.median_ray_ms, 1e-9),
-                  p.median_ray_ms / std::max(l.median_ray_ms, 1e-9), l.empty_vox, l.leaps_per_ray,
-                  p.samples_per_ray, z.samples_per_ray, l.samples_per_ray);
+                  "| %s | %d² | %d | %.2f | %.2f | %.2f | %.2f | %.2f | %.2fx | %.2fx | %.2fx | "
+                  "%.1f | %.2f | %.0f, %.0f, %.0f |\n",
+                  p.phantom.c_str(), p.size, p.threads, p.median_ray_ms, o.median_ray_ms,
+                  z.median_ray_ms, l.median_ray_ms, z.median_raster_ms,
+                  l.median_ray_ms / std::max(z.median_ray_ms, 1e-9), p.median_ray_ms / leap_ms,
+                  o.median_ray_ms / leap_ms, l.empty_vox, l.leaps_per_ray, p.samples_per_ray,
+                  z.samples_per_ray, l.samples_per_ray);
     md << line;
   }
   md << "\nSurface extraction (Marching Cubes at the TF's transparency threshold):\n\n"

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "leapcast/renderer.hpp"
+
 namespace leapcast::app {
 
 struct PhantomArgs {
@@ -67,6 +69,7 @@ struct BenchArgs {
   std::vector<std::string> hw_sizes{"256"};    // image sizes for --hw
   bool mesh = false;                           // also write each phantom's surface as PLY
   std::string zbuffer_margin, zbuffer_dilate;  // software params for method zbuffer (text)
+  std::vector<std::string> params;             // NAME=VALUE for every software renderer
 };
 int run_bench(const BenchArgs& a);
 
@@ -154,5 +157,7 @@ int run_hwsweep(const HwSweepArgs& a);
 
 // "512x256" -> {512, 256}; "64x64x32" -> 3 values. Throws InputError naming `what`.
 std::vector<int> parse_dims(const std::string& text, size_t count, const std::string& what);
+// --param NAME=VALUE options as RendererOptions (InputError for a malformed one).
+RendererOptions renderer_options(int threads, const std::vector<std::string>& params);
 
 }  // namespace leapcast::app

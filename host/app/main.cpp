@@ -89,6 +89,8 @@ int main(int argc, char** argv) {
   be->add_flag("--mesh", bench.mesh, "Also write each phantom's Marching Cubes surface (PLY)");
   be->add_option("--zbuffer-margin", bench.zbuffer_margin, "Z-buffer start margin, mm");
   be->add_option("--zbuffer-dilate", bench.zbuffer_dilate, "Z-buffer depth dilation, pixels");
+  be->add_option("--param", bench.params,
+                 "software parameter NAME=VALUE for every method (repeatable), e.g. packets=off");
 
   MeshArgs mesh;
   auto* me = app.add_subcommand("mesh", "Marching Cubes surface of a scene at its TF threshold");
