@@ -54,9 +54,7 @@ int run_fly(const FlyArgs& a) {
     s.height = wh[1];
   }
   if (!a.tf.empty()) s.transfer_function = transfer_function_preset(a.tf);
-  RendererOptions ro;
-  ro.threads = a.threads;
-  auto renderer = make_renderer(s.backend, ro);
+  auto renderer = make_renderer(s.backend, renderer_options(a.threads, a.params));
 
   Progress progress(a.quiet);
   const LoadedScene loaded = load_nav_scene(s, progress, a.threads);

@@ -110,6 +110,7 @@ struct FlyArgs {
   double clearance_mm = 1.5;
   double min_region_mm2 = 10.0;
   bool quiet = false;
+  std::vector<std::string> params;  // backend parameters NAME=VALUE
 };
 int run_fly(const FlyArgs& a);
 

@@ -129,6 +129,7 @@ int main(int argc, char** argv) {
   fl->add_option("--clearance", fly.clearance_mm, "Centerline clearance from the wall, mm");
   fl->add_option("--min-region", fly.min_region_mm2, "Smallest missed region listed, mm^2");
   fl->add_flag("--quiet", fly.quiet, "No progress output");
+  fl->add_option("--param", fly.params, "Backend parameter NAME=VALUE (repeatable)");
 
   ViewArgs view;
   auto* vw = app.add_subcommand("view", "Interactive navigation window (SDL2)");
