@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <deque>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <memory>
 #include <set>
@@ -201,13 +202,18 @@ int run_view(const ViewArgs& a) {
 
   const std::vector<std::string> backends = renderer_names();
   const std::vector<std::string> tfs = transfer_function_preset_names();
-  const LeapMode modes[] = {LeapMode::kPure, LeapMode::kLossless, LeapMode::kPaper};
-  int mode_i =
-      s.effects.leap == LeapMode::kPure ? 0 : (s.effects.leap == LeapMode::kLossless ? 1 : 2);
+  // The Z-buffer comparator exists only on the software backend, so it is last in the cycle and
+  // left out elsewhere.
+  const LeapMode modes[] = {LeapMode::kPure, LeapMode::kLossless, LeapMode::kPaper,
+                            LeapMode::kZbuffer};
+  const auto mode_count = [&] { return renderer->name() == "software" ? 4 : 3; };
+  int mode_i = int(std::find(std::begin(modes), std::end(modes), s.effects.leap) - modes);
+  if (mode_i >= mode_count()) mode_i = 1;
   size_t tf_i = 0;
   for (size_t i = 0; i < tfs.size(); ++i)
     if (tfs[i] == s.transfer_function.name()) tf_i = i;
   Effects fx = s.effects;
+  fx.leap = modes[mode_i];
   fx.biopsy_reuse = true;  // TF switches at a standstill start rays at the last first hit
   auto configure = [&] {
     renderer->set_volume(loaded.volume);
@@ -254,7 +260,7 @@ int run_view(const ViewArgs& a) {
         speed = std::min(8.0, speed * 1.5);
       if (k == SDLK_MINUS || k == SDLK_KP_MINUS) speed = std::max(0.1, speed / 1.5);
       if (k == SDLK_l) {
-        mode_i = (mode_i + 1) % 3;
+        mode_i = (mode_i + 1) % mode_count();
         fx.leap = modes[mode_i];
         renderer->set_effects(fx);
         message = "LEAP MODE " + to_string(fx.leap);
@@ -273,6 +279,10 @@ int run_view(const ViewArgs& a) {
           const std::string next = backends[(cur + step) % backends.size()];
           try {
             renderer = make_renderer(next, ro);
+            if (mode_i >= mode_count()) {
+              mode_i = 1;
+              fx.leap = modes[mode_i];
+            }
             configure();
             message = "BACKEND " + next;
             break;
