@@ -173,6 +173,10 @@ int run_bench(const BenchArgs& a) {
   if (a.hw && std::find(backends.begin(), backends.end(), "systemc") == backends.end()) {
     throw InputError("--hw: this build has no systemc backend (configure with LEAPCAST_WITH_HW)");
   }
+  if (renderer_options(0, a.params).params.count("occupancy")) {
+    throw InputError(
+        "--param occupancy: the bench times pure both with and without the cell test itself");
+  }
   if (!a.out_dir.empty()) {
     std::error_code ec;
     fs::create_directories(a.out_dir, ec);
