@@ -466,6 +466,90 @@ Image sweep_plot(const Table& t) {
   return img;
 }
 
+// ---- the utilisation map: one column per point, one row per pipeline unit, shaded from white
+// (idle) to dark blue (busy every cycle). Columns are sorted by pipelines, then rays in flight,
+// latency, skip unit, banks and ports, so the bottleneck's move from the datapath units to the
+// shared voxel port reads left to right.
+
+Rgb util_colour(double u) {
+  const double x = std::clamp(u, 0.0, 1.0);
+  const auto mix = [x](int lo, int hi) { return uint8_t(std::lround(lo + x * (hi - lo))); };
+  return {mix(255, 20), mix(255, 50), mix(255, 140)};
+}
+
+void fill_rect(Image& img, int x, int y, int w, int h, Rgb c) {
+  for (int dy = 0; dy < h; ++dy)
+    for (int dx = 0; dx < w; ++dx) imageio::put_pixel(img, x + dx, y + dy, c);
+}
+
+Image util_plot(const Table& t) {
+  std::vector<std::string> units;
+  for (const std::string& h : t.header)
+    if (h.rfind("util.", 0) == 0) units.push_back(h);
+  if (units.empty()) throw InputError("hwsweep merge: the points have no util.* columns");
+  const std::vector<std::string> keys = {"pipelines", "rays_in_flight", "mem_latency",
+                                         "skip_unit", "banks",          "mem_ports"};
+  std::vector<std::vector<std::string>> order;
+  for (const std::string& k : keys) order.push_back(sorted_values(t, k));
+  const auto rank = [&](size_t row) {
+    std::vector<size_t> r;
+    for (size_t k = 0; k < keys.size(); ++k)
+      r.push_back(size_t(std::find(order[k].begin(), order[k].end(), t.at(row, keys[k])) -
+                         order[k].begin()));
+    return r;
+  };
+  std::vector<size_t> cols(t.rows.size());
+  for (size_t i = 0; i < cols.size(); ++i) cols[i] = i;
+  std::stable_sort(cols.begin(), cols.end(), [&](size_t a, size_t b) { return rank(a) < rank(b); });
+
+  int label_w = 0;
+  for (const std::string& u : units) label_w = std::max(label_w, text_width(u.substr(5), 2));
+  const int cw = std::clamp(900 / std::max<int>(1, int(cols.size())), 4, 40), ch = 24;
+  const int ox = label_w + 24, oy = 70, map_w = cw * int(cols.size());
+  const int map_h = ch * int(units.size());
+  const std::string title = "Unit utilisation per design point, " + t.at(0, "phantom") + " " +
+                            t.at(0, "size") + "x" + t.at(0, "size");
+  const std::string caption =
+      "columns: points by pipelines, then rays in flight, latency, skip, banks, ports";
+  const int bar_x = ox + map_w + 30;
+  const int width = std::max({bar_x + 110, text_width(title, 2) + 24, text_width(caption, 2) + 24});
+  const int height = oy + map_h + 80;
+  Image img(width, height);
+  std::fill(img.rgba.begin(), img.rgba.end(), uint8_t(255));
+  const Rgb black{0, 0, 0}, dark{90, 90, 90};
+  label(img, 12, 12, title, black, 2);
+  label(img, 12, 36, "share of cycles in which each unit issued an operation (per pipeline)", dark,
+        2);
+
+  for (size_t u = 0; u < units.size(); ++u) {
+    const int y = oy + int(u) * ch;
+    label(img, ox - 12 - text_width(units[u].substr(5), 2), y + ch / 2 - 7, units[u].substr(5),
+          black, 2);
+    for (size_t c = 0; c < cols.size(); ++c) {
+      fill_rect(img, ox + int(c) * cw, y, cw, ch - 1, util_colour(t.number(cols[c], units[u])));
+    }
+  }
+  // Pipeline groups: a separator and the count under each group.
+  size_t start = 0;
+  for (size_t c = 1; c <= cols.size(); ++c) {
+    if (c < cols.size() && t.at(cols[c], "pipelines") == t.at(cols[start], "pipelines")) continue;
+    const int x0 = ox + int(start) * cw, x1 = ox + int(c) * cw;
+    if (c < cols.size()) imageio::draw_line(img, x1, oy - 4, x1, oy + map_h + 4, black, 2);
+    const std::string p = t.at(cols[start], "pipelines") + " pipe";
+    label(img, (x0 + x1) / 2 - text_width(p, 2) / 2, oy + map_h + 10, p, black, 2);
+    start = c;
+  }
+  label(img, ox, oy + map_h + 40, caption, dark, 2);
+  // Colour bar.
+  for (int k = 0; k < map_h; ++k) {
+    fill_rect(img, bar_x, oy + k, 20, 1, util_colour(1.0 - double(k) / std::max(1, map_h - 1)));
+  }
+  label(img, bar_x + 28, oy - 6, "100%", black, 2);
+  label(img, bar_x + 28, oy + map_h / 2 - 7, "50%", black, 2);
+  label(img, bar_x + 28, oy + map_h - 14, "0%", black, 2);
+  return img;
+}
+
 int run_merge(const HwSweepArgs& a) {
   if (a.dir.empty()) throw InputError("hwsweep merge: give the results folder");
   if (a.out.empty()) throw InputError("hwsweep merge: -o SWEEP.csv is required");
@@ -474,6 +558,7 @@ int run_merge(const HwSweepArgs& a) {
   imageio::write_text_file(a.out, hwsweep::to_csv(t));
   if (!a.md.empty()) imageio::write_text_file(a.md, hwsweep::to_markdown(t));
   if (!a.plot.empty()) imageio::write_image(sweep_plot(t), a.plot);
+  if (!a.util_plot.empty()) imageio::write_image(util_plot(t), a.util_plot);
   size_t best = 0;
   double wall = 0;
   for (size_t i = 0; i < t.rows.size(); ++i) {

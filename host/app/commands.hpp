@@ -149,6 +149,7 @@ struct HwSweepArgs {
   // merge
   std::string dir;
   std::string plot;
+  std::string util_plot;  // merge: the unit-utilisation map
   std::string md;
   int expect = 0;
   std::string out;  // plan: job list; point: result CSV; merge: merged CSV

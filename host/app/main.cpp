@@ -172,6 +172,7 @@ int main(int argc, char** argv) {
   hs_merge->add_option("results", hws.dir, "Folder of point-*.csv")->required();
   hs_merge->add_option("-o,--out", hws.out, "Merged CSV")->required();
   hs_merge->add_option("--plot", hws.plot, "Plot image (.png)");
+  hs_merge->add_option("--util-plot", hws.util_plot, "Unit-utilisation map (.png)");
   hs_merge->add_option("--md", hws.md, "Markdown table");
   hs_merge->add_option("--expect", hws.expect, "Fail unless points 1..N are all there");
 

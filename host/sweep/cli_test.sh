@@ -46,9 +46,10 @@ if [ "$hw" = 1 ]; then
   SLURM_ARRAY_TASK_ID=3 bash "$here/slurm_array.sh" jobs.txt >/dev/null 2>&1 || fail "point 3 failed"
   [ -f results/point-00003.csv ] || fail "point 3 wrote no result"
   expect_error "3 of 4 points missing (1,2,4)" "$leapcast" hwsweep merge results --expect 4 -o m.csv
-  "$leapcast" hwsweep merge results --expect 0 -o sweep.csv --plot sweep.png >/dev/null ||
-    fail "merge failed"
-  [ "$(wc -l < sweep.csv)" = 2 ] && [ -s sweep.png ] || fail "merge wrote no CSV row or plot"
+  "$leapcast" hwsweep merge results --expect 0 -o sweep.csv --plot sweep.png \
+    --util-plot util.png >/dev/null || fail "merge failed"
+  [ "$(wc -l < sweep.csv)" = 2 ] && [ -s sweep.png ] && [ -s util.png ] ||
+    fail "merge wrote no CSV row or plot"
   "$leapcast" hwsweep plan --grid pipelines=1,2 --grid skip_unit=on,off --phantom colon --small \
     --size 16 --views colon_b --prep-dir prep --results results --missing -o left.txt >/dev/null
   [ "$(wc -l < left.txt)" = 3 ] && ! grep -q -- "--id 3 " left.txt || fail "--missing kept point 3"
