@@ -539,7 +539,7 @@ Image util_plot(const Table& t) {
     label(img, (x0 + x1) / 2 - text_width(p, 2) / 2, oy + map_h + 10, p, black, 2);
     start = c;
   }
-  label(img, ox, oy + map_h + 40, caption, dark, 2);
+  label(img, 12, oy + map_h + 40, caption, dark, 2);
   // Colour bar.
   for (int k = 0; k < map_h; ++k) {
     fill_rect(img, bar_x, oy + k, 20, 1, util_colour(1.0 - double(k) / std::max(1, map_h - 1)));
