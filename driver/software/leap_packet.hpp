@@ -1,6 +1,7 @@
 // Lossless leaping for a packet of rays at once, with Highway SIMD (one ray per lane).
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 
 #include "ray_kernel.hpp"
@@ -31,7 +32,9 @@ struct LeapPacket {
 // Why: each leap depends on the cell distance it has just loaded, so one ray is a chain of
 // dependent loads and conversions; a vector of rays runs as many chains in the same latency.
 //
-// Needs every padded grid to have fewer than 2^30 cells (32-bit byte offsets); the caller checks.
+// Needs every padded grid to have fewer than kPacketMaxCells cells (32-bit byte offsets into the
+// 2-byte Ds grid); the caller checks.
+inline constexpr size_t kPacketMaxCells = size_t(1) << 30;
 void leap_packet(const FrameConstants& f, LeapPacket& p);
 
 // The instruction set Highway dispatched to on this machine (for the stats).

@@ -415,8 +415,7 @@ Frame SoftwareRenderer::render_impl(const Camera& camera, int width, int height,
   FrameJob job;
   job.basis = basis;
   job.lanes = lanes_;
-  // 32-bit byte offsets into the 2-byte Ds grid.
-  job.packets = packets_ && lanes_ == 1 && voxels_.layout.size() < (size_t(1) << 30);
+  job.packets = packets_ && lanes_ == 1 && voxels_.layout.size() < kPacketMaxCells;
   job.width = width;
   job.height = height;
   job.inv_spacing = 1.0 / vol.spacing_mm;

@@ -301,6 +301,11 @@ void label(Image& img, int x, int y, const std::string& s, Rgb c, int scale = 2)
   imageio::draw_text(img, x, y, s, c, scale);
 }
 
+void fill_rect(Image& img, int x, int y, int w, int h, Rgb c) {
+  for (int dy = 0; dy < h; ++dy)
+    for (int dx = 0; dx < w; ++dx) imageio::put_pixel(img, x + dx, y + dy, c);
+}
+
 std::vector<std::string> sorted_values(const Table& t, const std::string& col) {
   std::vector<std::string> v;
   for (size_t i = 0; i < t.rows.size(); ++i) {
@@ -444,8 +449,7 @@ Image sweep_plot(const Table& t) {
               continue;
             const int x = sx(k), y = sy(t.number(i, "fps_modelled"));
             if (px >= 0) imageio::draw_line(img, px, py, x, y, c, 2);
-            for (int dy = -3; dy <= 3; ++dy)
-              for (int dx = -3; dx <= 3; ++dx) imageio::put_pixel(img, x + dx, y + dy, c);
+            fill_rect(img, x - 3, y - 3, 7, 7, c);
             px = x;
             py = y;
           }
@@ -459,8 +463,7 @@ Image sweep_plot(const Table& t) {
     const int y = ly + 28 + int(s) * 24;
     const Rgb c = accuracy::series_colour(int(s));
     imageio::draw_line(img, lx, y + 6, lx + 30, y + 6, c, 2);
-    for (int dy = -3; dy <= 3; ++dy)
-      for (int dx = -3; dx <= 3; ++dx) imageio::put_pixel(img, lx + 15 + dx, y + 6 + dy, c);
+    fill_rect(img, lx + 12, y + 3, 7, 7, c);
     label(img, lx + 40, y, rays[s], black, 2);
   }
   return img;
@@ -477,11 +480,6 @@ Rgb util_colour(double u) {
   return {mix(255, 20), mix(255, 50), mix(255, 140)};
 }
 
-void fill_rect(Image& img, int x, int y, int w, int h, Rgb c) {
-  for (int dy = 0; dy < h; ++dy)
-    for (int dx = 0; dx < w; ++dx) imageio::put_pixel(img, x + dx, y + dy, c);
-}
-
 Image util_plot(const Table& t) {
   std::vector<std::string> units;
   for (const std::string& h : t.header)
@@ -491,16 +489,16 @@ Image util_plot(const Table& t) {
                                          "skip_unit", "banks",          "mem_ports"};
   std::vector<std::vector<std::string>> order;
   for (const std::string& k : keys) order.push_back(sorted_values(t, k));
-  const auto rank = [&](size_t row) {
-    std::vector<size_t> r;
+  // Each row's position in every knob's order, computed once for the sort.
+  std::vector<std::vector<size_t>> rank(t.rows.size());
+  for (size_t row = 0; row < t.rows.size(); ++row) {
     for (size_t k = 0; k < keys.size(); ++k)
-      r.push_back(size_t(std::find(order[k].begin(), order[k].end(), t.at(row, keys[k])) -
-                         order[k].begin()));
-    return r;
-  };
+      rank[row].push_back(size_t(std::find(order[k].begin(), order[k].end(), t.at(row, keys[k])) -
+                                 order[k].begin()));
+  }
   std::vector<size_t> cols(t.rows.size());
   for (size_t i = 0; i < cols.size(); ++i) cols[i] = i;
-  std::stable_sort(cols.begin(), cols.end(), [&](size_t a, size_t b) { return rank(a) < rank(b); });
+  std::stable_sort(cols.begin(), cols.end(), [&](size_t a, size_t b) { return rank[a] < rank[b]; });
 
   int label_w = 0;
   for (const std::string& u : units) label_w = std::max(label_w, text_width(u.substr(5), 2));
