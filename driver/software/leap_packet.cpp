@@ -22,6 +22,7 @@ void LeapPacketTrips(const FrameConstants& f, LeapPacket& p) {
   const auto step = hn::Set(df, f.step);
   const auto slack = hn::Set(df, f.cell_slack);
   const auto one_f = hn::Set(df, 1.0f);
+  const auto zero_f = hn::Zero(df);
   const auto half = hn::Set(df, 0.5f);
   const auto sy = hn::Set(di, int32_t(f.sy));
   const auto sz = hn::Set(di, int32_t(f.sz));
@@ -42,7 +43,9 @@ void LeapPacketTrips(const FrameConstants& f, LeapPacket& p) {
                ez = hn::Load(df, p.ez + b);
     const auto dx = hn::Load(df, p.dx + b), dy = hn::Load(df, p.dy + b),
                dz = hn::Load(df, p.dz + b);
-    const auto inv_adv = hn::Load(df, p.inv_cell_advance + b);
+    const auto inv_x = hn::Load(df, p.inv_x + b), inv_y = hn::Load(df, p.inv_y + b),
+               inv_z = hn::Load(df, p.inv_z + b);
+    const auto pos_x = hn::Gt(dx, zero_f), pos_y = hn::Gt(dy, zero_f), pos_z = hn::Gt(dz, zero_f);
     const auto end = hn::Add(hn::Load(di, p.i1 + b), one);  // i < end: i <= i1
     auto i = hn::Load(di, p.i + b);
     auto iterations = zero, leaps = zero, ds_leaps = zero, samples = zero, skipped = zero;
@@ -54,12 +57,19 @@ void LeapPacketTrips(const FrameConstants& f, LeapPacket& p) {
       const auto qz = hn::Add(ez, hn::Mul(t, dz));
       // q > 0 inside the support box, so truncation is floor. Lanes that are done may be
       // anywhere; they read cell 0.
-      auto cell =
-          hn::Add(hn::Add(hn::Mul(hn::ConvertTo(di, qz), sz), hn::Mul(hn::ConvertTo(di, qy), sy)),
-                  hn::ConvertTo(di, qx));
+      const auto bx = hn::ConvertTo(di, qx), by = hn::ConvertTo(di, qy), bz = hn::ConvertTo(di, qz);
+      auto cell = hn::Add(hn::Add(hn::Mul(bz, sz), hn::Mul(by, sy)), bx);
       cell = hn::IfThenElseZero(live, cell);
       const auto c = hn::And(hn::GatherOffset(di, cell_dist, cell), low_byte);
-      const auto x = hn::Mul(hn::Sub(hn::ConvertTo(df, hn::Sub(c, one)), slack), inv_adv);
+      // detail::cell_leap, axis by axis.
+      const auto base = hn::Sub(hn::ConvertTo(df, hn::Sub(c, one)), slack);
+      const auto axis = [&](auto pos, auto q, auto corner, auto inv) {
+        const auto room = hn::IfThenElse(pos, hn::Sub(hn::ConvertTo(df, hn::Add(corner, one)), q),
+                                         hn::Sub(q, hn::ConvertTo(df, corner)));
+        return hn::Mul(hn::Add(room, base), inv);
+      };
+      const auto x = hn::Min(hn::Min(axis(pos_x, qx, bx, inv_x), axis(pos_y, qy, by, inv_y)),
+                             axis(pos_z, qz, bz, inv_z));
       auto k = hn::IfThenElseZero(hn::RebindMask(di, hn::Ge(x, one_f)),
                                   hn::Add(hn::ConvertTo(di, x), one));
       const auto at_cap = hn::And(live, hn::Eq(c, cap));

@@ -15,7 +15,7 @@ inline constexpr int kPacketRays = 16;
 struct LeapPacket {
   alignas(64) float ex[kPacketRays], ey[kPacketRays], ez[kPacketRays];
   alignas(64) float dx[kPacketRays], dy[kPacketRays], dz[kPacketRays];
-  alignas(64) float inv_cell_advance[kPacketRays];
+  alignas(64) float inv_x[kPacketRays], inv_y[kPacketRays], inv_z[kPacketRays];  // inv_axis_advance
   alignas(64) int32_t i[kPacketRays], i1[kPacketRays];
   // Out: what the trips taken here add to each ray's counters.
   alignas(64) int32_t iterations[kPacketRays], leaps[kPacketRays], ds_leaps[kPacketRays],

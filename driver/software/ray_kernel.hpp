@@ -277,6 +277,27 @@ inline float interpolated_ds(const FrameConstants& f, const float q[3]) {
   return lerp(lerp(c00, c10, fy), lerp(c01, c11, fy), fz) * f.ds_unit;
 }
 
+// Per axis, 1 / (step |d_a|): steps per cell of travel along a. A zero component is raised to a
+// tiny one so that every product below stays finite (no 0 * inf): its axis then never limits.
+inline void inv_axis_advance(const FrameConstants& f, const Ray& r, float out[3]) {
+  for (int a = 0; a < 3; ++a) out[a] = 1.0f / (f.step * std::max(std::fabs(r.d[a]), 1e-20f));
+}
+
+// Lossless leap length, in steps, allowed from position q in cell b whose cell distance is c, with
+// base = (c - 1) - cell_slack: along each axis the ray may travel to the far face of its own cell
+// (room, exact: q and the face are within a factor 2 of each other) plus c - 1 more cells, all of
+// them transparent. Returns the smallest over the axes; a sample may skip the next k - 1 samples
+// when this is >= k - 1.
+inline float cell_leap(const float d[3], const float q[3], const int b[3], float base,
+                       const float inv[3]) {
+  float x[3];
+  for (int a = 0; a < 3; ++a) {
+    const float room = d[a] > 0.0f ? float(b[a] + 1) - q[a] : q[a] - float(b[a]);
+    x[a] = (room + base) * inv[a];
+  }
+  return std::min(std::min(x[0], x[1]), x[2]);
+}
+
 }  // namespace detail
 
 // One ray in flight: its loop state and one loop trip at a time, so that a thread can keep
@@ -294,18 +315,12 @@ class RayWalker {
     i_ = ray.i0;
     t_ = float(ray.i0) * f.step;
     t_end_ = ray.i0 <= ray.i1 ? float(ray.i1) * f.step : -1.0f;
-    if constexpr (M == LeapMode::kLossless) {
-      // Index units per step along the ray's largest axis (never 0: d is a unit direction scaled
-      // by 1 / spacing).
-      const float adv =
-          f.step * std::max({std::fabs(ray.d[0]), std::fabs(ray.d[1]), std::fabs(ray.d[2])});
-      inv_cell_advance_ = 1.0f / adv;
-    }
+    if constexpr (M == LeapMode::kLossless) detail::inv_axis_advance(f, ray, inv_adv_);
   }
 
   const Ray& ray() const { return ray_; }
   int next_index() const { return i_; }
-  float inv_cell_advance() const { return inv_cell_advance_; }
+  const float* inv_axis_advance() const { return inv_adv_; }
   // Continues a started ray at index i, after trips taken elsewhere (leap_packet) that added
   // these counts; the walker then behaves as if it had taken them itself.
   void resume(int i, uint32_t iterations, uint32_t leaps, uint32_t ds_leaps, uint32_t samples,
@@ -342,16 +357,17 @@ class RayWalker {
       const float t = float(i_) * f.step;
       detail::position(ray_, t, q);
       if constexpr (M == LeapMode::kLossless) {
-        // Near the wall, the cell distance c of q's cell: samples i .. i + k - 1 lie within
-        // (k - 1) * adv cells of q along each axis, so all of them are in transparent cells when
-        // that is at most c - 1 (c >= 1: q's own cell is transparent). Its margin is one cell.
-        const ptrdiff_t cell = int(q[2]) * f.sz + int(q[1]) * f.sy + int(q[0]);
+        // Near the wall, the cell distance c of q's cell: every cell within c - 1 cells of it along
+        // each axis is transparent, so samples i .. i + k - 1 are when none leaves that box
+        // (detail::cell_leap). c >= 1 means q's own cell is transparent.
+        const int b[3] = {int(q[0]), int(q[1]), int(q[2])};
+        const ptrdiff_t cell = b[2] * f.sz + b[1] * f.sy + b[0];
         // A trip that does not leap samples this cell: start its cell_max and record loads now,
         // so that their misses overlap the cell distance's instead of following it.
         __builtin_prefetch(f.cell_max + cell);
         __builtin_prefetch(f.vox + cell);
         const int c = f.cell_dist[cell];
-        const float x = (float(c - 1) - f.cell_slack) * inv_cell_advance_;
+        const float x = detail::cell_leap(ray_.d, q, b, float(c - 1) - f.cell_slack, inv_adv_);
         int k = x >= 1.0f ? int(x) + 1 : 0;
         if (c == kCellDistanceCap) [[unlikely]] {
           // Deep in empty space the cell distance saturates and Ds may reach further. The voxel
@@ -423,7 +439,7 @@ class RayWalker {
   uint32_t iterations_ = 0;
   int i_ = 0;
   float t_ = 0.0f, t_end_ = -1.0f;
-  float inv_cell_advance_ = 0.0f;
+  float inv_adv_[3] = {0, 0, 0};
 };
 
 // Casts one ray over its sample indices [i0, i1] with the given method.

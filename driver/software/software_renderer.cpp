@@ -14,6 +14,7 @@
 
 #include "backends.hpp"
 #include "leap_packet.hpp"
+#include "packet_walk.hpp"
 
 namespace leapcast::software {
 
@@ -68,6 +69,15 @@ bool parse_switch(const std::map<std::string, std::string>& params, const std::s
   throw InputError("software: " + name + " must be on or off, got '" + it->second + "'");
 }
 
+SoftwareRenderer::Packets parse_packets(const std::map<std::string, std::string>& params) {
+  using P = SoftwareRenderer::Packets;
+  const auto it = params.find("packets");
+  if (it == params.end() || it->second == "on" || it->second == "1") return P::kOn;
+  if (it->second == "leap") return P::kLeap;
+  if (it->second == "off" || it->second == "0") return P::kOff;
+  throw InputError("software: packets must be on, leap or off, got '" + it->second + "'");
+}
+
 int parse_lanes(const std::map<std::string, std::string>& params) {
   const auto it = params.find("lanes");
   if (it == params.end()) return 1;
@@ -95,6 +105,7 @@ struct FrameJob {
   int* first_dense = nullptr;        // biopsy reuse: this frame's first dense sample
   int lanes = 1;
   bool packets = false;  // lossless leap: the leap trips of 16 rays at a time in SIMD lanes
+  bool walk = false;     // lossless leap: whole rays in SIMD lanes (where packet_walk applies)
 };
 
 bool inside(const FrameConstants& f, const float q[3]) {
@@ -174,6 +185,70 @@ void write_pixel(const FrameJob& job, int x, int y, const RayResult& res, RaySta
   if (job.first_dense) job.first_dense[pix] = res.first_dense;
 }
 
+// A task's rays through packet_walk, kWalkBatch at a time: rays set up here one by one, walked in
+// SIMD lanes, then written and counted here as RayWalker::result does.
+template <Shading S, Gradient G, bool kErt>
+void walk_task(const FrameJob& job, const PixelSet& ps, RayStats& st) {
+  const float eye[3] = {float(job.eye_index.x), float(job.eye_index.y), float(job.eye_index.z)};
+  WalkBatch b;
+  int px[kWalkBatch], py[kWalkBatch];
+  int next_x = ps.x0, next_y = ps.y0;
+  while (next_y < ps.y1 && next_x < ps.x1) {
+    b.n = 0;
+    while (b.n < kWalkBatch && next_y < ps.y1 && next_x < ps.x1) {
+      const int k = b.n++;
+      px[k] = next_x;
+      py[k] = next_y;
+      next_x += ps.step_x;
+      if (next_x >= ps.x1) {
+        next_x = ps.x0;
+        next_y += ps.step_y;
+      }
+      Ray ray = make_ray(job, px[k], py[k]);
+      if (job.start_after) {
+        const int start = job.start_after[size_t(py[k]) * size_t(job.width) + size_t(px[k])];
+        ray.i0 = std::max(ray.i0, start < 0 ? ray.i1 + 1 : start);
+      }
+      b.dx[k] = ray.d[0];
+      b.dy[k] = ray.d[1];
+      b.dz[k] = ray.d[2];
+      b.wx[k] = ray.dw[0];
+      b.wy[k] = ray.dw[1];
+      b.wz[k] = ray.dw[2];
+      float inv[3];
+      detail::inv_axis_advance(job.f, ray, inv);  // as RayWalker::start
+      b.inv_x[k] = inv[0];
+      b.inv_y[k] = inv[1];
+      b.inv_z[k] = inv[2];
+      b.i0[k] = ray.i0;
+      b.i1[k] = ray.i1;
+    }
+    packet_walk(job.f, eye, S, kErt, b);
+    for (int k = 0; k < b.n; ++k) {
+      ++st.rays;
+      st.iterations += uint32_t(b.iterations[k]);
+      st.samples += uint32_t(b.samples[k]);
+      st.shaded += uint32_t(b.shaded[k]);
+      st.leaps += uint32_t(b.leaps[k]);
+      st.skipped += uint64_t(uint32_t(b.skipped[k]));
+      st.ds_leaps += uint32_t(b.ds_leaps[k]);
+      st.terminated_early += b.terminated[k] ? 1 : 0;
+      if (b.hit[k]) {
+        ++st.rays_hit;
+        st.hit_distance_fixed += uint64_t(double(b.hit_t[k]) / double(job.f.step) * 65536.0 + 0.5);
+      }
+      RayResult res;
+      res.rgba[0] = b.r[k];
+      res.rgba[1] = b.g[k];
+      res.rgba[2] = b.b[k];
+      res.rgba[3] = b.a[k];
+      res.iterations = uint32_t(b.iterations[k]);
+      res.first_dense = b.first_dense[k];
+      write_pixel(job, px[k], py[k], res, st);
+    }
+  }
+}
+
 template <Shading S, Gradient G, LeapMode M, bool kErt, bool kPlain>
 void render_task(const FrameJob& job, const PixelSet& ps, RayStats& st) {
   using Walker = RayWalker<S, G, M, kErt, kPlain>;
@@ -196,6 +271,12 @@ void render_task(const FrameJob& job, const PixelSet& ps, RayStats& st) {
     w.start(job.f, ray);
     return true;
   };
+  if constexpr (M == LeapMode::kLossless && (G == Gradient::kCentral || S == Shading::kNone)) {
+    if (job.walk) {
+      walk_task<S, G, kErt>(job, ps, st);
+      return;
+    }
+  }
   if constexpr (M == LeapMode::kLossless) {
     if (job.packets) {
       // Each ray's leaps up to the wall in SIMD lanes, then its samples (and any later leaps,
@@ -216,7 +297,10 @@ void render_task(const FrameJob& job, const PixelSet& ps, RayStats& st) {
           p.dx[k] = r.d[0];
           p.dy[k] = r.d[1];
           p.dz[k] = r.d[2];
-          p.inv_cell_advance[k] = w[used ? k : 0].inv_cell_advance();
+          const float* inv = w[used ? k : 0].inv_axis_advance();
+          p.inv_x[k] = inv[0];
+          p.inv_y[k] = inv[1];
+          p.inv_z[k] = inv[2];
           p.i[k] = used ? w[k].next_index() : 1;
           p.i1[k] = used ? r.i1 : 0;
         }
@@ -307,7 +391,7 @@ TaskFn pick_kernel(Shading s, Gradient g, LeapMode m, bool ert, bool occupancy) 
 SoftwareRenderer::SoftwareRenderer(const RendererOptions& options)
     : partition_(parse_partition(options.params)),
       lanes_(parse_lanes(options.params)),
-      packets_(parse_switch(options.params, "packets", true)),
+      packets_(parse_packets(options.params)),
       occupancy_(parse_switch(options.params, "occupancy", true)),
       zbuffer_options_(ZbufferOptions::from_params(options.params)),
       arena_(arena_threads(options.threads)),
@@ -415,7 +499,10 @@ Frame SoftwareRenderer::render_impl(const Camera& camera, int width, int height,
   FrameJob job;
   job.basis = basis;
   job.lanes = lanes_;
-  job.packets = packets_ && lanes_ == 1 && voxels_.layout.size() < kPacketMaxCells;
+  const bool simd = lanes_ == 1 && voxels_.layout.size() < kPacketMaxCells;
+  job.packets = simd && packets_ != Packets::kOff;
+  job.walk = simd && packets_ == Packets::kOn &&
+             (effects_.gradient == Gradient::kCentral || effects_.shading == Shading::kNone);
   job.width = width;
   job.height = height;
   job.inv_spacing = 1.0 / vol.spacing_mm;
@@ -561,6 +648,7 @@ Frame SoftwareRenderer::render_impl(const Camera& camera, int width, int height,
   st.counters["cell_distance_ms"] = cell_dist_ms;
   st.counters["cell_distance_built"] = cell_dist_built ? 1.0 : 0.0;
   st.counters["leap_packets"] = mode == LeapMode::kLossless && job.packets ? 1.0 : 0.0;
+  st.counters["walk_packets"] = mode == LeapMode::kLossless && job.walk ? 1.0 : 0.0;
   st.counters["occupancy_test"] = occupancy_ ? 1.0 : 0.0;
   if (effects_.leap == LeapMode::kZbuffer) {
     st.method = "zbuffer";

@@ -37,6 +37,11 @@ class SoftwareRenderer final : public Renderer {
   Frame render_with_iterations(const Camera& camera, int width, int height,
                                std::vector<uint32_t>* iterations);
 
+  // params "packets" (lossless leap): "on" walks whole rays in SIMD lanes (packet_walk.hpp) where
+  // that kernel applies and otherwise takes the leap trips there (leap_packet.hpp); "leap" only
+  // the leap trips; "off" none.
+  enum class Packets { kOff, kLeap, kOn };
+
   static std::vector<std::string> param_names() {
     return {"partition", "tile",           "interleave",     "lanes",        "packets",
             "occupancy", "zbuffer_margin", "zbuffer_dilate", "zbuffer_exact"};
@@ -48,7 +53,7 @@ class SoftwareRenderer final : public Renderer {
 
   Partition partition_;
   int lanes_ = 1;
-  bool packets_ = true;    // params "packets": SIMD leap trips (lossless leap)
+  Packets packets_ = Packets::kOn;
   bool occupancy_ = true;  // params "occupancy": pure and zbuffer test each cell's maximum first
   ZbufferOptions zbuffer_options_;
   tbb::task_arena arena_;

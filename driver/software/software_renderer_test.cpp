@@ -283,8 +283,8 @@ TEST(SoftwareRenderer, ThreadCountAndPartitionDoNotChangeTheFrame) {
   }
 }
 
-// The same frame, pixel for pixel and count for count, with the leap trips in SIMD packets or
-// one ray at a time, and with pure's occupancy test or plain sampling.
+// The same frame, pixel for pixel and count for count, with whole rays in SIMD lanes, only the
+// leap trips there, or one ray at a time, and with pure's occupancy test or plain sampling.
 void expect_same_frame(const Rendered& a, const Rendered& b) {
   EXPECT_TRUE(a.frame.image.rgba == b.frame.image.rgba) << "images differ";
   EXPECT_EQ(a.iterations, b.iterations);
@@ -297,11 +297,13 @@ void expect_same_frame(const Rendered& a, const Rendered& b) {
   EXPECT_EQ(a.frame.stats.empty_vox_sum, b.frame.stats.empty_vox_sum);
   EXPECT_EQ(a.frame.stats.counters.at("skipped_samples"),
             b.frame.stats.counters.at("skipped_samples"));
+  EXPECT_EQ(a.frame.stats.counters.at("ds_leaps"), b.frame.stats.counters.at("ds_leaps"));
 }
 
 TEST(SoftwareRenderer, LeapPacketsAndPlainSamplingDoNotChangeTheFrame) {
   const TransferFunction tf = transfer_function_preset("wall");
-  const RendererOptions scalar{1, {{"packets", "off"}}}, plain{1, {{"occupancy", "off"}}};
+  const RendererOptions scalar{1, {{"packets", "off"}}}, leap_only{1, {{"packets", "leap"}}},
+      plain{1, {{"occupancy", "off"}}};
   const auto cams = lumen_poses(31, 14);
   ASSERT_GE(cams.size(), 20u);
   for (size_t k = 0; k < cams.size(); ++k) {
@@ -309,11 +311,21 @@ TEST(SoftwareRenderer, LeapPacketsAndPlainSamplingDoNotChangeTheFrame) {
     Effects fx;
     fx.shading = k % 3 == 0 ? Shading::kNone : (k % 3 == 1 ? Shading::kDiffuse : Shading::kPhong);
     fx.early_termination = k % 2 ? 0.95 : 1.0;
+    // The cell gradient reads the corners its own way: the whole-ray lanes leave it to the
+    // scalar sampling (after the leap trips in lanes) unless nothing is shaded.
+    if (k % 4 == 3) fx.gradient = Gradient::kCell;
+    const bool walks = fx.gradient == Gradient::kCentral || fx.shading == Shading::kNone;
     const Rendered packed = render(cams[k], fx, 37, 29, tf, {1, {}});
     EXPECT_EQ(packed.frame.stats.counters.at("leap_packets"), 1.0);
+    EXPECT_EQ(packed.frame.stats.counters.at("walk_packets"), walks ? 1.0 : 0.0);
+    const Rendered leaps = render(cams[k], fx, 37, 29, tf, leap_only);
+    EXPECT_EQ(leaps.frame.stats.counters.at("leap_packets"), 1.0);
+    EXPECT_EQ(leaps.frame.stats.counters.at("walk_packets"), 0.0);
     const Rendered single = render(cams[k], fx, 37, 29, tf, scalar);
     EXPECT_EQ(single.frame.stats.counters.at("leap_packets"), 0.0);
+    EXPECT_EQ(single.frame.stats.counters.at("walk_packets"), 0.0);
     expect_same_frame(packed, single);
+    expect_same_frame(leaps, single);
     const Rendered pure = render(cams[k], with_mode(fx, LeapMode::kPure), 37, 29, tf, {1, {}});
     const Rendered pure_plain = render(cams[k], with_mode(fx, LeapMode::kPure), 37, 29, tf, plain);
     EXPECT_EQ(pure_plain.frame.stats.counters.at("occupancy_test"), 0.0);
@@ -332,21 +344,20 @@ TEST(SoftwareRenderer, LeapPacketsAndPlainSamplingDoNotChangeTheFrame) {
     c.look_at = c.position + across[view];
     c.up = glm::dvec3(0, 0, 1);
     c.fov_y_deg = 30 + 20 * view;
-    Rendered out[3];
-    const RendererOptions opts[3] = {{1, {}}, scalar, {1, {}}};
-    for (int m = 0; m < 3; ++m) {
+    Rendered out[4];
+    const RendererOptions opts[4] = {{1, {}}, scalar, leap_only, {1, {}}};
+    for (int m = 0; m < 4; ++m) {
       SoftwareRenderer r(opts[m]);
       r.set_volume(wide.volume);
       r.set_distance_field(wide.field);
       r.set_transfer_function(tf);
-      r.set_effects(with_mode(Effects{}, m == 2 ? LeapMode::kPure : LeapMode::kLossless));
+      r.set_effects(with_mode(Effects{}, m == 3 ? LeapMode::kPure : LeapMode::kLossless));
       out[m].frame = r.render_with_iterations(c, 33, 27, &out[m].iterations);
     }
     expect_same_frame(out[0], out[1]);
-    EXPECT_TRUE(out[0].frame.image.rgba == out[2].frame.image.rgba) << "leap differs from pure";
+    expect_same_frame(out[2], out[1]);
+    EXPECT_TRUE(out[0].frame.image.rgba == out[3].frame.image.rgba) << "leap differs from pure";
     EXPECT_GT(out[0].frame.stats.counters.at("ds_leaps"), 0.0);
-    EXPECT_EQ(out[0].frame.stats.counters.at("ds_leaps"),
-              out[1].frame.stats.counters.at("ds_leaps"));
   }
   EXPECT_THROW(SoftwareRenderer({0, {{"packets", "maybe"}}}), InputError);
   EXPECT_THROW(SoftwareRenderer({0, {{"occupancy", "2"}}}), InputError);

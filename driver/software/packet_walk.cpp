@@ -1,0 +1,393 @@
+// Compiled once per instruction set by Highway's foreach_target; the best one the CPU has is
+// picked at run time.
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "packet_walk.cpp"
+#include <hwy/foreach_target.h>  // IWYU pragma: keep
+
+#include <hwy/highway.h>
+
+#include "leap_packet.hpp"
+#include "packet_walk.hpp"
+
+HWY_BEFORE_NAMESPACE();
+namespace leapcast::software::HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+// Mirrors RayWalker<S, Gradient::kCentral, LeapMode::kLossless, kErt>::step and detail::sample in
+// ray_kernel.hpp (and the leap trips of leap_packet.cpp); keep them in step. Each lerp is
+// a + t * (b - a), each clamp and min the scalar one on finite values. Integer comparisons are
+// written as > or < because this Highway (1.0) has no integer >= or <=.
+//
+// Every table is read with 64-bit gathers, two per vector of 32-bit lanes: on the machine this
+// was tuned on (AMD Zen 4) one 8 x 64-bit gather takes about 2.5 ns and one 16 x 32-bit gather
+// about 7 ns, so a record, a LUT pair, two specular entries or a padded byte come at a third of
+// the cost as 64-bit words.
+template <Shading S>
+void PacketWalkT(const FrameConstants& f, const float* eye, bool ert, WalkBatch& batch) {
+  const hn::ScalableTag<float> df;
+  const hn::RebindToSigned<decltype(df)> di;
+  const hn::Repartition<int64_t, decltype(di)> d64;
+  const hn::Half<decltype(di)> dh;
+  using VF = hn::Vec<decltype(df)>;
+  using VI = hn::Vec<decltype(di)>;
+  using MI = hn::Mask<decltype(di)>;
+  constexpr size_t kMaxLanes = 16;
+  const size_t lanes = hn::Lanes(df);
+
+  const VF ex = hn::Set(df, eye[0]), ey = hn::Set(df, eye[1]), ez = hn::Set(df, eye[2]);
+  const VF step = hn::Set(df, f.step);
+  const VF slack = hn::Set(df, f.cell_slack);
+  const VF one_f = hn::Set(df, 1.0f);
+  const VF zero_f = hn::Zero(df);
+  const VF half = hn::Set(df, 0.5f);
+  const VF ert_v = hn::Set(df, f.ert);
+  const VF gs0 = hn::Set(df, f.grad_scale[0]), gs1 = hn::Set(df, f.grad_scale[1]),
+           gs2 = hn::Set(df, f.grad_scale[2]);
+  const VF ka = hn::Set(df, f.ka), kd = hn::Set(df, f.kd);
+  const VF spec_scale = hn::Set(df, float(kSpecularTable));
+  const VI spec_last = hn::Set(di, kSpecularTable - 1);
+  const VI sy = hn::Set(di, int32_t(f.sy)), sz = hn::Set(di, int32_t(f.sz));
+  const VI zero = hn::Zero(di), one = hn::Set(di, 1);
+  const VI cap = hn::Set(di, kCellDistanceCap);
+  const VI low_byte = hn::Set(di, 0xFF), low_word = hn::Set(di, 0xFFFF);
+  const VI margin = hn::Set(di, f.margin_units);
+  const VI below_unit = hn::Set(di, kDsUnitsPerStep - 1);
+  const VI transparent_max = hn::Set(di, f.transparent_max);
+  // The byte and 16-bit grids are read a 64-bit word at a byte offset and masked: the kPad cells
+  // of zeros past the last cell a ray can reach, and the padded slices after it, keep the word
+  // inside the grid.
+  const auto* cell_dist = reinterpret_cast<const int64_t*>(f.cell_dist);
+  const auto* cell_max = reinterpret_cast<const int64_t*>(f.cell_max);
+  const auto* ds = reinterpret_cast<const int32_t*>(f.ds);
+  const auto* records = reinterpret_cast<const int64_t*>(f.vox);  // one record per word
+  const auto* lut = reinterpret_cast<const int64_t*>(f.lut);      // {r, g}, {b, a} per entry
+  const auto* specular = reinterpret_cast<const int64_t*>(f.specular);
+  // The corners' record offsets from the cell's lowest corner, in trilinear4's order.
+  const int32_t corner[8] = {0,
+                             1,
+                             int32_t(f.sy),
+                             int32_t(f.sy + 1),
+                             int32_t(f.sz),
+                             int32_t(f.sz + 1),
+                             int32_t(f.sz + f.sy),
+                             int32_t(f.sz + f.sy + 1)};
+
+  // The 64-bit words at `at` (word indices, or byte offsets with kBytes), split into their low
+  // and high 32-bit halves, lane for lane.
+  const auto gather = [&](auto base, VI at, bool bytes, VI* lo, VI* hi) {
+    const auto a = hn::PromoteTo(d64, hn::LowerHalf(dh, at));
+    const auto b = hn::PromoteTo(d64, hn::UpperHalf(dh, at));
+    const auto wa =
+        hn::BitCast(di, bytes ? hn::GatherOffset(d64, base, a) : hn::GatherIndex(d64, base, a));
+    const auto wb =
+        hn::BitCast(di, bytes ? hn::GatherOffset(d64, base, b) : hn::GatherIndex(d64, base, b));
+    *lo = hn::ConcatEven(di, wb, wa);
+    if (hi) *hi = hn::ConcatOdd(di, wb, wa);
+  };
+  const auto lerp = [](VF a, VF b, VF t) { return hn::Add(a, hn::Mul(t, hn::Sub(b, a))); };
+  const auto low16 = [&](VI w) {
+    return hn::ConvertTo(df, hn::ShiftRight<16>(hn::ShiftLeft<16>(w)));
+  };
+  const auto high16 = [&](VI w) { return hn::ConvertTo(df, hn::ShiftRight<16>(w)); };
+
+  // Lane state, kept in registers between refills.
+  enum { kDx, kDy, kDz, kWx, kWy, kWz, kInvX, kInvY, kInvZ, kR, kG, kB, kA, kHitT, kFloats };
+  enum {
+    kSlot,
+    kI,
+    kI1,
+    kFirst,
+    kIter,
+    kSamples,
+    kShaded,
+    kLeaps,
+    kDsLeaps,
+    kSkipped,
+    kHit,
+    kTerm,
+    kInts
+  };
+  alignas(64) float fs[kFloats][kMaxLanes];
+  alignas(64) int32_t is[kInts][kMaxLanes];
+  for (size_t l = 0; l < kMaxLanes; ++l) {
+    for (auto& row : fs) row[l] = 0.0f;
+    for (auto& row : is) row[l] = 0;
+    is[kSlot][l] = -1;
+    is[kI][l] = 1;  // empty: i > i1
+  }
+  int next = 0;
+  int occupied_lanes = 0;
+  // Writes back the lanes in `done` (a bit per lane) and gives them the batch's next rays.
+  const auto refill = [&](uint32_t done) {
+    for (; done != 0; done &= done - 1) {
+      const int l = __builtin_ctz(done);
+      if (const int s = is[kSlot][l]; s >= 0) {
+        batch.r[s] = fs[kR][l];
+        batch.g[s] = fs[kG][l];
+        batch.b[s] = fs[kB][l];
+        batch.a[s] = fs[kA][l];
+        batch.hit_t[s] = fs[kHitT][l];
+        batch.first_dense[s] = is[kFirst][l];
+        batch.iterations[s] = is[kIter][l];
+        batch.samples[s] = is[kSamples][l];
+        batch.shaded[s] = is[kShaded][l];
+        batch.leaps[s] = is[kLeaps][l];
+        batch.ds_leaps[s] = is[kDsLeaps][l];
+        batch.skipped[s] = is[kSkipped][l];
+        batch.hit[s] = is[kHit][l] != 0;
+        batch.terminated[s] = is[kTerm][l] != 0;
+        is[kSlot][l] = -1;
+        --occupied_lanes;
+      }
+      // A ray that misses the support box takes no trip.
+      while (next < batch.n && batch.i0[next] > batch.i1[next]) {
+        batch.r[next] = batch.g[next] = batch.b[next] = batch.a[next] = 0.0f;
+        batch.hit_t[next] = 0.0f;
+        batch.first_dense[next] = -1;
+        batch.iterations[next] = batch.samples[next] = batch.shaded[next] = 0;
+        batch.leaps[next] = batch.ds_leaps[next] = batch.skipped[next] = 0;
+        batch.hit[next] = batch.terminated[next] = 0;
+        ++next;
+      }
+      if (next == batch.n) {
+        // An empty lane: no ray, direction 0, so its position stays at the eye (never read).
+        is[kI][l] = 1;
+        is[kI1][l] = 0;
+        fs[kDx][l] = fs[kDy][l] = fs[kDz][l] = 0.0f;
+        continue;
+      }
+      const int s = next++;
+      ++occupied_lanes;
+      fs[kDx][l] = batch.dx[s];
+      fs[kDy][l] = batch.dy[s];
+      fs[kDz][l] = batch.dz[s];
+      fs[kWx][l] = batch.wx[s];
+      fs[kWy][l] = batch.wy[s];
+      fs[kWz][l] = batch.wz[s];
+      fs[kInvX][l] = batch.inv_x[s];
+      fs[kInvY][l] = batch.inv_y[s];
+      fs[kInvZ][l] = batch.inv_z[s];
+      fs[kR][l] = fs[kG][l] = fs[kB][l] = fs[kA][l] = fs[kHitT][l] = 0.0f;
+      is[kSlot][l] = s;
+      is[kI][l] = batch.i0[s];
+      is[kI1][l] = batch.i1[s];
+      is[kFirst][l] = -1;
+      for (int k = kIter; k < kInts; ++k) is[k][l] = 0;
+    }
+  };
+
+  refill(uint32_t((uint64_t(1) << lanes) - 1));
+  while (occupied_lanes > 0) {
+    uint32_t pending = 0;
+    const VF dx = hn::Load(df, fs[kDx]), dy = hn::Load(df, fs[kDy]), dz = hn::Load(df, fs[kDz]);
+    const VF wx = hn::Load(df, fs[kWx]), wy = hn::Load(df, fs[kWy]), wz = hn::Load(df, fs[kWz]);
+    const VF inv_x = hn::Load(df, fs[kInvX]), inv_y = hn::Load(df, fs[kInvY]),
+             inv_z = hn::Load(df, fs[kInvZ]);
+    const auto pos_x = hn::Gt(dx, zero_f), pos_y = hn::Gt(dy, zero_f), pos_z = hn::Gt(dz, zero_f);
+    VF acc_r = hn::Load(df, fs[kR]), acc_g = hn::Load(df, fs[kG]), acc_b = hn::Load(df, fs[kB]),
+       acc_a = hn::Load(df, fs[kA]), hit_t = hn::Load(df, fs[kHitT]);
+    VI i = hn::Load(di, is[kI]);
+    const VI i1 = hn::Load(di, is[kI1]);
+    VI first = hn::Load(di, is[kFirst]), iterations = hn::Load(di, is[kIter]),
+       samples = hn::Load(di, is[kSamples]), shaded = hn::Load(di, is[kShaded]),
+       leaps = hn::Load(di, is[kLeaps]), ds_leaps = hn::Load(di, is[kDsLeaps]),
+       skipped = hn::Load(di, is[kSkipped]), hit = hn::Load(di, is[kHit]),
+       term = hn::Load(di, is[kTerm]);
+    const VI end = hn::Add(i1, one);  // i < end: i <= i1
+    // The lanes with a ray. The loop below leaves as soon as one of them is done, so inside it
+    // every one of them is live, and no address depends on how the previous sample composited:
+    // the next trip's loads start while this trip's shading is still in flight.
+    const MI live = hn::Lt(i, end);
+    MI stop = hn::Not(live);
+    for (;;) {
+      iterations = hn::Add(iterations, hn::IfThenElseZero(live, one));
+      const VF t = hn::Mul(hn::ConvertTo(df, i), step);
+      const VF qx = hn::Add(ex, hn::Mul(t, dx));
+      const VF qy = hn::Add(ey, hn::Mul(t, dy));
+      const VF qz = hn::Add(ez, hn::Mul(t, dz));
+      // q > 0 inside the support box, so truncation is floor. Empty lanes read cell 0.
+      const VI bx = hn::ConvertTo(di, qx), by = hn::ConvertTo(di, qy), bz = hn::ConvertTo(di, qz);
+      const VI cell =
+          hn::IfThenElseZero(live, hn::Add(hn::Add(hn::Mul(bz, sz), hn::Mul(by, sy)), bx));
+      VI cd;
+      gather(cell_dist, cell, true, &cd, nullptr);
+      cd = hn::And(cd, low_byte);
+      // detail::cell_leap, axis by axis.
+      const VF leap_base = hn::Sub(hn::ConvertTo(df, hn::Sub(cd, one)), slack);
+      const auto axis = [&](auto pos, VF q, VI corner, VF inv) {
+        const VF room = hn::IfThenElse(pos, hn::Sub(hn::ConvertTo(df, hn::Add(corner, one)), q),
+                                       hn::Sub(q, hn::ConvertTo(df, corner)));
+        return hn::Mul(hn::Add(room, leap_base), inv);
+      };
+      const VF x = hn::Min(hn::Min(axis(pos_x, qx, bx, inv_x), axis(pos_y, qy, by, inv_y)),
+                           axis(pos_z, qz, bz, inv_z));
+      VI k = hn::IfThenElseZero(hn::RebindMask(di, hn::Ge(x, one_f)),
+                                hn::Add(hn::ConvertTo(di, x), one));
+      const MI at_cap = hn::And(live, hn::Eq(cd, cap));
+      if (!hn::AllFalse(di, at_cap)) {
+        // Rare (deep in empty space), so one 32-bit gather.
+        VI near = hn::Add(hn::Add(hn::Mul(hn::ConvertTo(di, hn::Add(qz, half)), sz),
+                                  hn::Mul(hn::ConvertTo(di, hn::Add(qy, half)), sy)),
+                          hn::ConvertTo(di, hn::Add(qx, half)));
+        near = hn::IfThenElseZero(at_cap, near);
+        const VI room =
+            hn::Sub(hn::And(hn::GatherOffset(di, ds, hn::Add(near, near)), low_word), margin);
+        const VI steps = hn::ShiftRight<kDsUnitsPerStepLog2>(room);
+        const MI use = hn::And(hn::And(at_cap, hn::Gt(room, below_unit)), hn::Gt(steps, k));
+        k = hn::IfThenElse(use, steps, k);
+        ds_leaps = hn::Add(ds_leaps, hn::IfThenElseZero(use, one));
+      }
+      const MI leap = hn::And(live, hn::Gt(k, one));
+      const MI stay = hn::AndNot(leap, live);  // every other live lane moves on by one sample
+      leaps = hn::Add(leaps, hn::IfThenElseZero(leap, one));
+      skipped = hn::Add(skipped, hn::IfThenElseZero(leap, hn::Min(k, hn::Sub(end, i))));
+      samples = hn::Add(samples, hn::IfThenElseZero(stay, one));
+      const MI probe = hn::AndNot(hn::Gt(cd, zero), stay);  // cell distance 0: test the cell
+      if (!hn::AllFalse(di, probe)) {
+        const VI at = hn::IfThenElseZero(probe, cell);
+        VI vmax;
+        gather(cell_max, hn::Add(at, at), true, &vmax, nullptr);
+        vmax = hn::And(vmax, low_word);
+        const MI dense = hn::And(probe, hn::Gt(vmax, transparent_max));
+        if (!hn::AllFalse(di, dense)) {
+          first = hn::IfThenElse(hn::And(dense, hn::Lt(first, zero)), i, first);
+          const VF fx = hn::Sub(qx, hn::ConvertTo(df, bx));
+          const VF fy = hn::Sub(qy, hn::ConvertTo(df, by));
+          const VF fz = hn::Sub(qz, hn::ConvertTo(df, bz));
+          const VI base = hn::IfThenElseZero(dense, cell);
+          // Each corner's record: {v, dx} in the low word, {dy, dz} in the high one. Edges along
+          // x first, then y, then z, as trilinear4.
+          VF e_v[4], e_x[4], e_y[4], e_z[4];
+          for (int e = 0; e < 4; ++e) {
+            VI a_lo, a_hi, b_lo, b_hi;
+            gather(records, hn::Add(base, hn::Set(di, corner[2 * e])), false, &a_lo, &a_hi);
+            gather(records, hn::Add(base, hn::Set(di, corner[2 * e + 1])), false, &b_lo, &b_hi);
+            e_v[e] = lerp(low16(a_lo), low16(b_lo), fx);
+            e_x[e] = lerp(high16(a_lo), high16(b_lo), fx);
+            if constexpr (S != Shading::kNone) {
+              e_y[e] = lerp(low16(a_hi), low16(b_hi), fx);
+              e_z[e] = lerp(high16(a_hi), high16(b_hi), fx);
+            }
+          }
+          const auto across = [&](const VF* e) {
+            return lerp(lerp(e[0], e[1], fy), lerp(e[2], e[3], fy), fz);
+          };
+          const VF value = across(e_v);
+          const VF s = hn::Min(hn::Max(value, zero_f), hn::ConvertTo(df, vmax));
+          const VI si = hn::IfThenElseZero(dense, hn::ConvertTo(di, s));
+          const VF sf = hn::Sub(s, hn::ConvertTo(df, si));
+          const VI la = hn::Add(si, si);  // LUT word index of entry si's {r, g}
+          const VI lb = hn::Add(la, hn::Set(di, 2));
+          VI ba_a, aa_a, ba_b, aa_b;  // {b, a} of entries si and si + 1
+          gather(lut, hn::Add(la, one), false, &ba_a, &aa_a);
+          gather(lut, hn::Add(lb, one), false, &ba_b, &aa_b);
+          const VF alpha = lerp(hn::BitCast(df, aa_a), hn::BitCast(df, aa_b), sf);
+          const MI shade = hn::And(dense, hn::RebindMask(di, hn::Gt(alpha, zero_f)));
+          if (!hn::AllFalse(di, shade)) {
+            shaded = hn::Add(shaded, hn::IfThenElseZero(shade, one));
+            const MI first_hit = hn::And(shade, hn::Eq(hit, zero));
+            hit_t = hn::IfThenElse(hn::RebindMask(df, first_hit), t, hit_t);
+            hit = hn::IfThenElse(shade, one, hit);
+            VI r_a, g_a, r_b, g_b;
+            gather(lut, la, false, &r_a, &g_a);
+            gather(lut, lb, false, &r_b, &g_b);
+            VF r = lerp(hn::BitCast(df, r_a), hn::BitCast(df, r_b), sf);
+            VF g = lerp(hn::BitCast(df, g_a), hn::BitCast(df, g_b), sf);
+            VF b = lerp(hn::BitCast(df, ba_a), hn::BitCast(df, ba_b), sf);
+            if constexpr (S != Shading::kNone) {
+              const VF gx = hn::Mul(across(e_x), gs0);
+              const VF gy = hn::Mul(across(e_y), gs1);
+              const VF gz = hn::Mul(across(e_z), gs2);
+              const VF g2 = hn::Add(hn::Add(hn::Mul(gx, gx), hn::Mul(gy, gy)), hn::Mul(gz, gz));
+              const VF dot = hn::Add(hn::Add(hn::Mul(gx, wx), hn::Mul(gy, wy)), hn::Mul(gz, wz));
+              const auto lit = hn::Gt(g2, zero_f);  // a flat neighbourhood faces the light
+              const VF cosine =
+                  hn::IfThenElse(lit, hn::Min(hn::Div(hn::Abs(dot), hn::Sqrt(g2)), one_f), one_f);
+              const VF light = hn::Add(ka, hn::Mul(kd, cosine));
+              r = hn::Mul(r, light);
+              g = hn::Mul(g, light);
+              b = hn::Mul(b, light);
+              if constexpr (S == Shading::kPhong) {
+                const VF xs = hn::Mul(cosine, spec_scale);
+                const VI j = hn::IfThenElseZero(shade, hn::Min(hn::ConvertTo(di, xs), spec_last));
+                VI s0, s1;  // entries j and j + 1
+                gather(specular, hn::ShiftLeft<2>(j), true, &s0, &s1);
+                const VF spec = lerp(hn::BitCast(df, s0), hn::BitCast(df, s1),
+                                     hn::Sub(xs, hn::ConvertTo(df, j)));
+                r = hn::Add(r, spec);
+                g = hn::Add(g, spec);
+                b = hn::Add(b, spec);
+              }
+              r = hn::Min(r, one_f);
+              g = hn::Min(g, one_f);
+              b = hn::Min(b, one_f);
+            }
+            const auto shade_f = hn::RebindMask(df, shade);
+            const VF w = hn::Mul(hn::Sub(one_f, acc_a), alpha);
+            acc_r = hn::IfThenElse(shade_f, hn::Add(acc_r, hn::Mul(w, r)), acc_r);
+            acc_g = hn::IfThenElse(shade_f, hn::Add(acc_g, hn::Mul(w, g)), acc_g);
+            acc_b = hn::IfThenElse(shade_f, hn::Add(acc_b, hn::Mul(w, b)), acc_b);
+            acc_a = hn::IfThenElse(shade_f, hn::Add(acc_a, w), acc_a);
+            if (ert) {
+              const MI stops = hn::And(shade, hn::RebindMask(di, hn::Ge(acc_a, ert_v)));
+              term = hn::IfThenElse(stops, one, term);
+              stop = hn::Or(stop, stops);
+            }
+          }
+        }
+      }
+      i = hn::Add(i, hn::IfThenElse(leap, k, hn::IfThenElseZero(stay, one)));
+      const MI done = hn::Or(stop, hn::Not(hn::Lt(i, end)));
+      if (!hn::AllFalse(di, hn::And(done, live))) {
+        uint8_t bits[8] = {};
+        hn::StoreMaskBits(di, hn::And(done, live), bits);
+        pending = uint32_t(bits[0]) | (uint32_t(bits[1]) << 8);
+        break;
+      }
+    }
+    hn::Store(acc_r, df, fs[kR]);
+    hn::Store(acc_g, df, fs[kG]);
+    hn::Store(acc_b, df, fs[kB]);
+    hn::Store(acc_a, df, fs[kA]);
+    hn::Store(hit_t, df, fs[kHitT]);
+    hn::Store(i, di, is[kI]);
+    hn::Store(first, di, is[kFirst]);
+    hn::Store(iterations, di, is[kIter]);
+    hn::Store(samples, di, is[kSamples]);
+    hn::Store(shaded, di, is[kShaded]);
+    hn::Store(leaps, di, is[kLeaps]);
+    hn::Store(ds_leaps, di, is[kDsLeaps]);
+    hn::Store(skipped, di, is[kSkipped]);
+    hn::Store(hit, di, is[kHit]);
+    hn::Store(term, di, is[kTerm]);
+    refill(pending);
+  }
+}
+
+void PacketWalk(const FrameConstants& f, const float* eye, int shading, bool ert,
+                WalkBatch& batch) {
+  switch (Shading(shading)) {
+    case Shading::kNone:
+      return PacketWalkT<Shading::kNone>(f, eye, ert, batch);
+    case Shading::kDiffuse:
+      return PacketWalkT<Shading::kDiffuse>(f, eye, ert, batch);
+    case Shading::kPhong:
+      return PacketWalkT<Shading::kPhong>(f, eye, ert, batch);
+  }
+}
+
+}  // namespace leapcast::software::HWY_NAMESPACE
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace leapcast::software {
+
+HWY_EXPORT(PacketWalk);
+
+void packet_walk(const FrameConstants& f, const float eye[3], Shading shading, bool ert,
+                 WalkBatch& batch) {
+  HWY_DYNAMIC_DISPATCH(PacketWalk)(f, eye, int(shading), ert, batch);
+}
+
+}  // namespace leapcast::software
+#endif

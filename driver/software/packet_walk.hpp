@@ -1,0 +1,48 @@
+// The whole lossless-leap walk of a batch of rays in SIMD lanes, wall samples included.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "leapcast/lighting.hpp"
+#include "ray_kernel.hpp"
+
+namespace leapcast::software {
+
+// Rays per batch: one 16 x 16 tile. More rays than lanes, so that a lane whose ray ends takes the
+// next one and the lanes stay busy until the batch runs dry.
+inline constexpr int kWalkBatch = 256;
+
+// One batch in structure-of-arrays form. In: each ray as RayWalker::start sees it (the eye is the
+// frame's). Out: what RayWalker::result would report for it.
+struct WalkBatch {
+  int n = 0;
+  alignas(64) float dx[kWalkBatch], dy[kWalkBatch], dz[kWalkBatch];
+  alignas(64) float wx[kWalkBatch], wy[kWalkBatch], wz[kWalkBatch];
+  alignas(64) float inv_x[kWalkBatch], inv_y[kWalkBatch], inv_z[kWalkBatch];  // inv_axis_advance
+  alignas(64) int32_t i0[kWalkBatch], i1[kWalkBatch];
+
+  alignas(64) float r[kWalkBatch], g[kWalkBatch], b[kWalkBatch], a[kWalkBatch];
+  alignas(64) float hit_t[kWalkBatch];
+  alignas(64) int32_t first_dense[kWalkBatch];
+  alignas(64) int32_t iterations[kWalkBatch], samples[kWalkBatch], shaded[kWalkBatch],
+      leaps[kWalkBatch], ds_leaps[kWalkBatch], skipped[kWalkBatch];
+  alignas(64) int32_t hit[kWalkBatch], terminated[kWalkBatch];
+};
+
+// Walks every ray of the batch as RayWalker<S, Gradient::kCentral, LeapMode::kLossless, ert>
+// would, one ray per lane: leaps, cell-distance skips, occupancy tests, trilinear samples,
+// classification, shading and compositing are the scalar walker's IEEE single-precision
+// operations in the same order, so the pixels and every counter are bit for bit the same.
+//
+// Why: the scalar walker is a chain of data-dependent branches (leap or sample, transparent or
+// not, shaded or not, done or not), and each is decided only after the loads it depends on; a
+// ray meets several such turns near the wall, each a mispredict that waits for a load. Lanes
+// replace the branches by masks.
+//
+// The central gradient only (Gradient::kCell reads the corners differently); `eye` in padded
+// index space. Needs every padded grid to have fewer than kPacketMaxCells cells (leap_packet.hpp).
+void packet_walk(const FrameConstants& f, const float eye[3], Shading shading, bool ert,
+                 WalkBatch& batch);
+
+}  // namespace leapcast::software
