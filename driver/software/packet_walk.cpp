@@ -6,6 +6,8 @@
 
 #include <hwy/highway.h>
 
+#include <limits>
+
 #include "leap_packet.hpp"
 #include "packet_walk.hpp"
 
@@ -52,12 +54,10 @@ void PacketWalkT(const FrameConstants& f, const float* eye, bool ert, WalkBatch&
   const VI low_byte = hn::Set(di, 0xFF), low_word = hn::Set(di, 0xFFFF);
   const VI margin = hn::Set(di, f.margin_units);
   const VI below_unit = hn::Set(di, kDsUnitsPerStep - 1);
-  const VI transparent_max = hn::Set(di, f.transparent_max);
-  // The byte and 16-bit grids are read a 64-bit word at a byte offset and masked: the kPad cells
+  // The byte grid is read a 64-bit word at a byte offset and masked: the kPad cells
   // of zeros past the last cell a ray can reach, and the padded slices after it, keep the word
   // inside the grid.
   const auto* cell_dist = reinterpret_cast<const int64_t*>(f.cell_dist);
-  const auto* cell_max = reinterpret_cast<const int64_t*>(f.cell_max);
   const auto* ds = reinterpret_cast<const int32_t*>(f.ds);
   const auto* records = reinterpret_cast<const int64_t*>(f.vox);  // one record per word
   const auto* lut = reinterpret_cast<const int64_t*>(f.lut);      // {r, g}, {b, a} per entry
@@ -242,13 +242,10 @@ void PacketWalkT(const FrameConstants& f, const float* eye, bool ert, WalkBatch&
       leaps = hn::Add(leaps, hn::IfThenElseZero(leap, one));
       skipped = hn::Add(skipped, hn::IfThenElseZero(leap, hn::Min(k, hn::Sub(end, i))));
       samples = hn::Add(samples, hn::IfThenElseZero(stay, one));
-      const MI probe = hn::AndNot(hn::Gt(cd, zero), stay);  // cell distance 0: test the cell
-      if (!hn::AllFalse(di, probe)) {
-        const VI at = hn::IfThenElseZero(probe, cell);
-        VI vmax;
-        gather(cell_max, hn::Add(at, at), true, &vmax, nullptr);
-        vmax = hn::And(vmax, low_word);
-        const MI dense = hn::And(probe, hn::Gt(vmax, transparent_max));
+      // Cell distance 0 is exactly cell_max > transparent_max: the cell may be visible. Its
+      // maximum, for the clamp, comes from the corners read below, so cell_max is not read.
+      const MI dense = hn::AndNot(hn::Gt(cd, zero), stay);
+      {
         if (!hn::AllFalse(di, dense)) {
           first = hn::IfThenElse(hn::And(dense, hn::Lt(first, zero)), i, first);
           const VF fx = hn::Sub(qx, hn::ConvertTo(df, bx));
@@ -258,11 +255,15 @@ void PacketWalkT(const FrameConstants& f, const float* eye, bool ert, WalkBatch&
           // Each corner's record: {v, dx} in the low word, {dy, dz} in the high one. Edges along
           // x first, then y, then z, as trilinear4.
           VF e_v[4], e_x[4], e_y[4], e_z[4];
+          VI vmax = zero;
           for (int e = 0; e < 4; ++e) {
             VI a_lo, a_hi, b_lo, b_hi;
             gather(records, hn::Add(base, hn::Set(di, corner[2 * e])), false, &a_lo, &a_hi);
             gather(records, hn::Add(base, hn::Set(di, corner[2 * e + 1])), false, &b_lo, &b_hi);
-            e_v[e] = lerp(low16(a_lo), low16(b_lo), fx);
+            const VI va = hn::ShiftRight<16>(hn::ShiftLeft<16>(a_lo));
+            const VI vb = hn::ShiftRight<16>(hn::ShiftLeft<16>(b_lo));
+            vmax = hn::Max(vmax, hn::Max(va, vb));
+            e_v[e] = lerp(hn::ConvertTo(df, va), hn::ConvertTo(df, vb), fx);
             e_x[e] = lerp(high16(a_lo), high16(b_lo), fx);
             if constexpr (S != Shading::kNone) {
               e_y[e] = lerp(low16(a_hi), low16(b_hi), fx);
@@ -364,6 +365,62 @@ void PacketWalkT(const FrameConstants& f, const float* eye, bool ert, WalkBatch&
   }
 }
 
+void RayDirections(const RaySetup& s, const int32_t* xs, const int32_t* ys, int n, WalkBatch& b,
+                   double* tmin_out, double* tmax_out) {
+  const hn::ScalableTag<double> dd;
+  const hn::Rebind<int32_t, decltype(dd)> di32;
+  const hn::Rebind<float, decltype(dd)> df32;
+  const size_t lanes = hn::Lanes(dd);
+  const auto half = hn::Set(dd, 0.5), two = hn::Set(dd, 2.0), one = hn::Set(dd, 1.0);
+  const auto width = hn::Set(dd, s.width), height = hn::Set(dd, s.height);
+  const auto tan = hn::Set(dd, s.tan_half_fov), aspect = hn::Set(dd, s.aspect);
+  const auto zero = hn::Zero(dd);
+  const auto inf = hn::Set(dd, std::numeric_limits<double>::infinity());
+  for (size_t k = 0; k < size_t(n); k += lanes) {
+    const auto x = hn::PromoteTo(dd, hn::Load(di32, xs + k));
+    const auto y = hn::PromoteTo(dd, hn::Load(di32, ys + k));
+    const auto sx =
+        hn::Mul(hn::Mul(hn::Sub(hn::Div(hn::Mul(two, hn::Add(x, half)), width), one), tan), aspect);
+    const auto sy = hn::Mul(hn::Sub(one, hn::Div(hn::Mul(two, hn::Add(y, half)), height)), tan);
+    hn::Vec<decltype(dd)> w[3];
+    for (int a = 0; a < 3; ++a) {
+      w[a] = hn::Add(hn::Add(hn::Set(dd, s.forward[a]), hn::Mul(sx, hn::Set(dd, s.right[a]))),
+                     hn::Mul(sy, hn::Set(dd, s.up[a])));
+    }
+    // glm::normalize: v * (1 / sqrt(dot(v, v))), the dot summed x, y, z.
+    const auto len2 =
+        hn::Add(hn::Add(hn::Mul(w[0], w[0]), hn::Mul(w[1], w[1])), hn::Mul(w[2], w[2]));
+    const auto inv_len = hn::Div(one, hn::Sqrt(len2));
+    auto tmin = zero, tmax = inf;
+    auto miss = hn::Ne(zero, zero);
+    float* const dws[3] = {b.wx, b.wy, b.wz};
+    float* const ds[3] = {b.dx, b.dy, b.dz};
+    for (int a = 0; a < 3; ++a) {
+      const auto dw = hn::Mul(w[a], inv_len);
+      const auto dw32 = hn::DemoteTo(df32, dw);
+      const auto d32 = hn::DemoteTo(df32, hn::Mul(dw, hn::Set(dd, s.inv_spacing[a])));
+      hn::Store(dw32, df32, dws[a] + k);
+      hn::Store(d32, df32, ds[a] + k);
+      // The box cut, from the float direction as the rays store it.
+      const auto e = hn::Set(dd, double(s.eye[a]));
+      const auto lo = hn::Set(dd, double(s.lo[a])), hi = hn::Set(dd, double(s.hi[a]));
+      const auto d = hn::PromoteTo(dd, d32);
+      const auto flat = hn::Eq(d, zero);
+      if (!(double(s.eye[a]) > double(s.lo[a]) && double(s.eye[a]) < double(s.hi[a]))) {
+        miss = hn::Or(miss, flat);
+      }
+      const auto inv = hn::Div(one, hn::IfThenElse(flat, one, d));
+      const auto t1 = hn::Mul(hn::Sub(lo, e), inv), t2 = hn::Mul(hn::Sub(hi, e), inv);
+      const auto near = hn::Min(t1, t2), far = hn::Max(t1, t2);
+      tmin = hn::IfThenElse(flat, tmin, hn::Max(tmin, near));
+      tmax = hn::IfThenElse(flat, tmax, hn::Min(tmax, far));
+    }
+    // A miss as an empty cut, which settle_indices turns down.
+    hn::Store(hn::IfThenElse(miss, inf, tmin), dd, tmin_out + k);
+    hn::Store(hn::IfThenElse(miss, hn::Neg(inf), tmax), dd, tmax_out + k);
+  }
+}
+
 void PacketWalk(const FrameConstants& f, const float* eye, int shading, bool ert,
                 WalkBatch& batch) {
   switch (Shading(shading)) {
@@ -383,6 +440,12 @@ HWY_AFTER_NAMESPACE();
 namespace leapcast::software {
 
 HWY_EXPORT(PacketWalk);
+HWY_EXPORT(RayDirections);
+
+void ray_directions(const RaySetup& s, const int32_t* x, const int32_t* y, int n, WalkBatch& b,
+                    double* tmin, double* tmax) {
+  HWY_DYNAMIC_DISPATCH(RayDirections)(s, x, y, n, b, tmin, tmax);
+}
 
 void packet_walk(const FrameConstants& f, const float eye[3], Shading shading, bool ert,
                  WalkBatch& batch) {

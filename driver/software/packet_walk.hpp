@@ -30,6 +30,24 @@ struct WalkBatch {
   alignas(64) int32_t hit[kWalkBatch], terminated[kWalkBatch];
 };
 
+// What ray_directions needs of a frame: the camera basis and the geometry of make_ray
+// (software_renderer.cpp), in the same precision.
+struct RaySetup {
+  double forward[3], right[3], up[3];
+  double inv_spacing[3];
+  double width = 1, height = 1, tan_half_fov = 1, aspect = 1;
+  float eye[3];  // padded index space, as the rays store it
+  float lo[3], hi[3];
+};
+
+// The part of make_ray before settle_indices for the pixels (x[k], y[k]), k < n, in SIMD lanes of
+// doubles: each ray's direction (b.dx.., b.wx..) and its cut [tmin, tmax] of the support box,
+// empty (tmin > tmax) when a zero direction component leaves the ray outside. The same IEEE double
+// operations in the same order as make_ray, so the rays are the same. x and y are read in whole
+// vectors: pad them to a multiple of 8 (kWalkBatch is).
+void ray_directions(const RaySetup& s, const int32_t* x, const int32_t* y, int n, WalkBatch& b,
+                    double* tmin, double* tmax);
+
 // Walks every ray of the batch as RayWalker<S, Gradient::kCentral, LeapMode::kLossless, ert>
 // would, one ray per lane: leaps, cell-distance skips, occupancy tests, trilinear samples,
 // classification, shading and compositing are the scalar walker's IEEE single-precision

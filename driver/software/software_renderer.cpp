@@ -119,9 +119,29 @@ bool index_inside(const FrameConstants& f, const Ray& r, int i) {
   return inside(f, q);
 }
 
-// The ray through pixel (x, y) and the sample indices it takes inside the support box. The box
-// is cut in double, then the end indices are settled on the float positions the loop will
+// The sample indices [i0, i1] that ray r takes inside the support box, from the box cut [tmin,
+// tmax] computed in double: the end indices are settled on the float positions the loop will
 // compute, so that "strictly inside" is decided on exactly the positions that are sampled.
+void settle_indices(const FrameConstants& f, Ray& r, double tmin, double tmax) {
+  if (!(tmin <= tmax)) return;
+  // The fix-ups below settle any rounding of these two.
+  const double inv_step = 1.0 / double(f.step);
+  const double first = std::ceil(tmin * inv_step), last = std::floor(tmax * inv_step);
+  if (first > f.max_index) return;
+  int i0 = int(first);
+  int i1 = int(std::min(last, double(f.max_index)));
+  while (i0 <= i1 && !index_inside(f, r, i0)) ++i0;
+  while (i1 >= i0 && !index_inside(f, r, i1)) --i1;
+  if (i0 > i1) return;
+  while (i0 > 0 && index_inside(f, r, i0 - 1)) --i0;
+  while (i1 < f.max_index && index_inside(f, r, i1 + 1)) ++i1;
+  r.i0 = i0;
+  r.i1 = i1;
+}
+
+// The ray through pixel (x, y) and the sample indices it takes inside the support box.
+// ray_directions (packet_walk.cpp) repeats the part before settle_indices for many rays at once;
+// keep the two in step.
 Ray make_ray(const FrameJob& job, int x, int y) {
   const double aspect = double(job.width) / double(job.height);
   const double sx = (2.0 * (x + 0.5) / job.width - 1.0) * job.basis.tan_half_fov * aspect;
@@ -149,20 +169,7 @@ Ray make_ray(const FrameJob& job, int x, int y) {
     tmin = std::max(tmin, t1);
     tmax = std::min(tmax, t2);
   }
-  if (!(tmin <= tmax)) return r;
-  // The fix-ups below settle any rounding of these two.
-  const double inv_step = 1.0 / double(f.step);
-  const double first = std::ceil(tmin * inv_step), last = std::floor(tmax * inv_step);
-  if (first > f.max_index) return r;
-  int i0 = int(first);
-  int i1 = int(std::min(last, double(f.max_index)));
-  while (i0 <= i1 && !index_inside(f, r, i0)) ++i0;
-  while (i1 >= i0 && !index_inside(f, r, i1)) --i1;
-  if (i0 > i1) return r;
-  while (i0 > 0 && index_inside(f, r, i0 - 1)) --i0;
-  while (i1 < f.max_index && index_inside(f, r, i1 + 1)) ++i1;
-  r.i0 = i0;
-  r.i1 = i1;
+  settle_indices(f, r, tmin, tmax);
   return r;
 }
 
@@ -190,8 +197,23 @@ void write_pixel(const FrameJob& job, int x, int y, const RayResult& res, RaySta
 template <Shading S, Gradient G, bool kErt>
 void walk_task(const FrameJob& job, const PixelSet& ps, RayStats& st) {
   const float eye[3] = {float(job.eye_index.x), float(job.eye_index.y), float(job.eye_index.z)};
+  RaySetup rs;
+  for (int a = 0; a < 3; ++a) {
+    rs.forward[a] = job.basis.forward[a];
+    rs.right[a] = job.basis.right[a];
+    rs.up[a] = job.basis.up[a];
+    rs.inv_spacing[a] = job.inv_spacing[a];
+    rs.eye[a] = eye[a];
+    rs.lo[a] = job.f.lo[a];
+    rs.hi[a] = job.f.hi[a];
+  }
+  rs.width = job.width;
+  rs.height = job.height;
+  rs.tan_half_fov = job.basis.tan_half_fov;
+  rs.aspect = double(job.width) / double(job.height);
   WalkBatch b;
-  int px[kWalkBatch], py[kWalkBatch];
+  alignas(64) int32_t px[kWalkBatch] = {}, py[kWalkBatch] = {};
+  alignas(64) double tmin[kWalkBatch], tmax[kWalkBatch];
   int next_x = ps.x0, next_y = ps.y0;
   while (next_y < ps.y1 && next_x < ps.x1) {
     b.n = 0;
@@ -204,17 +226,21 @@ void walk_task(const FrameJob& job, const PixelSet& ps, RayStats& st) {
         next_x = ps.x0;
         next_y += ps.step_y;
       }
-      Ray ray = make_ray(job, px[k], py[k]);
+    }
+    ray_directions(rs, px, py, b.n, b, tmin, tmax);
+    for (int k = 0; k < b.n; ++k) {
+      Ray ray;
+      ray.e[0] = eye[0];
+      ray.e[1] = eye[1];
+      ray.e[2] = eye[2];
+      ray.d[0] = b.dx[k];
+      ray.d[1] = b.dy[k];
+      ray.d[2] = b.dz[k];
+      settle_indices(job.f, ray, tmin[k], tmax[k]);
       if (job.start_after) {
         const int start = job.start_after[size_t(py[k]) * size_t(job.width) + size_t(px[k])];
         ray.i0 = std::max(ray.i0, start < 0 ? ray.i1 + 1 : start);
       }
-      b.dx[k] = ray.d[0];
-      b.dy[k] = ray.d[1];
-      b.dz[k] = ray.d[2];
-      b.wx[k] = ray.dw[0];
-      b.wy[k] = ray.dw[1];
-      b.wz[k] = ray.dw[2];
       float inv[3];
       detail::inv_axis_advance(job.f, ray, inv);  // as RayWalker::start
       b.inv_x[k] = inv[0];
@@ -223,8 +249,43 @@ void walk_task(const FrameJob& job, const PixelSet& ps, RayStats& st) {
       b.i0[k] = ray.i0;
       b.i1[k] = ray.i1;
     }
+    // The leap trips up to each ray's first sample first, in the cheaper leap kernel: a walk
+    // lane pays for gathering a sample whether or not its own ray samples.
+    LeapPacket p;
+    int32_t pre[5][kWalkBatch];  // iterations, leaps, ds_leaps, samples, skipped
+    for (int k0 = 0; k0 < b.n; k0 += kPacketRays) {
+      for (int k = 0; k < kPacketRays; ++k) {
+        const bool used = k0 + k < b.n;
+        const int r = used ? k0 + k : k0;
+        p.ex[k] = eye[0];
+        p.ey[k] = eye[1];
+        p.ez[k] = eye[2];
+        p.dx[k] = b.dx[r];
+        p.dy[k] = b.dy[r];
+        p.dz[k] = b.dz[r];
+        p.inv_x[k] = b.inv_x[r];
+        p.inv_y[k] = b.inv_y[r];
+        p.inv_z[k] = b.inv_z[r];
+        p.i[k] = used ? b.i0[r] : 1;
+        p.i1[k] = used ? b.i1[r] : 0;
+      }
+      leap_packet(job.f, p);
+      for (int k = 0; k < kPacketRays && k0 + k < b.n; ++k) {
+        b.i0[k0 + k] = p.i[k];
+        pre[0][k0 + k] = p.iterations[k];
+        pre[1][k0 + k] = p.leaps[k];
+        pre[2][k0 + k] = p.ds_leaps[k];
+        pre[3][k0 + k] = p.samples[k];
+        pre[4][k0 + k] = p.skipped[k];
+      }
+    }
     packet_walk(job.f, eye, S, kErt, b);
     for (int k = 0; k < b.n; ++k) {
+      b.iterations[k] += pre[0][k];
+      b.leaps[k] += pre[1][k];
+      b.ds_leaps[k] += pre[2][k];
+      b.samples[k] += pre[3][k];
+      b.skipped[k] += pre[4][k];
       ++st.rays;
       st.iterations += uint32_t(b.iterations[k]);
       st.samples += uint32_t(b.samples[k]);
