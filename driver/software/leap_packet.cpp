@@ -17,6 +17,8 @@ namespace hn = hwy::HWY_NAMESPACE;
 void LeapPacketTrips(const FrameConstants& f, LeapPacket& p) {
   const hn::ScalableTag<float> df;
   const hn::RebindToSigned<decltype(df)> di;
+  const hn::Repartition<int64_t, decltype(di)> d64;
+  const hn::Half<decltype(di)> dh;
   const size_t lanes = hn::Lanes(df);
 
   const auto step = hn::Set(df, f.step);
@@ -33,9 +35,10 @@ void LeapPacketTrips(const FrameConstants& f, LeapPacket& p) {
   const auto low_word = hn::Set(di, 0xFFFF);
   const auto margin = hn::Set(di, f.margin_units);
   const auto below_unit = hn::Set(di, kDsUnitsPerStep - 1);
-  // The grids are read 4 bytes at a byte offset and masked: kPad cells of zeros after the last
-  // cell a ray can reach keep the extra bytes inside the allocation.
-  const auto* cell_dist = reinterpret_cast<const int32_t*>(f.cell_dist);
+  // The grids are read 8 (cell distance) or 4 (Ds) bytes at a byte offset and masked: kPad cells
+  // of zeros after the last cell a ray can reach, and the padded slices after those, keep the
+  // extra bytes inside the grid.
+  const auto* cell_dist64 = reinterpret_cast<const int64_t*>(f.cell_dist);
   const auto* ds = reinterpret_cast<const int32_t*>(f.ds);
 
   for (size_t b = 0; b < size_t(kPacketRays); b += lanes) {
@@ -60,7 +63,13 @@ void LeapPacketTrips(const FrameConstants& f, LeapPacket& p) {
       const auto bx = hn::ConvertTo(di, qx), by = hn::ConvertTo(di, qy), bz = hn::ConvertTo(di, qz);
       auto cell = hn::Add(hn::Add(hn::Mul(bz, sz), hn::Mul(by, sy)), bx);
       cell = hn::IfThenElseZero(live, cell);
-      const auto c = hn::And(hn::GatherOffset(di, cell_dist, cell), low_byte);
+      // Two 64-bit gathers, not one of 32-bit lanes: on Zen 4 they take a third of the time
+      // (packet_walk.cpp).
+      const auto wa = hn::BitCast(
+          di, hn::GatherOffset(d64, cell_dist64, hn::PromoteTo(d64, hn::LowerHalf(dh, cell))));
+      const auto wb = hn::BitCast(
+          di, hn::GatherOffset(d64, cell_dist64, hn::PromoteTo(d64, hn::UpperHalf(dh, cell))));
+      const auto c = hn::And(hn::ConcatEven(di, wb, wa), low_byte);
       // detail::cell_leap, axis by axis.
       const auto base = hn::Sub(hn::ConvertTo(df, hn::Sub(c, one)), slack);
       const auto axis = [&](auto pos, auto q, auto corner, auto inv) {
