@@ -92,21 +92,7 @@ void PacketWalkT(const FrameConstants& f, const float* eye, bool ert, WalkBatch&
 
   // Lane state, kept in registers between refills.
   enum { kDx, kDy, kDz, kWx, kWy, kWz, kInvX, kInvY, kInvZ, kR, kG, kB, kA, kHitT, kFloats };
-  enum {
-    kSlot,
-    kI,
-    kI1,
-    kFirst,
-    kIter,
-    kSamples,
-    kShaded,
-    kLeaps,
-    kDsLeaps,
-    kSkipped,
-    kHit,
-    kTerm,
-    kInts
-  };
+  enum { kSlot, kI, kI1, kFirst, kSamples, kShaded, kLeaps, kDsLeaps, kSkipped, kInts };
   alignas(64) float fs[kFloats][kMaxLanes];
   alignas(64) int32_t is[kInts][kMaxLanes];
   for (size_t l = 0; l < kMaxLanes; ++l) {
@@ -128,14 +114,16 @@ void PacketWalkT(const FrameConstants& f, const float* eye, bool ert, WalkBatch&
         batch.a[s] = fs[kA][l];
         batch.hit_t[s] = fs[kHitT][l];
         batch.first_dense[s] = is[kFirst][l];
-        batch.iterations[s] = is[kIter][l];
+        // Every trip here leaps or takes a sample; a ray that shaded a sample hit; one whose
+        // opacity reached the threshold stopped there (it is tested after every composite).
+        batch.iterations[s] = is[kLeaps][l] + is[kSamples][l];
         batch.samples[s] = is[kSamples][l];
         batch.shaded[s] = is[kShaded][l];
         batch.leaps[s] = is[kLeaps][l];
         batch.ds_leaps[s] = is[kDsLeaps][l];
         batch.skipped[s] = is[kSkipped][l];
-        batch.hit[s] = is[kHit][l] != 0;
-        batch.terminated[s] = is[kTerm][l] != 0;
+        batch.hit[s] = is[kShaded][l] > 0;
+        batch.terminated[s] = ert && fs[kA][l] >= f.ert;
         is[kSlot][l] = -1;
         --occupied_lanes;
       }
@@ -172,7 +160,7 @@ void PacketWalkT(const FrameConstants& f, const float* eye, bool ert, WalkBatch&
       is[kI][l] = batch.i0[s];
       is[kI1][l] = batch.i1[s];
       is[kFirst][l] = -1;
-      for (int k = kIter; k < kInts; ++k) is[k][l] = 0;
+      for (int k = kSamples; k < kInts; ++k) is[k][l] = 0;
     }
   };
 
@@ -188,11 +176,9 @@ void PacketWalkT(const FrameConstants& f, const float* eye, bool ert, WalkBatch&
        acc_a = hn::Load(df, fs[kA]), hit_t = hn::Load(df, fs[kHitT]);
     VI i = hn::Load(di, is[kI]);
     const VI i1 = hn::Load(di, is[kI1]);
-    VI first = hn::Load(di, is[kFirst]), iterations = hn::Load(di, is[kIter]),
-       samples = hn::Load(di, is[kSamples]), shaded = hn::Load(di, is[kShaded]),
-       leaps = hn::Load(di, is[kLeaps]), ds_leaps = hn::Load(di, is[kDsLeaps]),
-       skipped = hn::Load(di, is[kSkipped]), hit = hn::Load(di, is[kHit]),
-       term = hn::Load(di, is[kTerm]);
+    VI first = hn::Load(di, is[kFirst]), samples = hn::Load(di, is[kSamples]),
+       shaded = hn::Load(di, is[kShaded]), leaps = hn::Load(di, is[kLeaps]),
+       ds_leaps = hn::Load(di, is[kDsLeaps]), skipped = hn::Load(di, is[kSkipped]);
     const VI end = hn::Add(i1, one);  // i < end: i <= i1
     // The lanes with a ray. The loop below leaves as soon as one of them is done, so inside it
     // every one of them is live, and no address depends on how the previous sample composited:
@@ -200,7 +186,6 @@ void PacketWalkT(const FrameConstants& f, const float* eye, bool ert, WalkBatch&
     const MI live = hn::Lt(i, end);
     MI stop = hn::Not(live);
     for (;;) {
-      iterations = hn::Add(iterations, hn::IfThenElseZero(live, one));
       const VF t = hn::Mul(hn::ConvertTo(df, i), step);
       const VF qx = hn::Add(ex, hn::Mul(t, dx));
       const VF qy = hn::Add(ey, hn::Mul(t, dy));
@@ -285,10 +270,9 @@ void PacketWalkT(const FrameConstants& f, const float* eye, bool ert, WalkBatch&
           const VF alpha = lerp(hn::BitCast(df, aa_a), hn::BitCast(df, aa_b), sf);
           const MI shade = hn::And(dense, hn::RebindMask(di, hn::Gt(alpha, zero_f)));
           if (!hn::AllFalse(di, shade)) {
-            shaded = hn::Add(shaded, hn::IfThenElseZero(shade, one));
-            const MI first_hit = hn::And(shade, hn::Eq(hit, zero));
+            const MI first_hit = hn::And(shade, hn::Eq(shaded, zero));
             hit_t = hn::IfThenElse(hn::RebindMask(df, first_hit), t, hit_t);
-            hit = hn::IfThenElse(shade, one, hit);
+            shaded = hn::Add(shaded, hn::IfThenElseZero(shade, one));
             VI r_a, g_a, r_b, g_b;
             gather(lut, la, false, &r_a, &g_a);
             gather(lut, lb, false, &r_b, &g_b);
@@ -331,7 +315,6 @@ void PacketWalkT(const FrameConstants& f, const float* eye, bool ert, WalkBatch&
             acc_a = hn::IfThenElse(shade_f, hn::Add(acc_a, w), acc_a);
             if (ert) {
               const MI stops = hn::And(shade, hn::RebindMask(di, hn::Ge(acc_a, ert_v)));
-              term = hn::IfThenElse(stops, one, term);
               stop = hn::Or(stop, stops);
             }
           }
@@ -353,14 +336,11 @@ void PacketWalkT(const FrameConstants& f, const float* eye, bool ert, WalkBatch&
     hn::Store(hit_t, df, fs[kHitT]);
     hn::Store(i, di, is[kI]);
     hn::Store(first, di, is[kFirst]);
-    hn::Store(iterations, di, is[kIter]);
     hn::Store(samples, di, is[kSamples]);
     hn::Store(shaded, di, is[kShaded]);
     hn::Store(leaps, di, is[kLeaps]);
     hn::Store(ds_leaps, di, is[kDsLeaps]);
     hn::Store(skipped, di, is[kSkipped]);
-    hn::Store(hit, di, is[kHit]);
-    hn::Store(term, di, is[kTerm]);
     refill(pending);
   }
 }
