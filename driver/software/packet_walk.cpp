@@ -346,7 +346,7 @@ void PacketWalkT(const FrameConstants& f, const float* eye, bool ert, WalkBatch&
 }
 
 void RayDirections(const RaySetup& s, const int32_t* xs, const int32_t* ys, int n, WalkBatch& b,
-                   double* tmin_out, double* tmax_out) {
+                   double* tmin_out, double* tmax_out, int32_t* settled_out) {
   const hn::ScalableTag<double> dd;
   const hn::Rebind<int32_t, decltype(dd)> di32;
   const hn::Rebind<float, decltype(dd)> df32;
@@ -356,6 +356,10 @@ void RayDirections(const RaySetup& s, const int32_t* xs, const int32_t* ys, int 
   const auto tan = hn::Set(dd, s.tan_half_fov), aspect = hn::Set(dd, s.aspect);
   const auto zero = hn::Zero(dd);
   const auto inf = hn::Set(dd, std::numeric_limits<double>::infinity());
+  const auto inv_step = hn::Set(dd, 1.0 / double(s.step));
+  const auto max_index = hn::Set(dd, double(s.max_index));
+  const auto max_i32 = hn::Set(di32, s.max_index);
+  const auto step32 = hn::Set(df32, s.step);
   for (size_t k = 0; k < size_t(n); k += lanes) {
     const auto x = hn::PromoteTo(dd, hn::Load(di32, xs + k));
     const auto y = hn::PromoteTo(dd, hn::Load(di32, ys + k));
@@ -363,6 +367,7 @@ void RayDirections(const RaySetup& s, const int32_t* xs, const int32_t* ys, int 
         hn::Mul(hn::Mul(hn::Sub(hn::Div(hn::Mul(two, hn::Add(x, half)), width), one), tan), aspect);
     const auto sy = hn::Mul(hn::Sub(one, hn::Div(hn::Mul(two, hn::Add(y, half)), height)), tan);
     hn::Vec<decltype(dd)> w[3];
+    hn::Vec<decltype(df32)> d32s[3];
     for (int a = 0; a < 3; ++a) {
       w[a] = hn::Add(hn::Add(hn::Set(dd, s.forward[a]), hn::Mul(sx, hn::Set(dd, s.right[a]))),
                      hn::Mul(sy, hn::Set(dd, s.up[a])));
@@ -379,6 +384,7 @@ void RayDirections(const RaySetup& s, const int32_t* xs, const int32_t* ys, int 
       const auto dw = hn::Mul(w[a], inv_len);
       const auto dw32 = hn::DemoteTo(df32, dw);
       const auto d32 = hn::DemoteTo(df32, hn::Mul(dw, hn::Set(dd, s.inv_spacing[a])));
+      d32s[a] = d32;
       hn::Store(dw32, df32, dws[a] + k);
       hn::Store(d32, df32, ds[a] + k);
       // The box cut, from the float direction as the rays store it.
@@ -396,8 +402,42 @@ void RayDirections(const RaySetup& s, const int32_t* xs, const int32_t* ys, int 
       tmax = hn::IfThenElse(flat, tmax, hn::Min(tmax, far));
     }
     // A miss as an empty cut, which settle_indices turns down.
-    hn::Store(hn::IfThenElse(miss, inf, tmin), dd, tmin_out + k);
-    hn::Store(hn::IfThenElse(miss, hn::Neg(inf), tmax), dd, tmax_out + k);
+    tmin = hn::IfThenElse(miss, inf, tmin);
+    tmax = hn::IfThenElse(miss, hn::Neg(inf), tmax);
+    hn::Store(tmin, dd, tmin_out + k);
+    hn::Store(tmax, dd, tmax_out + k);
+    // settle_indices' usual outcome, taken here when it holds: the rounded ends are inside the
+    // box and their outer neighbours are not. Any other ray is settled by settle_indices.
+    const auto first = hn::Ceil(hn::Mul(tmin, inv_step));
+    const auto last = hn::Min(hn::Floor(hn::Mul(tmax, inv_step)), max_index);
+    const auto cut = hn::And(hn::Le(tmin, tmax), hn::Le(first, max_index));
+    const auto i0 = hn::DemoteTo(di32, hn::IfThenElse(cut, first, zero));
+    const auto i1 = hn::DemoteTo(di32, hn::IfThenElse(cut, last, zero));
+    const auto inside = [&](hn::Vec<decltype(di32)> i) {
+      const auto t = hn::Mul(hn::ConvertTo(df32, i), step32);
+      auto in = hn::Ne(step32, step32);  // false
+      for (int a = 0; a < 3; ++a) {
+        const auto q = hn::Add(hn::Set(df32, s.eye[a]), hn::Mul(t, d32s[a]));
+        const auto ok =
+            hn::And(hn::Gt(q, hn::Set(df32, s.lo[a])), hn::Lt(q, hn::Set(df32, s.hi[a])));
+        in = a == 0 ? ok : hn::And(in, ok);
+      }
+      return in;
+    };
+    const auto one32 = hn::Set(di32, 1);
+    // Masks of double lanes cannot be rebound to float lanes directly: through a 0/1 vector.
+    const auto cut32 = hn::RebindMask(
+        df32, hn::Eq(hn::DemoteTo(di32, hn::IfThenElseZero(cut, hn::Set(dd, 1.0))), one32));
+    const auto first_out = hn::Or(hn::RebindMask(df32, hn::Eq(i0, hn::Zero(di32))),
+                                  hn::Not(inside(hn::Sub(i0, one32))));
+    const auto last_out =
+        hn::Or(hn::RebindMask(df32, hn::Eq(i1, max_i32)), hn::Not(inside(hn::Add(i1, one32))));
+    const auto ordered = hn::RebindMask(df32, hn::Lt(i0, hn::Add(i1, one32)));
+    const auto ok = hn::And(hn::And(cut32, ordered),
+                            hn::And(hn::And(inside(i0), inside(i1)), hn::And(first_out, last_out)));
+    hn::Store(i0, di32, b.i0 + k);
+    hn::Store(i1, di32, b.i1 + k);
+    hn::Store(hn::IfThenElseZero(hn::RebindMask(di32, ok), one32), di32, settled_out + k);
   }
 }
 
@@ -423,8 +463,8 @@ HWY_EXPORT(PacketWalk);
 HWY_EXPORT(RayDirections);
 
 void ray_directions(const RaySetup& s, const int32_t* x, const int32_t* y, int n, WalkBatch& b,
-                    double* tmin, double* tmax) {
-  HWY_DYNAMIC_DISPATCH(RayDirections)(s, x, y, n, b, tmin, tmax);
+                    double* tmin, double* tmax, int32_t* settled) {
+  HWY_DYNAMIC_DISPATCH(RayDirections)(s, x, y, n, b, tmin, tmax, settled);
 }
 
 void packet_walk(const FrameConstants& f, const float eye[3], Shading shading, bool ert,

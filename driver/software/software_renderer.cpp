@@ -211,9 +211,12 @@ void walk_task(const FrameJob& job, const PixelSet& ps, RayStats& st) {
   rs.height = job.height;
   rs.tan_half_fov = job.basis.tan_half_fov;
   rs.aspect = double(job.width) / double(job.height);
+  rs.step = job.f.step;
+  rs.max_index = job.f.max_index;
   WalkBatch b;
   alignas(64) int32_t px[kWalkBatch] = {}, py[kWalkBatch] = {};
   alignas(64) double tmin[kWalkBatch], tmax[kWalkBatch];
+  alignas(64) int32_t settled[kWalkBatch];
   int next_x = ps.x0, next_y = ps.y0;
   while (next_y < ps.y1 && next_x < ps.x1) {
     b.n = 0;
@@ -227,7 +230,7 @@ void walk_task(const FrameJob& job, const PixelSet& ps, RayStats& st) {
         next_y += ps.step_y;
       }
     }
-    ray_directions(rs, px, py, b.n, b, tmin, tmax);
+    ray_directions(rs, px, py, b.n, b, tmin, tmax, settled);
     for (int k = 0; k < b.n; ++k) {
       Ray ray;
       ray.e[0] = eye[0];
@@ -236,7 +239,12 @@ void walk_task(const FrameJob& job, const PixelSet& ps, RayStats& st) {
       ray.d[0] = b.dx[k];
       ray.d[1] = b.dy[k];
       ray.d[2] = b.dz[k];
-      settle_indices(job.f, ray, tmin[k], tmax[k]);
+      if (settled[k]) {
+        ray.i0 = b.i0[k];
+        ray.i1 = b.i1[k];
+      } else {
+        settle_indices(job.f, ray, tmin[k], tmax[k]);
+      }
       if (job.start_after) {
         const int start = job.start_after[size_t(py[k]) * size_t(job.width) + size_t(px[k])];
         ray.i0 = std::max(ray.i0, start < 0 ? ray.i1 + 1 : start);
