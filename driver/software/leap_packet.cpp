@@ -14,7 +14,7 @@ namespace hn = hwy::HWY_NAMESPACE;
 
 // Mirrors RayWalker<..., kLossless, ...>::step in ray_kernel.hpp; keep the two in step. Integer
 // comparisons are written as > or < because this Highway (1.0) has no integer >= or <=.
-void LeapPacketTrips(const FrameConstants& f, LeapPacket& p) {
+void LeapPacketTrips(const FrameConstants& f, const LeapRays& p) {
   const hn::ScalableTag<float> df;
   const hn::RebindToSigned<decltype(df)> di;
   const hn::Repartition<int64_t, decltype(di)> d64;
@@ -41,9 +41,11 @@ void LeapPacketTrips(const FrameConstants& f, LeapPacket& p) {
   const auto* cell_dist64 = reinterpret_cast<const int64_t*>(f.cell_dist);
   const auto* ds = reinterpret_cast<const int32_t*>(f.ds);
 
-  for (size_t b = 0; b < size_t(kPacketRays); b += lanes) {
-    const auto ex = hn::Load(df, p.ex + b), ey = hn::Load(df, p.ey + b),
-               ez = hn::Load(df, p.ez + b);
+  for (size_t b = 0; b < p.count; b += lanes) {
+    const size_t e = p.shared_eye ? 0 : b;
+    const auto ex = p.shared_eye ? hn::Set(df, p.ex[0]) : hn::Load(df, p.ex + e);
+    const auto ey = p.shared_eye ? hn::Set(df, p.ey[0]) : hn::Load(df, p.ey + e);
+    const auto ez = p.shared_eye ? hn::Set(df, p.ez[0]) : hn::Load(df, p.ez + e);
     const auto dx = hn::Load(df, p.dx + b), dy = hn::Load(df, p.dy + b),
                dz = hn::Load(df, p.dz + b);
     const auto inv_x = hn::Load(df, p.inv_x + b), inv_y = hn::Load(df, p.inv_y + b),
@@ -127,7 +129,7 @@ namespace leapcast::software {
 HWY_EXPORT(LeapPacketTrips);
 HWY_EXPORT(TargetName);
 
-void leap_packet(const FrameConstants& f, LeapPacket& p) {
+void leap_packet(const FrameConstants& f, const LeapRays& p) {
   HWY_DYNAMIC_DISPATCH(LeapPacketTrips)(f, p);
 }
 

@@ -22,6 +22,38 @@ struct LeapPacket {
       samples[kPacketRays], skipped[kPacketRays];
 };
 
+// Rays in structure-of-arrays form anywhere in memory: `count` of them (a multiple of
+// kPacketRays), every array 64-byte aligned. With shared_eye, all rays start at ex[0], ey[0],
+// ez[0].
+struct LeapRays {
+  const float *ex, *ey, *ez, *dx, *dy, *dz, *inv_x, *inv_y, *inv_z;
+  int32_t* i;
+  const int32_t* i1;
+  int32_t *iterations, *leaps, *ds_leaps, *samples, *skipped;
+  size_t count = 0;
+  bool shared_eye = false;
+};
+inline LeapRays view(LeapPacket& p) {
+  return {p.ex,
+          p.ey,
+          p.ez,
+          p.dx,
+          p.dy,
+          p.dz,
+          p.inv_x,
+          p.inv_y,
+          p.inv_z,
+          p.i,
+          p.i1,
+          p.iterations,
+          p.leaps,
+          p.ds_leaps,
+          p.samples,
+          p.skipped,
+          size_t(kPacketRays),
+          false};
+}
+
 // Runs each ray through the trips of RayWalker<..., LeapMode::kLossless, ...>::step that need no
 // sample: leaps, and samples its cell distance already calls transparent. A ray stops at its
 // first trip whose cell touches a possibly visible voxel (that trip is not taken: the scalar
@@ -35,7 +67,10 @@ struct LeapPacket {
 // Needs every padded grid to have fewer than kPacketMaxCells cells (32-bit byte offsets into the
 // 2-byte Ds grid); the caller checks.
 inline constexpr size_t kPacketMaxCells = size_t(1) << 30;
-void leap_packet(const FrameConstants& f, LeapPacket& p);
+void leap_packet(const FrameConstants& f, const LeapRays& p);
+inline void leap_packet(const FrameConstants& f, LeapPacket& p) {
+  leap_packet(f, view(p));
+}
 
 // The instruction set Highway dispatched to on this machine (for the stats).
 const char* leap_packet_target();

@@ -380,11 +380,16 @@ void RayDirections(const RaySetup& s, const int32_t* xs, const int32_t* ys, int 
     auto miss = hn::Ne(zero, zero);
     float* const dws[3] = {b.wx, b.wy, b.wz};
     float* const ds[3] = {b.dx, b.dy, b.dz};
+    float* const invs[3] = {b.inv_x, b.inv_y, b.inv_z};
     for (int a = 0; a < 3; ++a) {
       const auto dw = hn::Mul(w[a], inv_len);
       const auto dw32 = hn::DemoteTo(df32, dw);
       const auto d32 = hn::DemoteTo(df32, hn::Mul(dw, hn::Set(dd, s.inv_spacing[a])));
       d32s[a] = d32;
+      // detail::inv_axis_advance.
+      hn::Store(hn::Div(hn::Set(df32, 1.0f),
+                        hn::Mul(step32, hn::Max(hn::Abs(d32), hn::Set(df32, 1e-20f)))),
+                df32, invs[a] + k);
       hn::Store(dw32, df32, dws[a] + k);
       hn::Store(d32, df32, ds[a] + k);
       // The box cut, from the float direction as the rays store it.

@@ -43,12 +43,12 @@ struct RaySetup {
 };
 
 // The part of make_ray before settle_indices for the pixels (x[k], y[k]), k < n, in SIMD lanes of
-// doubles: each ray's direction (b.dx.., b.wx..) and its cut [tmin, tmax] of the support box,
-// empty (tmin > tmax) when a zero direction component leaves the ray outside. The same IEEE double
-// operations in the same order as make_ray, so the rays are the same. Where settle_indices would
-// end at its first tests (both rounded ends inside, their outer neighbours not), it also writes
-// b.i0, b.i1 and settled[k] = 1; the other rays are left to settle_indices. x and y are read in
-// whole vectors: pad them to a multiple of 8 (kWalkBatch is).
+// doubles: each ray's direction (b.dx.., b.wx..), its inv_axis_advance (b.inv_x..) and its cut
+// [tmin, tmax] of the support box, empty (tmin > tmax) when a zero direction component leaves the
+// ray outside. The same IEEE double operations in the same order as make_ray, so the rays are the
+// same. Where settle_indices would end at its first tests (both rounded ends inside, their outer
+// neighbours not), it also writes b.i0, b.i1 and settled[k] = 1; the other rays are left to
+// settle_indices. x and y are read in whole vectors: pad them to a multiple of 8 (kWalkBatch is).
 void ray_directions(const RaySetup& s, const int32_t* x, const int32_t* y, int n, WalkBatch& b,
                     double* tmin, double* tmax, int32_t* settled);
 

@@ -232,61 +232,33 @@ void walk_task(const FrameJob& job, const PixelSet& ps, RayStats& st) {
     }
     ray_directions(rs, px, py, b.n, b, tmin, tmax, settled);
     for (int k = 0; k < b.n; ++k) {
-      Ray ray;
-      ray.e[0] = eye[0];
-      ray.e[1] = eye[1];
-      ray.e[2] = eye[2];
-      ray.d[0] = b.dx[k];
-      ray.d[1] = b.dy[k];
-      ray.d[2] = b.dz[k];
-      if (settled[k]) {
-        ray.i0 = b.i0[k];
-        ray.i1 = b.i1[k];
-      } else {
+      if (!settled[k]) {
+        Ray ray;
+        for (int a = 0; a < 3; ++a) ray.e[a] = eye[a];
+        ray.d[0] = b.dx[k];
+        ray.d[1] = b.dy[k];
+        ray.d[2] = b.dz[k];
         settle_indices(job.f, ray, tmin[k], tmax[k]);
+        b.i0[k] = ray.i0;
+        b.i1[k] = ray.i1;
       }
       if (job.start_after) {
         const int start = job.start_after[size_t(py[k]) * size_t(job.width) + size_t(px[k])];
-        ray.i0 = std::max(ray.i0, start < 0 ? ray.i1 + 1 : start);
+        b.i0[k] = std::max(b.i0[k], start < 0 ? b.i1[k] + 1 : start);
       }
-      float inv[3];
-      detail::inv_axis_advance(job.f, ray, inv);  // as RayWalker::start
-      b.inv_x[k] = inv[0];
-      b.inv_y[k] = inv[1];
-      b.inv_z[k] = inv[2];
-      b.i0[k] = ray.i0;
-      b.i1[k] = ray.i1;
     }
     // The leap trips up to each ray's first sample first, in the cheaper leap kernel: a walk
-    // lane pays for gathering a sample whether or not its own ray samples.
-    LeapPacket p;
-    int32_t pre[5][kWalkBatch];  // iterations, leaps, ds_leaps, samples, skipped
-    for (int k0 = 0; k0 < b.n; k0 += kPacketRays) {
-      for (int k = 0; k < kPacketRays; ++k) {
-        const bool used = k0 + k < b.n;
-        const int r = used ? k0 + k : k0;
-        p.ex[k] = eye[0];
-        p.ey[k] = eye[1];
-        p.ez[k] = eye[2];
-        p.dx[k] = b.dx[r];
-        p.dy[k] = b.dy[r];
-        p.dz[k] = b.dz[r];
-        p.inv_x[k] = b.inv_x[r];
-        p.inv_y[k] = b.inv_y[r];
-        p.inv_z[k] = b.inv_z[r];
-        p.i[k] = used ? b.i0[r] : 1;
-        p.i1[k] = used ? b.i1[r] : 0;
-      }
-      leap_packet(job.f, p);
-      for (int k = 0; k < kPacketRays && k0 + k < b.n; ++k) {
-        b.i0[k0 + k] = p.i[k];
-        pre[0][k0 + k] = p.iterations[k];
-        pre[1][k0 + k] = p.leaps[k];
-        pre[2][k0 + k] = p.ds_leaps[k];
-        pre[3][k0 + k] = p.samples[k];
-        pre[4][k0 + k] = p.skipped[k];
-      }
+    // lane pays for gathering a sample whether or not its own ray samples. The batch's unused
+    // tail is a whole number of empty rays.
+    const int padded = (b.n + kPacketRays - 1) / kPacketRays * kPacketRays;
+    for (int k = b.n; k < padded; ++k) {
+      b.i0[k] = 1;
+      b.i1[k] = 0;
     }
+    alignas(64) int32_t pre[5][kWalkBatch];  // iterations, leaps, ds_leaps, samples, skipped
+    LeapRays lr{&eye[0], &eye[1], &eye[2], b.dx,   b.dy,   b.dz,   b.inv_x, b.inv_y,        b.inv_z,
+                b.i0,    b.i1,    pre[0],  pre[1], pre[2], pre[3], pre[4],  size_t(padded), true};
+    leap_packet(job.f, lr);
     packet_walk(job.f, eye, S, kErt, b);
     for (int k = 0; k < b.n; ++k) {
       b.iterations[k] += pre[0][k];
