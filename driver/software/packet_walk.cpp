@@ -243,8 +243,8 @@ void PacketWalkT(const FrameConstants& f, const float* eye, bool ert, WalkBatch&
           VI vmax = zero;
           for (int e = 0; e < 4; ++e) {
             VI a_lo, a_hi, b_lo, b_hi;
-            gather(records, hn::Add(base, hn::Set(di, corner[2 * e])), false, &a_lo, &a_hi);
-            gather(records, hn::Add(base, hn::Set(di, corner[2 * e + 1])), false, &b_lo, &b_hi);
+            gather(records + corner[2 * e], base, false, &a_lo, &a_hi);
+            gather(records + corner[2 * e + 1], base, false, &b_lo, &b_hi);
             const VI va = hn::ShiftRight<16>(hn::ShiftLeft<16>(a_lo));
             const VI vb = hn::ShiftRight<16>(hn::ShiftLeft<16>(b_lo));
             vmax = hn::Max(vmax, hn::Max(va, vb));
