@@ -72,8 +72,8 @@ void PacketWalkT(const FrameConstants& f, const float* eye, bool ert, WalkBatch&
                              int32_t(f.sz + f.sy),
                              int32_t(f.sz + f.sy + 1)};
 
-  // The 64-bit words at `at` (word indices, or byte offsets with kBytes), split into their low
-  // and high 32-bit halves, lane for lane.
+  // The 64-bit words at `at` (word indices, or byte offsets if `bytes`), split into their low and
+  // high 32-bit halves, lane for lane.
   const auto gather = [&](auto base, VI at, bool bytes, VI* lo, VI* hi) {
     const auto a = hn::PromoteTo(d64, hn::LowerHalf(dh, at));
     const auto b = hn::PromoteTo(d64, hn::UpperHalf(dh, at));
@@ -199,9 +199,9 @@ void PacketWalkT(const FrameConstants& f, const float* eye, bool ert, WalkBatch&
       cd = hn::And(cd, low_byte);
       // detail::cell_leap, axis by axis.
       const VF leap_base = hn::Sub(hn::ConvertTo(df, hn::Sub(cd, one)), slack);
-      const auto axis = [&](auto pos, VF q, VI corner, VF inv) {
-        const VF room = hn::IfThenElse(pos, hn::Sub(hn::ConvertTo(df, hn::Add(corner, one)), q),
-                                       hn::Sub(q, hn::ConvertTo(df, corner)));
+      const auto axis = [&](auto pos, VF q, VI low, VF inv) {
+        const VF room = hn::IfThenElse(pos, hn::Sub(hn::ConvertTo(df, hn::Add(low, one)), q),
+                                       hn::Sub(q, hn::ConvertTo(df, low)));
         return hn::Mul(hn::Add(room, leap_base), inv);
       };
       const VF x = hn::Min(hn::Min(axis(pos_x, qx, bx, inv_x), axis(pos_y, qy, by, inv_y)),
@@ -230,93 +230,91 @@ void PacketWalkT(const FrameConstants& f, const float* eye, bool ert, WalkBatch&
       // Cell distance 0 is exactly cell_max > transparent_max: the cell may be visible. Its
       // maximum, for the clamp, comes from the corners read below, so cell_max is not read.
       const MI dense = hn::AndNot(hn::Gt(cd, zero), stay);
-      {
-        if (!hn::AllFalse(di, dense)) {
-          first = hn::IfThenElse(hn::And(dense, hn::Lt(first, zero)), i, first);
-          const VF fx = hn::Sub(qx, hn::ConvertTo(df, bx));
-          const VF fy = hn::Sub(qy, hn::ConvertTo(df, by));
-          const VF fz = hn::Sub(qz, hn::ConvertTo(df, bz));
-          const VI base = hn::IfThenElseZero(dense, cell);
-          // Each corner's record: {v, dx} in the low word, {dy, dz} in the high one. Edges along
-          // x first, then y, then z, as trilinear4.
-          VF e_v[4], e_x[4], e_y[4], e_z[4];
-          VI vmax = zero;
-          for (int e = 0; e < 4; ++e) {
-            VI a_lo, a_hi, b_lo, b_hi;
-            gather(records + corner[2 * e], base, false, &a_lo, &a_hi);
-            gather(records + corner[2 * e + 1], base, false, &b_lo, &b_hi);
-            const VI va = hn::ShiftRight<16>(hn::ShiftLeft<16>(a_lo));
-            const VI vb = hn::ShiftRight<16>(hn::ShiftLeft<16>(b_lo));
-            vmax = hn::Max(vmax, hn::Max(va, vb));
-            e_v[e] = lerp(hn::ConvertTo(df, va), hn::ConvertTo(df, vb), fx);
-            e_x[e] = lerp(high16(a_lo), high16(b_lo), fx);
-            if constexpr (S != Shading::kNone) {
-              e_y[e] = lerp(low16(a_hi), low16(b_hi), fx);
-              e_z[e] = lerp(high16(a_hi), high16(b_hi), fx);
-            }
+      if (!hn::AllFalse(di, dense)) {
+        first = hn::IfThenElse(hn::And(dense, hn::Lt(first, zero)), i, first);
+        const VF fx = hn::Sub(qx, hn::ConvertTo(df, bx));
+        const VF fy = hn::Sub(qy, hn::ConvertTo(df, by));
+        const VF fz = hn::Sub(qz, hn::ConvertTo(df, bz));
+        const VI base = hn::IfThenElseZero(dense, cell);
+        // Each corner's record: {v, dx} in the low word, {dy, dz} in the high one. Edges along
+        // x first, then y, then z, as trilinear4.
+        VF e_v[4], e_x[4], e_y[4], e_z[4];
+        VI vmax = zero;
+        for (int e = 0; e < 4; ++e) {
+          VI a_lo, a_hi, b_lo, b_hi;
+          gather(records + corner[2 * e], base, false, &a_lo, &a_hi);
+          gather(records + corner[2 * e + 1], base, false, &b_lo, &b_hi);
+          const VI va = hn::ShiftRight<16>(hn::ShiftLeft<16>(a_lo));
+          const VI vb = hn::ShiftRight<16>(hn::ShiftLeft<16>(b_lo));
+          vmax = hn::Max(vmax, hn::Max(va, vb));
+          e_v[e] = lerp(hn::ConvertTo(df, va), hn::ConvertTo(df, vb), fx);
+          e_x[e] = lerp(high16(a_lo), high16(b_lo), fx);
+          if constexpr (S != Shading::kNone) {
+            e_y[e] = lerp(low16(a_hi), low16(b_hi), fx);
+            e_z[e] = lerp(high16(a_hi), high16(b_hi), fx);
           }
-          const auto across = [&](const VF* e) {
-            return lerp(lerp(e[0], e[1], fy), lerp(e[2], e[3], fy), fz);
-          };
-          const VF value = across(e_v);
-          const VF s = hn::Min(hn::Max(value, zero_f), hn::ConvertTo(df, vmax));
-          const VI si = hn::IfThenElseZero(dense, hn::ConvertTo(di, s));
-          const VF sf = hn::Sub(s, hn::ConvertTo(df, si));
-          const VI la = hn::Add(si, si);  // LUT word index of entry si's {r, g}
-          const VI lb = hn::Add(la, hn::Set(di, 2));
-          VI ba_a, aa_a, ba_b, aa_b;  // {b, a} of entries si and si + 1
-          gather(lut, hn::Add(la, one), false, &ba_a, &aa_a);
-          gather(lut, hn::Add(lb, one), false, &ba_b, &aa_b);
-          const VF alpha = lerp(hn::BitCast(df, aa_a), hn::BitCast(df, aa_b), sf);
-          const MI shade = hn::And(dense, hn::RebindMask(di, hn::Gt(alpha, zero_f)));
-          if (!hn::AllFalse(di, shade)) {
-            const MI first_hit = hn::And(shade, hn::Eq(shaded, zero));
-            hit_t = hn::IfThenElse(hn::RebindMask(df, first_hit), t, hit_t);
-            shaded = hn::Add(shaded, hn::IfThenElseZero(shade, one));
-            VI r_a, g_a, r_b, g_b;
-            gather(lut, la, false, &r_a, &g_a);
-            gather(lut, lb, false, &r_b, &g_b);
-            VF r = lerp(hn::BitCast(df, r_a), hn::BitCast(df, r_b), sf);
-            VF g = lerp(hn::BitCast(df, g_a), hn::BitCast(df, g_b), sf);
-            VF b = lerp(hn::BitCast(df, ba_a), hn::BitCast(df, ba_b), sf);
-            if constexpr (S != Shading::kNone) {
-              const VF gx = hn::Mul(across(e_x), gs0);
-              const VF gy = hn::Mul(across(e_y), gs1);
-              const VF gz = hn::Mul(across(e_z), gs2);
-              const VF g2 = hn::Add(hn::Add(hn::Mul(gx, gx), hn::Mul(gy, gy)), hn::Mul(gz, gz));
-              const VF dot = hn::Add(hn::Add(hn::Mul(gx, wx), hn::Mul(gy, wy)), hn::Mul(gz, wz));
-              const auto lit = hn::Gt(g2, zero_f);  // a flat neighbourhood faces the light
-              const VF cosine =
-                  hn::IfThenElse(lit, hn::Min(hn::Div(hn::Abs(dot), hn::Sqrt(g2)), one_f), one_f);
-              const VF light = hn::Add(ka, hn::Mul(kd, cosine));
-              r = hn::Mul(r, light);
-              g = hn::Mul(g, light);
-              b = hn::Mul(b, light);
-              if constexpr (S == Shading::kPhong) {
-                const VF xs = hn::Mul(cosine, spec_scale);
-                const VI j = hn::IfThenElseZero(shade, hn::Min(hn::ConvertTo(di, xs), spec_last));
-                VI s0, s1;  // entries j and j + 1
-                gather(specular, hn::ShiftLeft<2>(j), true, &s0, &s1);
-                const VF spec = lerp(hn::BitCast(df, s0), hn::BitCast(df, s1),
-                                     hn::Sub(xs, hn::ConvertTo(df, j)));
-                r = hn::Add(r, spec);
-                g = hn::Add(g, spec);
-                b = hn::Add(b, spec);
-              }
-              r = hn::Min(r, one_f);
-              g = hn::Min(g, one_f);
-              b = hn::Min(b, one_f);
+        }
+        const auto across = [&](const VF* e) {
+          return lerp(lerp(e[0], e[1], fy), lerp(e[2], e[3], fy), fz);
+        };
+        const VF value = across(e_v);
+        const VF s = hn::Min(hn::Max(value, zero_f), hn::ConvertTo(df, vmax));
+        const VI si = hn::IfThenElseZero(dense, hn::ConvertTo(di, s));
+        const VF sf = hn::Sub(s, hn::ConvertTo(df, si));
+        const VI la = hn::Add(si, si);  // LUT word index of entry si's {r, g}
+        const VI lb = hn::Add(la, hn::Set(di, 2));
+        VI ba_a, aa_a, ba_b, aa_b;  // {b, a} of entries si and si + 1
+        gather(lut, hn::Add(la, one), false, &ba_a, &aa_a);
+        gather(lut, hn::Add(lb, one), false, &ba_b, &aa_b);
+        const VF alpha = lerp(hn::BitCast(df, aa_a), hn::BitCast(df, aa_b), sf);
+        const MI shade = hn::And(dense, hn::RebindMask(di, hn::Gt(alpha, zero_f)));
+        if (!hn::AllFalse(di, shade)) {
+          const MI first_hit = hn::And(shade, hn::Eq(shaded, zero));
+          hit_t = hn::IfThenElse(hn::RebindMask(df, first_hit), t, hit_t);
+          shaded = hn::Add(shaded, hn::IfThenElseZero(shade, one));
+          VI r_a, g_a, r_b, g_b;
+          gather(lut, la, false, &r_a, &g_a);
+          gather(lut, lb, false, &r_b, &g_b);
+          VF r = lerp(hn::BitCast(df, r_a), hn::BitCast(df, r_b), sf);
+          VF g = lerp(hn::BitCast(df, g_a), hn::BitCast(df, g_b), sf);
+          VF b = lerp(hn::BitCast(df, ba_a), hn::BitCast(df, ba_b), sf);
+          if constexpr (S != Shading::kNone) {
+            const VF gx = hn::Mul(across(e_x), gs0);
+            const VF gy = hn::Mul(across(e_y), gs1);
+            const VF gz = hn::Mul(across(e_z), gs2);
+            const VF g2 = hn::Add(hn::Add(hn::Mul(gx, gx), hn::Mul(gy, gy)), hn::Mul(gz, gz));
+            const VF dot = hn::Add(hn::Add(hn::Mul(gx, wx), hn::Mul(gy, wy)), hn::Mul(gz, wz));
+            const auto lit = hn::Gt(g2, zero_f);  // a flat neighbourhood faces the light
+            const VF cosine =
+                hn::IfThenElse(lit, hn::Min(hn::Div(hn::Abs(dot), hn::Sqrt(g2)), one_f), one_f);
+            const VF light = hn::Add(ka, hn::Mul(kd, cosine));
+            r = hn::Mul(r, light);
+            g = hn::Mul(g, light);
+            b = hn::Mul(b, light);
+            if constexpr (S == Shading::kPhong) {
+              const VF xs = hn::Mul(cosine, spec_scale);
+              const VI j = hn::IfThenElseZero(shade, hn::Min(hn::ConvertTo(di, xs), spec_last));
+              VI s0, s1;  // entries j and j + 1
+              gather(specular, hn::ShiftLeft<2>(j), true, &s0, &s1);
+              const VF spec =
+                  lerp(hn::BitCast(df, s0), hn::BitCast(df, s1), hn::Sub(xs, hn::ConvertTo(df, j)));
+              r = hn::Add(r, spec);
+              g = hn::Add(g, spec);
+              b = hn::Add(b, spec);
             }
-            const auto shade_f = hn::RebindMask(df, shade);
-            const VF w = hn::Mul(hn::Sub(one_f, acc_a), alpha);
-            acc_r = hn::IfThenElse(shade_f, hn::Add(acc_r, hn::Mul(w, r)), acc_r);
-            acc_g = hn::IfThenElse(shade_f, hn::Add(acc_g, hn::Mul(w, g)), acc_g);
-            acc_b = hn::IfThenElse(shade_f, hn::Add(acc_b, hn::Mul(w, b)), acc_b);
-            acc_a = hn::IfThenElse(shade_f, hn::Add(acc_a, w), acc_a);
-            if (ert) {
-              const MI stops = hn::And(shade, hn::RebindMask(di, hn::Ge(acc_a, ert_v)));
-              stop = hn::Or(stop, stops);
-            }
+            r = hn::Min(r, one_f);
+            g = hn::Min(g, one_f);
+            b = hn::Min(b, one_f);
+          }
+          const auto shade_f = hn::RebindMask(df, shade);
+          const VF w = hn::Mul(hn::Sub(one_f, acc_a), alpha);
+          acc_r = hn::IfThenElse(shade_f, hn::Add(acc_r, hn::Mul(w, r)), acc_r);
+          acc_g = hn::IfThenElse(shade_f, hn::Add(acc_g, hn::Mul(w, g)), acc_g);
+          acc_b = hn::IfThenElse(shade_f, hn::Add(acc_b, hn::Mul(w, b)), acc_b);
+          acc_a = hn::IfThenElse(shade_f, hn::Add(acc_a, w), acc_a);
+          if (ert) {
+            const MI stops = hn::And(shade, hn::RebindMask(di, hn::Ge(acc_a, ert_v)));
+            stop = hn::Or(stop, stops);
           }
         }
       }

@@ -390,6 +390,9 @@ def main():
     ap.add_argument("--shadings", nargs="+", default=["phong", "none"], choices=["phong", "none"])
     ap.add_argument("--rounds", type=int, default=5, help="alternations of the renderers")
     ap.add_argument("--frames", type=int, default=3, help="timed frames per renderer per round")
+    ap.add_argument("--erts", type=float, nargs="*", default=[],
+                    help="more early-termination thresholds to time leapcast at (in (0, 1]), "
+                         "for the time that each step of image quality costs")
     args = ap.parse_args()
     if not os.access(args.leapcast, os.X_OK):
         fail(args.leapcast + ": no leapcast binary (build it: cmake --build build-lead --target "
@@ -430,6 +433,11 @@ def main():
     # image comparison.
     ours_variants = [("leapcast", float(base["effects"]["early_termination"])),
                      ("leapcast ERT=VTK", round(VTK_ERT, 4))]
+    for ert in args.erts:
+        if not (0.0 < ert <= 1.0):
+            sys.exit("vtk_peer.py: --erts: %g is not in (0, 1]" % ert)
+        if all(abs(ert - e) > 1e-9 for _, e in ours_variants):
+            ours_variants.append(("leapcast ERT=%g" % ert, ert))
 
     sources = truth_sources_digest()
     rows = []
