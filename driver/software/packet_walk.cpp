@@ -11,6 +11,9 @@
 #include "leap_packet.hpp"
 #include "packet_walk.hpp"
 
+// Per target, after foreach_target (it re-includes this file once per instruction set).
+#include "leap_trip-inl.h"
+
 HWY_BEFORE_NAMESPACE();
 namespace leapcast::software::HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
@@ -20,16 +23,12 @@ namespace hn = hwy::HWY_NAMESPACE;
 // a + t * (b - a), each clamp and min the scalar one on finite values. Integer comparisons are
 // written as > or < because this Highway (1.0) has no integer >= or <=.
 //
-// Every table is read with 64-bit gathers, two per vector of 32-bit lanes: on the machine this
-// was tuned on (AMD Zen 4) one 8 x 64-bit gather takes about 2.5 ns and one 16 x 32-bit gather
-// about 7 ns, so a record, a LUT pair, two specular entries or a padded byte come at a third of
-// the cost as 64-bit words.
+// Every table is read with 64-bit gathers (Gather64 in leap_trip-inl.h): a record, a LUT pair or
+// two specular entries per word.
 template <Shading S>
 void PacketWalkT(const FrameConstants& f, const float* eye, bool ert, WalkBatch& batch) {
   const hn::ScalableTag<float> df;
   const hn::RebindToSigned<decltype(df)> di;
-  const hn::Repartition<int64_t, decltype(di)> d64;
-  const hn::Half<decltype(di)> dh;
   using VF = hn::Vec<decltype(df)>;
   using VI = hn::Vec<decltype(di)>;
   using MI = hn::Mask<decltype(di)>;
@@ -38,27 +37,15 @@ void PacketWalkT(const FrameConstants& f, const float* eye, bool ert, WalkBatch&
 
   const VF ex = hn::Set(df, eye[0]), ey = hn::Set(df, eye[1]), ez = hn::Set(df, eye[2]);
   const VF step = hn::Set(df, f.step);
-  const VF slack = hn::Set(df, f.cell_slack);
   const VF one_f = hn::Set(df, 1.0f);
   const VF zero_f = hn::Zero(df);
-  const VF half = hn::Set(df, 0.5f);
   const VF ert_v = hn::Set(df, f.ert);
   const VF gs0 = hn::Set(df, f.grad_scale[0]), gs1 = hn::Set(df, f.grad_scale[1]),
            gs2 = hn::Set(df, f.grad_scale[2]);
   const VF ka = hn::Set(df, f.ka), kd = hn::Set(df, f.kd);
   const VF spec_scale = hn::Set(df, float(kSpecularTable));
   const VI spec_last = hn::Set(di, kSpecularTable - 1);
-  const VI sy = hn::Set(di, int32_t(f.sy)), sz = hn::Set(di, int32_t(f.sz));
   const VI zero = hn::Zero(di), one = hn::Set(di, 1);
-  const VI cap = hn::Set(di, kCellDistanceCap);
-  const VI low_byte = hn::Set(di, 0xFF), low_word = hn::Set(di, 0xFFFF);
-  const VI margin = hn::Set(di, f.margin_units);
-  const VI below_unit = hn::Set(di, kDsUnitsPerStep - 1);
-  // The byte grid is read a 64-bit word at a byte offset and masked: the kPad cells
-  // of zeros past the last cell a ray can reach, and the padded slices after it, keep the word
-  // inside the grid.
-  const auto* cell_dist = reinterpret_cast<const int64_t*>(f.cell_dist);
-  const auto* ds = reinterpret_cast<const int32_t*>(f.ds);
   const auto* records = reinterpret_cast<const int64_t*>(f.vox);  // one record per word
   const auto* lut = reinterpret_cast<const int64_t*>(f.lut);      // {r, g}, {b, a} per entry
   const auto* specular = reinterpret_cast<const int64_t*>(f.specular);
@@ -72,17 +59,8 @@ void PacketWalkT(const FrameConstants& f, const float* eye, bool ert, WalkBatch&
                              int32_t(f.sz + f.sy),
                              int32_t(f.sz + f.sy + 1)};
 
-  // The 64-bit words at `at` (word indices, or byte offsets if `bytes`), split into their low and
-  // high 32-bit halves, lane for lane.
-  const auto gather = [&](auto base, VI at, bool bytes, VI* lo, VI* hi) {
-    const auto a = hn::PromoteTo(d64, hn::LowerHalf(dh, at));
-    const auto b = hn::PromoteTo(d64, hn::UpperHalf(dh, at));
-    const auto wa =
-        hn::BitCast(di, bytes ? hn::GatherOffset(d64, base, a) : hn::GatherIndex(d64, base, a));
-    const auto wb =
-        hn::BitCast(di, bytes ? hn::GatherOffset(d64, base, b) : hn::GatherIndex(d64, base, b));
-    *lo = hn::ConcatEven(di, wb, wa);
-    if (hi) *hi = hn::ConcatOdd(di, wb, wa);
+  const auto gather = [&](const int64_t* base, VI at, bool bytes, VI* lo, VI* hi) {
+    Gather64(di, base, at, bytes, lo, hi);
   };
   const auto lerp = [](VF a, VF b, VF t) { return hn::Add(a, hn::Mul(t, hn::Sub(b, a))); };
   const auto low16 = [&](VI w) {
@@ -169,9 +147,9 @@ void PacketWalkT(const FrameConstants& f, const float* eye, bool ert, WalkBatch&
     uint32_t pending = 0;
     const VF dx = hn::Load(df, fs[kDx]), dy = hn::Load(df, fs[kDy]), dz = hn::Load(df, fs[kDz]);
     const VF wx = hn::Load(df, fs[kWx]), wy = hn::Load(df, fs[kWy]), wz = hn::Load(df, fs[kWz]);
-    const VF inv_x = hn::Load(df, fs[kInvX]), inv_y = hn::Load(df, fs[kInvY]),
-             inv_z = hn::Load(df, fs[kInvZ]);
-    const auto pos_x = hn::Gt(dx, zero_f), pos_y = hn::Gt(dy, zero_f), pos_z = hn::Gt(dz, zero_f);
+    const VF inv[3] = {hn::Load(df, fs[kInvX]), hn::Load(df, fs[kInvY]), hn::Load(df, fs[kInvZ])};
+    const hn::Mask<decltype(df)> up[3] = {hn::Gt(dx, zero_f), hn::Gt(dy, zero_f),
+                                          hn::Gt(dz, zero_f)};
     VF acc_r = hn::Load(df, fs[kR]), acc_g = hn::Load(df, fs[kG]), acc_b = hn::Load(df, fs[kB]),
        acc_a = hn::Load(df, fs[kA]), hit_t = hn::Load(df, fs[kHitT]);
     VI i = hn::Load(di, is[kI]);
@@ -191,37 +169,11 @@ void PacketWalkT(const FrameConstants& f, const float* eye, bool ert, WalkBatch&
       const VF qy = hn::Add(ey, hn::Mul(t, dy));
       const VF qz = hn::Add(ez, hn::Mul(t, dz));
       // q > 0 inside the support box, so truncation is floor. Empty lanes read cell 0.
+      const VF q[3] = {qx, qy, qz};
       const VI bx = hn::ConvertTo(di, qx), by = hn::ConvertTo(di, qy), bz = hn::ConvertTo(di, qz);
-      const VI cell =
-          hn::IfThenElseZero(live, hn::Add(hn::Add(hn::Mul(bz, sz), hn::Mul(by, sy)), bx));
-      VI cd;
-      gather(cell_dist, cell, true, &cd, nullptr);
-      cd = hn::And(cd, low_byte);
-      // detail::cell_leap, axis by axis.
-      const VF leap_base = hn::Sub(hn::ConvertTo(df, hn::Sub(cd, one)), slack);
-      const auto axis = [&](auto pos, VF q, VI low, VF inv) {
-        const VF room = hn::IfThenElse(pos, hn::Sub(hn::ConvertTo(df, hn::Add(low, one)), q),
-                                       hn::Sub(q, hn::ConvertTo(df, low)));
-        return hn::Mul(hn::Add(room, leap_base), inv);
-      };
-      const VF x = hn::Min(hn::Min(axis(pos_x, qx, bx, inv_x), axis(pos_y, qy, by, inv_y)),
-                           axis(pos_z, qz, bz, inv_z));
-      VI k = hn::IfThenElseZero(hn::RebindMask(di, hn::Ge(x, one_f)),
-                                hn::Add(hn::ConvertTo(di, x), one));
-      const MI at_cap = hn::And(live, hn::Eq(cd, cap));
-      if (!hn::AllFalse(di, at_cap)) {
-        // Rare (deep in empty space), so one 32-bit gather.
-        VI near = hn::Add(hn::Add(hn::Mul(hn::ConvertTo(di, hn::Add(qz, half)), sz),
-                                  hn::Mul(hn::ConvertTo(di, hn::Add(qy, half)), sy)),
-                          hn::ConvertTo(di, hn::Add(qx, half)));
-        near = hn::IfThenElseZero(at_cap, near);
-        const VI room =
-            hn::Sub(hn::And(hn::GatherOffset(di, ds, hn::Add(near, near)), low_word), margin);
-        const VI steps = hn::ShiftRight<kDsUnitsPerStepLog2>(room);
-        const MI use = hn::And(hn::And(at_cap, hn::Gt(room, below_unit)), hn::Gt(steps, k));
-        k = hn::IfThenElse(use, steps, k);
-        ds_leaps = hn::Add(ds_leaps, hn::IfThenElseZero(use, one));
-      }
+      const VI b[3] = {bx, by, bz};
+      const LeapTrip<decltype(df)> trip(df, f, live, q, b, up, inv, &ds_leaps);
+      const VI cell = trip.cell, cd = trip.c, k = trip.k;
       const MI leap = hn::And(live, hn::Gt(k, one));
       const MI stay = hn::AndNot(leap, live);  // every other live lane moves on by one sample
       leaps = hn::Add(leaps, hn::IfThenElseZero(leap, one));

@@ -1,0 +1,100 @@
+// One lossless leap trip in SIMD lanes, shared by leap_packet.cpp and packet_walk.cpp: compiled
+// once per Highway target, hence the per-target include guard instead of #pragma once.
+#if defined(LEAPCAST_SOFTWARE_LEAP_TRIP_INL_H_) == defined(HWY_TARGET_TOGGLE)
+#ifdef LEAPCAST_SOFTWARE_LEAP_TRIP_INL_H_
+#undef LEAPCAST_SOFTWARE_LEAP_TRIP_INL_H_
+#else
+#define LEAPCAST_SOFTWARE_LEAP_TRIP_INL_H_
+#endif
+
+#include <hwy/highway.h>
+
+#include "ray_kernel.hpp"
+
+HWY_BEFORE_NAMESPACE();
+namespace leapcast::software::HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+// The 64-bit words at `at` (word indices, or byte offsets if `bytes`), split into their low and
+// high 32-bit halves, lane for lane. Two 64-bit gathers, not one of 32-bit lanes: on the machine
+// this was tuned on (AMD Zen 4) one 8 x 64-bit gather takes about 2.5 ns and one 16 x 32-bit
+// gather about 7 ns.
+template <class DI>
+HWY_INLINE void Gather64(DI di, const int64_t* base, hn::Vec<DI> at, bool bytes, hn::Vec<DI>* lo,
+                         hn::Vec<DI>* hi) {
+  const hn::Repartition<int64_t, DI> d64;
+  const hn::Half<DI> dh;
+  const auto a = hn::PromoteTo(d64, hn::LowerHalf(dh, at));
+  const auto b = hn::PromoteTo(d64, hn::UpperHalf(dh, at));
+  const auto wa =
+      hn::BitCast(di, bytes ? hn::GatherOffset(d64, base, a) : hn::GatherIndex(d64, base, a));
+  const auto wb =
+      hn::BitCast(di, bytes ? hn::GatherOffset(d64, base, b) : hn::GatherIndex(d64, base, b));
+  *lo = hn::ConcatEven(di, wb, wa);
+  if (hi) *hi = hn::ConcatOdd(di, wb, wa);
+}
+
+// A trip of RayWalker<..., LeapMode::kLossless, ...>::step at positions q in cells b (lanes in
+// `live`; the others read cell 0): the cell distance c and the leap length k in steps (k >= 2
+// leaps; below that the trip takes one sample), the cell-distance rule of detail::cell_leap
+// raised by Ds where c saturates, operation for operation. `up` marks the axes the ray travels
+// up, `inv` is detail::inv_axis_advance. Counts the Ds leaps into *ds_leaps.
+template <class DF>
+struct LeapTrip {
+  using DI = hn::RebindToSigned<DF>;
+  using VF = hn::Vec<DF>;
+  using VI = hn::Vec<DI>;
+  using MI = hn::Mask<DI>;
+  using MF = hn::Mask<DF>;
+
+  VI cell, c, k;
+
+  LeapTrip(DF df, const FrameConstants& f, MI live, const VF q[3], const VI b[3], const MF up[3],
+           const VF inv[3], VI* ds_leaps) {
+    const DI di;
+    const VI one = hn::Set(di, 1);
+    cell = hn::IfThenElseZero(live, hn::Add(hn::Add(hn::Mul(b[2], hn::Set(di, int32_t(f.sz))),
+                                                    hn::Mul(b[1], hn::Set(di, int32_t(f.sy)))),
+                                            b[0]));
+    // The byte grid is read a 64-bit word at a byte offset and masked: the kPad cells of zeros
+    // past the last cell a ray can reach, and the padded slices after them, keep the word inside
+    // the grid.
+    Gather64(di, reinterpret_cast<const int64_t*>(f.cell_dist), cell, true, &c, nullptr);
+    c = hn::And(c, hn::Set(di, 0xFF));
+    const VF base = hn::Sub(hn::ConvertTo(df, hn::Sub(c, one)), hn::Set(df, f.cell_slack));
+    VF x[3];
+    for (int a = 0; a < 3; ++a) {
+      const VF room = hn::IfThenElse(up[a], hn::Sub(hn::ConvertTo(df, hn::Add(b[a], one)), q[a]),
+                                     hn::Sub(q[a], hn::ConvertTo(df, b[a])));
+      x[a] = hn::Mul(hn::Add(room, base), inv[a]);
+    }
+    const VF xm = hn::Min(hn::Min(x[0], x[1]), x[2]);
+    k = hn::IfThenElseZero(hn::RebindMask(di, hn::Ge(xm, hn::Set(df, 1.0f))),
+                           hn::Add(hn::ConvertTo(di, xm), one));
+    const MI at_cap = hn::And(live, hn::Eq(c, hn::Set(di, kCellDistanceCap)));
+    if (!hn::AllFalse(di, at_cap)) {
+      // Deep in empty space (rare, so one 32-bit gather): Ds at the voxel nearest p_i, in whole
+      // steps after the margin.
+      const VF half = hn::Set(df, 0.5f);
+      VI near = hn::Add(
+          hn::Add(hn::Mul(hn::ConvertTo(di, hn::Add(q[2], half)), hn::Set(di, int32_t(f.sz))),
+                  hn::Mul(hn::ConvertTo(di, hn::Add(q[1], half)), hn::Set(di, int32_t(f.sy)))),
+          hn::ConvertTo(di, hn::Add(q[0], half)));
+      near = hn::IfThenElseZero(at_cap, near);
+      const VI room = hn::Sub(
+          hn::And(hn::GatherOffset(di, reinterpret_cast<const int32_t*>(f.ds), hn::Add(near, near)),
+                  hn::Set(di, 0xFFFF)),
+          hn::Set(di, f.margin_units));
+      const VI steps = hn::ShiftRight<kDsUnitsPerStepLog2>(room);
+      const MI use = hn::And(hn::And(at_cap, hn::Gt(room, hn::Set(di, kDsUnitsPerStep - 1))),
+                             hn::Gt(steps, k));
+      k = hn::IfThenElse(use, steps, k);
+      *ds_leaps = hn::Add(*ds_leaps, hn::IfThenElseZero(use, one));
+    }
+  }
+};
+
+}  // namespace leapcast::software::HWY_NAMESPACE
+HWY_AFTER_NAMESPACE();
+
+#endif  // LEAPCAST_SOFTWARE_LEAP_TRIP_INL_H_
