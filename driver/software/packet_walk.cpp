@@ -25,7 +25,7 @@ namespace hn = hwy::HWY_NAMESPACE;
 //
 // Every table is read with 64-bit gathers (Gather64 in leap_trip-inl.h): a record, a LUT pair or
 // two specular entries per word.
-template <Shading S>
+template <Shading S, bool kLossless>
 void PacketWalkT(const FrameConstants& f, const float* eye, bool ert, WalkBatch& batch) {
   const hn::ScalableTag<float> df;
   const hn::RebindToSigned<decltype(df)> di;
@@ -172,16 +172,35 @@ void PacketWalkT(const FrameConstants& f, const float* eye, bool ert, WalkBatch&
       const VF q[3] = {qx, qy, qz};
       const VI bx = hn::ConvertTo(di, qx), by = hn::ConvertTo(di, qy), bz = hn::ConvertTo(di, qz);
       const VI b[3] = {bx, by, bz};
-      const LeapTrip<decltype(df)> trip(df, f, live, q, b, up, inv, &ds_leaps);
-      const VI cell = trip.cell, cd = trip.c, k = trip.k;
-      const MI leap = hn::And(live, hn::Gt(k, one));
-      const MI stay = hn::AndNot(leap, live);  // every other live lane moves on by one sample
+      VI cell;
+      MI dense, leap, stay;
+      VI k = zero;
+      if constexpr (kLossless) {
+        const LeapTrip<decltype(df)> trip(df, f, live, q, b, up, inv, &ds_leaps);
+        cell = trip.cell;
+        k = trip.k;
+        leap = hn::And(live, hn::Gt(k, one));
+        stay = hn::AndNot(leap, live);  // every other live lane moves on by one sample
+        // Cell distance 0 is exactly cell_max > transparent_max: the cell may be visible. Its
+        // maximum, for the clamp, comes from the corners read below, so cell_max is not read.
+        dense = hn::AndNot(hn::Gt(trip.c, zero), stay);
+      } else {
+        // Pure (and the Z-buffer method's rays from their start): every trip samples, and the
+        // cell maximum decides whether the cell may be visible, as detail::sample does.
+        cell = hn::IfThenElseZero(live, hn::Add(hn::Add(hn::Mul(bz, hn::Set(di, int32_t(f.sz))),
+                                                        hn::Mul(by, hn::Set(di, int32_t(f.sy)))),
+                                                bx));
+        VI vmax;
+        gather(reinterpret_cast<const int64_t*>(f.cell_max), hn::Add(cell, cell), true, &vmax,
+               nullptr);
+        leap = hn::Lt(zero, zero);  // none
+        stay = live;
+        dense = hn::And(live,
+                        hn::Gt(hn::And(vmax, hn::Set(di, 0xFFFF)), hn::Set(di, f.transparent_max)));
+      }
       leaps = hn::Add(leaps, hn::IfThenElseZero(leap, one));
       skipped = hn::Add(skipped, hn::IfThenElseZero(leap, hn::Min(k, hn::Sub(end, i))));
       samples = hn::Add(samples, hn::IfThenElseZero(stay, one));
-      // Cell distance 0 is exactly cell_max > transparent_max: the cell may be visible. Its
-      // maximum, for the clamp, comes from the corners read below, so cell_max is not read.
-      const MI dense = hn::AndNot(hn::Gt(cd, zero), stay);
       if (!hn::AllFalse(di, dense)) {
         first = hn::IfThenElse(hn::And(dense, hn::Lt(first, zero)), i, first);
         const VF fx = hn::Sub(qx, hn::ConvertTo(df, bx));
@@ -396,16 +415,23 @@ void RayDirections(const RaySetup& s, const int32_t* xs, const int32_t* ys, int 
   }
 }
 
-void PacketWalk(const FrameConstants& f, const float* eye, int shading, bool ert,
-                WalkBatch& batch) {
+template <bool kLossless>
+void PacketWalkMode(const FrameConstants& f, const float* eye, int shading, bool ert,
+                    WalkBatch& batch) {
   switch (Shading(shading)) {
     case Shading::kNone:
-      return PacketWalkT<Shading::kNone>(f, eye, ert, batch);
+      return PacketWalkT<Shading::kNone, kLossless>(f, eye, ert, batch);
     case Shading::kDiffuse:
-      return PacketWalkT<Shading::kDiffuse>(f, eye, ert, batch);
+      return PacketWalkT<Shading::kDiffuse, kLossless>(f, eye, ert, batch);
     case Shading::kPhong:
-      return PacketWalkT<Shading::kPhong>(f, eye, ert, batch);
+      return PacketWalkT<Shading::kPhong, kLossless>(f, eye, ert, batch);
   }
+}
+
+void PacketWalk(const FrameConstants& f, const float* eye, int shading, bool ert, bool lossless,
+                WalkBatch& batch) {
+  if (lossless) return PacketWalkMode<true>(f, eye, shading, ert, batch);
+  PacketWalkMode<false>(f, eye, shading, ert, batch);
 }
 
 }  // namespace leapcast::software::HWY_NAMESPACE
@@ -423,8 +449,8 @@ void ray_directions(const RaySetup& s, const int32_t* x, const int32_t* y, int n
 }
 
 void packet_walk(const FrameConstants& f, const float eye[3], Shading shading, bool ert,
-                 WalkBatch& batch) {
-  HWY_DYNAMIC_DISPATCH(PacketWalk)(f, eye, int(shading), ert, batch);
+                 bool lossless, WalkBatch& batch) {
+  HWY_DYNAMIC_DISPATCH(PacketWalk)(f, eye, int(shading), ert, lossless, batch);
 }
 
 }  // namespace leapcast::software

@@ -52,19 +52,21 @@ struct RaySetup {
 void ray_directions(const RaySetup& s, const int32_t* x, const int32_t* y, int n, WalkBatch& b,
                     double* tmin, double* tmax, int32_t* settled);
 
-// Walks every ray of the batch as RayWalker<S, Gradient::kCentral, LeapMode::kLossless, ert>
-// would, one ray per lane: leaps, cell-distance skips, occupancy tests, trilinear samples,
-// classification, shading and compositing are the scalar walker's IEEE single-precision
-// operations in the same order, so the pixels and every counter are bit for bit the same.
+// Walks every ray of the batch as RayWalker<S, Gradient::kCentral, M, ert> would, M being
+// LeapMode::kLossless (`lossless`) or LeapMode::kPure with the cell test (pure, and the Z-buffer
+// method's rays from their start), one ray per lane: leaps, cell-distance skips, occupancy tests,
+// trilinear samples, classification, shading and compositing are the scalar walker's IEEE
+// single-precision operations in the same order, so the pixels and every counter are bit for bit
+// the same. Lossless rays should have taken their leap trips up to the first sample already
+// (leap_packet): a lane pays for a sample's gathers whenever any lane samples.
 //
 // Why: the scalar walker is a chain of data-dependent branches (leap or sample, transparent or
-// not, shaded or not, done or not), and each is decided only after the loads it depends on; a
-// ray meets several such turns near the wall, each a mispredict that waits for a load. Lanes
-// replace the branches by masks.
+// not, shaded or not, done or not), each decided only after the loads it depends on. Lanes
+// replace the branches by masks, and pay in gathers instead (docs/performance.md).
 //
 // The central gradient only (Gradient::kCell reads the corners differently); `eye` in padded
 // index space. Needs every padded grid to have fewer than kPacketMaxCells cells (leap_packet.hpp).
 void packet_walk(const FrameConstants& f, const float eye[3], Shading shading, bool ert,
-                 WalkBatch& batch);
+                 bool lossless, WalkBatch& batch);
 
 }  // namespace leapcast::software

@@ -194,7 +194,7 @@ void write_pixel(const FrameJob& job, int x, int y, const RayResult& res, RaySta
 
 // A task's rays through packet_walk, kWalkBatch at a time: rays set up here one by one, walked in
 // SIMD lanes, then written and counted here as RayWalker::result does.
-template <Shading S, Gradient G, bool kErt>
+template <Shading S, Gradient G, bool kErt, bool kLossless>
 void walk_task(const FrameJob& job, const PixelSet& ps, RayStats& st) {
   const float eye[3] = {float(job.eye_index.x), float(job.eye_index.y), float(job.eye_index.z)};
   RaySetup rs;
@@ -250,16 +250,19 @@ void walk_task(const FrameJob& job, const PixelSet& ps, RayStats& st) {
     // The leap trips up to each ray's first sample first, in the cheaper leap kernel: a walk
     // lane pays for gathering a sample whether or not its own ray samples. The batch's unused
     // tail is a whole number of empty rays.
-    const int padded = (b.n + kPacketRays - 1) / kPacketRays * kPacketRays;
-    for (int k = b.n; k < padded; ++k) {
-      b.i0[k] = 1;
-      b.i1[k] = 0;
+    alignas(64) int32_t pre[5][kWalkBatch] = {};  // iterations, leaps, ds_leaps, samples, skipped
+    if constexpr (kLossless) {
+      const int padded = (b.n + kPacketRays - 1) / kPacketRays * kPacketRays;
+      for (int k = b.n; k < padded; ++k) {
+        b.i0[k] = 1;
+        b.i1[k] = 0;
+      }
+      LeapRays lr{&eye[0], &eye[1], &eye[2], b.dx,   b.dy,           b.dz,
+                  b.inv_x, b.inv_y, b.inv_z, b.i0,   b.i1,           pre[0],
+                  pre[1],  pre[2],  pre[3],  pre[4], size_t(padded), true};
+      leap_packet(job.f, lr);
     }
-    alignas(64) int32_t pre[5][kWalkBatch];  // iterations, leaps, ds_leaps, samples, skipped
-    LeapRays lr{&eye[0], &eye[1], &eye[2], b.dx,   b.dy,   b.dz,   b.inv_x, b.inv_y,        b.inv_z,
-                b.i0,    b.i1,    pre[0],  pre[1], pre[2], pre[3], pre[4],  size_t(padded), true};
-    leap_packet(job.f, lr);
-    packet_walk(job.f, eye, S, kErt, b);
+    packet_walk(job.f, eye, S, kErt, kLossless, b);
     for (int k = 0; k < b.n; ++k) {
       b.iterations[k] += pre[0][k];
       b.leaps[k] += pre[1][k];
@@ -312,9 +315,10 @@ void render_task(const FrameJob& job, const PixelSet& ps, RayStats& st) {
     w.start(job.f, ray);
     return true;
   };
-  if constexpr (M == LeapMode::kLossless && (G == Gradient::kCentral || S == Shading::kNone)) {
+  if constexpr ((M == LeapMode::kLossless || (M == LeapMode::kPure && !kPlain)) &&
+                (G == Gradient::kCentral || S == Shading::kNone)) {
     if (job.walk) {
-      walk_task<S, G, kErt>(job, ps, st);
+      walk_task<S, G, kErt, M == LeapMode::kLossless>(job, ps, st);
       return;
     }
   }
@@ -689,7 +693,9 @@ Frame SoftwareRenderer::render_impl(const Camera& camera, int width, int height,
   st.counters["cell_distance_ms"] = cell_dist_ms;
   st.counters["cell_distance_built"] = cell_dist_built ? 1.0 : 0.0;
   st.counters["leap_packets"] = mode == LeapMode::kLossless && job.packets ? 1.0 : 0.0;
-  st.counters["walk_packets"] = mode == LeapMode::kLossless && job.walk ? 1.0 : 0.0;
+  st.counters["walk_packets"] =
+      (mode == LeapMode::kLossless || (mode == LeapMode::kPure && occupancy_)) && job.walk ? 1.0
+                                                                                           : 0.0;
   st.counters["occupancy_test"] = occupancy_ ? 1.0 : 0.0;
   if (effects_.leap == LeapMode::kZbuffer) {
     st.method = "zbuffer";

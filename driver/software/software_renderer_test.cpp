@@ -327,7 +327,13 @@ TEST(SoftwareRenderer, LeapPacketsAndPlainSamplingDoNotChangeTheFrame) {
     expect_same_frame(packed, single);
     expect_same_frame(leaps, single);
     const Rendered pure = render(cams[k], with_mode(fx, LeapMode::kPure), 37, 29, tf, {1, {}});
+    EXPECT_EQ(pure.frame.stats.counters.at("walk_packets"), walks ? 1.0 : 0.0);
+    const Rendered pure_scalar =
+        render(cams[k], with_mode(fx, LeapMode::kPure), 37, 29, tf, scalar);
+    EXPECT_EQ(pure_scalar.frame.stats.counters.at("walk_packets"), 0.0);
+    expect_same_frame(pure, pure_scalar);
     const Rendered pure_plain = render(cams[k], with_mode(fx, LeapMode::kPure), 37, 29, tf, plain);
+    EXPECT_EQ(pure_plain.frame.stats.counters.at("walk_packets"), 0.0);
     EXPECT_EQ(pure_plain.frame.stats.counters.at("occupancy_test"), 0.0);
     expect_same_frame(pure, pure_plain);
     EXPECT_TRUE(pure.frame.image.rgba == packed.frame.image.rgba) << "leap differs from pure";

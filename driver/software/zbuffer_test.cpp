@@ -77,6 +77,15 @@ TEST(Zbuffer, MatchesPureBitForBitWithTheDefaultMargin) {
     EXPECT_GT(z.stats.counters.at("zbuffer_triangles"), 1000.0);
     EXPECT_GT(z.stats.counters.at("zbuffer_mesh_ms"), 0.0);
     EXPECT_GE(z.stats.counters.at("zbuffer_raster_ms"), 0.0);
+    // The rays from their Z-buffer start in SIMD lanes and one at a time: the same frame.
+    EXPECT_EQ(z.stats.counters.at("walk_packets"), 1.0);
+    const Frame z_scalar = render(cams[k], LeapMode::kZbuffer, {0, {{"packets", "off"}}});
+    EXPECT_EQ(z_scalar.stats.counters.at("walk_packets"), 0.0);
+    EXPECT_EQ(z_scalar.image.rgba, z.image.rgba);
+    EXPECT_EQ(z_scalar.stats.samples, z.stats.samples);
+    EXPECT_EQ(z_scalar.stats.iterations, z.stats.iterations);
+    EXPECT_EQ(z_scalar.stats.shaded, z.stats.shaded);
+    EXPECT_EQ(z_scalar.stats.empty_vox_sum, z.stats.empty_vox_sum);
   }
   // Inside the lumen the surface removes most of the empty samples.
   const Frame pure = render(cams[0], LeapMode::kPure);
