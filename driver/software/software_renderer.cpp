@@ -105,7 +105,7 @@ struct FrameJob {
   int* first_dense = nullptr;        // biopsy reuse: this frame's first dense sample
   int lanes = 1;
   bool packets = false;  // lossless leap: the leap trips of 16 rays at a time in SIMD lanes
-  bool walk = false;     // lossless leap: whole rays in SIMD lanes (where packet_walk applies)
+  bool walk = false;     // leap and cell-test pure: whole rays in SIMD lanes (packet_walk.hpp)
 };
 
 bool inside(const FrameConstants& f, const float q[3]) {
@@ -192,8 +192,9 @@ void write_pixel(const FrameJob& job, int x, int y, const RayResult& res, RaySta
   if (job.first_dense) job.first_dense[pix] = res.first_dense;
 }
 
-// A task's rays through packet_walk, kWalkBatch at a time: rays set up here one by one, walked in
-// SIMD lanes, then written and counted here as RayWalker::result does.
+// A task's rays through packet_walk, kWalkBatch at a time: set up in lanes (ray_directions, with
+// settle_indices for the rare ray it leaves), walked in lanes, then written and counted here as
+// RayWalker::result does.
 template <Shading S, Gradient G, bool kErt, bool kLossless>
 void walk_task(const FrameJob& job, const PixelSet& ps, RayStats& st) {
   const float eye[3] = {float(job.eye_index.x), float(job.eye_index.y), float(job.eye_index.z)};
