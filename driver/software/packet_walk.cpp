@@ -171,12 +171,12 @@ void PacketWalkT(const FrameConstants& f, const float* eye, bool ert, WalkBatch&
       // q > 0 inside the support box, so truncation is floor. Empty lanes read cell 0.
       const VF q[3] = {qx, qy, qz};
       const VI bx = hn::ConvertTo(di, qx), by = hn::ConvertTo(di, qy), bz = hn::ConvertTo(di, qz);
-      const VI b[3] = {bx, by, bz};
+      const VI low[3] = {bx, by, bz};  // the cell's lowest corner
       VI cell;
       MI dense, leap, stay;
       VI k = zero;
       if constexpr (kLossless) {
-        const LeapTrip<decltype(df)> trip(df, f, live, q, b, up, inv, &ds_leaps);
+        const LeapTrip<decltype(df)> trip(df, f, live, q, low, up, inv, &ds_leaps);
         cell = trip.cell;
         k = trip.k;
         leap = hn::And(live, hn::Gt(k, one));
@@ -190,13 +190,13 @@ void PacketWalkT(const FrameConstants& f, const float* eye, bool ert, WalkBatch&
         cell = hn::IfThenElseZero(live, hn::Add(hn::Add(hn::Mul(bz, hn::Set(di, int32_t(f.sz))),
                                                         hn::Mul(by, hn::Set(di, int32_t(f.sy)))),
                                                 bx));
-        VI vmax;
-        gather(reinterpret_cast<const int64_t*>(f.cell_max), hn::Add(cell, cell), true, &vmax,
+        VI cmax;
+        gather(reinterpret_cast<const int64_t*>(f.cell_max), hn::Add(cell, cell), true, &cmax,
                nullptr);
         leap = hn::Lt(zero, zero);  // none
         stay = live;
         dense = hn::And(live,
-                        hn::Gt(hn::And(vmax, hn::Set(di, 0xFFFF)), hn::Set(di, f.transparent_max)));
+                        hn::Gt(hn::And(cmax, hn::Set(di, 0xFFFF)), hn::Set(di, f.transparent_max)));
       }
       leaps = hn::Add(leaps, hn::IfThenElseZero(leap, one));
       skipped = hn::Add(skipped, hn::IfThenElseZero(leap, hn::Min(k, hn::Sub(end, i))));
