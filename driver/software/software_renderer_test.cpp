@@ -4,10 +4,13 @@
 #include <limits>
 #include <random>
 #include <stdexcept>
+#include <string>
 
 #include <gtest/gtest.h>
+#include <hwy/targets.h>
 #include <glm/geometric.hpp>
 
+#include "leap_packet.hpp"
 #include "leapcast/volume.hpp"
 #include "test_volumes.hpp"
 
@@ -367,6 +370,52 @@ TEST(SoftwareRenderer, LeapPacketsAndPlainSamplingDoNotChangeTheFrame) {
   }
   EXPECT_THROW(SoftwareRenderer({0, {{"packets", "maybe"}}}), InputError);
   EXPECT_THROW(SoftwareRenderer({0, {{"occupancy", "2"}}}), InputError);
+}
+
+// The SIMD kernels are compiled for several instruction sets and the CPU picks one; each one this
+// CPU can run must give the scalar walker's frame, not only the best.
+TEST(SoftwareRenderer, EverySimdTargetGivesTheScalarFrame) {
+  const TransferFunction tf = transfer_function_preset("wall");
+  const RendererOptions scalar{1, {{"packets", "off"}}}, leap_only{1, {{"packets", "leap"}}};
+  const auto cams = lumen_poses(7, 3);
+  std::vector<Effects> effects(2);
+  effects[0].shading = Shading::kNone;
+  effects[0].early_termination = 1.0;
+  effects[1].shading = Shading::kPhong;
+  effects[1].early_termination = 0.95;
+  std::vector<Rendered> expected;
+  for (const Camera& cam : cams) {
+    for (const Effects& fx : effects) {
+      for (LeapMode m : {LeapMode::kLossless, LeapMode::kPure}) {
+        expected.push_back(render(cam, with_mode(fx, m), 37, 29, tf, scalar));
+      }
+    }
+  }
+  int tested = 0;
+  for (int64_t target : hwy::SupportedAndGeneratedTargets()) {
+    hwy::SetSupportedTargetsForTest(target);
+    // This file may know targets (the scalar one) that the kernels, built for x86-64-v2, were
+    // not compiled for; the dispatcher then picks another, already tested.
+    if (std::string(leap_packet_target()) != hwy::TargetName(target)) continue;
+    ++tested;
+    SCOPED_TRACE(hwy::TargetName(target));
+    size_t e = 0;
+    for (const Camera& cam : cams) {
+      for (const Effects& fx : effects) {
+        for (LeapMode m : {LeapMode::kLossless, LeapMode::kPure}) {
+          const Rendered walked = render(cam, with_mode(fx, m), 37, 29, tf, {1, {}});
+          EXPECT_EQ(walked.frame.stats.counters.at("walk_packets"), 1.0);
+          expect_same_frame(walked, expected[e]);
+          if (m == LeapMode::kLossless) {
+            expect_same_frame(render(cam, with_mode(fx, m), 37, 29, tf, leap_only), expected[e]);
+          }
+          ++e;
+        }
+      }
+    }
+  }
+  hwy::SetSupportedTargetsForTest(0);
+  EXPECT_GE(tested, 1);
 }
 
 TEST(SoftwareRenderer, PaperLeapIsFasterAndClose) {
