@@ -32,7 +32,9 @@ void PacketWalkT(const FrameConstants& f, const float* eye, bool ert, WalkBatch&
   using VF = hn::Vec<decltype(df)>;
   using VI = hn::Vec<decltype(di)>;
   using MI = hn::Mask<decltype(di)>;
-  constexpr size_t kMaxLanes = 16;
+  constexpr size_t kMaxLanes = kPacketRays;
+  // The lane arrays below, and the done mask read as two bytes, hold at most that many lanes.
+  static_assert(HWY_LANES(float) <= kMaxLanes && kMaxLanes <= 16);
   const size_t lanes = hn::Lanes(df);
 
   const VF ex = hn::Set(df, eye[0]), ey = hn::Set(df, eye[1]), ez = hn::Set(df, eye[2]);
@@ -105,13 +107,14 @@ void PacketWalkT(const FrameConstants& f, const float* eye, bool ert, WalkBatch&
         is[kSlot][l] = -1;
         --occupied_lanes;
       }
-      // A ray that misses the support box takes no trip.
+      // A ray with no trip left (it misses the support box, or its leaps took it past the end)
+      // keeps the counts it came with.
       while (next < batch.n && batch.i0[next] > batch.i1[next]) {
         batch.r[next] = batch.g[next] = batch.b[next] = batch.a[next] = 0.0f;
         batch.hit_t[next] = 0.0f;
         batch.first_dense[next] = -1;
-        batch.iterations[next] = batch.samples[next] = batch.shaded[next] = 0;
-        batch.leaps[next] = batch.ds_leaps[next] = batch.skipped[next] = 0;
+        batch.iterations[next] = batch.leaps[next] + batch.samples[next];
+        batch.shaded[next] = 0;
         batch.hit[next] = batch.terminated[next] = 0;
         ++next;
       }
@@ -138,7 +141,11 @@ void PacketWalkT(const FrameConstants& f, const float* eye, bool ert, WalkBatch&
       is[kI][l] = batch.i0[s];
       is[kI1][l] = batch.i1[s];
       is[kFirst][l] = -1;
-      for (int k = kSamples; k < kInts; ++k) is[k][l] = 0;
+      is[kSamples][l] = batch.samples[s];
+      is[kShaded][l] = 0;
+      is[kLeaps][l] = batch.leaps[s];
+      is[kDsLeaps][l] = batch.ds_leaps[s];
+      is[kSkipped][l] = batch.skipped[s];
     }
   };
 

@@ -65,6 +65,27 @@ struct RayStats {
   // Sum of the eye-to-first-hit distances in 1/65536 steps.
   uint64_t hit_distance_fixed = 0;
 
+  // One finished ray's counts (hit_t: distance from the eye to its first shaded sample, mm).
+  void add_ray(uint32_t ray_iterations, uint32_t ray_samples, uint32_t ray_shaded,
+               uint32_t ray_leaps, uint32_t ray_ds_leaps, uint64_t ray_skipped, bool terminated,
+               bool hit, float hit_t, float step) {
+    ++rays;
+    iterations += ray_iterations;
+    samples += ray_samples;
+    shaded += ray_shaded;
+    leaps += ray_leaps;
+    skipped += ray_skipped;
+    ds_leaps += ray_ds_leaps;
+    terminated_early += terminated ? 1 : 0;
+    if (hit) {
+      ++rays_hit;
+      // In fixed point of 1/65536 step, so that the sum is exact and independent of the order
+      // in which rays finish.
+      // hit_t >= 0, so adding 0.5 and truncating rounds like llround, without its libm call.
+      hit_distance_fixed += uint64_t(double(hit_t) / double(step) * 65536.0 + 0.5);
+    }
+  }
+
   void add(const RayStats& o) {
     rays += o.rays;
     iterations += o.iterations;
@@ -402,21 +423,8 @@ class RayWalker {
 
   // Adds this ray's counters to st and returns its pixel.
   RayResult result(const FrameConstants& f, RayStats& st) const {
-    ++st.rays;
-    st.iterations += iterations_;
-    st.samples += acc_.samples;
-    st.shaded += acc_.shaded;
-    st.leaps += acc_.leaps;
-    st.skipped += acc_.skipped;
-    st.ds_leaps += acc_.ds_leaps;
-    st.terminated_early += acc_.terminated ? 1 : 0;
-    if (acc_.hit) {
-      ++st.rays_hit;
-      // In fixed point of 1/65536 step, so that the sum is exact and independent of the order
-      // in which rays finish.
-      // hit_t >= 0, so adding 0.5 and truncating rounds like llround, without its libm call.
-      st.hit_distance_fixed += uint64_t(double(acc_.hit_t) / double(f.step) * 65536.0 + 0.5);
-    }
+    st.add_ray(iterations_, acc_.samples, acc_.shaded, acc_.leaps, acc_.ds_leaps, acc_.skipped,
+               acc_.terminated, acc_.hit, acc_.hit_t, f.step);
     RayResult out;
     out.rgba[0] = acc_.r;
     out.rgba[1] = acc_.g;

@@ -106,6 +106,7 @@ struct FrameJob {
   int lanes = 1;
   bool packets = false;  // lossless leap: the leap trips of 16 rays at a time in SIMD lanes
   bool walk = false;     // leap and cell-test pure: whole rays in SIMD lanes (packet_walk.hpp)
+  RaySetup rays;         // for ray_directions, with walk
 };
 
 bool inside(const FrameConstants& f, const float q[3]) {
@@ -197,23 +198,7 @@ void write_pixel(const FrameJob& job, int x, int y, const RayResult& res, RaySta
 // RayWalker::result does.
 template <Shading S, Gradient G, bool kErt, bool kLossless>
 void walk_task(const FrameJob& job, const PixelSet& ps, RayStats& st) {
-  const float eye[3] = {float(job.eye_index.x), float(job.eye_index.y), float(job.eye_index.z)};
-  RaySetup rs;
-  for (int a = 0; a < 3; ++a) {
-    rs.forward[a] = job.basis.forward[a];
-    rs.right[a] = job.basis.right[a];
-    rs.up[a] = job.basis.up[a];
-    rs.inv_spacing[a] = job.inv_spacing[a];
-    rs.eye[a] = eye[a];
-    rs.lo[a] = job.f.lo[a];
-    rs.hi[a] = job.f.hi[a];
-  }
-  rs.width = job.width;
-  rs.height = job.height;
-  rs.tan_half_fov = job.basis.tan_half_fov;
-  rs.aspect = double(job.width) / double(job.height);
-  rs.step = job.f.step;
-  rs.max_index = job.f.max_index;
+  const float* eye = job.rays.eye;
   WalkBatch b;
   alignas(64) int32_t px[kWalkBatch] = {}, py[kWalkBatch] = {};
   alignas(64) double tmin[kWalkBatch], tmax[kWalkBatch];
@@ -231,7 +216,7 @@ void walk_task(const FrameJob& job, const PixelSet& ps, RayStats& st) {
         next_y += ps.step_y;
       }
     }
-    ray_directions(rs, px, py, b.n, b, tmin, tmax, settled);
+    ray_directions(job.rays, px, py, b.n, b, tmin, tmax, settled);
     for (int k = 0; k < b.n; ++k) {
       if (!settled[k]) {
         Ray ray;
@@ -249,39 +234,30 @@ void walk_task(const FrameJob& job, const PixelSet& ps, RayStats& st) {
       }
     }
     // The leap trips up to each ray's first sample first, in the cheaper leap kernel: a walk
-    // lane pays for gathering a sample whether or not its own ray samples. The batch's unused
-    // tail is a whole number of empty rays.
-    alignas(64) int32_t pre[5][kWalkBatch] = {};  // iterations, leaps, ds_leaps, samples, skipped
+    // lane pays for gathering a sample whether or not its own ray samples. Their counts are where
+    // the walk takes them up (b.iterations is scratch here). The batch's unused tail is a whole
+    // number of empty rays.
     if constexpr (kLossless) {
       const int padded = (b.n + kPacketRays - 1) / kPacketRays * kPacketRays;
       for (int k = b.n; k < padded; ++k) {
         b.i0[k] = 1;
         b.i1[k] = 0;
       }
-      LeapRays lr{&eye[0], &eye[1], &eye[2], b.dx,   b.dy,           b.dz,
-                  b.inv_x, b.inv_y, b.inv_z, b.i0,   b.i1,           pre[0],
-                  pre[1],  pre[2],  pre[3],  pre[4], size_t(padded), true};
+      LeapRays lr{&eye[0], &eye[1],    &eye[2],   b.dx,      b.dy,           b.dz,
+                  b.inv_x, b.inv_y,    b.inv_z,   b.i0,      b.i1,           b.iterations,
+                  b.leaps, b.ds_leaps, b.samples, b.skipped, size_t(padded), true};
       leap_packet(job.f, lr);
+    } else {
+      std::fill_n(b.leaps, b.n, 0);
+      std::fill_n(b.ds_leaps, b.n, 0);
+      std::fill_n(b.samples, b.n, 0);
+      std::fill_n(b.skipped, b.n, 0);
     }
     packet_walk(job.f, eye, S, kErt, kLossless, b);
     for (int k = 0; k < b.n; ++k) {
-      b.iterations[k] += pre[0][k];
-      b.leaps[k] += pre[1][k];
-      b.ds_leaps[k] += pre[2][k];
-      b.samples[k] += pre[3][k];
-      b.skipped[k] += pre[4][k];
-      ++st.rays;
-      st.iterations += uint32_t(b.iterations[k]);
-      st.samples += uint32_t(b.samples[k]);
-      st.shaded += uint32_t(b.shaded[k]);
-      st.leaps += uint32_t(b.leaps[k]);
-      st.skipped += uint64_t(uint32_t(b.skipped[k]));
-      st.ds_leaps += uint32_t(b.ds_leaps[k]);
-      st.terminated_early += b.terminated[k] ? 1 : 0;
-      if (b.hit[k]) {
-        ++st.rays_hit;
-        st.hit_distance_fixed += uint64_t(double(b.hit_t[k]) / double(job.f.step) * 65536.0 + 0.5);
-      }
+      st.add_ray(uint32_t(b.iterations[k]), uint32_t(b.samples[k]), uint32_t(b.shaded[k]),
+                 uint32_t(b.leaps[k]), uint32_t(b.ds_leaps[k]), uint32_t(b.skipped[k]),
+                 b.terminated[k] != 0, b.hit[k] != 0, b.hit_t[k], job.f.step);
       RayResult res;
       res.rgba[0] = b.r[k];
       res.rgba[1] = b.g[k];
@@ -547,8 +523,6 @@ Frame SoftwareRenderer::render_impl(const Camera& camera, int width, int height,
   job.lanes = lanes_;
   const bool simd = lanes_ == 1 && voxels_.layout.size() < kPacketMaxCells;
   job.packets = simd && packets_ != Packets::kOff;
-  job.walk = simd && packets_ == Packets::kOn &&
-             (effects_.gradient == Gradient::kCentral || effects_.shading == Shading::kNone);
   job.width = width;
   job.height = height;
   job.inv_spacing = 1.0 / vol.spacing_mm;
@@ -577,6 +551,29 @@ Frame SoftwareRenderer::render_impl(const Camera& camera, int width, int height,
   f.inv_mean_spacing = float(3.0 / (vol.spacing_mm.x + vol.spacing_mm.y + vol.spacing_mm.z));
 
   const LeapMode mode = plan_.mode;
+  // Whole rays in lanes: leap and cell-test pure (also zbuffer's rays) with the central gradient,
+  // or unshaded; render_task picks the same kernels at compile time.
+  job.walk = simd && packets_ == Packets::kOn &&
+             (mode == LeapMode::kLossless || (mode == LeapMode::kPure && occupancy_)) &&
+             (effects_.gradient == Gradient::kCentral || effects_.shading == Shading::kNone);
+  if (job.walk) {
+    RaySetup& rs = job.rays;
+    for (int a = 0; a < 3; ++a) {
+      rs.forward[a] = basis.forward[a];
+      rs.right[a] = basis.right[a];
+      rs.up[a] = basis.up[a];
+      rs.inv_spacing[a] = job.inv_spacing[a];
+      rs.eye[a] = float(job.eye_index[a]);  // as make_ray stores it
+      rs.lo[a] = f.lo[a];
+      rs.hi[a] = f.hi[a];
+    }
+    rs.width = width;
+    rs.height = height;
+    rs.tan_half_fov = basis.tan_half_fov;
+    rs.aspect = double(width) / double(height);
+    rs.step = f.step;
+    rs.max_index = f.max_index;
+  }
   double cell_dist_ms = 0.0;  // building the cell distance for a new transparent prefix
   bool cell_dist_built = false;
   if (mode != LeapMode::kPure) {
@@ -694,9 +691,7 @@ Frame SoftwareRenderer::render_impl(const Camera& camera, int width, int height,
   st.counters["cell_distance_ms"] = cell_dist_ms;
   st.counters["cell_distance_built"] = cell_dist_built ? 1.0 : 0.0;
   st.counters["leap_packets"] = mode == LeapMode::kLossless && job.packets ? 1.0 : 0.0;
-  st.counters["walk_packets"] =
-      (mode == LeapMode::kLossless || (mode == LeapMode::kPure && occupancy_)) && job.walk ? 1.0
-                                                                                           : 0.0;
+  st.counters["walk_packets"] = job.walk ? 1.0 : 0.0;
   st.counters["occupancy_test"] = occupancy_ ? 1.0 : 0.0;
   if (effects_.leap == LeapMode::kZbuffer) {
     st.method = "zbuffer";
