@@ -6,6 +6,7 @@
 
 #include <hwy/highway.h>
 
+#include <algorithm>
 #include <limits>
 
 #include "leap_packet.hpp"
@@ -70,254 +71,301 @@ void PacketWalkT(const FrameConstants& f, const float* eye, bool ert, WalkBatch&
   };
   const auto high16 = [&](VI w) { return hn::ConvertTo(df, hn::ShiftRight<16>(w)); };
 
-  // Lane state, kept in registers between refills.
-  enum { kDx, kDy, kDz, kWx, kWy, kWz, kInvX, kInvY, kInvZ, kR, kG, kB, kA, kHitT, kFloats };
-  enum { kSlot, kI, kI1, kFirst, kSamples, kShaded, kLeaps, kDsLeaps, kSkipped, kInts };
-  alignas(64) float fs[kFloats][kMaxLanes];
-  alignas(64) int32_t is[kInts][kMaxLanes];
-  for (size_t l = 0; l < kMaxLanes; ++l) {
-    for (auto& row : fs) row[l] = 0.0f;
-    for (auto& row : is) row[l] = 0;
-    is[kSlot][l] = -1;
-    is[kI][l] = 1;  // empty: i > i1
+  // The rays with trips left, packed in batch order, so that lanes take them in turn with whole
+  // vector loads; a ray with none (it misses the support box, or its leaps took it past the end)
+  // keeps the counts it came with. kMaxLanes entries of padding after the last ray are empty
+  // rays (i0 > i1, direction 0) for lanes that find the queue dry.
+  enum { kDx, kDy, kDz, kWx, kWy, kWz, kInvX, kInvY, kInvZ, kWorkFloats };
+  enum { kI0, kI1, kSamples, kLeaps, kDsLeaps, kSkipped, kSlot, kWorkInts };
+  alignas(64) float wf[kWorkFloats][kWalkBatch + kMaxLanes];
+  alignas(64) int32_t wi[kWorkInts][kWalkBatch + kMaxLanes];
+  const float* const batch_f[kWorkFloats] = {batch.dx,    batch.dy,    batch.dz,
+                                             batch.wx,    batch.wy,    batch.wz,
+                                             batch.inv_x, batch.inv_y, batch.inv_z};
+  const int32_t* const batch_i[kWorkInts - 1] = {batch.i0,    batch.i1,       batch.samples,
+                                                 batch.leaps, batch.ds_leaps, batch.skipped};
+  const VI iota = hn::Iota(di, 0);
+  size_t queued = 0;
+  for (int k = 0; k < batch.n; k += int(lanes)) {
+    const MI in_batch = hn::Lt(hn::Add(iota, hn::Set(di, k)), hn::Set(di, batch.n));
+    const MI has = hn::And(
+        in_batch, hn::Lt(hn::LoadU(di, batch.i0 + k), hn::Add(hn::LoadU(di, batch.i1 + k), one)));
+    for (int c = 0; c < kWorkFloats; ++c) {
+      hn::StoreU(hn::Compress(hn::LoadU(df, batch_f[c] + k), hn::RebindMask(df, has)), df,
+                 wf[c] + queued);
+    }
+    for (int c = 0; c < kWorkInts - 1; ++c) {
+      hn::StoreU(hn::Compress(hn::LoadU(di, batch_i[c] + k), has), di, wi[c] + queued);
+    }
+    hn::StoreU(hn::Compress(hn::Add(iota, hn::Set(di, k)), has), di, wi[kSlot] + queued);
+    queued += hn::CountTrue(di, has);
+    uint8_t bits[8] = {};
+    hn::StoreMaskBits(di, hn::AndNot(has, in_batch), bits);
+    for (uint32_t idle = uint32_t(bits[0]) | (uint32_t(bits[1]) << 8); idle != 0;
+         idle &= idle - 1) {
+      const int s = k + __builtin_ctz(idle);
+      batch.r[s] = batch.g[s] = batch.b[s] = batch.a[s] = 0.0f;
+      batch.hit_t[s] = 0.0f;
+      batch.first_dense[s] = -1;
+      batch.iterations[s] = batch.leaps[s] + batch.samples[s];
+      batch.shaded[s] = 0;
+      batch.hit[s] = batch.terminated[s] = 0;
+    }
   }
-  int next = 0;
-  int occupied_lanes = 0;
-  // Writes back the lanes in `done` (a bit per lane) and gives them the batch's next rays.
-  const auto refill = [&](uint32_t done) {
-    for (; done != 0; done &= done - 1) {
-      const int l = __builtin_ctz(done);
-      if (const int s = is[kSlot][l]; s >= 0) {
-        batch.r[s] = fs[kR][l];
-        batch.g[s] = fs[kG][l];
-        batch.b[s] = fs[kB][l];
-        batch.a[s] = fs[kA][l];
-        batch.hit_t[s] = fs[kHitT][l];
-        batch.first_dense[s] = is[kFirst][l];
-        // Every trip here leaps or takes a sample; a ray that shaded a sample hit; one whose
-        // opacity reached the threshold stopped there (it is tested after every composite).
-        batch.iterations[s] = is[kLeaps][l] + is[kSamples][l];
-        batch.samples[s] = is[kSamples][l];
-        batch.shaded[s] = is[kShaded][l];
-        batch.leaps[s] = is[kLeaps][l];
-        batch.ds_leaps[s] = is[kDsLeaps][l];
-        batch.skipped[s] = is[kSkipped][l];
-        batch.hit[s] = is[kShaded][l] > 0;
-        batch.terminated[s] = ert && fs[kA][l] >= f.ert;
-        is[kSlot][l] = -1;
-        --occupied_lanes;
-      }
-      // A ray with no trip left (it misses the support box, or its leaps took it past the end)
-      // keeps the counts it came with.
-      while (next < batch.n && batch.i0[next] > batch.i1[next]) {
-        batch.r[next] = batch.g[next] = batch.b[next] = batch.a[next] = 0.0f;
-        batch.hit_t[next] = 0.0f;
-        batch.first_dense[next] = -1;
-        batch.iterations[next] = batch.leaps[next] + batch.samples[next];
-        batch.shaded[next] = 0;
-        batch.hit[next] = batch.terminated[next] = 0;
-        ++next;
-      }
-      if (next == batch.n) {
-        // An empty lane: no ray, direction 0, so its position stays at the eye (never read).
-        is[kI][l] = 1;
-        is[kI1][l] = 0;
-        fs[kDx][l] = fs[kDy][l] = fs[kDz][l] = 0.0f;
-        continue;
-      }
-      const int s = next++;
-      ++occupied_lanes;
-      fs[kDx][l] = batch.dx[s];
-      fs[kDy][l] = batch.dy[s];
-      fs[kDz][l] = batch.dz[s];
-      fs[kWx][l] = batch.wx[s];
-      fs[kWy][l] = batch.wy[s];
-      fs[kWz][l] = batch.wz[s];
-      fs[kInvX][l] = batch.inv_x[s];
-      fs[kInvY][l] = batch.inv_y[s];
-      fs[kInvZ][l] = batch.inv_z[s];
-      fs[kR][l] = fs[kG][l] = fs[kB][l] = fs[kA][l] = fs[kHitT][l] = 0.0f;
-      is[kSlot][l] = s;
-      is[kI][l] = batch.i0[s];
-      is[kI1][l] = batch.i1[s];
-      is[kFirst][l] = -1;
-      is[kSamples][l] = batch.samples[s];
-      is[kShaded][l] = 0;
-      is[kLeaps][l] = batch.leaps[s];
-      is[kDsLeaps][l] = batch.ds_leaps[s];
-      is[kSkipped][l] = batch.skipped[s];
-    }
-  };
+  for (size_t e = queued; e < queued + kMaxLanes; ++e) {
+    for (auto& field : wf) field[e] = 0.0f;
+    for (auto& field : wi) field[e] = 0;
+    wi[kI0][e] = 1;
+    wi[kSlot][e] = -1;
+  }
 
-  refill(uint32_t((uint64_t(1) << lanes) - 1));
-  while (occupied_lanes > 0) {
-    uint32_t pending = 0;
-    const VF dx = hn::Load(df, fs[kDx]), dy = hn::Load(df, fs[kDy]), dz = hn::Load(df, fs[kDz]);
-    const VF wx = hn::Load(df, fs[kWx]), wy = hn::Load(df, fs[kWy]), wz = hn::Load(df, fs[kWz]);
-    const VF inv[3] = {hn::Load(df, fs[kInvX]), hn::Load(df, fs[kInvY]), hn::Load(df, fs[kInvZ])};
-    const hn::Mask<decltype(df)> up[3] = {hn::Gt(dx, zero_f), hn::Gt(dy, zero_f),
-                                          hn::Gt(dz, zero_f)};
-    VF acc_r = hn::Load(df, fs[kR]), acc_g = hn::Load(df, fs[kG]), acc_b = hn::Load(df, fs[kB]),
-       acc_a = hn::Load(df, fs[kA]), hit_t = hn::Load(df, fs[kHitT]);
-    VI i = hn::Load(di, is[kI]);
-    const VI i1 = hn::Load(di, is[kI1]);
-    VI first = hn::Load(di, is[kFirst]), samples = hn::Load(di, is[kSamples]),
-       shaded = hn::Load(di, is[kShaded]), leaps = hn::Load(di, is[kLeaps]),
-       ds_leaps = hn::Load(di, is[kDsLeaps]), skipped = hn::Load(di, is[kSkipped]);
-    const VI end = hn::Add(i1, one);  // i < end: i <= i1
-    // The lanes with a ray. The loop below leaves as soon as one of them is done, so inside it
-    // every one of them is live, and no address depends on how the previous sample composited:
-    // the next trip's loads start while this trip's shading is still in flight.
-    const MI live = hn::Lt(i, end);
-    MI stop = hn::Not(live);
-    for (;;) {
-      const VF t = hn::Mul(hn::ConvertTo(df, i), step);
-      const VF qx = hn::Add(ex, hn::Mul(t, dx));
-      const VF qy = hn::Add(ey, hn::Mul(t, dy));
-      const VF qz = hn::Add(ez, hn::Mul(t, dz));
-      // q > 0 inside the support box, so truncation is floor. Empty lanes read cell 0.
-      const VF q[3] = {qx, qy, qz};
-      const VI bx = hn::ConvertTo(di, qx), by = hn::ConvertTo(di, qy), bz = hn::ConvertTo(di, qz);
-      const VI low[3] = {bx, by, bz};  // the cell's lowest corner
-      VI cell;
-      MI dense, leap, stay;
-      VI k = zero;
-      if constexpr (kLossless) {
-        const LeapTrip<decltype(df)> trip(df, f, live, q, low, up, inv, &ds_leaps);
-        cell = trip.cell;
-        k = trip.k;
-        leap = hn::And(live, hn::Gt(k, one));
-        stay = hn::AndNot(leap, live);  // every other live lane moves on by one sample
-        // Cell distance 0 is exactly cell_max > transparent_max: the cell may be visible. Its
-        // maximum, for the clamp, comes from the corners read below, so cell_max is not read.
-        dense = hn::AndNot(hn::Gt(trip.c, zero), stay);
-      } else {
-        // Pure (and the Z-buffer method's rays from their start): every trip samples, and the
-        // cell maximum decides whether the cell may be visible, as detail::sample does.
-        cell = hn::IfThenElseZero(live, hn::Add(hn::Add(hn::Mul(bz, hn::Set(di, int32_t(f.sz))),
-                                                        hn::Mul(by, hn::Set(di, int32_t(f.sy)))),
-                                                bx));
-        VI cmax;
-        gather(reinterpret_cast<const int64_t*>(f.cell_max), hn::Add(cell, cell), true, &cmax,
-               nullptr);
-        leap = hn::Lt(zero, zero);  // none
-        stay = live;
-        dense = hn::And(live,
-                        hn::Gt(hn::And(cmax, hn::Set(di, 0xFFFF)), hn::Set(di, f.transparent_max)));
-      }
-      leaps = hn::Add(leaps, hn::IfThenElseZero(leap, one));
-      skipped = hn::Add(skipped, hn::IfThenElseZero(leap, hn::Min(k, hn::Sub(end, i))));
-      samples = hn::Add(samples, hn::IfThenElseZero(stay, one));
-      if (!hn::AllFalse(di, dense)) {
-        first = hn::IfThenElse(hn::And(dense, hn::Lt(first, zero)), i, first);
-        const VF fx = hn::Sub(qx, hn::ConvertTo(df, bx));
-        const VF fy = hn::Sub(qy, hn::ConvertTo(df, by));
-        const VF fz = hn::Sub(qz, hn::ConvertTo(df, bz));
-        const VI base = hn::IfThenElseZero(dense, cell);
-        // Each corner's record: {v, dx} in the low word, {dy, dz} in the high one. Edges along
-        // x first, then y, then z, as trilinear4.
-        VF e_v[4], e_x[4], e_y[4], e_z[4];
-        VI vmax = zero;
-        for (int e = 0; e < 4; ++e) {
-          VI a_lo, a_hi, b_lo, b_hi;
-          gather(records + corner[2 * e], base, false, &a_lo, &a_hi);
-          gather(records + corner[2 * e + 1], base, false, &b_lo, &b_hi);
-          const VI va = hn::ShiftRight<16>(hn::ShiftLeft<16>(a_lo));
-          const VI vb = hn::ShiftRight<16>(hn::ShiftLeft<16>(b_lo));
-          vmax = hn::Max(vmax, hn::Max(va, vb));
-          e_v[e] = lerp(hn::ConvertTo(df, va), hn::ConvertTo(df, vb), fx);
-          e_x[e] = lerp(high16(a_lo), high16(b_lo), fx);
-          if constexpr (S != Shading::kNone) {
-            e_y[e] = lerp(low16(a_hi), low16(b_hi), fx);
-            e_z[e] = lerp(high16(a_hi), high16(b_hi), fx);
-          }
-        }
-        const auto across = [&](const VF* e) {
-          return lerp(lerp(e[0], e[1], fy), lerp(e[2], e[3], fy), fz);
-        };
-        const VF value = across(e_v);
-        const VF s = hn::Min(hn::Max(value, zero_f), hn::ConvertTo(df, vmax));
-        const VI si = hn::IfThenElseZero(dense, hn::ConvertTo(di, s));
-        const VF sf = hn::Sub(s, hn::ConvertTo(df, si));
-        const VI la = hn::Add(si, si);  // LUT word index of entry si's {r, g}
-        const VI lb = hn::Add(la, hn::Set(di, 2));
-        VI ba_a, aa_a, ba_b, aa_b;  // {b, a} of entries si and si + 1
-        gather(lut, hn::Add(la, one), false, &ba_a, &aa_a);
-        gather(lut, hn::Add(lb, one), false, &ba_b, &aa_b);
-        const VF alpha = lerp(hn::BitCast(df, aa_a), hn::BitCast(df, aa_b), sf);
-        const MI shade = hn::And(dense, hn::RebindMask(di, hn::Gt(alpha, zero_f)));
-        if (!hn::AllFalse(di, shade)) {
-          const MI first_hit = hn::And(shade, hn::Eq(shaded, zero));
-          hit_t = hn::IfThenElse(hn::RebindMask(df, first_hit), t, hit_t);
-          shaded = hn::Add(shaded, hn::IfThenElseZero(shade, one));
-          VI r_a, g_a, r_b, g_b;
-          gather(lut, la, false, &r_a, &g_a);
-          gather(lut, lb, false, &r_b, &g_b);
-          VF r = lerp(hn::BitCast(df, r_a), hn::BitCast(df, r_b), sf);
-          VF g = lerp(hn::BitCast(df, g_a), hn::BitCast(df, g_b), sf);
-          VF b = lerp(hn::BitCast(df, ba_a), hn::BitCast(df, ba_b), sf);
-          if constexpr (S != Shading::kNone) {
-            const VF gx = hn::Mul(across(e_x), gs0);
-            const VF gy = hn::Mul(across(e_y), gs1);
-            const VF gz = hn::Mul(across(e_z), gs2);
-            const VF g2 = hn::Add(hn::Add(hn::Mul(gx, gx), hn::Mul(gy, gy)), hn::Mul(gz, gz));
-            const VF dot = hn::Add(hn::Add(hn::Mul(gx, wx), hn::Mul(gy, wy)), hn::Mul(gz, wz));
-            const auto lit = hn::Gt(g2, zero_f);  // a flat neighbourhood faces the light
-            const VF cosine =
-                hn::IfThenElse(lit, hn::Min(hn::Div(hn::Abs(dot), hn::Sqrt(g2)), one_f), one_f);
-            const VF light = hn::Add(ka, hn::Mul(kd, cosine));
-            r = hn::Mul(r, light);
-            g = hn::Mul(g, light);
-            b = hn::Mul(b, light);
-            if constexpr (S == Shading::kPhong) {
-              const VF xs = hn::Mul(cosine, spec_scale);
-              const VI j = hn::IfThenElseZero(shade, hn::Min(hn::ConvertTo(di, xs), spec_last));
-              VI s0, s1;  // entries j and j + 1
-              gather(specular, hn::ShiftLeft<2>(j), true, &s0, &s1);
-              const VF spec =
-                  lerp(hn::BitCast(df, s0), hn::BitCast(df, s1), hn::Sub(xs, hn::ConvertTo(df, j)));
-              r = hn::Add(r, spec);
-              g = hn::Add(g, spec);
-              b = hn::Add(b, spec);
-            }
-            r = hn::Min(r, one_f);
-            g = hn::Min(g, one_f);
-            b = hn::Min(b, one_f);
-          }
-          const auto shade_f = hn::RebindMask(df, shade);
-          const VF w = hn::Mul(hn::Sub(one_f, acc_a), alpha);
-          acc_r = hn::IfThenElse(shade_f, hn::Add(acc_r, hn::Mul(w, r)), acc_r);
-          acc_g = hn::IfThenElse(shade_f, hn::Add(acc_g, hn::Mul(w, g)), acc_g);
-          acc_b = hn::IfThenElse(shade_f, hn::Add(acc_b, hn::Mul(w, b)), acc_b);
-          acc_a = hn::IfThenElse(shade_f, hn::Add(acc_a, w), acc_a);
-          if (ert) {
-            const MI stops = hn::And(shade, hn::RebindMask(di, hn::Ge(acc_a, ert_v)));
-            stop = hn::Or(stop, stops);
-          }
+  // Each finished ray's results, in the order the rays finish, written to their slots at the end.
+  enum { kR, kG, kB, kA, kHitT, kDoneFloats };
+  enum { kOutSlot, kFirst, kOutSamples, kShaded, kOutLeaps, kOutDsLeaps, kOutSkipped, kDoneInts };
+  alignas(64) float of[kDoneFloats][kWalkBatch + kMaxLanes];
+  alignas(64) int32_t oi[kDoneInts][kWalkBatch + kMaxLanes];
+  size_t finished = 0;
+
+  // Lane state, in registers for the whole batch: a lane whose ray ends takes the next queued
+  // ray within the same trip, by a lane permutation of the queue's next vector, so no lane state
+  // goes through memory.
+  VF dx = hn::LoadU(df, wf[kDx]), dy = hn::LoadU(df, wf[kDy]), dz = hn::LoadU(df, wf[kDz]);
+  VF wx = hn::LoadU(df, wf[kWx]), wy = hn::LoadU(df, wf[kWy]), wz = hn::LoadU(df, wf[kWz]);
+  VF inv[3] = {hn::LoadU(df, wf[kInvX]), hn::LoadU(df, wf[kInvY]), hn::LoadU(df, wf[kInvZ])};
+  VF acc_r = zero_f, acc_g = zero_f, acc_b = zero_f, acc_a = zero_f, hit_t = zero_f;
+  VI i = hn::LoadU(di, wi[kI0]), i1 = hn::LoadU(di, wi[kI1]);
+  VI first = hn::Set(di, -1), samples = hn::LoadU(di, wi[kSamples]), shaded = zero,
+     leaps = hn::LoadU(di, wi[kLeaps]), ds_leaps = hn::LoadU(di, wi[kDsLeaps]),
+     skipped = hn::LoadU(di, wi[kSkipped]), slot = hn::LoadU(di, wi[kSlot]);
+  size_t next = std::min(lanes, queued);
+  hn::Mask<decltype(df)> up[3] = {hn::Gt(dx, zero_f), hn::Gt(dy, zero_f), hn::Gt(dz, zero_f)};
+  VI end = hn::Add(i1, one);  // i < end: i <= i1
+  // The lanes with a ray. Every one of them stays live until the queue runs dry, and no address
+  // depends on how the previous sample composited: the next trip's loads start while this trip's
+  // shading is still in flight.
+  MI live = hn::Lt(i, end);
+  // Lane l of `below` has the bits of the lanes under it, for the permutation that hands the
+  // queue's next rays, in order, to the finished lanes.
+  const hn::RebindToUnsigned<decltype(di)> du;
+  alignas(64) uint32_t below_bits[kMaxLanes];
+  for (size_t l = 0; l < kMaxLanes; ++l) below_bits[l] = (1u << l) - 1u;
+  const auto below = hn::Load(du, below_bits);
+  while (!hn::AllFalse(di, live)) {
+    MI stop = hn::Lt(zero, zero);  // none
+    const VF t = hn::Mul(hn::ConvertTo(df, i), step);
+    const VF qx = hn::Add(ex, hn::Mul(t, dx));
+    const VF qy = hn::Add(ey, hn::Mul(t, dy));
+    const VF qz = hn::Add(ez, hn::Mul(t, dz));
+    // q > 0 inside the support box, so truncation is floor. Empty lanes read cell 0.
+    const VF q[3] = {qx, qy, qz};
+    const VI bx = hn::ConvertTo(di, qx), by = hn::ConvertTo(di, qy), bz = hn::ConvertTo(di, qz);
+    const VI low[3] = {bx, by, bz};  // the cell's lowest corner
+    VI cell;
+    MI dense, leap, stay;
+    VI k = zero;
+    if constexpr (kLossless) {
+      const LeapTrip<decltype(df)> trip(df, f, live, q, low, up, inv, &ds_leaps);
+      cell = trip.cell;
+      k = trip.k;
+      leap = hn::And(live, hn::Gt(k, one));
+      stay = hn::AndNot(leap, live);  // every other live lane moves on by one sample
+      // Cell distance 0 is exactly cell_max > transparent_max: the cell may be visible. Its
+      // maximum, for the clamp, comes from the corners read below, so cell_max is not read.
+      dense = hn::AndNot(hn::Gt(trip.c, zero), stay);
+    } else {
+      // Pure (and the Z-buffer method's rays from their start): every trip samples, and the
+      // cell maximum decides whether the cell may be visible, as detail::sample does.
+      cell = hn::IfThenElseZero(live, hn::Add(hn::Add(hn::Mul(bz, hn::Set(di, int32_t(f.sz))),
+                                                      hn::Mul(by, hn::Set(di, int32_t(f.sy)))),
+                                              bx));
+      VI cmax;
+      gather(reinterpret_cast<const int64_t*>(f.cell_max), hn::Add(cell, cell), true, &cmax,
+             nullptr);
+      leap = hn::Lt(zero, zero);  // none
+      stay = live;
+      dense =
+          hn::And(live, hn::Gt(hn::And(cmax, hn::Set(di, 0xFFFF)), hn::Set(di, f.transparent_max)));
+    }
+    leaps = hn::Add(leaps, hn::IfThenElseZero(leap, one));
+    skipped = hn::Add(skipped, hn::IfThenElseZero(leap, hn::Min(k, hn::Sub(end, i))));
+    samples = hn::Add(samples, hn::IfThenElseZero(stay, one));
+    if (!hn::AllFalse(di, dense)) {
+      first = hn::IfThenElse(hn::And(dense, hn::Lt(first, zero)), i, first);
+      const VF fx = hn::Sub(qx, hn::ConvertTo(df, bx));
+      const VF fy = hn::Sub(qy, hn::ConvertTo(df, by));
+      const VF fz = hn::Sub(qz, hn::ConvertTo(df, bz));
+      const VI base = hn::IfThenElseZero(dense, cell);
+      // Each corner's record: {v, dx} in the low word, {dy, dz} in the high one. Edges along
+      // x first, then y, then z, as trilinear4.
+      VF e_v[4], e_x[4], e_y[4], e_z[4];
+      VI vmax = zero;
+      for (int e = 0; e < 4; ++e) {
+        VI a_lo, a_hi, b_lo, b_hi;
+        gather(records + corner[2 * e], base, false, &a_lo, &a_hi);
+        gather(records + corner[2 * e + 1], base, false, &b_lo, &b_hi);
+        const VI va = hn::ShiftRight<16>(hn::ShiftLeft<16>(a_lo));
+        const VI vb = hn::ShiftRight<16>(hn::ShiftLeft<16>(b_lo));
+        vmax = hn::Max(vmax, hn::Max(va, vb));
+        e_v[e] = lerp(hn::ConvertTo(df, va), hn::ConvertTo(df, vb), fx);
+        e_x[e] = lerp(high16(a_lo), high16(b_lo), fx);
+        if constexpr (S != Shading::kNone) {
+          e_y[e] = lerp(low16(a_hi), low16(b_hi), fx);
+          e_z[e] = lerp(high16(a_hi), high16(b_hi), fx);
         }
       }
-      i = hn::Add(i, hn::IfThenElse(leap, k, hn::IfThenElseZero(stay, one)));
-      const MI done = hn::Or(stop, hn::Not(hn::Lt(i, end)));
-      if (!hn::AllFalse(di, hn::And(done, live))) {
-        uint8_t bits[8] = {};
-        hn::StoreMaskBits(di, hn::And(done, live), bits);
-        pending = uint32_t(bits[0]) | (uint32_t(bits[1]) << 8);
-        break;
+      const auto across = [&](const VF* e) {
+        return lerp(lerp(e[0], e[1], fy), lerp(e[2], e[3], fy), fz);
+      };
+      const VF value = across(e_v);
+      const VF s = hn::Min(hn::Max(value, zero_f), hn::ConvertTo(df, vmax));
+      const VI si = hn::IfThenElseZero(dense, hn::ConvertTo(di, s));
+      const VF sf = hn::Sub(s, hn::ConvertTo(df, si));
+      const VI la = hn::Add(si, si);  // LUT word index of entry si's {r, g}
+      const VI lb = hn::Add(la, hn::Set(di, 2));
+      VI ba_a, aa_a, ba_b, aa_b;  // {b, a} of entries si and si + 1
+      gather(lut, hn::Add(la, one), false, &ba_a, &aa_a);
+      gather(lut, hn::Add(lb, one), false, &ba_b, &aa_b);
+      const VF alpha = lerp(hn::BitCast(df, aa_a), hn::BitCast(df, aa_b), sf);
+      const MI shade = hn::And(dense, hn::RebindMask(di, hn::Gt(alpha, zero_f)));
+      if (!hn::AllFalse(di, shade)) {
+        const MI first_hit = hn::And(shade, hn::Eq(shaded, zero));
+        hit_t = hn::IfThenElse(hn::RebindMask(df, first_hit), t, hit_t);
+        shaded = hn::Add(shaded, hn::IfThenElseZero(shade, one));
+        VI r_a, g_a, r_b, g_b;
+        gather(lut, la, false, &r_a, &g_a);
+        gather(lut, lb, false, &r_b, &g_b);
+        VF r = lerp(hn::BitCast(df, r_a), hn::BitCast(df, r_b), sf);
+        VF g = lerp(hn::BitCast(df, g_a), hn::BitCast(df, g_b), sf);
+        VF b = lerp(hn::BitCast(df, ba_a), hn::BitCast(df, ba_b), sf);
+        if constexpr (S != Shading::kNone) {
+          const VF gx = hn::Mul(across(e_x), gs0);
+          const VF gy = hn::Mul(across(e_y), gs1);
+          const VF gz = hn::Mul(across(e_z), gs2);
+          const VF g2 = hn::Add(hn::Add(hn::Mul(gx, gx), hn::Mul(gy, gy)), hn::Mul(gz, gz));
+          const VF dot = hn::Add(hn::Add(hn::Mul(gx, wx), hn::Mul(gy, wy)), hn::Mul(gz, wz));
+          const auto lit = hn::Gt(g2, zero_f);  // a flat neighbourhood faces the light
+          const VF cosine =
+              hn::IfThenElse(lit, hn::Min(hn::Div(hn::Abs(dot), hn::Sqrt(g2)), one_f), one_f);
+          const VF light = hn::Add(ka, hn::Mul(kd, cosine));
+          r = hn::Mul(r, light);
+          g = hn::Mul(g, light);
+          b = hn::Mul(b, light);
+          if constexpr (S == Shading::kPhong) {
+            const VF xs = hn::Mul(cosine, spec_scale);
+            const VI j = hn::IfThenElseZero(shade, hn::Min(hn::ConvertTo(di, xs), spec_last));
+            VI s0, s1;  // entries j and j + 1
+            gather(specular, hn::ShiftLeft<2>(j), true, &s0, &s1);
+            const VF spec =
+                lerp(hn::BitCast(df, s0), hn::BitCast(df, s1), hn::Sub(xs, hn::ConvertTo(df, j)));
+            r = hn::Add(r, spec);
+            g = hn::Add(g, spec);
+            b = hn::Add(b, spec);
+          }
+          r = hn::Min(r, one_f);
+          g = hn::Min(g, one_f);
+          b = hn::Min(b, one_f);
+        }
+        const auto shade_f = hn::RebindMask(df, shade);
+        const VF w = hn::Mul(hn::Sub(one_f, acc_a), alpha);
+        acc_r = hn::IfThenElse(shade_f, hn::Add(acc_r, hn::Mul(w, r)), acc_r);
+        acc_g = hn::IfThenElse(shade_f, hn::Add(acc_g, hn::Mul(w, g)), acc_g);
+        acc_b = hn::IfThenElse(shade_f, hn::Add(acc_b, hn::Mul(w, b)), acc_b);
+        acc_a = hn::IfThenElse(shade_f, hn::Add(acc_a, w), acc_a);
+        if (ert) {
+          const MI stops = hn::And(shade, hn::RebindMask(di, hn::Ge(acc_a, ert_v)));
+          stop = hn::Or(stop, stops);
+        }
       }
     }
-    hn::Store(acc_r, df, fs[kR]);
-    hn::Store(acc_g, df, fs[kG]);
-    hn::Store(acc_b, df, fs[kB]);
-    hn::Store(acc_a, df, fs[kA]);
-    hn::Store(hit_t, df, fs[kHitT]);
-    hn::Store(i, di, is[kI]);
-    hn::Store(first, di, is[kFirst]);
-    hn::Store(samples, di, is[kSamples]);
-    hn::Store(shaded, di, is[kShaded]);
-    hn::Store(leaps, di, is[kLeaps]);
-    hn::Store(ds_leaps, di, is[kDsLeaps]);
-    hn::Store(skipped, di, is[kSkipped]);
-    refill(pending);
+    i = hn::Add(i, hn::IfThenElse(leap, k, hn::IfThenElseZero(stay, one)));
+    const MI done = hn::And(live, hn::Or(stop, hn::Not(hn::Lt(i, end))));
+    if (hn::AllFalse(di, done)) continue;
+    const auto done_f = hn::RebindMask(df, done);
+    // Every trip leaps or takes a sample; a ray that shaded a sample hit; one whose opacity
+    // reached the threshold stopped there (it is tested after every composite). Those are
+    // derived when the results go to their slots.
+    const auto out_f = [&](int c, VF v) {
+      hn::StoreU(hn::Compress(v, done_f), df, of[c] + finished);
+    };
+    const auto out_i = [&](int c, VI v) {
+      hn::StoreU(hn::Compress(v, done), di, oi[c] + finished);
+    };
+    out_f(kR, acc_r);
+    out_f(kG, acc_g);
+    out_f(kB, acc_b);
+    out_f(kA, acc_a);
+    out_f(kHitT, hit_t);
+    out_i(kOutSlot, slot);
+    out_i(kFirst, first);
+    out_i(kOutSamples, samples);
+    out_i(kShaded, shaded);
+    out_i(kOutLeaps, leaps);
+    out_i(kOutDsLeaps, ds_leaps);
+    out_i(kOutSkipped, skipped);
+    const size_t ended = hn::CountTrue(di, done);
+    finished += ended;
+    // Finished lane l takes queued ray next + (the number of finished lanes below l).
+    uint8_t bits[8] = {};
+    hn::StoreMaskBits(di, done, bits);
+    const auto rank =
+        hn::BitCast(di, hn::PopulationCount(hn::And(
+                            hn::Set(du, uint32_t(bits[0]) | (uint32_t(bits[1]) << 8)), below)));
+    const auto pick = hn::IndicesFromVec(di, rank);
+    const auto take_f = [&](int c, VF v) {
+      return hn::IfThenElse(
+          done_f,
+          hn::BitCast(df, hn::TableLookupLanes(hn::BitCast(di, hn::LoadU(df, wf[c] + next)), pick)),
+          v);
+    };
+    const auto take_i = [&](int c, VI v) {
+      return hn::IfThenElse(done, hn::TableLookupLanes(hn::LoadU(di, wi[c] + next), pick), v);
+    };
+    dx = take_f(kDx, dx);
+    dy = take_f(kDy, dy);
+    dz = take_f(kDz, dz);
+    wx = take_f(kWx, wx);
+    wy = take_f(kWy, wy);
+    wz = take_f(kWz, wz);
+    inv[0] = take_f(kInvX, inv[0]);
+    inv[1] = take_f(kInvY, inv[1]);
+    inv[2] = take_f(kInvZ, inv[2]);
+    i = take_i(kI0, i);
+    i1 = take_i(kI1, i1);
+    samples = take_i(kSamples, samples);
+    leaps = take_i(kLeaps, leaps);
+    ds_leaps = take_i(kDsLeaps, ds_leaps);
+    skipped = take_i(kSkipped, skipped);
+    slot = take_i(kSlot, slot);
+    acc_r = hn::IfThenZeroElse(done_f, acc_r);
+    acc_g = hn::IfThenZeroElse(done_f, acc_g);
+    acc_b = hn::IfThenZeroElse(done_f, acc_b);
+    acc_a = hn::IfThenZeroElse(done_f, acc_a);
+    hit_t = hn::IfThenZeroElse(done_f, hit_t);
+    first = hn::IfThenElse(done, hn::Set(di, -1), first);
+    shaded = hn::IfThenZeroElse(done, shaded);
+    next = std::min(next + ended, queued);
+    up[0] = hn::Gt(dx, zero_f);
+    up[1] = hn::Gt(dy, zero_f);
+    up[2] = hn::Gt(dz, zero_f);
+    end = hn::Add(i1, one);
+    live = hn::Lt(i, end);
+  }
+  for (size_t j = 0; j < finished; ++j) {
+    const int s = oi[kOutSlot][j];
+    batch.r[s] = of[kR][j];
+    batch.g[s] = of[kG][j];
+    batch.b[s] = of[kB][j];
+    batch.a[s] = of[kA][j];
+    batch.hit_t[s] = of[kHitT][j];
+    batch.first_dense[s] = oi[kFirst][j];
+    batch.iterations[s] = oi[kOutLeaps][j] + oi[kOutSamples][j];
+    batch.samples[s] = oi[kOutSamples][j];
+    batch.shaded[s] = oi[kShaded][j];
+    batch.leaps[s] = oi[kOutLeaps][j];
+    batch.ds_leaps[s] = oi[kOutDsLeaps][j];
+    batch.skipped[s] = oi[kOutSkipped][j];
+    batch.hit[s] = oi[kShaded][j] > 0;
+    batch.terminated[s] = ert && of[kA][j] >= f.ert;
   }
 }
 
