@@ -222,9 +222,9 @@ void PacketWalkT(const FrameConstants& f, const float* eye, bool ert, WalkBatch&
       const VF sf = hn::Sub(s, hn::ConvertTo(df, si));
       const VI la = hn::Add(si, si);  // LUT word index of entry si's {r, g}
       const VI lb = hn::Add(la, hn::Set(di, 2));
-      VI ba_a, aa_a, ba_b, aa_b;  // {b, a} of entries si and si + 1
-      gather(lut, hn::Add(la, one), false, &ba_a, &aa_a);
-      gather(lut, hn::Add(lb, one), false, &ba_b, &aa_b);
+      VI aa_a, aa_b;  // alpha of entries si and si + 1
+      const VI si4 = hn::ShiftLeft<2>(si);
+      gather(reinterpret_cast<const int64_t*>(f.lut_alpha), si4, true, &aa_a, &aa_b);
       const VF alpha = lerp(hn::BitCast(df, aa_a), hn::BitCast(df, aa_b), sf);
       const MI shade = hn::And(dense, hn::RebindMask(di, hn::Gt(alpha, zero_f)));
       if (!hn::AllFalse(di, shade)) {
@@ -236,6 +236,8 @@ void PacketWalkT(const FrameConstants& f, const float* eye, bool ert, WalkBatch&
         gather(lut, lb, false, &r_b, &g_b);
         VF r = lerp(hn::BitCast(df, r_a), hn::BitCast(df, r_b), sf);
         VF g = lerp(hn::BitCast(df, g_a), hn::BitCast(df, g_b), sf);
+        VI ba_a, ba_b;
+        gather(reinterpret_cast<const int64_t*>(f.lut_blue), si4, true, &ba_a, &ba_b);
         VF b = lerp(hn::BitCast(df, ba_a), hn::BitCast(df, ba_b), sf);
         if constexpr (S != Shading::kNone) {
           const VF gx = hn::Mul(across(e_x), gs0);

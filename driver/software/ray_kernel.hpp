@@ -27,7 +27,10 @@ struct FrameConstants {
   const uint16_t* ds = nullptr;   // padded quantised Ds (leap and paper modes only)
   ptrdiff_t sy = 0, sz = 0;       // strides of all padded grids (same layout)
   const LutEntry* lut = nullptr;  // 4097 entries; the last repeats 4095 so s = 4095 needs no test
-  int transparent_max = -1;       // every LUT entry <= this value has alpha exactly 0
+  // The LUT's alpha and blue channels as float tables with one entry of padding (SIMD walk).
+  const float* lut_alpha = nullptr;
+  const float* lut_blue = nullptr;
+  int transparent_max = -1;  // every LUT entry <= this value has alpha exactly 0
   float step = 0.25f, inv_step = 4.0f;
   float ds_unit = 0.0f;  // mm per stored Ds unit (step / kDsUnitsPerStep)
   int margin_units = 0;  // lossless leap: the safety margin (1.5 |h| + rounding allowance), in

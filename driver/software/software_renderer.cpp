@@ -481,6 +481,13 @@ void SoftwareRenderer::prepare() {
     lut_.resize(4097);
     for (int v = 0; v < 4096; ++v) lut_[v] = {baked[v][0], baked[v][1], baked[v][2], baked[v][3]};
     lut_[4096] = lut_[4095];
+    // Channel tables for the SIMD walk: one 8-byte read at entry v gives v and v + 1.
+    lut_alpha_.assign(4098, 0.0f);
+    lut_blue_.assign(4098, 0.0f);
+    for (int v = 0; v < 4097; ++v) {
+      lut_alpha_[size_t(v)] = lut_[size_t(v)].a;
+      lut_blue_[size_t(v)] = lut_[size_t(v)].b;
+    }
     transparent_max_ = tf_.transparent_up_to() - Volume::kMinHu;
     lut_dirty_ = false;
   }
@@ -534,6 +541,8 @@ Frame SoftwareRenderer::render_impl(const Camera& camera, int width, int height,
   f.sy = voxels_.layout.stride_y;
   f.sz = voxels_.layout.stride_z;
   f.lut = lut_.data();
+  f.lut_alpha = lut_alpha_.data();
+  f.lut_blue = lut_blue_.data();
   f.transparent_max = transparent_max_;
   f.step = float(effects_.step_mm);
   f.inv_step = float(1.0 / effects_.step_mm);

@@ -69,7 +69,8 @@ class SoftwareRenderer final : public Renderer {
   bool plan_dirty_ = true;
   bool lut_dirty_ = true;
   std::vector<LutEntry> lut_;
-  std::vector<float> specular_;  // ks * c^shininess, kSpecularTable + 1 entries
+  std::vector<float> lut_alpha_, lut_blue_;  // lut_'s a and b, 4097 entries and one of padding
+  std::vector<float> specular_;              // ks * c^shininess, kSpecularTable + 1 entries
   int transparent_max_ = -1;
   LeapPlan plan_;
   std::shared_ptr<const DistanceField> rebuilt_cache_;
