@@ -163,15 +163,48 @@ void PacketWalkT(const FrameConstants& f, const float* eye, bool ert, WalkBatch&
     VI cell;
     MI dense, leap, stay;
     VI k = zero;
+    // Each corner's record: {v, dx} in the low word, {dy, dz} in the high one. Edges along x
+    // first, then y, then z, as trilinear4. vmax is the cell maximum: the corners are exactly
+    // the voxels cell_max is the maximum of.
+    VF e_v[4], e_x[4], e_y[4], e_z[4];
+    VI vmax = zero;
+    const VF fx = hn::Sub(qx, hn::ConvertTo(df, bx));
+    const VF fy = hn::Sub(qy, hn::ConvertTo(df, by));
+    const VF fz = hn::Sub(qz, hn::ConvertTo(df, bz));
+    const auto read_corners = [&](VI base) {
+      for (int e = 0; e < 4; ++e) {
+        VI a_lo, a_hi, b_lo, b_hi;
+        gather(records + corner[2 * e], base, false, &a_lo, &a_hi);
+        gather(records + corner[2 * e + 1], base, false, &b_lo, &b_hi);
+        const VI va = hn::ShiftRight<16>(hn::ShiftLeft<16>(a_lo));
+        const VI vb = hn::ShiftRight<16>(hn::ShiftLeft<16>(b_lo));
+        vmax = hn::Max(vmax, hn::Max(va, vb));
+        e_v[e] = lerp(hn::ConvertTo(df, va), hn::ConvertTo(df, vb), fx);
+        e_x[e] = lerp(high16(a_lo), high16(b_lo), fx);
+        if constexpr (S != Shading::kNone) {
+          e_y[e] = lerp(low16(a_hi), low16(b_hi), fx);
+          e_z[e] = lerp(high16(a_hi), high16(b_hi), fx);
+        }
+      }
+    };
     if constexpr (kLossless) {
-      const LeapTrip<decltype(df)> trip(df, f, live, q, low, up, inv, &ds_leaps);
-      cell = trip.cell;
-      k = trip.k;
-      leap = hn::And(live, hn::Gt(k, one));
-      stay = hn::AndNot(leap, live);  // every other live lane moves on by one sample
-      // Cell distance 0 is exactly cell_max > transparent_max: the cell may be visible. Its
-      // maximum, for the clamp, comes from the corners read below, so cell_max is not read.
-      dense = hn::AndNot(hn::Gt(trip.c, zero), stay);
+      // The corners first, in every live lane: their maximum is the cell maximum, and cell
+      // distance 0 is exactly cell_max > transparent_max, so they decide which lanes may see
+      // something. The cell distance is read only when some lane's cell is transparent (it may
+      // leap), which most trips at the wall are not: those skip its gathers and the leap length.
+      cell = hn::IfThenElseZero(live, hn::Add(hn::Add(hn::Mul(bz, hn::Set(di, int32_t(f.sz))),
+                                                      hn::Mul(by, hn::Set(di, int32_t(f.sy)))),
+                                              bx));
+      read_corners(cell);
+      dense = hn::And(live, hn::Gt(vmax, hn::Set(di, f.transparent_max)));
+      const MI open = hn::AndNot(dense, live);
+      leap = hn::Lt(zero, zero);  // none
+      if (!hn::AllFalse(di, open)) {
+        const LeapTrip<decltype(df)> trip(df, f, open, q, low, up, inv, &ds_leaps);
+        k = trip.k;
+        leap = hn::And(open, hn::Gt(k, one));
+      }
+      stay = hn::AndNot(leap, live);
     } else {
       // Pure (and the Z-buffer method's rays from their start): every trip samples, and the
       // cell maximum decides whether the cell may be visible, as detail::sample does.
@@ -191,28 +224,7 @@ void PacketWalkT(const FrameConstants& f, const float* eye, bool ert, WalkBatch&
     samples = hn::Add(samples, hn::IfThenElseZero(stay, one));
     if (!hn::AllFalse(di, dense)) {
       first = hn::IfThenElse(hn::And(dense, hn::Lt(first, zero)), i, first);
-      const VF fx = hn::Sub(qx, hn::ConvertTo(df, bx));
-      const VF fy = hn::Sub(qy, hn::ConvertTo(df, by));
-      const VF fz = hn::Sub(qz, hn::ConvertTo(df, bz));
-      const VI base = hn::IfThenElseZero(dense, cell);
-      // Each corner's record: {v, dx} in the low word, {dy, dz} in the high one. Edges along
-      // x first, then y, then z, as trilinear4.
-      VF e_v[4], e_x[4], e_y[4], e_z[4];
-      VI vmax = zero;
-      for (int e = 0; e < 4; ++e) {
-        VI a_lo, a_hi, b_lo, b_hi;
-        gather(records + corner[2 * e], base, false, &a_lo, &a_hi);
-        gather(records + corner[2 * e + 1], base, false, &b_lo, &b_hi);
-        const VI va = hn::ShiftRight<16>(hn::ShiftLeft<16>(a_lo));
-        const VI vb = hn::ShiftRight<16>(hn::ShiftLeft<16>(b_lo));
-        vmax = hn::Max(vmax, hn::Max(va, vb));
-        e_v[e] = lerp(hn::ConvertTo(df, va), hn::ConvertTo(df, vb), fx);
-        e_x[e] = lerp(high16(a_lo), high16(b_lo), fx);
-        if constexpr (S != Shading::kNone) {
-          e_y[e] = lerp(low16(a_hi), low16(b_hi), fx);
-          e_z[e] = lerp(high16(a_hi), high16(b_hi), fx);
-        }
-      }
+      if constexpr (!kLossless) read_corners(hn::IfThenElseZero(dense, cell));
       const auto across = [&](const VF* e) {
         return lerp(lerp(e[0], e[1], fy), lerp(e[2], e[3], fy), fz);
       };
