@@ -24,8 +24,8 @@ namespace hn = hwy::HWY_NAMESPACE;
 // a + t * (b - a), each clamp and min the scalar one on finite values. Integer comparisons are
 // written as > or < because this Highway (1.0) has no integer >= or <=.
 //
-// Every table is read with 64-bit gathers (Gather64 in leap_trip-inl.h): a record, a LUT pair or
-// two specular entries per word.
+// Every table is read with 64-bit gathers (Gather64 in leap_trip-inl.h): a record, an {r, g} LUT
+// pair, or two adjacent entries of the alpha, blue or specular table per word.
 template <Shading S, bool kLossless>
 void PacketWalkT(const FrameConstants& f, const float* eye, bool ert, WalkBatch& batch) {
   const hn::ScalableTag<float> df;
