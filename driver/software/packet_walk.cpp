@@ -334,6 +334,8 @@ void PacketWalkT(const FrameConstants& f, const float* eye, bool ert, WalkBatch&
     const auto take_i = [&](int c, VI v) {
       return hn::IfThenElse(done, hn::TableLookupLanes(hn::LoadU(di, wi[c] + next), pick), v);
     };
+    // One line per field: the state held as arrays of vectors, so that these could be loops,
+    // measured 1.5 % slower.
     dx = take_f(kDx, dx);
     dy = take_f(kDy, dy);
     dz = take_f(kDz, dz);
