@@ -34,7 +34,7 @@ void PacketWalkT(const FrameConstants& f, const float* eye, bool ert, WalkBatch&
   using VI = hn::Vec<decltype(di)>;
   using MI = hn::Mask<decltype(di)>;
   constexpr size_t kMaxLanes = kPacketRays;
-  // The lane arrays below, and the done mask read as two bytes, hold at most that many lanes.
+  // The lane arrays below, and lane_bits' two bytes, hold at most that many lanes.
   static_assert(HWY_LANES(float) <= kMaxLanes && kMaxLanes <= 16);
   const size_t lanes = hn::Lanes(df);
 
@@ -62,6 +62,12 @@ void PacketWalkT(const FrameConstants& f, const float* eye, bool ert, WalkBatch&
                              int32_t(f.sz + f.sy),
                              int32_t(f.sz + f.sy + 1)};
 
+  // A mask as one bit per lane.
+  const auto lane_bits = [&](MI m) {
+    uint8_t bytes[8] = {};
+    hn::StoreMaskBits(di, m, bytes);
+    return uint32_t(bytes[0]) | (uint32_t(bytes[1]) << 8);
+  };
   const auto gather = [&](const int64_t* base, VI at, bool bytes, VI* lo, VI* hi) {
     Gather64(di, base, at, bytes, lo, hi);
   };
@@ -99,10 +105,7 @@ void PacketWalkT(const FrameConstants& f, const float* eye, bool ert, WalkBatch&
     }
     hn::StoreU(hn::Compress(hn::Add(iota, hn::Set(di, k)), has), di, wi[kSlot] + queued);
     queued += hn::CountTrue(di, has);
-    uint8_t bits[8] = {};
-    hn::StoreMaskBits(di, hn::AndNot(has, in_batch), bits);
-    for (uint32_t idle = uint32_t(bits[0]) | (uint32_t(bits[1]) << 8); idle != 0;
-         idle &= idle - 1) {
+    for (uint32_t idle = lane_bits(hn::AndNot(has, in_batch)); idle != 0; idle &= idle - 1) {
       const int s = k + __builtin_ctz(idle);
       batch.r[s] = batch.g[s] = batch.b[s] = batch.a[s] = 0.0f;
       batch.hit_t[s] = 0.0f;
@@ -160,7 +163,11 @@ void PacketWalkT(const FrameConstants& f, const float* eye, bool ert, WalkBatch&
     const VF q[3] = {qx, qy, qz};
     const VI bx = hn::ConvertTo(di, qx), by = hn::ConvertTo(di, qy), bz = hn::ConvertTo(di, qz);
     const VI low[3] = {bx, by, bz};  // the cell's lowest corner
-    VI cell;
+    // The cell's record index; empty lanes read cell 0.
+    const VI cell =
+        hn::IfThenElseZero(live, hn::Add(hn::Add(hn::Mul(bz, hn::Set(di, int32_t(f.sz))),
+                                                 hn::Mul(by, hn::Set(di, int32_t(f.sy)))),
+                                         bx));
     MI dense, leap, stay;
     VI k = zero;
     // Each corner's record: {v, dx} in the low word, {dy, dz} in the high one. Edges along x
@@ -192,9 +199,6 @@ void PacketWalkT(const FrameConstants& f, const float* eye, bool ert, WalkBatch&
       // distance 0 is exactly cell_max > transparent_max, so they decide which lanes may see
       // something. The cell distance is read only when some lane's cell is transparent (it may
       // leap), which most trips at the wall are not: those skip its gathers and the leap length.
-      cell = hn::IfThenElseZero(live, hn::Add(hn::Add(hn::Mul(bz, hn::Set(di, int32_t(f.sz))),
-                                                      hn::Mul(by, hn::Set(di, int32_t(f.sy)))),
-                                              bx));
       read_corners(cell);
       dense = hn::And(live, hn::Gt(vmax, hn::Set(di, f.transparent_max)));
       const MI open = hn::AndNot(dense, live);
@@ -208,9 +212,6 @@ void PacketWalkT(const FrameConstants& f, const float* eye, bool ert, WalkBatch&
     } else {
       // Pure (and the Z-buffer method's rays from their start): every trip samples, and the
       // cell maximum decides whether the cell may be visible, as detail::sample does.
-      cell = hn::IfThenElseZero(live, hn::Add(hn::Add(hn::Mul(bz, hn::Set(di, int32_t(f.sz))),
-                                                      hn::Mul(by, hn::Set(di, int32_t(f.sy)))),
-                                              bx));
       VI cmax;
       gather(reinterpret_cast<const int64_t*>(f.cell_max), hn::Add(cell, cell), true, &cmax,
              nullptr);
@@ -319,11 +320,8 @@ void PacketWalkT(const FrameConstants& f, const float* eye, bool ert, WalkBatch&
     const size_t ended = hn::CountTrue(di, done);
     finished += ended;
     // Finished lane l takes queued ray next + (the number of finished lanes below l).
-    uint8_t bits[8] = {};
-    hn::StoreMaskBits(di, done, bits);
     const auto rank =
-        hn::BitCast(di, hn::PopulationCount(hn::And(
-                            hn::Set(du, uint32_t(bits[0]) | (uint32_t(bits[1]) << 8)), below)));
+        hn::BitCast(di, hn::PopulationCount(hn::And(hn::Set(du, lane_bits(done)), below)));
     const auto pick = hn::IndicesFromVec(di, rank);
     const auto take_f = [&](int c, VF v) {
       return hn::IfThenElse(

@@ -482,11 +482,11 @@ void SoftwareRenderer::prepare() {
     for (int v = 0; v < 4096; ++v) lut_[v] = {baked[v][0], baked[v][1], baked[v][2], baked[v][3]};
     lut_[4096] = lut_[4095];
     // Channel tables for the SIMD walk: one 8-byte read at entry v gives v and v + 1.
-    lut_alpha_.assign(4098, 0.0f);
-    lut_blue_.assign(4098, 0.0f);
-    for (int v = 0; v < 4097; ++v) {
-      lut_alpha_[size_t(v)] = lut_[size_t(v)].a;
-      lut_blue_[size_t(v)] = lut_[size_t(v)].b;
+    lut_alpha_.assign(lut_.size() + 1, 0.0f);
+    lut_blue_.assign(lut_.size() + 1, 0.0f);
+    for (size_t v = 0; v < lut_.size(); ++v) {
+      lut_alpha_[v] = lut_[v].a;
+      lut_blue_[v] = lut_[v].b;
     }
     transparent_max_ = tf_.transparent_up_to() - Volume::kMinHu;
     lut_dirty_ = false;
