@@ -34,6 +34,21 @@ HWY_INLINE void Gather64(DI di, const int64_t* base, hn::Vec<DI> at, bool bytes,
   if (hi) *hi = hn::ConcatOdd(di, wb, wa);
 }
 
+// GridAddress::at, lane for lane (coordinates >= 0).
+template <class DI>
+HWY_INLINE hn::Vec<DI> GridAt(DI di, const GridAddress& g, hn::Vec<DI> x, hn::Vec<DI> y,
+                              hn::Vec<DI> z) {
+  const auto mask = hn::Set(di, g.mask);
+  const auto brick =
+      hn::Add(hn::Add(hn::Mul(hn::ShiftRightSame(z, g.shift), hn::Set(di, g.bricks_xy)),
+                      hn::Mul(hn::ShiftRightSame(y, g.shift), hn::Set(di, g.bricks_x))),
+              hn::ShiftRightSame(x, g.shift));
+  const auto local = hn::Add(hn::Add(hn::Mul(hn::And(z, mask), hn::Set(di, g.sz)),
+                                     hn::Mul(hn::And(y, mask), hn::Set(di, g.sy))),
+                             hn::And(x, mask));
+  return hn::Add(hn::Mul(brick, hn::Set(di, g.brick_size)), local);
+}
+
 // A trip of RayWalker<..., LeapMode::kLossless, ...>::step at positions q in cells b (lanes in
 // `live`; the others read cell 0): the cell distance c and the leap length k in steps (k >= 2
 // leaps; below that the trip takes one sample), the cell-distance rule of detail::cell_leap
@@ -53,12 +68,9 @@ struct LeapTrip {
            const VF inv[3], VI* ds_leaps) {
     const DI di;
     const VI one = hn::Set(di, 1);
-    cell = hn::IfThenElseZero(live, hn::Add(hn::Add(hn::Mul(b[2], hn::Set(di, int32_t(f.sz))),
-                                                    hn::Mul(b[1], hn::Set(di, int32_t(f.sy)))),
-                                            b[0]));
-    // The byte grid is read a 64-bit word at a byte offset and masked: the kPad cells of zeros
-    // past the last cell a ray can reach, and the padded slices after them, keep the word inside
-    // the grid.
+    cell = hn::IfThenElseZero(live, GridAt(di, f.grid, b[0], b[1], b[2]));
+    // The byte grid is read a 64-bit word at a byte offset and masked: every padded grid has 8
+    // elements of slack past its last one (PaddedLayout::size), so the word stays inside it.
     Gather64(di, reinterpret_cast<const int64_t*>(f.cell_dist), cell, true, &c, nullptr);
     c = hn::And(c, hn::Set(di, 0xFF));
     const VF base = hn::Sub(hn::ConvertTo(df, hn::Sub(c, one)), hn::Set(df, f.cell_slack));
@@ -76,11 +88,10 @@ struct LeapTrip {
       // Deep in empty space (rare, so one 32-bit gather): Ds at the voxel nearest p_i, in whole
       // steps after the margin.
       const VF half = hn::Set(df, 0.5f);
-      VI near = hn::Add(
-          hn::Add(hn::Mul(hn::ConvertTo(di, hn::Add(q[2], half)), hn::Set(di, int32_t(f.sz))),
-                  hn::Mul(hn::ConvertTo(di, hn::Add(q[1], half)), hn::Set(di, int32_t(f.sy)))),
-          hn::ConvertTo(di, hn::Add(q[0], half)));
-      near = hn::IfThenElseZero(at_cap, near);
+      const VI near =
+          hn::IfThenElseZero(at_cap, GridAt(di, f.grid, hn::ConvertTo(di, hn::Add(q[0], half)),
+                                            hn::ConvertTo(di, hn::Add(q[1], half)),
+                                            hn::ConvertTo(di, hn::Add(q[2], half))));
       const VI room = hn::Sub(
           hn::And(hn::GatherOffset(di, reinterpret_cast<const int32_t*>(f.ds), hn::Add(near, near)),
                   hn::Set(di, 0xFFFF)),

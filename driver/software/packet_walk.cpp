@@ -53,14 +53,8 @@ void PacketWalkT(const FrameConstants& f, const float* eye, bool ert, WalkBatch&
   const auto* lut = reinterpret_cast<const int64_t*>(f.lut);      // {r, g}, {b, a} per entry
   const auto* specular = reinterpret_cast<const int64_t*>(f.specular);
   // The corners' record offsets from the cell's lowest corner, in trilinear4's order.
-  const int32_t corner[8] = {0,
-                             1,
-                             int32_t(f.sy),
-                             int32_t(f.sy + 1),
-                             int32_t(f.sz),
-                             int32_t(f.sz + 1),
-                             int32_t(f.sz + f.sy),
-                             int32_t(f.sz + f.sy + 1)};
+  const int32_t sy = f.grid.sy, sz = f.grid.sz;
+  const int32_t corner[8] = {0, 1, sy, sy + 1, sz, sz + 1, sz + sy, sz + sy + 1};
 
   // A mask as one bit per lane.
   const auto lane_bits = [&](MI m) {
@@ -164,10 +158,7 @@ void PacketWalkT(const FrameConstants& f, const float* eye, bool ert, WalkBatch&
     const VI bx = hn::ConvertTo(di, qx), by = hn::ConvertTo(di, qy), bz = hn::ConvertTo(di, qz);
     const VI low[3] = {bx, by, bz};  // the cell's lowest corner
     // The cell's record index; empty lanes read cell 0.
-    const VI cell =
-        hn::IfThenElseZero(live, hn::Add(hn::Add(hn::Mul(bz, hn::Set(di, int32_t(f.sz))),
-                                                 hn::Mul(by, hn::Set(di, int32_t(f.sy)))),
-                                         bx));
+    const VI cell = hn::IfThenElseZero(live, GridAt(di, f.grid, bx, by, bz));
     MI dense, leap, stay;
     VI k = zero;
     // Each corner's record: {v, dx} in the low word, {dy, dz} in the high one. Edges along x

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstring>
 #include <new>
+#include <stdexcept>
+#include <string>
 
 #include <sys/mman.h>
 
@@ -12,11 +14,31 @@
 
 namespace leapcast::software {
 
-PaddedLayout::PaddedLayout(glm::ivec3 data_dims)
-    : dims(data_dims),
-      padded(data_dims + glm::ivec3(2 * kPad)),
-      stride_y(padded.x),
-      stride_z(static_cast<ptrdiff_t>(padded.x) * padded.y) {}
+PaddedLayout::PaddedLayout(glm::ivec3 data_dims, GridOrder grid_order, int log2)
+    : dims(data_dims), padded(data_dims + glm::ivec3(2 * kPad)), order(grid_order) {
+  if (order == GridOrder::kRows) {
+    address.sy = padded.x;
+    address.sz = padded.x * padded.y;
+    count_ = size_t(address.sz) * size_t(padded.z);
+    return;
+  }
+  if (log2 < 1 || log2 > 5) {
+    throw std::invalid_argument("padded grid: bricks must have 2 to 32 cells per edge, got 2^" +
+                                std::to_string(log2));
+  }
+  brick_log2 = log2;
+  const int cells = 1 << log2, edge = cells + 1;
+  // Every padded voxel may be a lowest corner, so the bricks cover them all.
+  bricks = (padded + glm::ivec3(cells - 1)) / cells;
+  address.shift = log2;
+  address.mask = cells - 1;
+  address.sy = edge;
+  address.sz = edge * edge;
+  address.brick_size = edge * edge * edge;
+  address.bricks_x = bricks.x;
+  address.bricks_xy = bricks.x * bricks.y;
+  count_ = size_t(address.brick_size) * size_t(bricks.x) * size_t(bricks.y) * size_t(bricks.z);
+}
 
 void* huge_page_allocate(size_t bytes) {
   constexpr size_t kHuge = size_t(2) << 20;
@@ -49,9 +71,42 @@ void for_slices(int count, Body body) {
 
 }  // namespace
 
-PaddedVolume pad_volume(const Volume& volume) {
+template <class T>
+GridVector<T> reorder(const GridVector<T>& rows, const PaddedLayout& layout) {
+  if (layout.order == GridOrder::kRows) return rows;
+  const PaddedLayout R(layout.dims);
+  const GridAddress& A = layout.address;
+  const int cells = 1 << layout.brick_log2, edge = cells + 1;
+  const int bricks_y = layout.bricks.y;
+  GridVector<T> out(layout.size(), T{});
+  for_slices(layout.bricks.z * bricks_y, [&](int row) {
+    const int bz = row / bricks_y, by = row % bricks_y;
+    for (int bx = 0; bx < A.bricks_x; ++bx) {
+      const int px = bx * cells;
+      const int n = std::min(edge, R.padded.x - px);
+      T* brick = &out[size_t(A.at(px, by * cells, bz * cells))];
+      for (int lz = 0; lz < edge; ++lz) {
+        const int pz = bz * cells + lz;
+        if (pz >= R.padded.z) break;
+        for (int ly = 0; ly < edge; ++ly) {
+          const int py = by * cells + ly;
+          if (py >= R.padded.y) break;
+          std::copy_n(&rows[size_t(R.at(px, py, pz))], n, brick + lz * A.sz + ly * A.sy);
+        }
+      }
+    }
+  });
+  return out;
+}
+template GridVector<VoxelRecord> reorder(const GridVector<VoxelRecord>&, const PaddedLayout&);
+template GridVector<uint16_t> reorder(const GridVector<uint16_t>&, const PaddedLayout&);
+template GridVector<uint8_t> reorder(const GridVector<uint8_t>&, const PaddedLayout&);
+
+PaddedVolume pad_volume(const Volume& volume, GridOrder order, int brick_log2) {
   PaddedVolume out;
-  const PaddedLayout& L = out.layout = PaddedLayout(volume.dims);
+  out.layout = PaddedLayout(volume.dims, order, brick_log2);
+  // Built in row order, where neighbours are fixed strides apart, then reordered.
+  const PaddedLayout L(volume.dims);
   std::vector<uint16_t> value(L.size(), 0);
   for_slices(volume.dims.z, [&](int z) {
     for (int y = 0; y < volume.dims.y; ++y) {
@@ -60,18 +115,18 @@ PaddedVolume pad_volume(const Volume& volume) {
       for (int x = 0; x < volume.dims.x; ++x) row[x] = voxel12(in[x]);
     }
   });
-  out.records.assign(L.size(), VoxelRecord{0, 0, 0, 0});
-  out.cell_max.assign(L.size(), 0);
-  const ptrdiff_t sy = L.stride_y, sz = L.stride_z;
+  GridVector<VoxelRecord> records(L.size(), VoxelRecord{0, 0, 0, 0});
+  GridVector<uint16_t> cell_max(L.size(), 0);
+  const ptrdiff_t sy = L.address.sy, sz = L.address.sz;
   // Neighbours beyond the padded grid are zeros too, and so is everything next to them.
   for_slices(L.padded.z, [&](int z) {
     if (z == 0 || z == L.padded.z - 1) return;
     for (int y = 1; y < L.padded.y - 1; ++y) {
       for (int x = 1; x < L.padded.x - 1; ++x) {
         const ptrdiff_t i = z * sz + y * sy + x;
-        out.records[i] = {int16_t(value[i]), int16_t(value[i + 1] - value[i - 1]),
-                          int16_t(value[i + sy] - value[i - sy]),
-                          int16_t(value[i + sz] - value[i - sz])};
+        records[i] = {int16_t(value[i]), int16_t(value[i + 1] - value[i - 1]),
+                      int16_t(value[i + sy] - value[i - sy]),
+                      int16_t(value[i + sz] - value[i - sz])};
       }
     }
   });
@@ -79,12 +134,20 @@ PaddedVolume pad_volume(const Volume& volume) {
     for (int y = 0; y < L.padded.y - 1; ++y) {
       for (int x = 0; x < L.padded.x - 1; ++x) {
         const ptrdiff_t i = z * sz + y * sy + x;
-        out.cell_max[i] =
+        cell_max[i] =
             std::max({value[i], value[i + 1], value[i + sy], value[i + sy + 1], value[i + sz],
                       value[i + sz + 1], value[i + sz + sy], value[i + sz + sy + 1]});
       }
     }
   });
+  if (order == GridOrder::kRows) {
+    out.records = std::move(records);
+    out.cell_max = std::move(cell_max);
+  } else {
+    out.records = reorder(records, out.layout);
+    out.cell_max = reorder(cell_max, out.layout);
+    out.cell_max_rows = std::move(cell_max);
+  }
   return out;
 }
 
@@ -164,15 +227,18 @@ void chessboard_pass_narrow(const uint8_t* in, uint8_t* out, ptrdiff_t stride, i
 }  // namespace
 
 GridVector<uint8_t> cell_distance(const PaddedVolume& volume, int transparent_max) {
-  const PaddedLayout& L = volume.layout;
+  // The sweeps run along rows, so in row order; bricks get the result reordered.
+  const PaddedLayout L(volume.layout.dims);
+  const GridVector<uint16_t>& cell_max =
+      volume.layout.order == GridOrder::kRows ? volume.cell_max : volume.cell_max_rows;
   const int nx = L.padded.x, ny = L.padded.y, nz = L.padded.z;
-  const ptrdiff_t sy = L.stride_y, sz = L.stride_z;
+  const ptrdiff_t sy = L.address.sy, sz = L.address.sz;
   const uint8_t cap = uint8_t(kCellDistanceCap);
   GridVector<uint8_t> a(L.size()), b(L.size());
   // x: the exact 1D distance by a forward and a backward sweep.
   for_slices(nz, [&](int z) {
     for (int y = 0; y < ny; ++y) {
-      const uint16_t* m = &volume.cell_max[size_t(z * sz + y * sy)];
+      const uint16_t* m = &cell_max[size_t(z * sz + y * sy)];
       uint8_t* o = &a[size_t(z * sz + y * sy)];
       int d = cap;
       for (int x = 0; x < nx; ++x) {
@@ -199,10 +265,11 @@ GridVector<uint8_t> cell_distance(const PaddedVolume& volume, int transparent_ma
       pass(&b[size_t(y * sy)], &a[size_t(y * sy)], sz, nz, nx, z, cap_row.data());
     }
   });
-  return a;
+  return volume.layout.order == GridOrder::kRows ? a : reorder(a, volume.layout);
 }
 
-PaddedDistance pad_distance(const DistanceField& field, double unit_mm) {
+PaddedDistance pad_distance(const DistanceField& field, double unit_mm, GridOrder order,
+                            int brick_log2) {
   PaddedDistance d;
   d.layout = PaddedLayout(field.dims);
   d.units.assign(d.layout.size(), 0);
@@ -220,6 +287,10 @@ PaddedDistance pad_distance(const DistanceField& field, double unit_mm) {
       }
     }
   });
+  if (order != GridOrder::kRows) {
+    d.layout = PaddedLayout(field.dims, order, brick_log2);
+    d.units = reorder(d.units, d.layout);
+  }
   return d;
 }
 

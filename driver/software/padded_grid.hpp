@@ -47,22 +47,61 @@ using GridVector = std::vector<T, HugePageAllocator<T>>;
 // zeros are exactly "outside the volume reads 0" (air) and "Ds = 0 outside the volume".
 inline constexpr int kPad = 3;
 
-// The geometry shared by all padded grids of one volume; x fastest. Padded index (0, 0, 0) is
-// volume voxel (-kPad, -kPad, -kPad).
+// Where a padded grid stores the cell whose lowest corner is padded voxel (px, py, pz), as plain
+// integer arithmetic that the scalar and the SIMD walks both spell out. The grid is cut into
+// bricks of 2^shift cells per edge, stored one after another (x fastest, then y, then z); inside a
+// brick, voxels run x fastest with strides sy and sz. A brick also stores the voxel layer just past
+// its last cell on each high side (the apron), so all 8 corners of any of its cells sit at the
+// fixed offsets {0, 1, sy, sy + 1, sz, ...} from the lowest one, as in a plain row-major grid.
+// Row-major order is the same formula with one brick holding the whole grid: a shift of 30
+// sends every coordinate to brick 0.
+struct GridAddress {
+  int32_t shift = 30;
+  int32_t mask = (1 << 30) - 1;
+  int32_t sy = 0, sz = 0;                               // corner strides within a brick
+  int32_t bricks_x = 1, bricks_xy = 1, brick_size = 0;  // brick counts; voxels per brick
+
+  ptrdiff_t at(int px, int py, int pz) const {
+    const ptrdiff_t brick =
+        (ptrdiff_t(pz >> shift) * bricks_xy + ptrdiff_t(py >> shift) * bricks_x + (px >> shift));
+    return brick * brick_size + ptrdiff_t(pz & mask) * sz + ptrdiff_t(py & mask) * sy + (px & mask);
+  }
+};
+
+// How the padded grids of a volume are ordered in memory: "rows" (x fastest over the whole grid)
+// or "bricks" of 2^brick_log2 cells per edge, see GridAddress.
+enum class GridOrder { kRows, kBricks };
+inline constexpr int kDefaultBrickLog2 = 3;
+
+// The geometry shared by all padded grids of one volume. Padded voxel (0, 0, 0) is volume voxel
+// (-kPad, -kPad, -kPad).
 struct PaddedLayout {
   glm::ivec3 dims{0, 0, 0};  // of the data, without padding
   glm::ivec3 padded{0, 0, 0};
-  ptrdiff_t stride_y = 0;
-  ptrdiff_t stride_z = 0;
+  GridOrder order = GridOrder::kRows;
+  int brick_log2 = 0;          // bricks only
+  glm::ivec3 bricks{1, 1, 1};  // bricks per axis
+  GridAddress address;
 
   PaddedLayout() : PaddedLayout(glm::ivec3(0)) {}
-  explicit PaddedLayout(glm::ivec3 data_dims);
-  size_t size() const { return static_cast<size_t>(stride_z) * static_cast<size_t>(padded.z); }
-  // Index of volume voxel (x, y, z), each in [-kPad, dims + kPad).
-  ptrdiff_t index(int x, int y, int z) const {
-    return (z + kPad) * stride_z + (y + kPad) * stride_y + (x + kPad);
-  }
+  explicit PaddedLayout(glm::ivec3 data_dims, GridOrder order = GridOrder::kRows,
+                        int brick_log2 = kDefaultBrickLog2);
+  // Elements to allocate: every padded voxel, in bricks the aprons past the grid too, and 8 more
+  // so that a 64-bit read at any element's offset stays inside the allocation.
+  size_t size() const { return count_ + 8; }
+  // Storage index of padded voxel (px, py, pz), each in [0, padded).
+  ptrdiff_t at(int px, int py, int pz) const { return address.at(px, py, pz); }
+  // Storage index of volume voxel (x, y, z), each in [-kPad, dims + kPad).
+  ptrdiff_t index(int x, int y, int z) const { return at(x + kPad, y + kPad, z + kPad); }
+
+ private:
+  size_t count_ = 0;
 };
+
+// `rows` (a grid in `PaddedLayout(layout.dims)` order) in `layout`'s order; voxels of an apron
+// past the padded grid are T{}.
+template <class T>
+GridVector<T> reorder(const GridVector<T>& rows, const PaddedLayout& layout);
 
 // One voxel as a shaded sample reads it: its 12-bit value and its central differences
 // v(x + e_a) - v(x - e_a) along each axis. The trilinear interpolation of the differences is
@@ -77,16 +116,20 @@ struct PaddedVolume {
   // cell_max[index(x, y, z)]: the largest value of the 8 corners of the cell whose lowest corner
   // is voxel (x, y, z). One load decides that a sample is exactly transparent.
   GridVector<uint16_t> cell_max;
+  // cell_max in row order, kept for cell_distance() when the layout is bricks (whose sweeps run
+  // along rows); empty in row order, where cell_max is it.
+  GridVector<uint16_t> cell_max_rows;
 };
 
-// The volume in the 12-bit renderer format (HU + 1024, clamped to 0..4095).
-PaddedVolume pad_volume(const Volume& volume);
+// The volume in the 12-bit renderer format (HU + 1024, clamped to 0..4095), in the given order.
+PaddedVolume pad_volume(const Volume& volume, GridOrder order = GridOrder::kRows,
+                        int brick_log2 = kDefaultBrickLog2);
 
 // The chessboard (L-infinity) distance, in cells, from each cell to the nearest cell that is not
 // in the TF's transparent prefix (cell_max > transparent_max), saturated at kCellDistanceCap;
-// cells beyond the grid count as transparent. Same layout as cell_max. A sample whose cell has
-// distance c >= 1 can skip every later sample of its ray that stays within c - 1 cells along each
-// axis: those all fall in transparent cells, so the skip is exact for every TF with this
+// cells beyond the grid count as transparent. Same layout (order) as cell_max. A sample whose cell
+// has distance c >= 1 can skip every later sample of its ray that stays within c - 1 cells along
+// each axis: those all fall in transparent cells, so the skip is exact for every TF with this
 // transparent prefix, with a margin of one cell instead of 1.5 |h| of Ds.
 inline constexpr int kCellDistanceCap = 64;
 GridVector<uint8_t> cell_distance(const PaddedVolume& volume, int transparent_max);
@@ -99,6 +142,7 @@ struct PaddedDistance {
   double unit_mm = 0.0;
   double max_mm = 0.0;  // the largest decoded distance
 };
-PaddedDistance pad_distance(const DistanceField& field, double unit_mm);
+PaddedDistance pad_distance(const DistanceField& field, double unit_mm,
+                            GridOrder order = GridOrder::kRows, int brick_log2 = kDefaultBrickLog2);
 
 }  // namespace leapcast::software

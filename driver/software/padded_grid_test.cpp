@@ -4,6 +4,9 @@
 #include <cmath>
 #include <cstdlib>
 #include <random>
+#include <stdexcept>
+#include <string>
+#include <type_traits>
 
 #include <gtest/gtest.h>
 
@@ -52,9 +55,7 @@ TEST(PaddedGrid, CellDistanceIsTheChessboardDistanceToTheNearestVisibleCell) {
     const GridVector<uint8_t> cd = cell_distance(g, transparent_max);
     const PaddedLayout& L = g.layout;
     const glm::ivec3 n = L.padded;
-    const auto at = [&](int x, int y, int z) {
-      return size_t(z * L.stride_z + y * L.stride_y + x);
-    };
+    const auto at = [&](int x, int y, int z) { return size_t(L.at(x, y, z)); };
     for (int z = 0; z < n.z; ++z) {
       for (int y = 0; y < n.y; ++y) {
         for (int x = 0; x < n.x; ++x) {
@@ -89,6 +90,63 @@ TEST(PaddedGrid, DistanceRoundsDownAndSaturates) {
   EXPECT_EQ(decoded(3), 0.0);
   EXPECT_EQ(d.units[d.layout.index(-1, 0, 0)], 0);
   EXPECT_EQ(d.units[d.layout.index(4, 0, 0)], 0);
+}
+
+// Every brick size must store each padded voxel where GridAddress says, with a cell's 8 corners at
+// the fixed offsets from its lowest one, and give the cell distance and Ds of the row order.
+TEST(PaddedGrid, BricksHoldTheRowOrderGridsAtEveryCorner) {
+  std::mt19937 rng(3);
+  Volume v;
+  v.dims = {13, 9, 11};  // padded 19 x 15 x 17: no brick size divides it
+  v.hu.resize(size_t(v.dims.x) * v.dims.y * v.dims.z);
+  for (auto& h : v.hu) h = int16_t(rng() % 30 == 0 ? 300 : -1000 + int(rng() % 200));
+  DistanceField f;
+  f.dims = v.dims;
+  f.ds_mm.resize(v.hu.size());
+  for (auto& d : f.ds_mm) d = float(rng() % 1000) * 0.01f;
+  const PaddedVolume rows = pad_volume(v);
+  const int transparent_max = voxel12(-500);
+  const GridVector<uint8_t> rows_cd = cell_distance(rows, transparent_max);
+  const PaddedDistance rows_ds = pad_distance(f, 0.01);
+  for (int log2 = 1; log2 <= 5; ++log2) {
+    SCOPED_TRACE("brick " + std::to_string(1 << log2));
+    const PaddedVolume b = pad_volume(v, GridOrder::kBricks, log2);
+    const PaddedDistance ds = pad_distance(f, 0.01, GridOrder::kBricks, log2);
+    const GridVector<uint8_t> cd = cell_distance(b, transparent_max);
+    const PaddedLayout& L = b.layout;
+    ASSERT_EQ(L.order, GridOrder::kBricks);
+    const GridAddress& A = L.address;
+    const ptrdiff_t corner[8] = {0,    1,        A.sy,        A.sy + 1,
+                                 A.sz, A.sz + 1, A.sz + A.sy, A.sz + A.sy + 1};
+    const glm::ivec3 n = L.padded;
+    const auto value = [&](const auto& grid, const PaddedLayout& G, int x, int y, int z) {
+      using T = std::decay_t<decltype(grid[0])>;
+      return x < n.x && y < n.y && z < n.z ? grid[size_t(G.at(x, y, z))] : T{};
+    };
+    for (int z = 0; z < n.z; ++z) {
+      for (int y = 0; y < n.y; ++y) {
+        for (int x = 0; x < n.x; ++x) {
+          const size_t i = size_t(L.at(x, y, z));
+          ASSERT_LT(i + 8, L.size());
+          EXPECT_EQ(b.cell_max[i], rows.cell_max[size_t(rows.layout.at(x, y, z))]);
+          EXPECT_EQ(cd[i], rows_cd[size_t(rows.layout.at(x, y, z))]);
+          EXPECT_EQ(ds.units[i], rows_ds.units[size_t(rows.layout.at(x, y, z))]);
+          for (int k = 0; k < 8; ++k) {
+            const int cx = x + (k & 1), cy = y + (k >> 1 & 1), cz = z + (k >> 2);
+            const VoxelRecord want = value(rows.records, rows.layout, cx, cy, cz);
+            const VoxelRecord got = b.records[i + size_t(corner[k])];
+            ASSERT_TRUE(got.v == want.v && got.dx == want.dx && got.dy == want.dy &&
+                        got.dz == want.dz)
+                << x << "," << y << "," << z << " corner " << k;
+            EXPECT_EQ(ds.units[i + size_t(corner[k])],
+                      value(rows_ds.units, rows_ds.layout, cx, cy, cz));
+          }
+        }
+      }
+    }
+  }
+  EXPECT_THROW(PaddedLayout(v.dims, GridOrder::kBricks, 0), std::invalid_argument);
+  EXPECT_THROW(PaddedLayout(v.dims, GridOrder::kBricks, 6), std::invalid_argument);
 }
 
 }  // namespace

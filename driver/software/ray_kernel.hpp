@@ -25,7 +25,7 @@ struct FrameConstants {
   const VoxelRecord* vox = nullptr;  // padded volume: value and central differences
   const uint16_t* cell_max = nullptr;
   const uint16_t* ds = nullptr;   // padded quantised Ds (leap and paper modes only)
-  ptrdiff_t sy = 0, sz = 0;       // strides of all padded grids (same layout)
+  GridAddress grid;               // of all padded grids (same layout)
   const LutEntry* lut = nullptr;  // 4097 entries; the last repeats 4095 so s = 4095 needs no test
   // The LUT's alpha and blue channels as float tables with one entry of padding (SIMD walk).
   const float* lut_alpha = nullptr;
@@ -198,8 +198,8 @@ template <Shading S, Gradient G, bool kErt, bool kPlain = false>
 [[gnu::always_inline]] inline bool sample(const FrameConstants& f, const Ray& ray, const float q[3],
                                           float t, int i, Accum& acc) {
   const int bx = int(q[0]), by = int(q[1]), bz = int(q[2]);  // q > 0: truncation is floor
-  const ptrdiff_t sy = f.sy, sz = f.sz;
-  const ptrdiff_t base = bz * sz + by * sy + bx;
+  const ptrdiff_t sy = f.grid.sy, sz = f.grid.sz;
+  const ptrdiff_t base = f.grid.at(bx, by, bz);
   ++acc.samples;
   const float fx = q[0] - float(bx), fy = q[1] - float(by), fz = q[2] - float(bz);
   const VoxelRecord* c = f.vox + base;
@@ -291,8 +291,8 @@ template <Shading S, Gradient G, bool kErt, bool kPlain = false>
 // Trilinear Ds (mm) around q, for the paper's aggressive leap.
 inline float interpolated_ds(const FrameConstants& f, const float q[3]) {
   const int bx = int(q[0]), by = int(q[1]), bz = int(q[2]);
-  const uint16_t* c = f.ds + bz * f.sz + by * f.sy + bx;
-  const ptrdiff_t sy = f.sy, sz = f.sz;
+  const uint16_t* c = f.ds + f.grid.at(bx, by, bz);
+  const ptrdiff_t sy = f.grid.sy, sz = f.grid.sz;
   const float fx = q[0] - float(bx), fy = q[1] - float(by), fz = q[2] - float(bz);
   const float c00 = lerp(float(c[0]), float(c[1]), fx);
   const float c10 = lerp(float(c[sy]), float(c[sy + 1]), fx);
@@ -385,7 +385,7 @@ class RayWalker {
         // each axis is transparent, so samples i .. i + k - 1 are when none leaves that box
         // (detail::cell_leap). c >= 1 means q's own cell is transparent.
         const int b[3] = {int(q[0]), int(q[1]), int(q[2])};
-        const ptrdiff_t cell = b[2] * f.sz + b[1] * f.sy + b[0];
+        const ptrdiff_t cell = f.grid.at(b[0], b[1], b[2]);
         // A trip that does not leap samples this cell: start its cell_max and record loads now,
         // so that their misses overlap the cell distance's instead of following it.
         __builtin_prefetch(f.cell_max + cell);
@@ -399,7 +399,7 @@ class RayWalker {
           // in 1/kDsUnitsPerStep steps, rounded down, and the margin rounded up, so
           // k * step <= Ds - margin holds exactly.
           const int rx = int(q[0] + 0.5f), ry = int(q[1] + 0.5f), rz = int(q[2] + 0.5f);
-          const int room = int(f.ds[rz * f.sz + ry * f.sy + rx]) - f.margin_units;
+          const int room = int(f.ds[f.grid.at(rx, ry, rz)]) - f.margin_units;
           if (room >= kDsUnitsPerStep && (room >> kDsUnitsPerStepLog2) > k) {
             k = room >> kDsUnitsPerStepLog2;
             ++acc_.ds_leaps;

@@ -92,6 +92,25 @@ int parse_lanes(const std::map<std::string, std::string>& params) {
   return lanes;
 }
 
+// "layout": rows (default) or bricks; "brick": cells per brick edge, 2 to 32, a power of two
+// (default 8). Returns the brick edge's log2, 0 for rows.
+int parse_layout(const std::map<std::string, std::string>& params) {
+  const auto it = params.find("layout");
+  const auto brick = params.find("brick");
+  if (it == params.end() || it->second == "rows") {
+    if (brick != params.end()) throw InputError("software: brick needs layout=bricks");
+    return 0;
+  }
+  if (it->second != "bricks") {
+    throw InputError("software: unknown layout '" + it->second + "' (valid: rows, bricks)");
+  }
+  if (brick == params.end()) return kDefaultBrickLog2;
+  for (int log2 = 1; log2 <= 5; ++log2) {
+    if (brick->second == std::to_string(1 << log2)) return log2;
+  }
+  throw InputError("software: brick must be 2, 4, 8, 16 or 32 cells, got '" + brick->second + "'");
+}
+
 // What every task of a frame shares besides the FrameConstants.
 struct FrameJob {
   FrameConstants f;
@@ -415,6 +434,7 @@ SoftwareRenderer::SoftwareRenderer(const RendererOptions& options)
       lanes_(parse_lanes(options.params)),
       packets_(parse_packets(options.params)),
       occupancy_(parse_switch(options.params, "occupancy", true)),
+      brick_log2_(parse_layout(options.params)),
       zbuffer_options_(ZbufferOptions::from_params(options.params)),
       arena_(arena_threads(options.threads)),
       tf_(transfer_function_preset("wall")) {
@@ -424,7 +444,7 @@ SoftwareRenderer::SoftwareRenderer(const RendererOptions& options)
 void SoftwareRenderer::set_volume(std::shared_ptr<const Volume> volume) {
   if (!volume) throw InputError("software: set_volume got no volume");
   volume->validate("software: volume");
-  voxels_ = pad_volume(*volume);
+  voxels_ = pad_volume(*volume, grid_order(), brick_log2_);
   volume_ = std::move(volume);
   rebuilt_cache_.reset();
   padded_ds_source_ = nullptr;
@@ -496,7 +516,8 @@ void SoftwareRenderer::prepare() {
     // Ds is stored in fractions of a step, so a new step re-quantises it.
     if (plan_.mode != LeapMode::kPure &&
         (plan_.field.get() != padded_ds_source_ || padded_ds_step_ != effects_.step_mm)) {
-      padded_ds_ = pad_distance(*plan_.field, effects_.step_mm / kDsUnitsPerStep);
+      padded_ds_ =
+          pad_distance(*plan_.field, effects_.step_mm / kDsUnitsPerStep, grid_order(), brick_log2_);
       padded_ds_source_ = plan_.field.get();
       padded_ds_step_ = effects_.step_mm;
     }
@@ -538,8 +559,7 @@ Frame SoftwareRenderer::render_impl(const Camera& camera, int width, int height,
   FrameConstants& f = job.f;
   f.vox = voxels_.records.data();
   f.cell_max = voxels_.cell_max.data();
-  f.sy = voxels_.layout.stride_y;
-  f.sz = voxels_.layout.stride_z;
+  f.grid = voxels_.layout.address;
   f.lut = lut_.data();
   f.lut_alpha = lut_alpha_.data();
   f.lut_blue = lut_blue_.data();

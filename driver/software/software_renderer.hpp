@@ -20,7 +20,9 @@ namespace leapcast::software {
 // "interleave" = "PXxPY" (default 4x4, the paper's 16 processors); "lanes" = rays each thread
 // keeps in flight at once, 1 to 8 (default 1); for method zbuffer, "zbuffer_margin" (mm before the
 // depth, default one cell diagonal), "zbuffer_dilate" (pixels, default 2), "zbuffer_exact" = 1 (the
-// paper's start at the depth itself), see zbuffer.hpp.
+// paper's start at the depth itself), see zbuffer.hpp; "layout" = "rows" (default) or "bricks" and
+// "brick" = 2 to 32 cells per edge (default 8): how the padded volume, cell grids and Ds are
+// ordered in memory (padded_grid.hpp). Every layout gives the same frame, bit for bit.
 class SoftwareRenderer final : public Renderer {
  public:
   explicit SoftwareRenderer(const RendererOptions& options);
@@ -43,8 +45,8 @@ class SoftwareRenderer final : public Renderer {
   enum class Packets { kOff, kLeap, kOn };
 
   static std::vector<std::string> param_names() {
-    return {"partition", "tile",           "interleave",     "lanes",        "packets",
-            "occupancy", "zbuffer_margin", "zbuffer_dilate", "zbuffer_exact"};
+    return {"partition",      "tile",           "interleave",    "lanes",  "packets", "occupancy",
+            "zbuffer_margin", "zbuffer_dilate", "zbuffer_exact", "layout", "brick"};
   }
 
  private:
@@ -55,6 +57,8 @@ class SoftwareRenderer final : public Renderer {
   int lanes_ = 1;
   Packets packets_ = Packets::kOn;
   bool occupancy_ = true;  // params "occupancy": pure and zbuffer test each cell's maximum first
+  int brick_log2_ = 0;     // params "layout" and "brick"; 0 is rows
+  GridOrder grid_order() const { return brick_log2_ == 0 ? GridOrder::kRows : GridOrder::kBricks; }
   ZbufferOptions zbuffer_options_;
   tbb::task_arena arena_;
 

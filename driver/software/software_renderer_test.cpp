@@ -418,6 +418,60 @@ TEST(SoftwareRenderer, EverySimdTargetGivesTheScalarFrame) {
   EXPECT_GE(tested, 1);
 }
 
+// The memory order of the padded grids is only where values live: every brick size gives the
+// row order's frame and counts, for every method, on the SIMD walk, the scalar walker (several
+// rays per thread) and the leap trips in lanes.
+TEST(SoftwareRenderer, BrickLayoutGivesTheRowFrame) {
+  const TransferFunction tf = transfer_function_preset("wall");
+  const auto cams = lumen_poses(5, 3);
+  int frames = 0;
+  for (size_t k = 0; k < cams.size(); ++k) {
+    SCOPED_TRACE("pose " + std::to_string(k));
+    Effects fx;
+    fx.shading = k % 2 ? Shading::kPhong : Shading::kNone;
+    fx.early_termination = k % 3 ? 0.95 : 1.0;
+    if (k % 4 == 3) fx.gradient = Gradient::kCell;
+    for (LeapMode m :
+         {LeapMode::kLossless, LeapMode::kPure, LeapMode::kPaper, LeapMode::kZbuffer}) {
+      for (const char* lanes : {"1", "4"}) {
+        const Rendered want =
+            render(cams[k], with_mode(fx, m), 37, 29, tf, {1, {{"lanes", lanes}}});
+        for (const char* brick : {"2", "8", "32"}) {
+          SCOPED_TRACE(std::string("brick ") + brick + " lanes " + lanes);
+          const Rendered got =
+              render(cams[k], with_mode(fx, m), 37, 29, tf,
+                     {1, {{"layout", "bricks"}, {"brick", brick}, {"lanes", lanes}}});
+          expect_same_frame(got, want);
+          ++frames;
+        }
+      }
+    }
+    const Rendered leap_trips =
+        render(cams[k], fx, 37, 29, tf, {1, {{"layout", "bricks"}, {"packets", "leap"}}});
+    expect_same_frame(leap_trips, render(cams[k], fx, 37, 29, tf, {1, {{"packets", "leap"}}}));
+  }
+  EXPECT_EQ(frames, int(cams.size()) * 4 * 2 * 3);
+  // Leaps that Ds lengthens past the capped cell distance read Ds at the nearest voxel.
+  const testing::Scene wide = testing::make_tube({{210, 210, 100}, {0.4, 0.4, 1.0}, 38.0});
+  Camera c;
+  c.position = glm::dvec3(wide.axis_mm.x, wide.axis_mm.y, 50.0);
+  c.look_at = c.position + glm::dvec3(1, 0.1, 0.05);
+  c.up = glm::dvec3(0, 0, 1);
+  Rendered out[2];
+  for (int b = 0; b < 2; ++b) {
+    SoftwareRenderer r(b ? RendererOptions{1, {{"layout", "bricks"}}} : RendererOptions{1, {}});
+    r.set_volume(wide.volume);
+    r.set_distance_field(wide.field);
+    r.set_transfer_function(tf);
+    out[b].frame = r.render_with_iterations(c, 33, 27, &out[b].iterations);
+  }
+  expect_same_frame(out[1], out[0]);
+  EXPECT_GT(out[1].frame.stats.counters.at("ds_leaps"), 0.0);
+  EXPECT_THROW(SoftwareRenderer({0, {{"layout", "morton"}}}), InputError);
+  EXPECT_THROW(SoftwareRenderer({0, {{"layout", "bricks"}, {"brick", "6"}}}), InputError);
+  EXPECT_THROW(SoftwareRenderer({0, {{"brick", "8"}}}), InputError);
+}
+
 TEST(SoftwareRenderer, PaperLeapIsFasterAndClose) {
   uint64_t lossless_it = 0, paper_it = 0;
   for (const Camera& cam : lumen_poses(12, 4)) {
