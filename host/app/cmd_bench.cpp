@@ -8,6 +8,8 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <memory>
 #include <sstream>
 
 #include "commands.hpp"
@@ -79,6 +81,27 @@ struct HwPoint {
   double cycles = 0.0, fps = 0.0, frame_ms = 0.0, wall_s = 0.0;
 };
 
+// One layout's medians in the layout comparison (pure and leap, one phantom, size and thread
+// count).
+struct LayoutCell {
+  std::string phantom;
+  int size = 0;
+  int threads = 0;
+  std::string layout;
+  double pure_ms = 0.0, leap_ms = 0.0;
+  bool same_image = true;  // both methods' frames equal to the first layout's, every view
+};
+
+// A --layouts name as software params: "rows", or "bricksN" for bricks of N cells per edge.
+std::map<std::string, std::string> layout_params(const std::string& name) {
+  if (name == "rows") return {{"layout", "rows"}};
+  if (name.rfind("bricks", 0) == 0 && name.size() > 6) {
+    return {{"layout", "bricks"}, {"brick", name.substr(6)}};
+  }
+  throw InputError("--layouts: unknown layout '" + name +
+                   "' (valid: rows, bricks2, bricks4, bricks8, bricks16, bricks32)");
+}
+
 void compare(const Image& a, const Image& b, size_t* diff_pixels, int* max_diff) {
   for (size_t p = 0; p + 3 < a.rgba.size(); p += 4) {
     int d = 0;
@@ -111,6 +134,71 @@ RendererOptions zbuffer_options(const BenchArgs& a) {
   if (!a.zbuffer_margin.empty()) ro.params["zbuffer_margin"] = a.zbuffer_margin;
   if (!a.zbuffer_dilate.empty()) ro.params["zbuffer_dilate"] = a.zbuffer_dilate;
   return ro;
+}
+
+// Times pure (plain, the most memory traffic) and leap in every --layouts layout: one renderer
+// per layout and method, all frames alternating so that machine noise hits every layout alike.
+// Appends one LayoutCell per layout; the first layout is the reference for images and ratios.
+void time_layouts(const BenchArgs& a, const std::string& kind,
+                  const std::shared_ptr<const Volume>& volume,
+                  const std::shared_ptr<const DistanceField>& field,
+                  const std::vector<NamedView>& views, int size, int threads,
+                  const TransferFunction& tf, std::vector<LayoutCell>* out) {
+  const size_t n = a.layouts.size();
+  std::vector<std::unique_ptr<Renderer>> pure(n), leap(n);
+  for (size_t k = 0; k < n; ++k) {
+    RendererOptions ro = renderer_options(threads, a.params);
+    for (const auto& [key, value] : layout_params(a.layouts[k])) ro.params[key] = value;
+    RendererOptions ro_plain = ro;
+    ro_plain.params["occupancy"] = "off";
+    pure[k] = make_renderer("software", ro_plain);
+    leap[k] = make_renderer("software", ro);
+    Effects e;
+    for (Renderer* r : {pure[k].get(), leap[k].get()}) {
+      r->set_volume(volume);
+      r->set_distance_field(field);
+      r->set_transfer_function(tf);
+      r->set_lighting(Lighting{});
+      e.leap = r == pure[k].get() ? LeapMode::kPure : LeapMode::kLossless;
+      r->set_effects(e);
+    }
+  }
+  std::vector<std::vector<double>> pure_ms(n), leap_ms(n);
+  std::vector<LayoutCell> cells(n);
+  for (int f = -1; f < a.frames; ++f) {
+    for (const NamedView& v : views) {
+      Image ref_pure, ref_leap;
+      for (size_t k = 0; k < n; ++k) {
+        const Frame fp = pure[k]->render(v.camera, size, size);
+        const Frame fl = leap[k]->render(v.camera, size, size);
+        if (k == 0) {
+          ref_pure = fp.image;
+          ref_leap = fl.image;
+        } else if (fp.image.rgba != ref_pure.rgba || fl.image.rgba != ref_leap.rgba) {
+          cells[k].same_image = false;
+        }
+        if (f < 0) continue;  // builds the LUT, padded Ds and cell distance
+        pure_ms[k].push_back(fp.stats.ms);
+        leap_ms[k].push_back(fl.stats.ms);
+      }
+    }
+  }
+  for (size_t k = 0; k < n; ++k) {
+    LayoutCell& c = cells[k];
+    c.phantom = kind;
+    c.size = size;
+    c.threads = threads;
+    c.layout = a.layouts[k];
+    c.pure_ms = median(pure_ms[k]);
+    c.leap_ms = median(leap_ms[k]);
+    std::printf("%-6s %4d^2 %d thr  layout %-8s  pure %8.2f ms (%.3fx)  leap %8.2f ms (%.3fx)%s\n",
+                kind.c_str(), size, threads, c.layout.c_str(), c.pure_ms,
+                c.pure_ms / std::max(cells[0].pure_ms, 1e-9), c.leap_ms,
+                c.leap_ms / std::max(cells[0].leap_ms, 1e-9),
+                c.same_image ? "" : "  IMAGE DIFFERS");
+    out->push_back(c);
+  }
+  std::fflush(stdout);
 }
 
 // Each configuration (phantom, size, threads) is one point per method at (Pure's ray time, the
@@ -177,6 +265,15 @@ int run_bench(const BenchArgs& a) {
     throw InputError(
         "--param occupancy: the bench times pure both with and without the cell test itself");
   }
+  const auto given = renderer_options(0, a.params).params;
+  if (!a.layouts.empty() && (given.count("layout") || given.count("brick"))) {
+    throw InputError("--layouts: set the layouts there, not with --param layout or brick");
+  }
+  for (const std::string& name : a.layouts) {
+    RendererOptions ro;
+    ro.params = layout_params(name);
+    make_renderer("software", ro);  // a bad brick size fails here, before any timing
+  }
   if (!a.out_dir.empty()) {
     std::error_code ec;
     fs::create_directories(a.out_dir, ec);
@@ -188,6 +285,7 @@ int run_bench(const BenchArgs& a) {
   std::vector<std::pair<std::string, int>> acc_keys;
   std::vector<ZAccuracy> accs;
   std::vector<HwPoint> hw;
+  std::vector<LayoutCell> layout_cells;
   std::vector<std::string> volumes;
   const TransferFunction tf = transfer_function_preset("wall");
 
@@ -322,6 +420,9 @@ int run_bench(const BenchArgs& a) {
             leap_ms / std::max(c4[kZbuffer].median_ray_ms, 1e-9), c4[kLeap].leaps_per_ray,
             c4[kLeap].empty_vox);
         std::fflush(stdout);
+        if (!a.layouts.empty()) {
+          time_layouts(a, kind, volume, field, views, size, t, tf, &layout_cells);
+        }
       }
     }
 
@@ -432,6 +533,32 @@ int run_bench(const BenchArgs& a) {
                   z.exact_diff_pixels, z.pixels, z.exact_max_diff, z.exact_psnr_db);
     md << line;
   }
+  std::ostringstream lcsv;
+  if (!layout_cells.empty()) {
+    lcsv << "phantom,size,threads,layout,pure_median_ms,leap_median_ms,pure_ratio,leap_ratio,"
+            "same_image\n";
+    md << "\nMemory layout of the padded grids (volume records, cell grids and Ds), pure and leap "
+          "frames alternating over the layouts; ratio to the first layout:\n\n"
+       << "| data | image | threads | layout | Pure ms | ratio | New (leap) ms | ratio | same "
+          "image "
+          "|\n|---|---|---|---|---|---|---|---|---|\n";
+    const size_t n = a.layouts.size();
+    for (size_t i = 0; i < layout_cells.size(); ++i) {
+      const LayoutCell& c = layout_cells[i];
+      const LayoutCell& first = layout_cells[i - i % n];
+      const double pr = c.pure_ms / std::max(first.pure_ms, 1e-9);
+      const double lr = c.leap_ms / std::max(first.leap_ms, 1e-9);
+      char line[240];
+      std::snprintf(line, sizeof line, "| %s | %d² | %d | %s | %.2f | %.3f | %.2f | %.3f | %s |\n",
+                    c.phantom.c_str(), c.size, c.threads, c.layout.c_str(), c.pure_ms, pr,
+                    c.leap_ms, lr, c.same_image ? "yes" : "no");
+      md << line;
+      std::snprintf(line, sizeof line, "%s,%d,%d,%s,%.3f,%.3f,%.4f,%.4f,%d\n", c.phantom.c_str(),
+                    c.size, c.threads, c.layout.c_str(), c.pure_ms, c.leap_ms, pr, lr,
+                    int(c.same_image));
+      lcsv << line;
+    }
+  }
   if (!hw.empty()) {
     hwcsv << "phantom,size,method,pipelines,cycles,fps_modelled,frame_ms_modelled,sim_wall_s\n";
     md << "\nAccelerator model (systemc backend), modelled fps by pipelines, standing in for the "
@@ -456,6 +583,9 @@ int run_bench(const BenchArgs& a) {
     imageio::write_text_file((fs::path(a.out_dir) / "bench.md").string(), md.str());
     if (!hw.empty()) {
       imageio::write_text_file((fs::path(a.out_dir) / "bench_hw.csv").string(), hwcsv.str());
+    }
+    if (!layout_cells.empty()) {
+      imageio::write_text_file((fs::path(a.out_dir) / "bench_layout.csv").string(), lcsv.str());
     }
     imageio::write_image(plot_times(cells, a.phantoms),
                          (fs::path(a.out_dir) / "bench.png").string());

@@ -70,6 +70,7 @@ struct BenchArgs {
   bool mesh = false;                           // also write each phantom's surface as PLY
   std::string zbuffer_margin, zbuffer_dilate;  // software params for method zbuffer (text)
   std::vector<std::string> params;             // NAME=VALUE for every software renderer
+  std::vector<std::string> layouts;            // rows, bricksN: the layout comparison
 };
 int run_bench(const BenchArgs& a);
 
