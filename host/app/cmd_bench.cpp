@@ -336,30 +336,40 @@ int run_bench(const BenchArgs& a) {
         accs.push_back(acc);
       }
 
-      for (int t : threads) {
+      // One renderer pair per thread count, all of them alternating frame by frame with the
+      // methods, so that the 1 -> 2 thread ratio is measured under the same machine noise too.
+      const size_t nt = threads.size();
+      std::vector<std::unique_ptr<Renderer>> rs(nt), rs_plain(nt);
+      for (size_t ti = 0; ti < nt; ++ti) {
         RendererOptions ro = zbuffer_options(a);
-        ro.threads = t;
+        ro.threads = threads[ti];
         RendererOptions ro_plain = ro;
         ro_plain.params["occupancy"] = "off";
-        auto r = make_renderer("software", ro);
-        auto r_plain = make_renderer("software", ro_plain);
-        for (Renderer* x : {r.get(), r_plain.get()}) {
+        rs[ti] = make_renderer("software", ro);
+        rs_plain[ti] = make_renderer("software", ro_plain);
+        for (Renderer* x : {rs[ti].get(), rs_plain[ti].get()}) {
           x->set_volume(volume);
           x->set_distance_field(field);
           x->set_transfer_function(tf);
           x->set_lighting(Lighting{});
         }
+      }
+      struct Timing {
         std::vector<double> ms[kMethods], ray_ms[kMethods], raster_ms[kMethods];
         FrameStats total[kMethods];
         double mesh_ms = 0.0, triangles = 0.0;
-        // One untimed round builds each method's derived state (LUT, padded Ds, the surface),
-        // then the methods alternate frame by frame so that machine noise hits all alike.
-        for (int f = -1; f < a.frames; ++f) {
-          for (const NamedView& v : views) {
+      };
+      std::vector<Timing> timing(nt);
+      // One untimed round builds each method's derived state (LUT, padded Ds, the surface),
+      // then the methods alternate frame by frame so that machine noise hits all alike.
+      for (int f = -1; f < a.frames; ++f) {
+        for (const NamedView& v : views) {
+          for (size_t ti = 0; ti < nt; ++ti) {
+            Timing& tm = timing[ti];
             for (int m = 0; m < kMethods; ++m) {
               Effects e;
               e.leap = kModes[m];
-              Renderer* rm = m == kPlain ? r_plain.get() : r.get();
+              Renderer* rm = m == kPlain ? rs_plain[ti].get() : rs[ti].get();
               rm->set_effects(e);
               const Frame fr = rm->render(v.camera, size, size);
               const auto counter = [&](const char* name) {
@@ -367,26 +377,32 @@ int run_bench(const BenchArgs& a) {
                 return it == fr.stats.counters.end() ? 0.0 : it->second;
               };
               if (f < 0) {
-                if (counter("zbuffer_mesh_ms") > 0.0) mesh_ms = counter("zbuffer_mesh_ms");
+                if (counter("zbuffer_mesh_ms") > 0.0) tm.mesh_ms = counter("zbuffer_mesh_ms");
                 continue;
               }
               const double zmesh = counter("zbuffer_mesh_ms"),
                            zraster = counter("zbuffer_raster_ms");
-              ms[m].push_back(fr.stats.ms);
-              ray_ms[m].push_back(fr.stats.ms - zmesh - zraster);
-              raster_ms[m].push_back(zraster);
-              if (kModes[m] == LeapMode::kZbuffer) triangles = counter("zbuffer_triangles");
+              tm.ms[m].push_back(fr.stats.ms);
+              tm.ray_ms[m].push_back(fr.stats.ms - zmesh - zraster);
+              tm.raster_ms[m].push_back(zraster);
+              if (kModes[m] == LeapMode::kZbuffer) tm.triangles = counter("zbuffer_triangles");
               if (f == 0) {
-                total[m].rays += fr.stats.rays;
-                total[m].iterations += fr.stats.iterations;
-                total[m].samples += fr.stats.samples;
-                total[m].leaps += fr.stats.leaps;
-                total[m].rays_hit += fr.stats.rays_hit;
-                total[m].empty_vox_sum += fr.stats.empty_vox_sum;
+                tm.total[m].rays += fr.stats.rays;
+                tm.total[m].iterations += fr.stats.iterations;
+                tm.total[m].samples += fr.stats.samples;
+                tm.total[m].leaps += fr.stats.leaps;
+                tm.total[m].rays_hit += fr.stats.rays_hit;
+                tm.total[m].empty_vox_sum += fr.stats.empty_vox_sum;
               }
             }
           }
         }
+      }
+      rs.clear();
+      rs_plain.clear();
+      for (size_t ti = 0; ti < nt; ++ti) {
+        const int t = threads[ti];
+        const Timing& tm = timing[ti];
         for (int m = 0; m < kMethods; ++m) {
           Cell c;
           c.phantom = kind;
@@ -395,17 +411,18 @@ int run_bench(const BenchArgs& a) {
           c.method = kNames[m];
           // One view's frames are comparable with each other; the median over all views' frames
           // is the figure per frame.
-          c.median_ms = median(ms[m]);
-          c.median_ray_ms = median(ray_ms[m]);
-          c.median_raster_ms = median(raster_ms[m]);
+          c.median_ms = median(tm.ms[m]);
+          c.median_ray_ms = median(tm.ray_ms[m]);
+          c.median_raster_ms = median(tm.raster_ms[m]);
           if (kModes[m] == LeapMode::kZbuffer) {
-            c.mesh_ms = mesh_ms;
-            c.triangles = triangles;
+            c.mesh_ms = tm.mesh_ms;
+            c.triangles = tm.triangles;
           }
-          c.iterations_per_ray = total[m].mean_iterations_per_ray();
-          c.samples_per_ray = total[m].rays ? double(total[m].samples) / double(total[m].rays) : 0;
-          c.leaps_per_ray = total[m].mean_leaps_per_ray();
-          c.empty_vox = total[m].mean_empty_vox();
+          c.iterations_per_ray = tm.total[m].mean_iterations_per_ray();
+          c.samples_per_ray =
+              tm.total[m].rays ? double(tm.total[m].samples) / double(tm.total[m].rays) : 0;
+          c.leaps_per_ray = tm.total[m].mean_leaps_per_ray();
+          c.empty_vox = tm.total[m].mean_empty_vox();
           cells.push_back(c);
         }
         const Cell* c4 = &cells[cells.size() - kMethods];
@@ -505,6 +522,28 @@ int run_bench(const BenchArgs& a) {
                   o.median_ray_ms / leap_ms, l.empty_vox, l.leaps_per_ray, p.samples_per_ray,
                   z.samples_per_ray, l.samples_per_ray);
     md << line;
+  }
+  if (threads.size() > 1) {
+    // Cells run phantom, size, thread count, method; the thread counts alternated frame by frame.
+    md << "\nSpeed-up over " << threads.front()
+       << " thread(s), ray time (thread counts alternating frame by frame):\n\n"
+       << "| data | image | threads | Pure | Pure + cell test | Z-buffer | New (leap) |\n"
+       << "|---|---|---|---|---|---|---|\n";
+    const size_t per_size = threads.size() * kMethods;
+    for (size_t i = 0; i + per_size - 1 < cells.size(); i += per_size) {
+      for (size_t ti = 1; ti < threads.size(); ++ti) {
+        const Cell* base = &cells[i];
+        const Cell* c = &cells[i + ti * kMethods];
+        const auto up = [&](int m) {
+          return base[m].median_ray_ms / std::max(c[m].median_ray_ms, 1e-9);
+        };
+        char line[240];
+        std::snprintf(line, sizeof line, "| %s | %d² | %d | %.2fx | %.2fx | %.2fx | %.2fx |\n",
+                      c->phantom.c_str(), c->size, c->threads, up(kPlain), up(kPureOcc),
+                      up(kZbuffer), up(kLeap));
+        md << line;
+      }
+    }
   }
   md << "\nSurface extraction (Marching Cubes at the TF's transparency threshold):\n\n"
      << "| data | threads | triangles | extraction ms |\n|---|---|---|---|\n";
