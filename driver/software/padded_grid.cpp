@@ -105,7 +105,7 @@ template GridVector<uint8_t> reorder(const GridVector<uint8_t>&, const PaddedLay
 PaddedVolume pad_volume(const Volume& volume, GridOrder order, int brick_log2) {
   PaddedVolume out;
   out.layout = PaddedLayout(volume.dims, order, brick_log2);
-  // Built in row order, where neighbours are fixed strides apart, then reordered.
+  // The values in row order, where neighbours are fixed strides apart.
   const PaddedLayout L(volume.dims);
   std::vector<uint16_t> value(L.size(), 0);
   for_slices(volume.dims.z, [&](int z) {
@@ -115,21 +115,51 @@ PaddedVolume pad_volume(const Volume& volume, GridOrder order, int brick_log2) {
       for (int x = 0; x < volume.dims.x; ++x) row[x] = voxel12(in[x]);
     }
   });
-  GridVector<VoxelRecord> records(L.size(), VoxelRecord{0, 0, 0, 0});
   GridVector<uint16_t> cell_max(L.size(), 0);
   const ptrdiff_t sy = L.address.sy, sz = L.address.sz;
-  // Neighbours beyond the padded grid are zeros too, and so is everything next to them.
-  for_slices(L.padded.z, [&](int z) {
-    if (z == 0 || z == L.padded.z - 1) return;
-    for (int y = 1; y < L.padded.y - 1; ++y) {
-      for (int x = 1; x < L.padded.x - 1; ++x) {
-        const ptrdiff_t i = z * sz + y * sy + x;
-        records[i] = {int16_t(value[i]), int16_t(value[i + 1] - value[i - 1]),
-                      int16_t(value[i + sy] - value[i - sy]),
-                      int16_t(value[i + sz] - value[i - sz])};
+  // Neighbours beyond the padded grid are zeros too, and so is everything next to them: only
+  // voxels at least one voxel inside the padded grid get a non-zero record.
+  const auto record = [&](ptrdiff_t i) {
+    return VoxelRecord{int16_t(value[i]), int16_t(value[i + 1] - value[i - 1]),
+                       int16_t(value[i + sy] - value[i - sy]),
+                       int16_t(value[i + sz] - value[i - sz])};
+  };
+  out.records.assign(out.layout.size(), VoxelRecord{0, 0, 0, 0});
+  if (order == GridOrder::kRows) {
+    for_slices(L.padded.z, [&](int z) {
+      if (z == 0 || z == L.padded.z - 1) return;
+      for (int y = 1; y < L.padded.y - 1; ++y) {
+        for (int x = 1; x < L.padded.x - 1; ++x) {
+          const ptrdiff_t i = z * sz + y * sy + x;
+          out.records[size_t(i)] = record(i);
+        }
       }
-    }
-  });
+    });
+  } else {
+    // Straight into the bricks, apron included: no row-order copy of the largest grid.
+    const GridAddress& A = out.layout.address;
+    const int cells = 1 << brick_log2, edge = cells + 1;
+    const glm::ivec3 n = L.padded;
+    for_slices(out.layout.bricks.z * out.layout.bricks.y, [&](int row) {
+      const int bz = row / out.layout.bricks.y, by = row % out.layout.bricks.y;
+      for (int bx = 0; bx < A.bricks_x; ++bx) {
+        VoxelRecord* brick = &out.records[size_t(A.at(bx * cells, by * cells, bz * cells))];
+        for (int lz = 0; lz < edge; ++lz) {
+          const int pz = bz * cells + lz;
+          if (pz < 1 || pz > n.z - 2) continue;
+          for (int ly = 0; ly < edge; ++ly) {
+            const int py = by * cells + ly;
+            if (py < 1 || py > n.y - 2) continue;
+            for (int lx = 0; lx < edge; ++lx) {
+              const int px = bx * cells + lx;
+              if (px < 1 || px > n.x - 2) continue;
+              brick[lz * A.sz + ly * A.sy + lx] = record(L.at(px, py, pz));
+            }
+          }
+        }
+      }
+    });
+  }
   for_slices(L.padded.z - 1, [&](int z) {
     for (int y = 0; y < L.padded.y - 1; ++y) {
       for (int x = 0; x < L.padded.x - 1; ++x) {
@@ -141,10 +171,8 @@ PaddedVolume pad_volume(const Volume& volume, GridOrder order, int brick_log2) {
     }
   });
   if (order == GridOrder::kRows) {
-    out.records = std::move(records);
     out.cell_max = std::move(cell_max);
   } else {
-    out.records = reorder(records, out.layout);
     out.cell_max = reorder(cell_max, out.layout);
     out.cell_max_rows = std::move(cell_max);
   }
