@@ -53,7 +53,8 @@ void LeapPacketTrips(const FrameConstants& f, const LeapRays& p) {
       const decltype(qx) q[3] = {qx, qy, qz};
       const decltype(i) cb[3] = {hn::ConvertTo(di, qx), hn::ConvertTo(di, qy),
                                  hn::ConvertTo(di, qz)};
-      const LeapTrip<decltype(df)> trip(df, f, live, q, cb, up, inv, &ds_leaps);
+      const auto cell = hn::IfThenElseZero(live, GridAt(di, f.grid, cb[0], cb[1], cb[2]));
+      const LeapTrip<decltype(df)> trip(df, f, live, q, cb, cell, up, inv, &ds_leaps);
       const auto c = trip.c, k = trip.k;
       const auto leap = hn::And(live, hn::Gt(k, one));
       const auto transparent = hn::AndNot(leap, hn::And(live, hn::Gt(c, zero)));

@@ -49,8 +49,9 @@ HWY_INLINE hn::Vec<DI> GridAt(DI di, const GridAddress& g, hn::Vec<DI> x, hn::Ve
   return hn::Add(hn::Mul(brick, hn::Set(di, g.brick_size)), local);
 }
 
-// A trip of RayWalker<..., LeapMode::kLossless, ...>::step at positions q in cells b (lanes in
-// `live`; the others read cell 0): the cell distance c and the leap length k in steps (k >= 2
+// A trip of RayWalker<..., LeapMode::kLossless, ...>::step at positions q in cells b, whose
+// storage index (GridAt) is `cell` (lanes in `live`; every other lane's `cell` must still be a
+// valid index, such as 0): the cell distance c and the leap length k in steps (k >= 2
 // leaps; below that the trip takes one sample), the cell-distance rule of detail::cell_leap
 // raised by Ds where c saturates, operation for operation. `up` marks the axes the ray travels
 // up, `inv` is detail::inv_axis_advance. Counts the Ds leaps into *ds_leaps.
@@ -62,13 +63,12 @@ struct LeapTrip {
   using MI = hn::Mask<DI>;
   using MF = hn::Mask<DF>;
 
-  VI cell, c, k;
+  VI c, k;
 
-  LeapTrip(DF df, const FrameConstants& f, MI live, const VF q[3], const VI b[3], const MF up[3],
-           const VF inv[3], VI* ds_leaps) {
+  LeapTrip(DF df, const FrameConstants& f, MI live, const VF q[3], const VI b[3], VI cell,
+           const MF up[3], const VF inv[3], VI* ds_leaps) {
     const DI di;
     const VI one = hn::Set(di, 1);
-    cell = hn::IfThenElseZero(live, GridAt(di, f.grid, b[0], b[1], b[2]));
     // The byte grid is read a 64-bit word at a byte offset and masked: every padded grid has 8
     // elements of slack past its last one (PaddedLayout::size), so the word stays inside it.
     Gather64(di, reinterpret_cast<const int64_t*>(f.cell_dist), cell, true, &c, nullptr);

@@ -195,7 +195,7 @@ void PacketWalkT(const FrameConstants& f, const float* eye, bool ert, WalkBatch&
       const MI open = hn::AndNot(dense, live);
       leap = hn::Lt(zero, zero);  // none
       if (!hn::AllFalse(di, open)) {
-        const LeapTrip<decltype(df)> trip(df, f, open, q, low, up, inv, &ds_leaps);
+        const LeapTrip<decltype(df)> trip(df, f, open, q, low, cell, up, inv, &ds_leaps);
         k = trip.k;
         leap = hn::And(open, hn::Gt(k, one));
       }

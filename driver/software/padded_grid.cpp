@@ -14,6 +14,15 @@
 
 namespace leapcast::software {
 
+std::string brick_sizes() {
+  std::string out;
+  for (int log2 = kMinBrickLog2; log2 <= kMaxBrickLog2; ++log2) {
+    if (log2 > kMinBrickLog2) out += log2 == kMaxBrickLog2 ? " or " : ", ";
+    out += std::to_string(1 << log2);
+  }
+  return out;
+}
+
 PaddedLayout::PaddedLayout(glm::ivec3 data_dims, GridOrder grid_order, int log2)
     : dims(data_dims), padded(data_dims + glm::ivec3(2 * kPad)), order(grid_order) {
   if (order == GridOrder::kRows) {
@@ -22,9 +31,9 @@ PaddedLayout::PaddedLayout(glm::ivec3 data_dims, GridOrder grid_order, int log2)
     count_ = size_t(address.sz) * size_t(padded.z);
     return;
   }
-  if (log2 < 1 || log2 > 5) {
-    throw std::invalid_argument("padded grid: bricks must have 2 to 32 cells per edge, got 2^" +
-                                std::to_string(log2));
+  if (log2 < kMinBrickLog2 || log2 > kMaxBrickLog2) {
+    throw std::invalid_argument("padded grid: bricks must have " + brick_sizes() +
+                                " cells per edge, got 2^" + std::to_string(log2));
   }
   brick_log2 = log2;
   const int cells = 1 << log2, edge = cells + 1;
@@ -71,30 +80,41 @@ void for_slices(int count, Body body) {
 
 }  // namespace
 
+// Calls run(dst, px, py, pz, n) for every run of voxels along x that `layout` stores one after
+// another and that lies inside the padded grid: padded voxels (px .. px + n - 1, py, pz) are at
+// storage dst .. dst + n - 1. Brick aprons past the grid are not visited. Threaded.
+template <class Run>
+void for_each_run(const PaddedLayout& layout, Run run) {
+  const glm::ivec3 n = layout.padded;
+  const GridAddress& A = layout.address;
+  if (layout.order == GridOrder::kRows) {
+    for_slices(n.z, [&](int pz) {
+      for (int py = 0; py < n.y; ++py) run(size_t(A.at(0, py, pz)), 0, py, pz, n.x);
+    });
+    return;
+  }
+  const int cells = 1 << layout.brick_log2, edge = cells + 1;
+  for_slices(layout.bricks.z * layout.bricks.y, [&](int row) {
+    const int bz = row / layout.bricks.y, by = row % layout.bricks.y;
+    for (int bx = 0; bx < layout.bricks.x; ++bx) {
+      const int px = bx * cells, width = std::min(edge, n.x - px);
+      const size_t brick = size_t(A.at(px, by * cells, bz * cells));
+      for (int lz = 0; lz < edge && bz * cells + lz < n.z; ++lz) {
+        for (int ly = 0; ly < edge && by * cells + ly < n.y; ++ly) {
+          run(brick + size_t(lz * A.sz + ly * A.sy), px, by * cells + ly, bz * cells + lz, width);
+        }
+      }
+    }
+  });
+}
+
 template <class T>
 GridVector<T> reorder(const GridVector<T>& rows, const PaddedLayout& layout) {
   if (layout.order == GridOrder::kRows) return rows;
   const PaddedLayout R(layout.dims);
-  const GridAddress& A = layout.address;
-  const int cells = 1 << layout.brick_log2, edge = cells + 1;
-  const int bricks_y = layout.bricks.y;
   GridVector<T> out(layout.size(), T{});
-  for_slices(layout.bricks.z * bricks_y, [&](int row) {
-    const int bz = row / bricks_y, by = row % bricks_y;
-    for (int bx = 0; bx < A.bricks_x; ++bx) {
-      const int px = bx * cells;
-      const int n = std::min(edge, R.padded.x - px);
-      T* brick = &out[size_t(A.at(px, by * cells, bz * cells))];
-      for (int lz = 0; lz < edge; ++lz) {
-        const int pz = bz * cells + lz;
-        if (pz >= R.padded.z) break;
-        for (int ly = 0; ly < edge; ++ly) {
-          const int py = by * cells + ly;
-          if (py >= R.padded.y) break;
-          std::copy_n(&rows[size_t(R.at(px, py, pz))], n, brick + lz * A.sz + ly * A.sy);
-        }
-      }
-    }
+  for_each_run(layout, [&](size_t dst, int px, int py, int pz, int n) {
+    std::copy_n(&rows[size_t(R.at(px, py, pz))], n, &out[dst]);
   });
   return out;
 }
@@ -124,42 +144,16 @@ PaddedVolume pad_volume(const Volume& volume, GridOrder order, int brick_log2) {
                        int16_t(value[i + sy] - value[i - sy]),
                        int16_t(value[i + sz] - value[i - sz])};
   };
+  // Straight into the layout's order, bricks and aprons included: no copy of the largest grid.
   out.records.assign(out.layout.size(), VoxelRecord{0, 0, 0, 0});
-  if (order == GridOrder::kRows) {
-    for_slices(L.padded.z, [&](int z) {
-      if (z == 0 || z == L.padded.z - 1) return;
-      for (int y = 1; y < L.padded.y - 1; ++y) {
-        for (int x = 1; x < L.padded.x - 1; ++x) {
-          const ptrdiff_t i = z * sz + y * sy + x;
-          out.records[size_t(i)] = record(i);
-        }
-      }
-    });
-  } else {
-    // Straight into the bricks, apron included: no row-order copy of the largest grid.
-    const GridAddress& A = out.layout.address;
-    const int cells = 1 << brick_log2, edge = cells + 1;
-    const glm::ivec3 n = L.padded;
-    for_slices(out.layout.bricks.z * out.layout.bricks.y, [&](int row) {
-      const int bz = row / out.layout.bricks.y, by = row % out.layout.bricks.y;
-      for (int bx = 0; bx < A.bricks_x; ++bx) {
-        VoxelRecord* brick = &out.records[size_t(A.at(bx * cells, by * cells, bz * cells))];
-        for (int lz = 0; lz < edge; ++lz) {
-          const int pz = bz * cells + lz;
-          if (pz < 1 || pz > n.z - 2) continue;
-          for (int ly = 0; ly < edge; ++ly) {
-            const int py = by * cells + ly;
-            if (py < 1 || py > n.y - 2) continue;
-            for (int lx = 0; lx < edge; ++lx) {
-              const int px = bx * cells + lx;
-              if (px < 1 || px > n.x - 2) continue;
-              brick[lz * A.sz + ly * A.sy + lx] = record(L.at(px, py, pz));
-            }
-          }
-        }
-      }
-    });
-  }
+  const glm::ivec3 n = L.padded;
+  for_each_run(out.layout, [&](size_t dst, int px, int py, int pz, int count) {
+    if (pz < 1 || pz > n.z - 2 || py < 1 || py > n.y - 2) return;
+    const ptrdiff_t row = L.at(px, py, pz);  // x runs contiguously in `value` too
+    for (int j = std::max(0, 1 - px); j < count && px + j <= n.x - 2; ++j) {
+      out.records[dst + size_t(j)] = record(row + j);
+    }
+  });
   for_slices(L.padded.z - 1, [&](int z) {
     for (int y = 0; y < L.padded.y - 1; ++y) {
       for (int x = 0; x < L.padded.x - 1; ++x) {

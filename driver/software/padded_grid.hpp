@@ -3,6 +3,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include <glm/vec3.hpp>
@@ -72,6 +73,9 @@ struct GridAddress {
 // or "bricks" of 2^brick_log2 cells per edge, see GridAddress.
 enum class GridOrder { kRows, kBricks };
 inline constexpr int kDefaultBrickLog2 = 3;
+inline constexpr int kMinBrickLog2 = 1, kMaxBrickLog2 = 5;  // 2 to 32 cells per edge
+// The brick edges there are, for messages: "2, 4, 8, 16 or 32".
+std::string brick_sizes();
 
 // The geometry shared by all padded grids of one volume. Padded voxel (0, 0, 0) is volume voxel
 // (-kPad, -kPad, -kPad).

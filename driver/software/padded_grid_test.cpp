@@ -108,7 +108,7 @@ TEST(PaddedGrid, BricksHoldTheRowOrderGridsAtEveryCorner) {
   const int transparent_max = voxel12(-500);
   const GridVector<uint8_t> rows_cd = cell_distance(rows, transparent_max);
   const PaddedDistance rows_ds = pad_distance(f, 0.01);
-  for (int log2 = 1; log2 <= 5; ++log2) {
+  for (int log2 = kMinBrickLog2; log2 <= kMaxBrickLog2; ++log2) {
     SCOPED_TRACE("brick " + std::to_string(1 << log2));
     const PaddedVolume b = pad_volume(v, GridOrder::kBricks, log2);
     const PaddedDistance ds = pad_distance(f, 0.01, GridOrder::kBricks, log2);
@@ -145,8 +145,9 @@ TEST(PaddedGrid, BricksHoldTheRowOrderGridsAtEveryCorner) {
       }
     }
   }
-  EXPECT_THROW(PaddedLayout(v.dims, GridOrder::kBricks, 0), std::invalid_argument);
-  EXPECT_THROW(PaddedLayout(v.dims, GridOrder::kBricks, 6), std::invalid_argument);
+  EXPECT_EQ(brick_sizes(), "2, 4, 8, 16 or 32");
+  EXPECT_THROW(PaddedLayout(v.dims, GridOrder::kBricks, kMinBrickLog2 - 1), std::invalid_argument);
+  EXPECT_THROW(PaddedLayout(v.dims, GridOrder::kBricks, kMaxBrickLog2 + 1), std::invalid_argument);
 }
 
 }  // namespace

@@ -92,8 +92,8 @@ int parse_lanes(const std::map<std::string, std::string>& params) {
   return lanes;
 }
 
-// "layout": rows (default) or bricks; "brick": cells per brick edge, 2 to 32, a power of two
-// (default 8). Returns the brick edge's log2, 0 for rows.
+// "layout": rows (default) or bricks; "brick": cells per brick edge, a power of two from
+// padded_grid.hpp's range (default 8). Returns the brick edge's log2, 0 for rows.
 int parse_layout(const std::map<std::string, std::string>& params) {
   const auto it = params.find("layout");
   const auto brick = params.find("brick");
@@ -105,10 +105,11 @@ int parse_layout(const std::map<std::string, std::string>& params) {
     throw InputError("software: unknown layout '" + it->second + "' (valid: rows, bricks)");
   }
   if (brick == params.end()) return kDefaultBrickLog2;
-  for (int log2 = 1; log2 <= 5; ++log2) {
+  for (int log2 = kMinBrickLog2; log2 <= kMaxBrickLog2; ++log2) {
     if (brick->second == std::to_string(1 << log2)) return log2;
   }
-  throw InputError("software: brick must be 2, 4, 8, 16 or 32 cells, got '" + brick->second + "'");
+  throw InputError("software: brick must be " + brick_sizes() + " cells, got '" + brick->second +
+                   "'");
 }
 
 // What every task of a frame shares besides the FrameConstants.

@@ -21,6 +21,7 @@
 #include "leapcast/renderer.hpp"
 #include "marching_cubes.hpp"
 #include "mesh_file.hpp"
+#include "padded_grid.hpp"
 #include "progress.hpp"
 #include "views.hpp"
 
@@ -99,7 +100,7 @@ std::map<std::string, std::string> layout_params(const std::string& name) {
     return {{"layout", "bricks"}, {"brick", name.substr(6)}};
   }
   throw InputError("--layouts: unknown layout '" + name +
-                   "' (valid: rows, bricks2, bricks4, bricks8, bricks16, bricks32)");
+                   "' (valid: rows, or bricksN with N = " + software::brick_sizes() + ")");
 }
 
 void compare(const Image& a, const Image& b, size_t* diff_pixels, int* max_diff) {
@@ -136,6 +137,25 @@ RendererOptions zbuffer_options(const BenchArgs& a) {
   return ro;
 }
 
+// A renderer with the bench's scene loaded: the phantom, its Ds, the TF and default lighting.
+std::unique_ptr<Renderer> scene_renderer(const std::string& backend, const RendererOptions& ro,
+                                         const std::shared_ptr<const Volume>& volume,
+                                         const std::shared_ptr<const DistanceField>& field,
+                                         const TransferFunction& tf) {
+  auto r = make_renderer(backend, ro);
+  r->set_volume(volume);
+  r->set_distance_field(field);
+  r->set_transfer_function(tf);
+  r->set_lighting(Lighting{});
+  return r;
+}
+
+// The same options for the paper's plain Pure: no per-cell test before each sample.
+RendererOptions plain_options(RendererOptions ro) {
+  ro.params["occupancy"] = "off";
+  return ro;
+}
+
 // Times pure (plain, the most memory traffic) and leap in every --layouts layout: one renderer
 // per layout and method, all frames alternating so that machine noise hits every layout alike.
 // Appends one LayoutCell per layout; the first layout is the reference for images and ratios.
@@ -149,19 +169,13 @@ void time_layouts(const BenchArgs& a, const std::string& kind,
   for (size_t k = 0; k < n; ++k) {
     RendererOptions ro = renderer_options(threads, a.params);
     for (const auto& [key, value] : layout_params(a.layouts[k])) ro.params[key] = value;
-    RendererOptions ro_plain = ro;
-    ro_plain.params["occupancy"] = "off";
-    pure[k] = make_renderer("software", ro_plain);
-    leap[k] = make_renderer("software", ro);
+    pure[k] = scene_renderer("software", plain_options(ro), volume, field, tf);
+    leap[k] = scene_renderer("software", ro, volume, field, tf);
     Effects e;
-    for (Renderer* r : {pure[k].get(), leap[k].get()}) {
-      r->set_volume(volume);
-      r->set_distance_field(field);
-      r->set_transfer_function(tf);
-      r->set_lighting(Lighting{});
-      e.leap = r == pure[k].get() ? LeapMode::kPure : LeapMode::kLossless;
-      r->set_effects(e);
-    }
+    e.leap = LeapMode::kPure;
+    pure[k]->set_effects(e);
+    e.leap = LeapMode::kLossless;
+    leap[k]->set_effects(e);
   }
   std::vector<std::vector<double>> pure_ms(n), leap_ms(n);
   std::vector<LayoutCell> cells(n);
@@ -302,15 +316,9 @@ int run_bench(const BenchArgs& a) {
       {
         RendererOptions plain = zbuffer_options(a), exact;
         exact.params["zbuffer_exact"] = "1";
-        auto rp = make_renderer("software", plain);
-        auto re = make_renderer("software", exact);
+        auto rp = scene_renderer("software", plain, volume, field, tf);
+        auto re = scene_renderer("software", exact, volume, field, tf);
         ZAccuracy acc;
-        for (Renderer* r : {rp.get(), re.get()}) {
-          r->set_volume(volume);
-          r->set_distance_field(field);
-          r->set_transfer_function(tf);
-          r->set_lighting(Lighting{});
-        }
         for (const NamedView& v : views) {
           Effects e;
           e.leap = LeapMode::kPure;
@@ -343,16 +351,8 @@ int run_bench(const BenchArgs& a) {
       for (size_t ti = 0; ti < nt; ++ti) {
         RendererOptions ro = zbuffer_options(a);
         ro.threads = threads[ti];
-        RendererOptions ro_plain = ro;
-        ro_plain.params["occupancy"] = "off";
-        rs[ti] = make_renderer("software", ro);
-        rs_plain[ti] = make_renderer("software", ro_plain);
-        for (Renderer* x : {rs[ti].get(), rs_plain[ti].get()}) {
-          x->set_volume(volume);
-          x->set_distance_field(field);
-          x->set_transfer_function(tf);
-          x->set_lighting(Lighting{});
-        }
+        rs[ti] = scene_renderer("software", ro, volume, field, tf);
+        rs_plain[ti] = scene_renderer("software", plain_options(ro), volume, field, tf);
       }
       struct Timing {
         std::vector<double> ms[kMethods], ray_ms[kMethods], raster_ms[kMethods];
@@ -450,11 +450,7 @@ int run_bench(const BenchArgs& a) {
           for (int pipes : {4, 9, 16}) {
             RendererOptions ro;
             ro.params["pipelines"] = std::to_string(pipes);
-            auto r = make_renderer("systemc", ro);
-            r->set_volume(volume);
-            r->set_distance_field(field);
-            r->set_transfer_function(tf);
-            r->set_lighting(Lighting{});
+            auto r = scene_renderer("systemc", ro, volume, field, tf);
             Effects e;
             e.leap = kModes[m];
             r->set_effects(e);

@@ -90,8 +90,8 @@ int main(int argc, char** argv) {
   be->add_option("--zbuffer-margin", bench.zbuffer_margin, "Z-buffer start margin, mm");
   be->add_option("--zbuffer-dilate", bench.zbuffer_dilate, "Z-buffer depth dilation, pixels");
   be->add_option("--layouts", bench.layouts,
-                 "Also time pure and leap in each memory layout of the padded grids (rows, "
-                 "bricks2 ... bricks32), frames alternating, against the first")
+                 "Also time pure and leap in each memory layout of the padded grids (rows, or "
+                 "bricksN for bricks of N cells per edge), frames alternating, against the first")
       ->delimiter(',');
   be->add_option("--param", bench.params,
                  "software parameter NAME=VALUE for every method (repeatable), e.g. packets=off");
