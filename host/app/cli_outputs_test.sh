@@ -50,10 +50,16 @@ render="$bin render $scene --method pure --size 48x48"
 ok $render -o /dev/null --stats /dev/stdout
 chr /dev/null
 grep -q '"leap_status"' out.txt || fail "--stats /dev/stdout printed no stats"
-# /dev/stdout redirected to a file: the stats and the summary line share it, neither overwritten.
+# /dev/stdout redirected to a file: the file holds the stats alone, as JSON that parses; the
+# summary line goes to stderr so it cannot corrupt the stream.
 $render -o /dev/null --stats /dev/stdout >redirected.json 2>err.txt || fail "stats to a redirect"
 [ "$(head -c 1 redirected.json)" = "{" ] || fail "the stats were overwritten: $(head -2 redirected.json)"
-grep -q '^/dev/null: 48x48' redirected.json || fail "the summary line is missing"
+python3 -m json.tool redirected.json >/dev/null || fail "stdout is not JSON alone: $(tail -2 redirected.json)"
+grep -q '^/dev/null: 48x48' err.txt || fail "the summary line is missing from stderr"
+# An image on stdout is the PNG's bytes and nothing after them: the file ends with the IEND chunk.
+$render -o /dev/stdout >stdout.png 2>err.txt || fail "image to stdout"
+[ "$(tail -c 8 stdout.png | od -An -tx1 | tr -d ' \n')" = 49454e44ae426082 ] || fail "bytes after the PNG on stdout"
+grep -q '^/dev/stdout: 48x48' err.txt || fail "the summary line is missing from stderr"
 refused "No space left" $render -o img.png --stats /dev/full
 chr /dev/full
 absent img.png

@@ -8,6 +8,7 @@
 #include "commands.hpp"
 #include "depth_raster.hpp"
 #include "leapcast/imageio/image_file.hpp"
+#include "leapcast/io/output_file.hpp"
 #include "leapcast/scene/scene.hpp"
 #include "marching_cubes.hpp"
 #include "mesh_file.hpp"
@@ -37,9 +38,13 @@ int run_mesh(const MeshArgs& a) {
   arena.execute([&] { mesh = software::marching_cubes(*loaded.volume, double(tmax) + 0.5); });
   const double ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  std::printf("surface at 12-bit value %.1f (HU %.1f): %zu triangles, %zu vertices, %.1f ms\n",
-              double(tmax) + 0.5, double(tmax) + 0.5 + Volume::kMinHu, mesh.triangles.size(),
-              mesh.vertices.size(), ms);
+  // A PLY or PNG on stdout must hold only its own bytes.
+  const bool on_stdout = (!a.out.empty() && io::names_standard_output(a.out)) ||
+                         (!a.png.empty() && io::names_standard_output(a.png));
+  std::fprintf(on_stdout ? stderr : stdout,
+               "surface at 12-bit value %.1f (HU %.1f): %zu triangles, %zu vertices, %.1f ms\n",
+               double(tmax) + 0.5, double(tmax) + 0.5 + Volume::kMinHu, mesh.triangles.size(),
+               mesh.vertices.size(), ms);
   if (!a.out.empty()) imageio::write_text_file(a.out, mesh_ply(mesh));
   if (!a.png.empty()) {
     software::DepthImage depth;

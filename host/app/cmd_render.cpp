@@ -93,11 +93,15 @@ int run_render(const RenderArgs& a) {
   if (a.frames > 1) j["frame_ms"] = frame_ms;
   if (!a.stats.empty()) imageio::write_text_file(a.stats, j.dump(2) + "\n");
   outputs.keep();
-  std::printf("%s: %dx%d %s/%s (%s) %.1f ms, %.2f leaps/ray, %.1f iterations/ray, empty %.1f vox\n",
-              a.out.c_str(), s.width, s.height, frame.stats.backend.c_str(),
-              frame.stats.method.c_str(), frame.stats.leap_status.c_str(), frame.stats.ms,
-              frame.stats.mean_leaps_per_ray(), frame.stats.mean_iterations_per_ray(),
-              frame.stats.mean_empty_vox());
+  // An image or stats stream on stdout must not get the summary appended to it.
+  const bool on_stdout =
+      io::names_standard_output(a.out) || (!a.stats.empty() && io::names_standard_output(a.stats));
+  std::fprintf(
+      on_stdout ? stderr : stdout,
+      "%s: %dx%d %s/%s (%s) %.1f ms, %.2f leaps/ray, %.1f iterations/ray, empty %.1f vox\n",
+      a.out.c_str(), s.width, s.height, frame.stats.backend.c_str(), frame.stats.method.c_str(),
+      frame.stats.leap_status.c_str(), frame.stats.ms, frame.stats.mean_leaps_per_ray(),
+      frame.stats.mean_iterations_per_ray(), frame.stats.mean_empty_vox());
   return 0;
 }
 

@@ -191,6 +191,21 @@ TEST_F(OutputFileTest, DevStdoutRedirectedToAFileWritesIntoThatOpenFile) {
   EXPECT_EQ(entries(), std::vector<std::string>{"redirected.txt"});
 }
 
+TEST_F(OutputFileTest, StandardOutputIsRecognisedByAnyOfItsNames) {
+  const std::string p = path("stdout.txt"), other = path("other.txt");
+  write_file(other, "x");
+  const int rc = in_child([&] {
+    const int fd = ::open(p.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd < 0 || ::dup2(fd, STDOUT_FILENO) < 0) return 10;
+    if (!names_standard_output("/dev/stdout") || !names_standard_output("/dev/fd/1")) return 1;
+    if (!names_standard_output(p)) return 2;  // the file stdout is redirected to
+    if (names_standard_output(other) || names_standard_output("/dev/stderr")) return 3;
+    if (names_standard_output(path("missing.txt"))) return 4;
+    return 0;
+  });
+  EXPECT_EQ(rc, 0);
+}
+
 TEST_F(OutputFileTest, SymlinkToAFileKeepsTheLink) {
   const std::string real = path("real.txt"), link = path("link.txt");
   write_file(real, "old");

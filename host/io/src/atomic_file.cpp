@@ -143,6 +143,15 @@ int inherited_descriptor(const std::string& path) {
 
 }  // namespace
 
+bool names_standard_output(const std::string& path) {
+  if (inherited_descriptor(path) == STDOUT_FILENO) return true;
+  // Any other name for the same open file (a tty, /proc/<pid>/fd/1, the file stdout goes to).
+  struct stat out {
+  }, st{};
+  if (::fstat(STDOUT_FILENO, &out) != 0 || ::stat(path.c_str(), &st) != 0) return false;
+  return out.st_dev == st.st_dev && out.st_ino == st.st_ino;
+}
+
 OutputKind output_kind(const std::string& path) {
   if (path.empty() || path.back() == '/') fail(path, "not a file name");
   struct stat st {};

@@ -57,6 +57,11 @@ class AtomicFile {
   int slot_ = -1;  // entry in the signal-time cleanup registry
 };
 
+// True when `path` names the process's standard output: /dev/stdout, /dev/fd/1, or any name of
+// the file or device stdout is open on. A command whose output goes there prints its summary
+// line on stderr instead, so the output stream holds only the output's bytes.
+bool names_standard_output(const std::string& path);
+
 // Writes bytes to `path` through an AtomicFile.
 void write_file(const std::string& path, std::string_view bytes);
 
