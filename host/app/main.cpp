@@ -116,11 +116,13 @@ int main(int argc, char** argv) {
   be->add_option("-o,--out", bench.out_dir, "Folder for bench.csv and bench.md");
   be->add_flag("--small", bench.small, "Half-size phantoms");
   be->add_flag("--quiet", bench.quiet, "No progress output");
-  be->add_flag(
+  auto* vp = be->add_flag(
       "--volumepro", bench.volumepro,
       "VolumePro 500's conditions on the accelerator model instead (docs/architecture.md)");
-  be->add_option("--size", bench.vp_size, "--volumepro: image side (default 256)");
-  be->add_option("--volume-size", bench.vp_volume, "--volumepro: volume side (default 256)");
+  // Without --volumepro these would be silently ignored (the table's sizes are --sizes).
+  be->add_option("--size", bench.vp_size, "--volumepro: image side (default 256)")->needs(vp);
+  be->add_option("--volume-size", bench.vp_volume, "--volumepro: volume side (default 256)")
+      ->needs(vp);
   be->add_flag("--hw", bench.hw, "Also model the accelerator (systemc) at 4, 9, 16 pipelines");
   be->add_option("--hw-sizes", bench.hw_sizes, "Image sizes for --hw")->delimiter(',');
   be->add_flag("--mesh", bench.mesh, "Also write each phantom's Marching Cubes surface (PLY)");
