@@ -28,6 +28,7 @@ void LeapPacketTrips(const FrameConstants& f, const LeapRays& p) {
   const auto zero = hn::Zero(di);
   const auto one = hn::Set(di, 1);
 
+  uint64_t trips = 0;
   for (size_t b = 0; b < p.count; b += lanes) {
     const size_t e = p.shared_eye ? 0 : b;
     const auto ex = p.shared_eye ? hn::Set(df, p.ex[0]) : hn::Load(df, p.ex + e);
@@ -44,6 +45,7 @@ void LeapPacketTrips(const FrameConstants& f, const LeapRays& p) {
     auto iterations = zero, leaps = zero, ds_leaps = zero, samples = zero, skipped = zero;
     auto live = hn::Lt(i, end);
     while (!hn::AllFalse(di, live)) {
+      ++trips;
       const auto t = hn::Mul(hn::ConvertTo(df, i), step);
       const auto qx = hn::Add(ex, hn::Mul(t, dx));
       const auto qy = hn::Add(ey, hn::Mul(t, dy));
@@ -73,6 +75,7 @@ void LeapPacketTrips(const FrameConstants& f, const LeapRays& p) {
     hn::Store(samples, di, p.samples + b);
     hn::Store(skipped, di, p.skipped + b);
   }
+  if (p.trips) *p.trips += trips;
 }
 
 const char* TargetName() {

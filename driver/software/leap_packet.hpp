@@ -32,6 +32,7 @@ struct LeapRays {
   int32_t *iterations, *leaps, *ds_leaps, *samples, *skipped;
   size_t count = 0;
   bool shared_eye = false;
+  uint64_t* trips = nullptr;  // if set, the vector trips taken are added to it (the roofline's)
 };
 inline LeapRays view(LeapPacket& p) {
   return {p.ex,

@@ -147,7 +147,9 @@ void PacketWalkT(const FrameConstants& f, const float* eye, bool ert, WalkBatch&
   alignas(64) uint32_t below_bits[kMaxLanes];
   for (size_t l = 0; l < kMaxLanes; ++l) below_bits[l] = (1u << l) - 1u;
   const auto below = hn::Load(du, below_bits);
+  uint64_t trips = 0, trips_open = 0, trips_dense = 0, trips_shade = 0;
   while (!hn::AllFalse(di, live)) {
+    ++trips;
     MI stop = hn::Lt(zero, zero);  // none
     const VF t = hn::Mul(hn::ConvertTo(df, i), step);
     const VF qx = hn::Add(ex, hn::Mul(t, dx));
@@ -195,6 +197,7 @@ void PacketWalkT(const FrameConstants& f, const float* eye, bool ert, WalkBatch&
       const MI open = hn::AndNot(dense, live);
       leap = hn::Lt(zero, zero);  // none
       if (!hn::AllFalse(di, open)) {
+        ++trips_open;
         const LeapTrip<decltype(df)> trip(df, f, open, q, low, cell, up, inv, &ds_leaps);
         k = trip.k;
         leap = hn::And(open, hn::Gt(k, one));
@@ -215,6 +218,7 @@ void PacketWalkT(const FrameConstants& f, const float* eye, bool ert, WalkBatch&
     skipped = hn::Add(skipped, hn::IfThenElseZero(leap, hn::Min(k, hn::Sub(end, i))));
     samples = hn::Add(samples, hn::IfThenElseZero(stay, one));
     if (!hn::AllFalse(di, dense)) {
+      ++trips_dense;
       first = hn::IfThenElse(hn::And(dense, hn::Lt(first, zero)), i, first);
       if constexpr (!kLossless) read_corners(hn::IfThenElseZero(dense, cell));
       const auto across = [&](const VF* e) {
@@ -232,6 +236,7 @@ void PacketWalkT(const FrameConstants& f, const float* eye, bool ert, WalkBatch&
       const VF alpha = lerp(hn::BitCast(df, aa_a), hn::BitCast(df, aa_b), sf);
       const MI shade = hn::And(dense, hn::RebindMask(di, hn::Gt(alpha, zero_f)));
       if (!hn::AllFalse(di, shade)) {
+        ++trips_shade;
         const MI first_hit = hn::And(shade, hn::Eq(shaded, zero));
         hit_t = hn::IfThenElse(hn::RebindMask(df, first_hit), t, hit_t);
         shaded = hn::Add(shaded, hn::IfThenElseZero(shade, one));
@@ -355,6 +360,10 @@ void PacketWalkT(const FrameConstants& f, const float* eye, bool ert, WalkBatch&
     end = hn::Add(i1, one);
     live = hn::Lt(i, end);
   }
+  batch.trips = trips;
+  batch.trips_open = trips_open;
+  batch.trips_dense = trips_dense;
+  batch.trips_shade = trips_shade;
   for (size_t j = 0; j < finished; ++j) {
     const int s = oi[kOutSlot][j];
     batch.r[s] = of[kR][j];
@@ -494,6 +503,10 @@ void PacketWalk(const FrameConstants& f, const float* eye, int shading, bool ert
   PacketWalkMode<false>(f, eye, shading, ert, batch);
 }
 
+size_t PacketWalkLanes() {
+  return hn::Lanes(hn::ScalableTag<float>());
+}
+
 }  // namespace leapcast::software::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();
 
@@ -502,6 +515,11 @@ namespace leapcast::software {
 
 HWY_EXPORT(PacketWalk);
 HWY_EXPORT(RayDirections);
+HWY_EXPORT(PacketWalkLanes);
+
+size_t packet_walk_lanes() {
+  return HWY_DYNAMIC_DISPATCH(PacketWalkLanes)();
+}
 
 void ray_directions(const RaySetup& s, const int32_t* x, const int32_t* y, int n, WalkBatch& b,
                     double* tmin, double* tmax, int32_t* settled) {

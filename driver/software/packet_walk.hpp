@@ -29,6 +29,11 @@ struct WalkBatch {
   alignas(64) int32_t iterations[kWalkBatch], samples[kWalkBatch], shaded[kWalkBatch],
       leaps[kWalkBatch], ds_leaps[kWalkBatch], skipped[kWalkBatch];
   alignas(64) int32_t hit[kWalkBatch], terminated[kWalkBatch];
+  // Out: the walk's vector trips (one per loop pass over all lanes), and of those the ones where
+  // some lane could leap (its cell distance was read), some lane's cell was dense (its alpha was
+  // looked up) and some lane shaded (colour, and with Phong the specular table). They price a
+  // frame in gathers for the roofline (`leapcast bench --roofline`, docs/performance.md).
+  uint64_t trips = 0, trips_open = 0, trips_dense = 0, trips_shade = 0;
 };
 
 // What ray_directions needs of a frame: the camera basis and the geometry of make_ray
@@ -69,5 +74,9 @@ void ray_directions(const RaySetup& s, const int32_t* x, const int32_t* y, int n
 // index space. Needs every padded grid to have fewer than kPacketMaxCells cells (leap_packet.hpp).
 void packet_walk(const FrameConstants& f, const float eye[3], Shading shading, bool ert,
                  bool lossless, WalkBatch& batch);
+
+// The lanes of one vector trip as packet_walk runs on this CPU (its instruction set is
+// leap_packet_target()'s).
+size_t packet_walk_lanes();
 
 }  // namespace leapcast::software

@@ -67,6 +67,9 @@ struct RayStats {
   uint64_t ds_leaps = 0;  // lossless leaps that Ds made longer than the cell distance allowed
   // Sum of the eye-to-first-hit distances in 1/65536 steps.
   uint64_t hit_distance_fixed = 0;
+  // The packet walk's vector trips (WalkBatch::trips and its subsets); zero for scalar walks.
+  uint64_t trips = 0, trips_open = 0, trips_dense = 0, trips_shade = 0;
+  uint64_t leap_trips = 0;  // the leap kernel's vector trips before the walk (leap_packet)
 
   // One finished ray's counts (hit_t: distance from the eye to its first shaded sample, mm).
   void add_ray(uint32_t ray_iterations, uint32_t ray_samples, uint32_t ray_shaded,
@@ -101,6 +104,11 @@ struct RayStats {
     skipped += o.skipped;
     ds_leaps += o.ds_leaps;
     hit_distance_fixed += o.hit_distance_fixed;
+    trips += o.trips;
+    trips_open += o.trips_open;
+    trips_dense += o.trips_dense;
+    trips_shade += o.trips_shade;
+    leap_trips += o.leap_trips;
   }
 };
 

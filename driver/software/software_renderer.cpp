@@ -277,6 +277,7 @@ void walk_task(const FrameJob& job, const PixelSet& ps, RayStats& st) {
       LeapRays lr{&eye[0], &eye[1],    &eye[2],   b.dx,      b.dy,           b.dz,
                   b.inv_x, b.inv_y,    b.inv_z,   b.i0,      b.i1,           b.iterations,
                   b.leaps, b.ds_leaps, b.samples, b.skipped, size_t(padded), true};
+      lr.trips = &st.leap_trips;
       leap_packet(job.f, lr);
     } else {
       std::fill_n(b.leaps, b.n, 0);
@@ -285,6 +286,10 @@ void walk_task(const FrameJob& job, const PixelSet& ps, RayStats& st) {
       std::fill_n(b.skipped, b.n, 0);
     }
     packet_walk(job.f, eye, S, kErt, kLossless, b);
+    st.trips += b.trips;
+    st.trips_open += b.trips_open;
+    st.trips_dense += b.trips_dense;
+    st.trips_shade += b.trips_shade;
     for (int k = 0; k < b.n; ++k) {
       st.add_ray(uint32_t(b.iterations[k]), uint32_t(b.samples[k]), uint32_t(b.shaded[k]),
                  uint32_t(b.leaps[k]), uint32_t(b.ds_leaps[k]), uint32_t(b.skipped[k]),
@@ -747,6 +752,14 @@ Frame SoftwareRenderer::render_impl(const Camera& camera, int width, int height,
   st.counters["leap_packets"] = mode == LeapMode::kLossless && job.packets ? 1.0 : 0.0;
   st.counters["walk_packets"] = job.walk ? 1.0 : 0.0;
   st.counters["occupancy_test"] = occupancy_ ? 1.0 : 0.0;
+  if (job.walk) {
+    st.counters["walk.leap_trips"] = double(total.leap_trips);
+    st.counters["walk.trips"] = double(total.trips);
+    st.counters["walk.trips_open"] = double(total.trips_open);
+    st.counters["walk.trips_dense"] = double(total.trips_dense);
+    st.counters["walk.trips_shade"] = double(total.trips_shade);
+    st.counters["walk.lanes"] = double(packet_walk_lanes());
+  }
   if (effects_.leap == LeapMode::kZbuffer) {
     st.method = "zbuffer";
     st.counters["zbuffer_mesh_ms"] = zt.mesh_ms;

@@ -548,6 +548,20 @@ TEST(SoftwareRenderer, CountsAreConsistent) {
   uint64_t sum = 0;
   for (uint32_t it : leap.iterations) sum += it;
   EXPECT_EQ(sum, s.iterations);
+  // The walk's vector trips (the roofline's demand): every lane trip is one lane of a vector
+  // trip, and the subsets nest (a shading trip has a dense lane).
+  ASSERT_EQ(s.counters.at("walk_packets"), 1.0);
+  const double lanes = s.counters.at("walk.lanes"), trips = s.counters.at("walk.trips"),
+               leap_trips = s.counters.at("walk.leap_trips");
+  EXPECT_GE(lanes, 1.0);
+  EXPECT_GT(trips, 0.0);
+  EXPECT_GT(leap_trips, 0.0);
+  EXPECT_LE(double(s.iterations), (trips + leap_trips) * lanes);
+  EXPECT_GE(double(s.iterations) + 1.0, trips);  // each trip moves at least one lane
+  EXPECT_LE(s.counters.at("walk.trips_shade"), s.counters.at("walk.trips_dense"));
+  EXPECT_LE(s.counters.at("walk.trips_dense"), trips);
+  EXPECT_LE(s.counters.at("walk.trips_open"), trips);
+  EXPECT_GE(s.counters.at("walk.trips_shade"), 1.0);
 }
 
 TEST(SoftwareRenderer, RejectsBadInput) {

@@ -77,9 +77,11 @@ struct BenchArgs {
   bool volumepro = false;  // VolumePro 500's conditions instead (cmd_volumepro.cpp)
   int vp_size = 256;       // --volumepro: image side
   int vp_volume = 256;     // --volumepro: volume side
+  bool roofline = false;   // the machine's limits beside a colon frame's demand (cmd_roofline.cpp)
 };
 int run_bench(const BenchArgs& a);
 int run_bench_volumepro(const BenchArgs& a);
+int run_bench_roofline(const BenchArgs& a);
 
 struct MeshArgs {
   std::string scene;

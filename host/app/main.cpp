@@ -123,6 +123,10 @@ int main(int argc, char** argv) {
   be->add_option("--size", bench.vp_size, "--volumepro: image side (default 256)")->needs(vp);
   be->add_option("--volume-size", bench.vp_volume, "--volumepro: volume side (default 256)")
       ->needs(vp);
+  be->add_flag("--roofline", bench.roofline,
+               "This machine's gather, memory and SIMD limits beside a colon leap and pure frame "
+               "(the last of --sizes and --threads; docs/performance.md)")
+      ->excludes(vp);
   be->add_flag("--hw", bench.hw, "Also model the accelerator (systemc) at 4, 9, 16 pipelines");
   be->add_option("--hw-sizes", bench.hw_sizes, "Image sizes for --hw")->delimiter(',');
   be->add_flag("--mesh", bench.mesh, "Also write each phantom's Marching Cubes surface (PLY)");
@@ -238,7 +242,10 @@ int main(int argc, char** argv) {
     if (*re) return run_render(render);
     if (*me) return run_mesh(mesh);
     if (*de) return run_demo(demo);
-    if (*be) return bench.volumepro ? run_bench_volumepro(bench) : run_bench(bench);
+    if (*be) {
+      if (bench.volumepro) return run_bench_volumepro(bench);
+      return bench.roofline ? run_bench_roofline(bench) : run_bench(bench);
+    }
     if (*fl) return run_fly(fly);
     if (*vw) return run_view(view);
     if (*ac) return run_accuracy(accuracy);
