@@ -324,6 +324,18 @@ TEST(SyntheticDicom, RefusesAnElementWhoseVrIsNoRealVr) {
   }
 }
 
+TEST(SyntheticDicom, RefusesAnEmptyPixelDataElement) {
+  // Found by fuzz_dicom: an empty (7FE0,0010) followed by bytes that GDCM read on into, where an
+  // invalid VR became a 1.1 GB allocation. The file is refused before GDCM sees it.
+  TempDir dir;
+  write_all(dir, axial_stack());
+  const std::vector<uint8_t> bytes = {0x28, 0x00, 0x53, 0x10, 'D',  'S',  0x02, 0x00, '0',  ' ',
+                                      0xe0, 0x7f, 0x10, 0x00, 'O',  'W',  0x00, 0x00, 0x00, 0x00,
+                                      0x00, 0x00, 0x49, 0xb0, 0x60, 0x00, 0xed, 0x03, 0xee, 0x43};
+  test::write_bytes(dir.file("p.dcm"), bytes);
+  expect_input_error([&] { read_dicom_series(dir.path()); }, "p.dcm", {"pixel data", "empty"});
+}
+
 TEST(SyntheticDicom, RefusesAnImplicitVrFileMetaGroup) {
   // Found by fuzz_dicom: these 8 bytes, (0002,0002) in implicit VR, made GDCM assert and abort.
   TempDir dir;

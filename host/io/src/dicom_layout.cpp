@@ -221,6 +221,13 @@ class Walker {
         layout_.has_pixel_data = true;
         layout_.pixel_value_start = e.value_start;
         layout_.pixel_length = e.length;
+        // GDCM's header pass does not stop at an empty pixel data element: it reads on, and
+        // whatever follows (found by fuzz_dicom: zeros, then an invalid VR read as a 1.1 GB
+        // implicit length) is allocated before it is read. A slice has pixels, so refuse it.
+        if (e.length == 0) {
+          fail(file_,
+               "the pixel data element (7FE0,0010) at byte " + std::to_string(pos) + " is empty");
+        }
         if (e.length == kUndefined) {
           layout_.encapsulated = true;
           walk_fragments(e.value_start);
