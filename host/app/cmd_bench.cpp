@@ -62,6 +62,11 @@ struct Cell {
   double mesh_ms = 0.0;  // Marching Cubes, once per renderer
   double triangles = 0.0;
   double iterations_per_ray = 0.0, samples_per_ray = 0.0, leaps_per_ray = 0.0, empty_vox = 0.0;
+  // Throughput per core of ray time: rays and samples per second divided by the thread count.
+  double rays_per_s_core() const {
+    return double(size) * double(size) / (median_ray_ms / 1e3 * double(threads));
+  }
+  double samples_per_s_core() const { return rays_per_s_core() * samples_per_ray; }
 };
 
 // How the Z-buffer start compares with pure, over the views of one phantom and size.
@@ -429,12 +434,12 @@ int run_bench(const BenchArgs& a) {
         std::printf(
             "%-6s %4d^2 %d thr  pure %8.2f  pure+cell %8.2f  zbuffer %8.2f (+%.2f raster)  "
             "leap %8.2f ms  pure/leap %.2fx  pure+cell/leap %.2fx  leap/zbuffer %.2fx  "
-            "jumps/ray %.2f  empty %.1f vox\n",
+            "jumps/ray %.2f  empty %.1f vox  leap %.3g rays/s, %.3g samples/s per core\n",
             kind.c_str(), size, t, c4[kPlain].median_ray_ms, c4[kPureOcc].median_ray_ms,
             c4[kZbuffer].median_ray_ms, c4[kZbuffer].median_raster_ms, c4[kLeap].median_ray_ms,
             c4[kPlain].median_ray_ms / leap_ms, c4[kPureOcc].median_ray_ms / leap_ms,
             leap_ms / std::max(c4[kZbuffer].median_ray_ms, 1e-9), c4[kLeap].leaps_per_ray,
-            c4[kLeap].empty_vox);
+            c4[kLeap].empty_vox, c4[kLeap].rays_per_s_core(), c4[kLeap].samples_per_s_core());
         std::fflush(stdout);
         if (!a.layouts.empty()) {
           time_layouts(a, kind, volume, field, views, size, t, tf, &layout_cells);
@@ -481,13 +486,15 @@ int run_bench(const BenchArgs& a) {
 
   std::ostringstream csv, md, hwcsv;
   csv << "phantom,size,threads,method,median_ms,median_ray_ms,median_raster_ms,mesh_ms,triangles,"
-         "iterations_per_ray,samples_per_ray,leaps_per_ray,empty_vox\n";
+         "iterations_per_ray,samples_per_ray,leaps_per_ray,empty_vox,rays_per_s_core,"
+         "samples_per_s_core\n";
   for (const Cell& c : cells) {
-    char line[320];
-    std::snprintf(line, sizeof line, "%s,%d,%d,%s,%.3f,%.3f,%.3f,%.1f,%.0f,%.2f,%.2f,%.3f,%.2f\n",
-                  c.phantom.c_str(), c.size, c.threads, c.method.c_str(), c.median_ms,
-                  c.median_ray_ms, c.median_raster_ms, c.mesh_ms, c.triangles, c.iterations_per_ray,
-                  c.samples_per_ray, c.leaps_per_ray, c.empty_vox);
+    char line[360];
+    std::snprintf(
+        line, sizeof line, "%s,%d,%d,%s,%.3f,%.3f,%.3f,%.1f,%.0f,%.2f,%.2f,%.3f,%.2f,%.4g,%.4g\n",
+        c.phantom.c_str(), c.size, c.threads, c.method.c_str(), c.median_ms, c.median_ray_ms,
+        c.median_raster_ms, c.mesh_ms, c.triangles, c.iterations_per_ray, c.samples_per_ray,
+        c.leaps_per_ray, c.empty_vox, c.rays_per_s_core(), c.samples_per_s_core());
     csv << line;
   }
   md << "Load average (1, 5, 15 min) before: " << load_before << "; after: " << load_after << ". "
@@ -501,21 +508,22 @@ int run_bench(const BenchArgs& a) {
         "sample's cell maximum and so already skips empty cells one sample at a time.\n\n"
      << "| data | image | threads | Pure | Pure + cell test | Z-buffer | New (leap) | raster | "
         "New/Z-buffer | Pure/New | (Pure + cell test)/New | empty vox | jumps/ray | samples/ray "
-        "pure, zbuffer, leap |\n"
-     << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+        "pure, zbuffer, leap | New: rays/s, samples/s per core |\n"
+     << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (size_t i = 0; i + kMethods - 1 < cells.size(); i += kMethods) {
     const Cell &p = cells[i + kPlain], &o = cells[i + kPureOcc], &z = cells[i + kZbuffer],
                &l = cells[i + kLeap];
     const double leap_ms = std::max(l.median_ray_ms, 1e-9);
-    char line[480];
+    char line[520];
     std::snprintf(line, sizeof line,
                   "| %s | %d² | %d | %.2f | %.2f | %.2f | %.2f | %.2f | %.2fx | %.2fx | %.2fx | "
-                  "%.1f | %.2f | %.0f, %.0f, %.0f |\n",
+                  "%.1f | %.2f | %.0f, %.0f, %.0f | %.3g, %.3g |\n",
                   p.phantom.c_str(), p.size, p.threads, p.median_ray_ms, o.median_ray_ms,
                   z.median_ray_ms, l.median_ray_ms, z.median_raster_ms,
                   l.median_ray_ms / std::max(z.median_ray_ms, 1e-9), p.median_ray_ms / leap_ms,
                   o.median_ray_ms / leap_ms, l.empty_vox, l.leaps_per_ray, p.samples_per_ray,
-                  z.samples_per_ray, l.samples_per_ray);
+                  z.samples_per_ray, l.samples_per_ray, l.rays_per_s_core(),
+                  l.samples_per_s_core());
     md << line;
   }
   if (threads.size() > 1) {
