@@ -73,6 +73,8 @@ TEST(Plot, LegendLabelsAndOutlinesAreDrawn) {
     return n;
   };
   PlotSpec plain;
+  plain.width = spec.width;
+  plain.height = spec.height;
   plain.marker_shapes = true;
   const Image bare = plot({{1.0, 10.0, 5}}, plain);
   const Image with = plot({{1.0, 10.0, 5}}, spec);
@@ -94,11 +96,20 @@ TEST(Plot, TextIsDrawnAcrossOrUp) {
       if (a.pixel(x, y)[0] == 9) ax = std::max(ax, x), ay = std::max(ay, y);
       if (b.pixel(x, y)[0] == 9) bx = std::max(bx, x), by = std::max(by, y);
     }
-  EXPECT_EQ(plot_text_width("Ab1"), 18);
+  // A real font: advances grow with the text and the scale; capitals are about 7 pixels tall.
+  EXPECT_GT(plot_text_width("Ab1"), plot_text_width("Ab"));
+  EXPECT_GE(plot_text_width("Ab1"), 14);
+  EXPECT_LE(plot_text_width("Ab1"), 24);
+  EXPECT_NEAR(plot_text_width("Ab1", 2), 2 * plot_text_width("Ab1"), 3);
   EXPECT_GT(ax, 12);  // three glyphs side by side
-  EXPECT_LE(ay, 8);
-  EXPECT_LE(bx, 8);  // rotated: one glyph wide, three tall
+  EXPECT_LE(ay, 10);
+  EXPECT_LE(bx, 10);  // rotated: one glyph wide, three tall
   EXPECT_GT(by, 40);
+  // Normal case: a lower-case letter is not its capital.
+  Image upper(20, 20), lower(20, 20);
+  draw_plot_text(upper, 2, 2, "A", {9, 9, 9});
+  draw_plot_text(lower, 2, 2, "a", {9, 9, 9});
+  EXPECT_FALSE(upper.rgba == lower.rgba);
 }
 
 TEST(Study, MeasuresSettingsAgainstTheTruth) {

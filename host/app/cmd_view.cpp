@@ -138,15 +138,15 @@ class ScriptPlayer {
 };
 
 const char* kHelp[] = {
-    "W/S OR UP/DOWN: THRUST FORWARD/BACK",
-    "A/D OR LEFT/RIGHT: STEER LEFT/RIGHT",
-    "Q/E: STEER UP/DOWN",
-    "MOUSE DRAG: STEER",
-    "+/-: SPEED",
-    "G: TARGET PULL ON/OFF",
-    "B: BACKEND   L: LEAP MODE",
-    "T: TF PRESET (WALL/BIOPSY...)",
-    "P: SCREENSHOT   H: HELP   ESC: QUIT",
+    "W/S or Up/Down: thrust forward/back",
+    "A/D or Left/Right: steer left/right",
+    "Q/E: steer up/down",
+    "Mouse drag: steer",
+    "+/-: speed",
+    "G: target pull on/off",
+    "B: backend   L: leap mode",
+    "T: TF preset (wall, biopsy, ...)",
+    "P: screenshot   H: help   Esc: quit",
 };
 
 }  // namespace
@@ -263,7 +263,7 @@ int run_view(const ViewArgs& a) {
         mode_i = (mode_i + 1) % mode_count();
         fx.leap = modes[mode_i];
         renderer->set_effects(fx);
-        message = "LEAP MODE " + to_string(fx.leap);
+        message = "Leap mode " + to_string(fx.leap);
       }
       if (k == SDLK_t) {
         tf_i = (tf_i + 1) % tfs.size();
@@ -284,7 +284,7 @@ int run_view(const ViewArgs& a) {
               fx.leap = modes[mode_i];
             }
             configure();
-            message = "BACKEND " + next;
+            message = "Backend " + next;
             break;
           } catch (const std::exception&) {
             continue;
@@ -314,12 +314,13 @@ int run_view(const ViewArgs& a) {
     for (uint8_t* p = shown.rgba.data(); p < shown.rgba.data() + shown.rgba.size(); p += 4)
       p[3] = 255;
     char line1[200], line2[200];
-    std::snprintf(line1, sizeof line1, "%s %s %s  %.1f MS  %.1f FPS", stats.backend.c_str(),
+    std::snprintf(line1, sizeof line1, "%s %s %s  %.1f ms  %.1f fps", stats.backend.c_str(),
                   stats.method.c_str(), s.transfer_function.name().c_str(), stats.ms,
                   stats.ms > 0 ? 1000.0 / stats.ms : 0.0);
-    std::snprintf(line2, sizeof line2, "LEAPS/RAY %.1f  ITER/RAY %.0f  CLEAR %.1f MM  SPEED %.1f%s",
+    std::snprintf(line2, sizeof line2,
+                  "leaps/ray %.1f  iterations/ray %.0f  clearance %.1f mm  speed %.1f%s",
                   stats.mean_leaps_per_ray(), stats.mean_iterations_per_ray(), body.clearance(),
-                  speed, target ? "  TARGET" : "");
+                  speed, target ? "  target pull" : "");
     draw_text(shown, 8, 8, line1, 2);
     draw_text(shown, 8, 28, line2, 2);
     if (message_frames-- > 0 && !message.empty()) draw_text(shown, 8, h - 24, message, 2, 0xffff60);
@@ -327,7 +328,7 @@ int run_view(const ViewArgs& a) {
       for (size_t i = 0; i < std::size(kHelp); ++i)
         draw_text(shown, 24, 60 + int(i) * 20, kHelp[i], 2, 0x80ff80);
     } else {
-      draw_text(shown, w - text_width("H: HELP", 2) - 8, 8, "H: HELP", 2);
+      draw_text(shown, w - text_width("H: help", 2) - 8, 8, "H: help", 2);
     }
     if (screenshot) {
       const std::string path =

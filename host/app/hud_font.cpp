@@ -21,7 +21,7 @@ int text_width(const std::string& text, int scale) {
 
 void draw_text(Image& img, int x, int y, const std::string& text, int scale, uint32_t rgb) {
   // The dark box keeps the HUD legible over a bright wall.
-  for (int yy = y - scale; yy < y + 8 * scale; ++yy)
+  for (int yy = y - scale; yy < y + 9 * scale; ++yy)
     for (int xx = x - scale; xx < x + text_width(text, scale); ++xx) blend(img, xx, yy, 0, 150);
   imageio::draw_text(img, x, y, text, {uint8_t(rgb >> 16), uint8_t(rgb >> 8), uint8_t(rgb)}, scale);
 }

@@ -1,5 +1,5 @@
-// A 5x7 bitmap font for the viewer's HUD (SDL2 draws no text). Upper case, digits and the
-// punctuation the HUD uses; lower case is drawn as upper case, anything else as a blank.
+// The viewer's HUD text: imageio's DejaVu Sans (SDL_ttf) over a dark box, so that it stays
+// legible over a bright wall.
 #pragma once
 
 #include <cstdint>

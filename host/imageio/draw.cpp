@@ -1,55 +1,58 @@
 #include "leapcast/imageio/draw.hpp"
 
+#include <SDL.h>
+#include <SDL_ttf.h>
+
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <cstdlib>
+#include <map>
+#include <mutex>
+#include <stdexcept>
 
 namespace leapcast::imageio {
 
 namespace {
 
-// Rows top to bottom, 5 bits each, most significant bit leftmost.
-struct Glyph {
-  char c;
-  uint8_t rows[7];
+// One DejaVu Sans face per text scale, opened on first use. SDL_ttf is not thread-safe, so every
+// use of it holds this lock; text is drawn on one thread in practice (plots, the HUD).
+struct Fonts {
+  std::mutex lock;
+  std::map<int, TTF_Font*> by_scale;
+  bool ready = false;
 };
 
-constexpr Glyph kGlyphs[] = {
-    {'0', {14, 17, 19, 21, 25, 17, 14}}, {'1', {4, 12, 4, 4, 4, 4, 14}},
-    {'2', {14, 17, 1, 2, 4, 8, 31}},     {'3', {31, 2, 4, 2, 1, 17, 14}},
-    {'4', {2, 6, 10, 18, 31, 2, 2}},     {'5', {31, 16, 30, 1, 1, 17, 14}},
-    {'6', {6, 8, 16, 30, 17, 17, 14}},   {'7', {31, 1, 2, 4, 8, 8, 8}},
-    {'8', {14, 17, 17, 14, 17, 17, 14}}, {'9', {14, 17, 17, 15, 1, 2, 12}},
-    {'A', {14, 17, 17, 31, 17, 17, 17}}, {'B', {30, 17, 17, 30, 17, 17, 30}},
-    {'C', {14, 17, 16, 16, 16, 17, 14}}, {'D', {28, 18, 17, 17, 17, 18, 28}},
-    {'E', {31, 16, 16, 30, 16, 16, 31}}, {'F', {31, 16, 16, 30, 16, 16, 16}},
-    {'G', {14, 17, 16, 23, 17, 17, 15}}, {'H', {17, 17, 17, 31, 17, 17, 17}},
-    {'I', {14, 4, 4, 4, 4, 4, 14}},      {'J', {7, 2, 2, 2, 2, 18, 12}},
-    {'K', {17, 18, 20, 24, 20, 18, 17}}, {'L', {16, 16, 16, 16, 16, 16, 31}},
-    {'M', {17, 27, 21, 21, 17, 17, 17}}, {'N', {17, 17, 25, 21, 19, 17, 17}},
-    {'O', {14, 17, 17, 17, 17, 17, 14}}, {'P', {30, 17, 17, 30, 16, 16, 16}},
-    {'Q', {14, 17, 17, 17, 21, 18, 13}}, {'R', {30, 17, 17, 30, 20, 18, 17}},
-    {'S', {15, 16, 16, 14, 1, 1, 30}},   {'T', {31, 4, 4, 4, 4, 4, 4}},
-    {'U', {17, 17, 17, 17, 17, 17, 14}}, {'V', {17, 17, 17, 17, 17, 10, 4}},
-    {'W', {17, 17, 17, 21, 21, 21, 10}}, {'X', {17, 17, 10, 4, 10, 17, 17}},
-    {'Y', {17, 17, 17, 10, 4, 4, 4}},    {'Z', {31, 1, 2, 4, 8, 16, 31}},
-    {'.', {0, 0, 0, 0, 0, 12, 12}},      {':', {0, 12, 12, 0, 12, 12, 0}},
-    {'-', {0, 0, 0, 31, 0, 0, 0}},       {'+', {0, 4, 4, 31, 4, 4, 0}},
-    {'/', {0, 1, 2, 4, 8, 16, 0}},       {'%', {24, 25, 2, 4, 8, 19, 3}},
-    {'=', {0, 0, 31, 0, 31, 0, 0}},      {'(', {2, 4, 8, 8, 8, 4, 2}},
-    {')', {8, 4, 2, 2, 2, 4, 8}},        {',', {0, 0, 0, 0, 12, 4, 8}},
-    {'_', {0, 0, 0, 0, 0, 0, 31}},       {'>', {8, 4, 2, 1, 2, 4, 8}},
-    {'<', {2, 4, 8, 16, 8, 4, 2}},       {'^', {4, 10, 17, 0, 0, 0, 0}},
-    {'[', {14, 8, 8, 8, 8, 8, 14}},      {']', {14, 2, 2, 2, 2, 2, 14}},
-    {'*', {0, 4, 21, 14, 21, 4, 0}},     {'#', {10, 10, 31, 10, 31, 10, 10}},
-};
+Fonts& fonts() {
+  static Fonts f;
+  return f;
+}
 
-const Glyph* find_glyph(char c) {
-  const char u = char(std::toupper(static_cast<unsigned char>(c)));
-  for (const Glyph& g : kGlyphs)
-    if (g.c == u) return &g;
-  return nullptr;
+// The face for `scale`, sized so that a capital is about 7 x scale pixels tall (DejaVu Sans: cap
+// height 0.73 em), the height the layouts were drawn for. The caller holds the lock.
+TTF_Font* face(int scale) {
+  Fonts& f = fonts();
+  if (!f.ready) {
+    if (TTF_Init() != 0) throw std::runtime_error(std::string("SDL_ttf: ") + TTF_GetError());
+    f.ready = true;
+  }
+  auto it = f.by_scale.find(scale);
+  if (it != f.by_scale.end()) return it->second;
+  TTF_Font* font = TTF_OpenFont(LEAPCAST_FONT_FILE, int(std::lround(9.6 * scale)));
+  if (!font) {
+    throw std::runtime_error(std::string("font ") + LEAPCAST_FONT_FILE + ": " + TTF_GetError() +
+                             " (install fonts-dejavu-core)");
+  }
+  TTF_SetFontHinting(font, TTF_HINTING_LIGHT);
+  f.by_scale.emplace(scale, font);
+  return font;
+}
+
+// Rows above the top of a capital in the rendered surface: text is placed by that top, as the
+// layouts expect, not by the line's ascent.
+int cap_offset(TTF_Font* font) {
+  int minx = 0, maxx = 0, miny = 0, maxy = 0, advance = 0;
+  if (TTF_GlyphMetrics(font, 'H', &minx, &maxx, &miny, &maxy, &advance) != 0) return 0;
+  return std::max(0, TTF_FontAscent(font) - maxy);
 }
 
 }  // namespace
@@ -76,28 +79,38 @@ void draw_line(Image& img, int x0, int y0, int x1, int y1, Rgb c, int width) {
 }
 
 int text_width(const std::string& text, int scale) {
-  return int(text.size()) * 6 * scale;
+  if (text.empty()) return 0;
+  std::lock_guard<std::mutex> hold(fonts().lock);
+  int w = 0, h = 0;
+  if (TTF_SizeUTF8(face(std::max(1, scale)), text.c_str(), &w, &h) != 0) return 0;
+  return w;
 }
 
 void draw_text(Image& img, int x, int y, const std::string& text, Rgb c, int scale, bool vertical) {
-  for (size_t i = 0; i < text.size(); ++i) {
-    const Glyph* g = find_glyph(text[i]);
-    if (!g) continue;
-    for (int r = 0; r < kGlyphHeight; ++r)
-      for (int col = 0; col < 5; ++col) {
-        if (!(g->rows[r] & (16 >> col))) continue;
-        for (int sy = 0; sy < scale; ++sy)
-          for (int sx = 0; sx < scale; ++sx) {
-            const int u = int(i) * 6 * scale + col * scale + sx;  // along the text
-            const int v = r * scale + sy;                         // across it, top to bottom
-            if (vertical) {
-              put_pixel(img, x + v, y - u, c);
-            } else {
-              put_pixel(img, x + u, y + v, c);
-            }
-          }
-      }
+  if (text.empty()) return;
+  std::lock_guard<std::mutex> hold(fonts().lock);
+  TTF_Font* font = face(std::max(1, scale));
+  SDL_Surface* raw = TTF_RenderUTF8_Blended(font, text.c_str(), SDL_Color{255, 255, 255, 255});
+  if (!raw) throw std::runtime_error(std::string("SDL_ttf: ") + TTF_GetError());
+  // In a known pixel format, so that the coverage is one byte at a known place.
+  SDL_Surface* s = SDL_ConvertSurfaceFormat(raw, SDL_PIXELFORMAT_RGBA32, 0);
+  SDL_FreeSurface(raw);
+  if (!s) throw std::runtime_error(std::string("SDL: ") + SDL_GetError());
+  const int top = cap_offset(font);
+  for (int v = top; v < s->h; ++v) {
+    const auto* row = static_cast<const uint8_t*>(s->pixels) + size_t(v) * size_t(s->pitch);
+    for (int u = 0; u < s->w; ++u) {
+      const int a = row[4 * u + 3];
+      if (a == 0) continue;
+      // Along the text u, across it v (top to bottom); vertical reads bottom to top from (x, y).
+      const int px = vertical ? x + (v - top) : x + u, py = vertical ? y - u : y + (v - top);
+      if (px < 0 || py < 0 || px >= img.width || py >= img.height) continue;
+      uint8_t* p = img.pixel(px, py);
+      for (int k = 0; k < 3; ++k) p[k] = uint8_t((p[k] * (255 - a) + c[size_t(k)] * a + 127) / 255);
+      p[3] = 255;
+    }
   }
+  SDL_FreeSurface(s);
 }
 
 }  // namespace leapcast::imageio

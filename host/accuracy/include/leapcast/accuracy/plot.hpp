@@ -1,4 +1,4 @@
-// Scatter plots of error against cost, drawn straight into an Image (no plotting dependency).
+// Scatter plots of error against cost, drawn straight into an Image (text through imageio).
 #pragma once
 
 #include <array>
@@ -23,7 +23,7 @@ struct PlotSpec {
   std::vector<PlotPoint> line;
   // Horizontal reference lines (40 and 50 dB), labelled with their value at the right end.
   std::vector<double> y_marks;
-  // Text in a 5x7 font (lower case is drawn as upper case); empty: not drawn, no space taken.
+  // Text (DejaVu Sans, imageio::draw_text); empty: not drawn, no space taken.
   std::string title, x_label, y_label;
   std::string line_label = "Pareto front";  // the legend entry of `line`
   // Names of the series by index: non-empty draws a legend right of the plot with every named
