@@ -336,6 +336,19 @@ TEST(SyntheticDicom, RefusesAnEmptyPixelDataElement) {
   expect_input_error([&] { read_dicom_series(dir.path()); }, "p.dcm", {"pixel data", "empty"});
 }
 
+TEST(SyntheticDicom, RefusesGarbageAfterThePixelDataOfAFileWithoutPreamble) {
+  // Found by fuzz_dicom: without the Part-10 preamble GDCM read on past the pixel data into
+  // bytes that made it assert and abort. Those bytes are now walked (and refused) first.
+  TempDir dir;
+  write_all(dir, axial_stack());
+  const std::vector<uint8_t> bytes = {0x28, 0x00, 0x53, 0x10, 'D',  'S',  0x02, 0x00, '0',
+                                      ' ',  0xe0, 0x7f, 0x10, 0x00, 'O',  'W',  0x00, 0x00,
+                                      0x04, 0x00, 0x00, 0x00, 0xe8, 0x6f, 0x1c, 0x00, 0x53,
+                                      0x00, 0x31, 0x2e, 0x32, 0x2e, 0x33, 0x2e, 0x34, 0x2e};
+  test::write_bytes(dir.file("q.dcm"), bytes);
+  expect_input_error([&] { read_dicom_series(dir.path()); }, "q.dcm", {"no valid VR"});
+}
+
 TEST(SyntheticDicom, RefusesAnImplicitVrFileMetaGroup) {
   // Found by fuzz_dicom: these 8 bytes, (0002,0002) in implicit VR, made GDCM assert and abort.
   TempDir dir;

@@ -228,15 +228,22 @@ class Walker {
           fail(file_,
                "the pixel data element (7FE0,0010) at byte " + std::to_string(pos) + " is empty");
         }
+        uint64_t after = 0;
         if (e.length == kUndefined) {
           layout_.encapsulated = true;
-          walk_fragments(e.value_start);
+          after = walk_fragments(e.value_start);
         } else if (e.value_start + e.length > size_) {
           fail(file_, "the pixel data is truncated: " + std::to_string(size_ - e.value_start) +
                           " of " + std::to_string(e.length) + " bytes are present");
+        } else {
+          after = e.value_start + e.length;
         }
-        // GDCM's header pass stops here too.
-        return size_;
+        // GDCM's header pass of a Part-10 file stops here too. Without the preamble GDCM may
+        // read on past the pixel data (found by fuzz_dicom: an assertion that aborts, and a
+        // 1.1 GB allocation), so there everything after it must be well formed as well.
+        if (part10_) return size_;
+        pos = after;
+        continue;
       }
       if (e.sequence) {
         const bool inner_explicit = explicit_vr && !e.unknown;
@@ -276,10 +283,11 @@ class Walker {
     }
   }
 
-  void walk_fragments(uint64_t pos) {
+  // Returns the position after the sequence delimiter.
+  uint64_t walk_fragments(uint64_t pos) {
     for (;;) {
       const Element item = read_element(pos, false, big_endian_);
-      if (item.tag == kSequenceEnd) return;
+      if (item.tag == kSequenceEnd) return item.value_start;
       if (!(item.tag == kItem) || item.length == kUndefined) {
         bad(false, "bad pixel data fragment at byte " + std::to_string(pos));
       }
