@@ -349,6 +349,20 @@ TEST(SyntheticDicom, RefusesGarbageAfterThePixelDataOfAFileWithoutPreamble) {
   expect_input_error([&] { read_dicom_series(dir.path()); }, "q.dcm", {"no valid VR"});
 }
 
+TEST(SyntheticDicom, RefusesASequenceInTheFileMetaGroup) {
+  // Found by fuzz_dicom: (0002,0013) with VR SQ made GDCM assert and abort in its meta reader.
+  TempDir dir;
+  write_all(dir, axial_stack());
+  auto bytes = test::read_bytes(dir.file("a.dcm"));
+  const std::vector<uint8_t> uid = {0x02, 0x00, 0x10, 0x00, 'U', 'I'};  // TransferSyntaxUID
+  const auto at = std::search(bytes.begin(), bytes.end(), uid.begin(), uid.end());
+  ASSERT_NE(at, bytes.end());
+  at[4] = 'S';
+  at[5] = 'Q';
+  test::write_bytes(dir.file("a.dcm"), bytes);
+  expect_input_error([&] { read_dicom_series(dir.path()); }, "a.dcm", {"file meta", "VR SQ"});
+}
+
 TEST(SyntheticDicom, RefusesAnImplicitVrFileMetaGroup) {
   // Found by fuzz_dicom: these 8 bytes, (0002,0002) in implicit VR, made GDCM assert and abort.
   TempDir dir;

@@ -193,6 +193,15 @@ class Walker {
       if (u16(g, false) != 0x0002) return pos;
       const Element e = read_element(pos, true, false);
       if (e.length == kUndefined) fail(file_, "has a corrupt file meta header (undefined length)");
+      // PS3.10 Table 7.1-1 uses only these VRs in the file meta group; GDCM asserts and aborts
+      // on others there, a sequence for one (found by fuzz_dicom).
+      unsigned char vr[2] = {};
+      read_at(pos + 4, vr, 2);
+      const std::string_view v(reinterpret_cast<const char*>(vr), 2);
+      if (v != "UL" && v != "OB" && v != "UI" && v != "AE" && v != "SH" && v != "UR") {
+        bad(false, "file meta element " + tag_text(e.tag) + " at byte " + std::to_string(pos) +
+                       " has VR " + std::string(v) + ", which the file meta group does not use");
+      }
       need(e.value_start, e.length, e.tag);
       if (e.tag == kTransferSyntax && e.length < 128) {
         std::vector<unsigned char> v(e.length);
