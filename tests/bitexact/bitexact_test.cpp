@@ -179,6 +179,14 @@ void expect_identical_across_memory_knobs(const Scene& s) {
        {"cache_brick_log2", "3"},
        {"cache_latency", "7"},
        {"cell_reuse", "off"}},
+      {{"memory", "cache"},
+       {"ray_tile", "8"},
+       {"ray_tile_rows", "2"},
+       {"dram_brick_order", "1"},
+       {"cache_prefetch_bricks", "3"},
+       {"dram_banks", "2"},
+       {"ray_wave_sync", "on"}},
+      {{"memory", "banks"}, {"ray_tile", "4"}, {"ray_tile_rows", "8"}, {"ray_wave_sync", "on"}},
   };
   double banks_cycles = 0.0;
   for (const auto& k : knobs) {

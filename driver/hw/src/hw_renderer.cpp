@@ -99,38 +99,42 @@ sc::SimConfig checked_for(sc::UnitImpl impl, sc::SimConfig c) {
 sc::SimConfig sim_config_from(const RendererOptions& options, std::string* trace_path) {
   sc::SimConfig c;
   for (const auto& [name, value] : options.params) {
-    int* field = name == "pipelines"              ? &c.pipelines
-                 : name == "rays_in_flight"       ? &c.rays_in_flight
-                 : name == "voxel_mem_latency"    ? &c.voxel_mem_latency
-                 : name == "ds_mem_latency"       ? &c.ds_mem_latency
-                 : name == "lut_latency"          ? &c.lut_latency
-                 : name == "banks"                ? &c.banks
-                 : name == "mem_ports"            ? &c.mem_ports
-                 : name == "quantum"              ? &c.quantum
-                 : name == "ray_tile"             ? &c.ray_tile
-                 : name == "cache_bricks"         ? &c.cache_bricks
-                 : name == "cache_ways"           ? &c.cache_ways
-                 : name == "cache_brick_log2"     ? &c.brick_log2
-                 : name == "cache_latency"        ? &c.cache_latency
-                 : name == "dram_bytes_per_cycle" ? &c.dram_bytes_per_cycle
-                 : name == "dram_banks"           ? &c.dram_banks
-                 : name == "dram_row_bytes"       ? &c.dram_row_bytes
-                 : name == "dram_row_hit_cycles"  ? &c.dram_row_hit_cycles
-                 : name == "dram_row_miss_cycles" ? &c.dram_row_miss_cycles
-                                                  : nullptr;
+    int* field = name == "pipelines"               ? &c.pipelines
+                 : name == "rays_in_flight"        ? &c.rays_in_flight
+                 : name == "voxel_mem_latency"     ? &c.voxel_mem_latency
+                 : name == "ds_mem_latency"        ? &c.ds_mem_latency
+                 : name == "lut_latency"           ? &c.lut_latency
+                 : name == "banks"                 ? &c.banks
+                 : name == "mem_ports"             ? &c.mem_ports
+                 : name == "quantum"               ? &c.quantum
+                 : name == "ray_tile"              ? &c.ray_tile
+                 : name == "ray_tile_rows"         ? &c.ray_tile_rows
+                 : name == "cache_bricks"          ? &c.cache_bricks
+                 : name == "cache_ways"            ? &c.cache_ways
+                 : name == "cache_brick_log2"      ? &c.brick_log2
+                 : name == "cache_latency"         ? &c.cache_latency
+                 : name == "dram_bytes_per_cycle"  ? &c.dram_bytes_per_cycle
+                 : name == "dram_banks"            ? &c.dram_banks
+                 : name == "dram_row_bytes"        ? &c.dram_row_bytes
+                 : name == "dram_row_hit_cycles"   ? &c.dram_row_hit_cycles
+                 : name == "dram_row_miss_cycles"  ? &c.dram_row_miss_cycles
+                 : name == "dram_brick_order"      ? &c.dram_brick_order
+                 : name == "cache_prefetch_bricks" ? &c.cache_prefetch_bricks
+                                                   : nullptr;
     if (!field) field = c.unit_latency_knob(name);
     if (field) {
       *field = parse_int(name, value);
     } else if (name == "clock_mhz") {
       c.clock_mhz = parse_int(name, value);
     } else if (name == "skip_unit" || name == "cell_reuse" || name == "gradient_block" ||
-               name == "cache_prefetch") {
+               name == "cache_prefetch" || name == "ray_wave_sync") {
       if (value != "on" && value != "off") {
         throw InputError("hardware backend: " + name + " must be on or off, got '" + value + "'");
       }
       bool& flag = name == "skip_unit"        ? c.skip_unit
                    : name == "cell_reuse"     ? c.cell_reuse
                    : name == "cache_prefetch" ? c.cache_prefetch
+                   : name == "ray_wave_sync"  ? c.ray_wave_sync
                                               : c.gradient_block;
       flag = value == "on";
     } else if (name == "memory") {
@@ -150,9 +154,11 @@ sc::SimConfig sim_config_from(const RendererOptions& options, std::string* trace
           "hardware backend: unknown option '" + name +
           "' (valid: pipelines, rays_in_flight, voxel_mem_latency, ds_mem_latency, "
           "lut_latency, banks, mem_ports, clock_mhz, quantum, skip_unit, cell_reuse, "
-          "gradient_block, memory, ray_tile, cache_bricks, cache_ways, "
+          "gradient_block, memory, ray_tile, ray_tile_rows, ray_wave_sync, cache_bricks, "
+          "cache_ways, "
           "cache_brick_log2, cache_latency, cache_prefetch, dram_bytes_per_cycle, dram_banks, "
-          "dram_row_bytes, dram_row_hit_cycles, dram_row_miss_cycles, trace, rtl_top, and the "
+          "dram_row_bytes, dram_row_hit_cycles, dram_row_miss_cycles, dram_brick_order, "
+          "cache_prefetch_bricks, trace, rtl_top, and the "
           "unit latencies " +
           unit_latency_names() + ")");
     }

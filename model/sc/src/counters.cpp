@@ -84,6 +84,14 @@ std::vector<std::pair<std::string, uint64_t>> counter_list(const FrameCounters& 
   }
   v.emplace_back("sim.activations", c.activations);
   v.emplace_back("sim.unit_calls", c.unit_calls);
+  // Appended after the original window so that earlier counters keep their window index.
+  v.emplace_back("mem.cache_evictions", c.cache_evictions);
+  v.emplace_back("mem.cache_refetches", c.cache_refetches);
+  v.emplace_back("mem.cache_inflight_waits", c.cache_inflight_waits);
+  v.emplace_back("mem.cache_wait_cycles", c.cache_wait_cycles);
+  v.emplace_back("mem.dram_bank_wait_cycles", c.dram_bank_wait_cycles);
+  v.emplace_back("mem.dram_bus_wait_cycles", c.dram_bus_wait_cycles);
+  v.emplace_back("mem.dram_bus_cycles", c.dram_bus_cycles);
   return v;
 }
 

@@ -249,13 +249,16 @@ bool Pipeline::next_pixel(uint16_t& px, uint16_t& py) {
     return true;
   }
   // next_pixel_ counts this pipeline's tile pixels: tile index_ + k * pipelines, row order within.
-  const uint64_t t = uint64_t(tile), tiles_x = (w + t - 1) / t, tiles = tiles_x * ((h + t - 1) / t);
+  // A tile is t pixels wide and th high (ray_tile_rows, 0: square).
+  const uint64_t t = uint64_t(tile);
+  const uint64_t th = setup_.sim.ray_tile_rows > 0 ? uint64_t(setup_.sim.ray_tile_rows) : t;
+  const uint64_t tiles_x = (w + t - 1) / t, tiles = tiles_x * ((h + th - 1) / th);
   for (;;) {
-    const uint64_t tix = uint64_t(index_) + pipes * (next_pixel_ / (t * t));
+    const uint64_t tix = uint64_t(index_) + pipes * (next_pixel_ / (t * th));
     if (tix >= tiles) return false;
-    const uint64_t in = next_pixel_ % (t * t);
+    const uint64_t in = next_pixel_ % (t * th);
     ++next_pixel_;
-    const uint64_t x = (tix % tiles_x) * t + in % t, y = (tix / tiles_x) * t + in / t;
+    const uint64_t x = (tix % tiles_x) * t + in % t, y = (tix / tiles_x) * th + in / t;
     if (x < w && y < h) {
       px = uint16_t(x);
       py = uint16_t(y);
@@ -361,6 +364,11 @@ void Pipeline::issue(uint64_t now) {
       execute(r, now);
       if (r.active) {
         schedule(slot, now + uint64_t(lat));
+      } else if (setup_.sim.ray_wave_sync) {
+        // The slot waits for the rest of its wave; the last ray out starts the next wave in
+        // every slot at once, so a wave's rays cross brick layers together.
+        parked_.push_back(slot);
+        if (active_ == 0) start_wave(now + uint64_t(lat));
       } else if (start_ray(r)) {
         schedule(slot, now + uint64_t(lat));
       } else {
@@ -370,6 +378,19 @@ void Pipeline::issue(uint64_t now) {
     }
     if (st->size > 0) ++st->cnt->stall;
   }
+}
+
+void Pipeline::start_wave(uint64_t at) {
+  std::sort(parked_.begin(), parked_.end());
+  for (const uint16_t slot : parked_) {
+    if (start_ray(rays_[slot])) {
+      schedule(slot, at);
+    } else {
+      slot_free_since_[slot] = at;
+      cnt_.pipe_done_cycle[index_] = std::max(cnt_.pipe_done_cycle[index_], at);
+    }
+  }
+  parked_.clear();
 }
 
 bool Pipeline::cache_fetch(Ray& r, uint16_t slot, uint64_t now) {
@@ -393,9 +414,11 @@ bool Pipeline::cache_fetch(Ray& r, uint16_t slot, uint64_t now) {
       if (std::abs(r.state.inc[a]) > std::abs(r.state.inc[axis])) axis = a;
     }
     const int shift = (r.state.inc[axis] < 0 ? -1 : 1) << setup_.sim.brick_log2;
-    lo[axis] += shift;
-    hi[axis] += shift;
-    cache_->prefetch(lo, hi, now, dram_, cnt_);
+    for (int d = 0; d < setup_.sim.cache_prefetch_bricks; ++d) {
+      lo[axis] += shift;
+      hi[axis] += shift;
+      cache_->prefetch(lo, hi, now, dram_, cnt_);
+    }
   }
   if (ready <= now) return true;
   r.filled = true;

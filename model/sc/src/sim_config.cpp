@@ -33,6 +33,7 @@ void SimConfig::validate() const {
   }
   check(memory == Memory::kBanks || memory == Memory::kCache, "memory must be banks or cache");
   check(ray_tile >= 0 && ray_tile <= 256, "ray_tile must be in [0, 256] pixels");
+  check(ray_tile_rows >= 0 && ray_tile_rows <= 256, "ray_tile_rows must be in [0, 256] pixels");
   check(cache_ways >= 1 && cache_ways <= 64, "cache_ways must be in [1, 64]");
   check(cache_bricks >= cache_ways && cache_bricks <= (1 << 20) && cache_bricks % cache_ways == 0,
         "cache_bricks must be a multiple of cache_ways in [cache_ways, 2^20]");
@@ -47,6 +48,10 @@ void SimConfig::validate() const {
         "dram_row_hit_cycles must be in [1, 4096]");
   check(dram_row_miss_cycles >= dram_row_hit_cycles && dram_row_miss_cycles <= 4096,
         "dram_row_miss_cycles must be in [dram_row_hit_cycles, 4096]");
+  check(dram_brick_order == 0 || dram_brick_order == 1,
+        "dram_brick_order must be 0 (linear) or 1 (Morton)");
+  check(cache_prefetch_bricks >= 1 && cache_prefetch_bricks <= 16,
+        "cache_prefetch_bricks must be in [1, 16]");
 }
 
 int* SimConfig::unit_latency_knob(std::string_view name) {

@@ -14,10 +14,14 @@ uint64_t Dram::read(uint64_t addr, uint32_t bytes, uint64_t now, FrameCounters& 
   const bool hit = open_row_[bank] == row;
   ++(hit ? cnt.dram_row_hits : cnt.dram_row_misses);
   open_row_[bank] = row;
-  const uint64_t first = std::max(
-      start + uint64_t(hit ? sim_.dram_row_hit_cycles : sim_.dram_row_miss_cycles), bus_free_);
+  const uint64_t data =
+      start + uint64_t(hit ? sim_.dram_row_hit_cycles : sim_.dram_row_miss_cycles);
+  const uint64_t first = std::max(data, bus_free_);
   const uint64_t beats = (uint64_t(bytes) + uint64_t(sim_.dram_bytes_per_cycle) - 1) /
                          uint64_t(sim_.dram_bytes_per_cycle);
+  cnt.dram_bank_wait_cycles += start - now;
+  cnt.dram_bus_wait_cycles += first - data;
+  cnt.dram_bus_cycles += beats;
   bus_free_ = first + beats;
   // A bank is tied up by a row change (precharge and activate); reads to its open row pipeline.
   bank_free_[bank] =
@@ -31,6 +35,27 @@ VoxelCache::VoxelCache(const SimConfig& sim, const dp::Vec3i32& dims) : sim_(sim
   for (int a = 0; a < 3; ++a) bricks_[a] = (dims[a] + b - 1) / b;
   sets_ = std::max(1, sim.cache_bricks / sim.cache_ways);
   lines_.assign(size_t(sets_) * size_t(sim.cache_ways), Line{});
+  fetched_.assign(size_t(bricks_[0]) * size_t(bricks_[1]) * size_t(bricks_[2]), false);
+}
+
+namespace {
+// Spreads the low 10 bits of v to every third bit.
+uint64_t spread3(uint64_t v) {
+  uint64_t r = 0;
+  for (int i = 0; i < 10; ++i) r |= ((v >> i) & 1u) << (3 * i);
+  return r;
+}
+}  // namespace
+
+uint64_t VoxelCache::brick_address(int x, int y, int z) const {
+  const uint64_t brick_bytes = 2u << (3 * sim_.brick_log2);
+  if (sim_.dram_brick_order == 1) {
+    // Morton: x, y, z bits interleaved from bit 0, so a DRAM row holds a compact 3-D block of
+    // bricks and the next blocks along any axis map to other banks.
+    return (spread3(uint64_t(x)) | spread3(uint64_t(y)) << 1 | spread3(uint64_t(z)) << 2) *
+           brick_bytes;
+  }
+  return uint64_t((int64_t(z) * bricks_[1] + y) * bricks_[0] + x) * brick_bytes;
 }
 
 template <typename F>
@@ -61,8 +86,13 @@ void VoxelCache::for_bricks(dp::Vec3i32 lo, dp::Vec3i32 hi, uint64_t now, Dram& 
         const bool missed = line == nullptr;
         if (missed) {
           line = victim;
+          if (line->tag >= 0) ++cnt.cache_evictions;
           line->tag = id;
-          line->ready = dram.read(uint64_t(id) * brick_bytes, brick_bytes, now, cnt);
+          line->ready = dram.read(brick_address(x, y, z), brick_bytes, now, cnt);
+          // A brick fetched before and evicted since: a capacity or conflict miss, not a
+          // compulsory one.
+          if (fetched_[size_t(id)]) ++cnt.cache_refetches;
+          fetched_[size_t(id)] = true;
         }
         line->used = ++stamp_;
         f(*line, missed);
@@ -81,6 +111,8 @@ uint64_t VoxelCache::access(dp::Vec3i32 lo, dp::Vec3i32 hi, uint64_t now, Dram& 
     ready = std::max(ready, line.ready);
   });
   ++(ready > now || missed ? cnt.cache_access_misses : cnt.cache_access_hits);
+  if (ready > now && !missed) ++cnt.cache_inflight_waits;
+  cnt.cache_wait_cycles += ready - now;
   return ready;
 }
 

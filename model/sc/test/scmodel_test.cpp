@@ -12,6 +12,7 @@
 #include "leapcast/hw/config.hpp"
 #include "leapcast/sc/pipeline.hpp"
 #include "leapcast/sc/sim_top.hpp"
+#include "leapcast/sc/voxel_cache.hpp"
 #ifdef LEAPCAST_HAVE_RTL_BRIDGE
 #include "leapcast/rtl/units.hpp"
 #endif
@@ -287,6 +288,49 @@ TEST(ScModel, CellReuseAndGradientBlockSaveReadsButNeverChangePixels) {
   EXPECT_LT(both.voxel_reads, plain.voxel_reads);
   EXPECT_LT(both.gradient_reads, plain.gradient_reads);
   EXPECT_LT(both.cycles, plain.cycles);
+}
+
+// A 2x2x2 block of bricks: linear order puts it in four rows of two banks (x runs of 16 bricks
+// per row), Morton order in one row.
+TEST(ScModel, MortonBrickOrderKeepsABrickBlockInOneDramRow) {
+  for (const int order : {0, 1}) {
+    SimConfig sim;
+    sim.memory = SimConfig::Memory::kCache;
+    sim.dram_brick_order = order;
+    FrameCounters cnt;
+    Dram dram(sim);
+    VoxelCache cache(sim, {64, 64, 64});
+    const uint64_t ready = cache.access({0, 0, 0}, {7, 7, 7}, 0, dram, cnt);
+    EXPECT_EQ(cnt.cache_brick_misses, 8u);
+    EXPECT_EQ(cnt.dram_row_misses, order == 0 ? 4u : 1u) << "order " << order;
+    EXPECT_EQ(cnt.dram_row_hits, order == 0 ? 4u : 7u) << "order " << order;
+    EXPECT_EQ(cnt.dram_bus_cycles, 8u * 128u / uint64_t(sim.dram_bytes_per_cycle));
+    EXPECT_GT(ready, 0u);
+    EXPECT_EQ(cnt.cache_access_misses, 1u);
+    // Every brick now waits in flight: the same box again misses no brick but waits.
+    cache.access({0, 0, 0}, {7, 7, 7}, 1, dram, cnt);
+    EXPECT_EQ(cnt.cache_inflight_waits, 1u);
+    EXPECT_EQ(cnt.cache_brick_misses, 8u);
+  }
+}
+
+// A one-set cache of 8 bricks swept by 9 bricks: the ninth evicts the first, which is then
+// fetched again (a refetch, not a compulsory miss).
+TEST(ScModel, CacheCountsEvictionsAndRefetches) {
+  SimConfig sim;
+  sim.memory = SimConfig::Memory::kCache;
+  sim.cache_bricks = 8;
+  sim.cache_ways = 8;
+  FrameCounters cnt;
+  Dram dram(sim);
+  VoxelCache cache(sim, {64, 64, 64});
+  for (int x = 0; x < 9; ++x) cache.access({4 * x, 0, 0}, {4 * x, 0, 0}, 0, dram, cnt);
+  EXPECT_EQ(cnt.cache_evictions, 1u);
+  EXPECT_EQ(cnt.cache_refetches, 0u);
+  cache.access({0, 0, 0}, {0, 0, 0}, 0, dram, cnt);
+  EXPECT_EQ(cnt.cache_brick_misses, 10u);
+  EXPECT_EQ(cnt.cache_evictions, 2u);
+  EXPECT_EQ(cnt.cache_refetches, 1u);
 }
 
 TEST(ScModel, TraceFileRecordsPipelineSignals) {

@@ -61,6 +61,13 @@ struct FrameCounters {
   uint64_t cache_brick_hits = 0, cache_brick_misses = 0;
   uint64_t cache_prefetches = 0;  // bricks requested ahead of the ray (cache_prefetch)
   uint64_t dram_bytes = 0, dram_row_hits = 0, dram_row_misses = 0;
+  // Where the memory=cache time goes: evicted valid lines, misses on bricks fetched before
+  // (capacity or conflict, the rest are compulsory), accesses that missed no brick but waited for
+  // one in flight, the cycles accesses waited in all, and the DRAM's cycles waiting for a busy
+  // bank, waiting for the in-order data bus, and moving data.
+  uint64_t cache_evictions = 0, cache_refetches = 0, cache_inflight_waits = 0;
+  uint64_t cache_wait_cycles = 0;
+  uint64_t dram_bank_wait_cycles = 0, dram_bus_wait_cycles = 0, dram_bus_cycles = 0;
   std::array<StageCounters, kStageCount> stage{};  // summed over pipelines
   std::array<uint64_t, kMaxPipelines> pipe_rays{};
   std::array<uint64_t, kMaxPipelines> pipe_done_cycle{};

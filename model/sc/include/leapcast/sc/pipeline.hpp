@@ -76,6 +76,8 @@ class Pipeline {
   // memory=cache: serves `r`'s voxel fetch from the cache if its bricks are resident; false
   // when it must wait for a fill (then it is rescheduled for the fill's arrival).
   bool cache_fetch(Ray& r, uint16_t slot, uint64_t now);
+  // ray_wave_sync: starts the next ray in every parked slot, ready in cycle `at`.
+  void start_wave(uint64_t at);
   // Runs the datapath of `r`'s current operation and picks its next one.
   void execute(Ray& r, uint64_t now);
   void next_iteration(Ray& r);
@@ -97,6 +99,7 @@ class Pipeline {
   std::vector<StageUnit*> built_;
   std::vector<Ray> rays_;
   std::vector<uint64_t> slot_free_since_;
+  std::vector<uint16_t> parked_;  // ray_wave_sync: slots whose ray finished, waiting for the wave
   using Pending = std::pair<uint64_t, uint16_t>;
   std::priority_queue<Pending, std::vector<Pending>, std::greater<>> pending_;
   uint64_t next_pixel_ = 0;

@@ -52,7 +52,11 @@ struct SimConfig {
   // central gradient's neighbour cells come with the sample's cell in one access.
   enum class Memory : uint8_t { kBanks = 0, kCache = 1 };
   Memory memory = Memory(hw::kMemory);
-  int ray_tile = hw::kRayTile;  // 0: pixels interleaved over pipelines; N: N x N tiles
+  int ray_tile = hw::kRayTile;           // 0: pixels interleaved over pipelines; N: N x N tiles
+  int ray_tile_rows = hw::kRayTileRows;  // with ray_tile = N > 0: tiles N wide and this high (0: N)
+  // A pipeline starts new rays in waves: a slot whose ray finished waits until every slot's has,
+  // so that rays cast together stay together (no drift apart in depth).
+  bool ray_wave_sync = hw::kRayWaveSync != 0;
   int cache_bricks = hw::kCacheBricks;
   int cache_ways = hw::kCacheWays;
   int brick_log2 = hw::kCacheBrickLog2;
@@ -60,11 +64,13 @@ struct SimConfig {
   // memory=cache: each access also requests the bricks one brick further along the ray's main
   // axis, without waiting for them.
   bool cache_prefetch = true;
+  int cache_prefetch_bricks = hw::kCachePrefetchBricks;  // bricks ahead (1: the next one)
   int dram_bytes_per_cycle = hw::kDramBytesPerCycle;
   int dram_banks = hw::kDramBanks;
   int dram_row_bytes = hw::kDramRowBytes;
   int dram_row_hit_cycles = hw::kDramRowHitCycles;
   int dram_row_miss_cycles = hw::kDramRowMissCycles;
+  int dram_brick_order = hw::kDramBrickOrder;  // 0 linear (x-fastest), 1 Morton
   // Cycles a pipeline model runs per SystemC wake-up (temporal decoupling). 1 when tracing.
   int quantum = 256;
   // Unit latencies, by their names in leapcast_hw.json (shade_cosine_cycles, ...): the cycle

@@ -2,12 +2,12 @@
 // DRAM-like backing store shared by every pipeline.
 //
 // The volume lives in DRAM as bricks of B^3 voxels (B = 2^brick_log2, 16-bit words, bricks in
-// x-fastest order), so a brick is one burst of 2*B^3 bytes. DRAM has dram_banks banks with one
+// x-fastest order, or in Morton order with dram_brick_order = 1), so a brick is one burst of
+// 2*B^3 bytes. DRAM has dram_banks banks with one
 // open row each; a read waits for its bank, pays dram_row_hit_cycles or dram_row_miss_cycles, then
-// holds the shared data bus for bytes / dram_bytes_per_cycle cycles (the bandwidth limit). A row
-// change ties its bank up for the difference of the two latencies; reads to an open row pipeline. A
-// row change ties its bank up for the difference of the two latencies; reads to an open row
-// pipeline.
+// holds the shared data bus for bytes / dram_bytes_per_cycle cycles (the bandwidth limit), in the
+// order the reads were issued. A row change ties its bank up for the difference of the two
+// latencies; reads to an open row pipeline.
 //
 // The cache holds cache_bricks bricks, cache_ways-way set associative with LRU replacement. Its
 // data array is interleaved over 64 banks by (x & 3, y & 3, z & 3), so any box of up to 4x4x4
@@ -55,6 +55,8 @@ class VoxelCache {
   template <typename F>
   void for_bricks(dp::Vec3i32 lo, dp::Vec3i32 hi, uint64_t now, Dram& dram, FrameCounters& cnt,
                   F&& f);
+  // The byte address of brick (x, y, z) in the backing store (SimConfig::dram_brick_order).
+  uint64_t brick_address(int x, int y, int z) const;
   struct Line {
     int64_t tag = -1;  // brick index
     uint64_t ready = 0;
@@ -66,6 +68,8 @@ class VoxelCache {
   int sets_ = 1;
   std::vector<Line> lines_;
   uint64_t stamp_ = 0;
+  // Bricks this cache has fetched at least once (model bookkeeping for cache_refetches).
+  std::vector<bool> fetched_;
 };
 
 }  // namespace leapcast::sc
