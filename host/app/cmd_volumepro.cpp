@@ -67,6 +67,14 @@ int run_bench_volumepro(const BenchArgs& a) {
   RendererOptions ro = renderer_options(0, a.params);
   ro.params.try_emplace("pipelines", std::to_string(kVpPipelines));
   ro.params.try_emplace("clock_mhz", "125");
+  // The memory design that reaches the one-operation-per-stage ceiling here (docs/architecture.md,
+  // "Measured: VolumePro 500's conditions"): the brick cache, 16x8 ray tiles, one tile's 128 rays
+  // in flight, bricks in Morton order in DRAM. Each --param overrides its default.
+  ro.params.try_emplace("memory", "cache");
+  ro.params.try_emplace("ray_tile", "16");
+  ro.params.try_emplace("ray_tile_rows", "8");
+  ro.params.try_emplace("rays_in_flight", "128");
+  ro.params.try_emplace("dram_brick_order", "1");
   auto renderer = make_renderer(backend, ro);  // bad --param values fail here
   if (!a.out_dir.empty()) {
     std::error_code ec;
@@ -167,6 +175,19 @@ int run_bench_volumepro(const BenchArgs& a) {
     std::snprintf(line, sizeof line,
                   "| bytes/sample from the backing store (memory=cache) | %.2f | | |\n",
                   samples > 0 ? dram / samples : 0.0);
+    md << line;
+    // Where a memory=cache frame's time goes: the share of cycles the DRAM data bus moved data
+    // (its bandwidth limit is 1.0), the share of brick reads that changed a row, and the share
+    // of cache accesses that waited for a fill.
+    const double reads = counter(f, "mem.dram_row_hits") + counter(f, "mem.dram_row_misses");
+    const double accesses =
+        counter(f, "mem.cache_access_hits") + counter(f, "mem.cache_access_misses");
+    std::snprintf(line, sizeof line,
+                  "| DRAM data bus busy / row misses per read / cache accesses that waited | "
+                  "%.3f / %.3f / %.4f | | |\n",
+                  cycles > 0 ? counter(f, "mem.dram_bus_cycles") / cycles : 0.0,
+                  reads > 0 ? counter(f, "mem.dram_row_misses") / reads : 0.0,
+                  accesses > 0 ? counter(f, "mem.cache_access_misses") / accesses : 0.0);
     md << line;
   }
   std::snprintf(line, sizeof line,
