@@ -1,3 +1,4 @@
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <vector>
@@ -78,19 +79,39 @@ int run_render(const RenderArgs& a) {
   if (!a.stats.empty()) outputs.add(a.stats);
   // Create the backend before loading data so a wrong name fails fast.
   auto renderer = make_renderer(s.backend, renderer_options(a.threads, a.params));
+  // Where a one-shot render's time goes, from here to the image written (docs/performance.md).
+  using Clock = std::chrono::steady_clock;
+  const auto ms_since = [](Clock::time_point t) {
+    return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
+  };
+  auto t = Clock::now();
   Progress progress;
   const LoadedScene loaded = load_scene_data(s, progress, a.threads);
+  const double load_ms = ms_since(t);
+  t = Clock::now();
   configure_renderer(*renderer, loaded);
+  const double configure_ms = ms_since(t);
   // Repeated frames let a benchmark time the steady state without the first frame's setup.
   Frame frame;
+  FrameStats first;
   std::vector<double> frame_ms;
   for (int f = 0; f < a.frames; ++f) {
     frame = renderer->render(s.camera, s.width, s.height);
     frame_ms.push_back(frame.stats.ms);
+    if (f == 0) first = frame.stats;
   }
+  t = Clock::now();
   imageio::write_image(frame.image, a.out);
+  const double write_ms = ms_since(t);
   auto j = stats_to_json(frame.stats);
-  if (a.frames > 1) j["frame_ms"] = frame_ms;
+  if (a.frames > 1) {
+    j["frame_ms"] = frame_ms;
+    j["first_frame"] = stats_to_json(first);  // the one that built the per-volume state
+  }
+  j["one_shot_ms"] = {{"load", load_ms},
+                      {"configure", configure_ms},
+                      {"first_frame", frame_ms.front()},
+                      {"write_image", write_ms}};
   if (!a.stats.empty()) imageio::write_text_file(a.stats, j.dump(2) + "\n");
   outputs.keep();
   std::printf("%s: %dx%d %s/%s (%s) %.1f ms, %.2f leaps/ray, %.1f iterations/ray, empty %.1f vox\n",
