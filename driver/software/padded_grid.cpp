@@ -248,6 +248,27 @@ void chessboard_pass_narrow(const uint8_t* in, uint8_t* out, ptrdiff_t stride, i
 
 }  // namespace
 
+namespace {
+
+// The y and z passes of the chessboard transform on an nx x ny x nz row grid whose x pass is in
+// `a`; the result ends in `a`, `b` is scratch of the same size.
+void chessboard_yz(uint8_t* a, uint8_t* b, int nx, int ny, int nz, uint8_t cap) {
+  const ptrdiff_t sy = nx, sz = ptrdiff_t(nx) * ny;
+  const std::vector<uint8_t> cap_row(size_t(nx), cap);
+  const auto pass = nx >= 64 ? &chessboard_pass : &chessboard_pass_narrow;
+  // y within each slice (a -> b), then z across slices (b -> a).
+  for_slices(nz, [&](int z) {
+    for (int y = 0; y < ny; ++y)
+      pass(&a[size_t(z * sz)], &b[size_t(z * sz)], sy, ny, nx, y, cap_row.data());
+  });
+  for_slices(nz, [&](int z) {
+    for (int y = 0; y < ny; ++y)
+      pass(&b[size_t(y * sy)], &a[size_t(y * sy)], sz, nz, nx, z, cap_row.data());
+  });
+}
+
+}  // namespace
+
 GridVector<uint8_t> cell_distance(const PaddedVolume& volume, int transparent_max) {
   // The sweeps run along rows, so in row order; bricks get the result reordered.
   const PaddedLayout L(volume.layout.dims);
@@ -274,20 +295,125 @@ GridVector<uint8_t> cell_distance(const PaddedVolume& volume, int transparent_ma
       }
     }
   });
-  // y within each slice (a -> b), then z across slices (b -> a).
-  const std::vector<uint8_t> cap_row(size_t(nx), cap);
-  const auto pass = nx >= 64 ? &chessboard_pass : &chessboard_pass_narrow;
-  for_slices(nz, [&](int z) {
-    for (int y = 0; y < ny; ++y) {
-      pass(&a[size_t(z * sz)], &b[size_t(z * sz)], sy, ny, nx, y, cap_row.data());
-    }
-  });
-  for_slices(nz, [&](int z) {
-    for (int y = 0; y < ny; ++y) {
-      pass(&b[size_t(y * sy)], &a[size_t(y * sy)], sz, nz, nx, z, cap_row.data());
-    }
-  });
+  chessboard_yz(a.data(), b.data(), nx, ny, nz, cap);
   return volume.layout.order == GridOrder::kRows ? a : reorder(a, volume.layout);
+}
+
+CellBricks cell_bricks(const PaddedVolume& volume) {
+  const PaddedLayout L(volume.layout.dims);
+  const GridVector<uint16_t>& cell_max =
+      volume.layout.order == GridOrder::kRows ? volume.cell_max : volume.cell_max_rows;
+  constexpr int kEdge = 1 << kCellBrickLog2;
+  CellBricks out;
+  out.dims = (L.padded + glm::ivec3(kEdge - 1)) / kEdge;
+  const size_t count = size_t(out.dims.x) * size_t(out.dims.y) * size_t(out.dims.z);
+  out.lo.assign(count, 0);
+  out.hi.assign(count, 0);
+  const ptrdiff_t sy = L.address.sy, sz = L.address.sz;
+  const int bx = out.dims.x;
+  for_slices(out.dims.z, [&](int z) {
+    std::vector<uint16_t> lo(static_cast<size_t>(bx)), hi(static_cast<size_t>(bx));
+    for (int y = 0; y < out.dims.y; ++y) {
+      std::fill(lo.begin(), lo.end(), uint16_t(0xFFFF));
+      std::fill(hi.begin(), hi.end(), uint16_t(0));
+      for (int cz = z * kEdge; cz < std::min(z * kEdge + kEdge, L.padded.z); ++cz) {
+        for (int cy = y * kEdge; cy < std::min(y * kEdge + kEdge, L.padded.y); ++cy) {
+          const uint16_t* m = &cell_max[size_t(cz * sz + cy * sy)];
+          for (int x = 0; x < L.padded.x; ++x) {
+            const int b = x >> kCellBrickLog2;
+            lo[size_t(b)] = std::min(lo[size_t(b)], m[x]);
+            hi[size_t(b)] = std::max(hi[size_t(b)], m[x]);
+          }
+        }
+      }
+      const size_t row = (size_t(z) * size_t(out.dims.y) + size_t(y)) * size_t(bx);
+      std::copy(lo.begin(), lo.end(), out.lo.begin() + ptrdiff_t(row));
+      std::copy(hi.begin(), hi.end(), out.hi.begin() + ptrdiff_t(row));
+    }
+  });
+  return out;
+}
+
+void cell_distance_bricks(const PaddedVolume& volume, const CellBricks& bricks, int transparent_max,
+                          GridVector<uint8_t>* out) {
+  const PaddedLayout L(volume.layout.dims);
+  const GridVector<uint16_t>& cell_max =
+      volume.layout.order == GridOrder::kRows ? volume.cell_max : volume.cell_max_rows;
+  constexpr int kEdge = 1 << kCellBrickLog2;
+  const glm::ivec3 nb = bricks.dims;
+  const size_t count = size_t(nb.x) * size_t(nb.y) * size_t(nb.z);
+  if (bricks.lo.size() != count || nb != (L.padded + glm::ivec3(kEdge - 1)) / kEdge) {
+    throw std::invalid_argument("cell_distance_bricks: the brick summary is of another volume");
+  }
+  // Brick distance D in bricks; D - 1 bricks of transparent cells then surround the brick on
+  // every side, so a cell at local position l is at least (D - 1) * kEdge + 1 + min_a min(l_a,
+  // kEdge - 1 - l_a) cells from any cell that is not transparent. Saturating D at `cap` bricks
+  // already reaches kCellDistanceCap cells.
+  constexpr int kCap = (kCellDistanceCap - 1 + kEdge - 1) / kEdge + 1;
+  static_assert((kCap - 1) * kEdge + 1 >= kCellDistanceCap);
+  // 0: not transparent anywhere, 1: mixed, 2: all transparent.
+  std::vector<uint8_t> kind(count), d(count), scratch(count);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, count, 1 << 14), [&](const auto& r) {
+    for (size_t i = r.begin(); i != r.end(); ++i) {
+      const bool clear = bricks.hi[i] <= transparent_max;
+      kind[i] = clear ? 2 : (bricks.lo[i] > transparent_max ? 0 : 1);
+      d[i] = clear ? uint8_t(kCap) : 0;
+    }
+  });
+  // x pass on the brick grid, then y and z as for the cells.
+  for_slices(nb.z, [&](int z) {
+    for (int y = 0; y < nb.y; ++y) {
+      uint8_t* o = &d[(size_t(z) * size_t(nb.y) + size_t(y)) * size_t(nb.x)];
+      int run = kCap;
+      for (int x = 0; x < nb.x; ++x) {
+        run = o[x] == 0 ? 0 : std::min(run + 1, kCap);
+        o[x] = uint8_t(run);
+      }
+      run = kCap;
+      for (int x = nb.x - 1; x >= 0; --x) {
+        run = o[x] == 0 ? 0 : std::min(run + 1, kCap);
+        o[x] = uint8_t(std::min(int(o[x]), run));
+      }
+    }
+  });
+  chessboard_yz(d.data(), scratch.data(), nb.x, nb.y, nb.z, uint8_t(kCap));
+
+  const bool rows = volume.layout.order == GridOrder::kRows;
+  GridVector<uint8_t> row_grid;
+  GridVector<uint8_t>& cells = rows ? *out : row_grid;
+  cells.resize(L.size());
+  const int nx = L.padded.x, ny = L.padded.y, nz = L.padded.z;
+  const ptrdiff_t sy = L.address.sy, sz = L.address.sz;
+  for_slices(nz, [&](int z) {
+    const int lz = z & (kEdge - 1);
+    const bool in_z = lz != 0 && lz != kEdge - 1;
+    for (int y = 0; y < ny; ++y) {
+      const int ly = y & (kEdge - 1);
+      const bool inner = in_z && ly != 0 && ly != kEdge - 1;
+      const size_t brick_row =
+          (size_t(z >> kCellBrickLog2) * size_t(nb.y) + size_t(y >> kCellBrickLog2)) * size_t(nb.x);
+      const size_t row = size_t(z * sz + y * sy);
+      uint8_t* o = &cells[row];
+      const uint16_t* m = &cell_max[row];
+      for (int x0 = 0; x0 < nx; x0 += kEdge) {
+        const size_t b = brick_row + size_t(x0 >> kCellBrickLog2);
+        const int n = std::min(kEdge, nx - x0);
+        if (kind[b] == 0) {
+          std::fill_n(o + x0, n, uint8_t(0));
+        } else if (kind[b] == 1) {
+          for (int j = 0; j < n; ++j) o[x0 + j] = m[x0 + j] > transparent_max ? 0 : 1;
+        } else {
+          const int base = (int(d[b]) - 1) * kEdge + 1;
+          const uint8_t edge = uint8_t(std::min(base, kCellDistanceCap));
+          const uint8_t mid = uint8_t(std::min(base + (inner ? 1 : 0), kCellDistanceCap));
+          for (int j = 0; j < n; ++j) o[x0 + j] = (j == 0 || j == kEdge - 1) ? edge : mid;
+        }
+      }
+    }
+  });
+  // The allocation's slack past the last cell is read by 64-bit gathers but never used.
+  std::fill(cells.begin() + ptrdiff_t(size_t(nz) * size_t(sz)), cells.end(), uint8_t(0));
+  if (!rows) *out = reorder(row_grid, volume.layout);
 }
 
 PaddedDistance pad_distance(const DistanceField& field, double unit_mm, GridOrder order,

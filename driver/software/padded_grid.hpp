@@ -138,6 +138,25 @@ PaddedVolume pad_volume(const Volume& volume, GridOrder order = GridOrder::kRows
 inline constexpr int kCellDistanceCap = 64;
 GridVector<uint8_t> cell_distance(const PaddedVolume& volume, int transparent_max);
 
+// The per-volume summary behind cell_distance_bricks(): the least and the largest cell_max over
+// each brick of 4x4x4 cells of the padded row grid (bricks past the grid's end hold fewer cells).
+// Built once per volume; a TF edit then needs only this small grid, not the cells.
+inline constexpr int kCellBrickLog2 = 2;
+struct CellBricks {
+  glm::ivec3 dims{0, 0, 0};      // bricks per axis
+  std::vector<uint16_t> lo, hi;  // per brick, x fastest
+};
+CellBricks cell_bricks(const PaddedVolume& volume);
+
+// A lower bound of cell_distance(volume, transparent_max), cell for cell, in the same layout,
+// written into *out (resized; an existing allocation is reused): 0 exactly where the cell is not
+// transparent, and at least 1 where it is. A brick whose cells are all transparent gets the
+// chessboard distance, in bricks, to the nearest brick that is not, turned into cells; a brick
+// with both kinds of cells gets 1 on its transparent cells. Any lower bound keeps the leap exact
+// (docs/rendering-model.md), and this one costs a pass over the bricks plus one write of the cells.
+void cell_distance_bricks(const PaddedVolume& volume, const CellBricks& bricks, int transparent_max,
+                          GridVector<uint8_t>* out);
+
 // Ds quantised to units of `unit_mm`, rounded down and saturated at 65535 units, so the decoded
 // distance never exceeds the true one: a leap planned from it is at most as long as from Ds.
 struct PaddedDistance {

@@ -76,6 +76,55 @@ TEST(PaddedGrid, CellDistanceIsTheChessboardDistanceToTheNearestVisibleCell) {
   }
 }
 
+// The brick bound must never exceed the exact distance (that would skip a visible sample), must
+// agree with it on which cells are transparent, and should reach the cap deep in empty space.
+TEST(PaddedGrid, BrickCellDistanceIsALowerBoundThatKeepsTransparency) {
+  std::mt19937 rng(11);
+  for (int trial = 0; trial < 6; ++trial) {
+    Volume v;
+    v.dims = {70 + 13 * trial, 9 + 7 * trial, 5 + 11 * trial};
+    v.hu.resize(size_t(v.dims.x) * v.dims.y * v.dims.z);
+    // Clustered tissue in air, graded values so that thresholds cut bricks into mixed ones.
+    const int period = 1 + trial * 40;
+    for (auto& h : v.hu) h = int16_t(rng() % period == 0 ? int(rng() % 1200) - 600 : -1000);
+    for (GridOrder order : {GridOrder::kRows, GridOrder::kBricks}) {
+      const PaddedVolume g = pad_volume(v, order);
+      const CellBricks bricks = cell_bricks(g);
+      GridVector<uint8_t> bound;  // reused across thresholds, as the renderer does
+      size_t capped = 0;
+      for (int hu : {-1025, -1000, -700, -200, 0, 300, 3000}) {
+        const int t = hu < -1024 ? -1 : voxel12(int16_t(hu));
+        const GridVector<uint8_t> exact = cell_distance(g, t);
+        cell_distance_bricks(g, bricks, t, &bound);
+        ASSERT_EQ(bound.size(), exact.size());
+        const glm::ivec3 n = g.layout.padded;
+        for (int z = 0; z < n.z; ++z) {
+          for (int y = 0; y < n.y; ++y) {
+            for (int x = 0; x < n.x; ++x) {
+              const size_t i = size_t(g.layout.at(x, y, z));
+              ASSERT_LE(bound[i], exact[i]) << x << "," << y << "," << z << " t " << t;
+              ASSERT_EQ(bound[i] == 0, exact[i] == 0) << x << "," << y << "," << z << " t " << t;
+              capped += bound[i] == kCellDistanceCap;
+            }
+          }
+        }
+      }
+      EXPECT_GT(capped, 0u);  // the all-transparent threshold saturates everywhere
+    }
+  }
+}
+
+TEST(PaddedGrid, BrickCellDistanceRefusesAnotherVolumesSummary) {
+  Volume a, b;
+  a.dims = {8, 8, 8};
+  a.hu.assign(512, -1000);
+  b.dims = {16, 8, 8};
+  b.hu.assign(1024, -1000);
+  const PaddedVolume pa = pad_volume(a), pb = pad_volume(b);
+  GridVector<uint8_t> out;
+  EXPECT_THROW(cell_distance_bricks(pb, cell_bricks(pa), 100, &out), std::invalid_argument);
+}
+
 TEST(PaddedGrid, DistanceRoundsDownAndSaturates) {
   DistanceField f;
   f.dims = {4, 1, 1};

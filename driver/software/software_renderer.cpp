@@ -113,6 +113,13 @@ int parse_layout(const std::map<std::string, std::string>& params) {
                    "'");
 }
 
+bool parse_exact_cell_distance(const std::map<std::string, std::string>& params) {
+  const auto it = params.find("cell_distance");
+  if (it == params.end() || it->second == "bricks") return false;
+  if (it->second == "exact") return true;
+  throw InputError("software: cell_distance must be bricks or exact, got '" + it->second + "'");
+}
+
 // What every task of a frame shares besides the FrameConstants.
 struct FrameJob {
   FrameConstants f;
@@ -449,7 +456,8 @@ SoftwareRenderer::SoftwareRenderer(const RendererOptions& options)
       brick_log2_(parse_layout(options.params)),
       zbuffer_options_(ZbufferOptions::from_params(options.params)),
       arena_(arena_threads(options.threads)),
-      tf_(transfer_function_preset("wall")) {
+      tf_(transfer_function_preset("wall")),
+      exact_cell_distance_(parse_exact_cell_distance(options.params)) {
   set_lighting(Lighting{});
 }
 
@@ -462,6 +470,7 @@ void SoftwareRenderer::set_volume(std::shared_ptr<const Volume> volume) {
   padded_ds_source_ = nullptr;
   padded_ds_ = PaddedDistance{};
   cell_dists_.clear();
+  cell_bricks_ = CellBricks{};
   first_dense_.clear();
   plan_dirty_ = true;
 }
@@ -524,13 +533,17 @@ void SoftwareRenderer::prepare() {
     lut_dirty_ = false;
   }
   plan_.check_ms = 0.0;  // a kept plan checked nothing this frame
+  ds_pad_ms_ = 0.0;
   if (plan_dirty_) {
     plan_ = plan_leap(effects_, tf_, *volume_, field_, &leap_cache_);
     // Ds is stored in fractions of a step, so a new step re-quantises it.
     if (plan_.mode != LeapMode::kPure &&
         (plan_.field.get() != padded_ds_source_ || padded_ds_step_ != effects_.step_mm)) {
+      const auto t0 = std::chrono::steady_clock::now();
       padded_ds_ =
           pad_distance(*plan_.field, effects_.step_mm / kDsUnitsPerStep, grid_order(), brick_log2_);
+      ds_pad_ms_ =
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
       padded_ds_source_ = plan_.field.get();
       padded_ds_step_ = effects_.step_mm;
     }
@@ -626,6 +639,7 @@ Frame SoftwareRenderer::render_impl(const Camera& camera, int width, int height,
   }
   double cell_dist_ms = 0.0;  // building the cell distance for a new transparent prefix
   bool cell_dist_built = false;
+  double cell_bricks_ms = 0.0;  // of which the per-volume brick summary, on its first frame
   if (mode != LeapMode::kPure) {
     f.ds = padded_ds_.units.data();
     f.ds_unit = float(padded_ds_.unit_mm);
@@ -650,8 +664,28 @@ Frame SoftwareRenderer::render_impl(const Camera& camera, int width, int height,
       });
       if (hit == cell_dists_.end()) {
         const auto t0 = std::chrono::steady_clock::now();
-        if (cell_dists_.size() >= kCellDistanceCache) cell_dists_.pop_back();
-        cell_dists_.push_back({transparent_max_, cell_distance(voxels_, transparent_max_)});
+        const size_t keep = exact_cell_distance_ ? kCellDistanceCache : 1;
+        CellDistance next;
+        if (cell_dists_.size() >= keep) {
+          next = std::move(cell_dists_.back());
+          cell_dists_.pop_back();
+        }
+        next.transparent_max = transparent_max_;
+        if (exact_cell_distance_) {
+          next.field = cell_distance(voxels_, transparent_max_);
+        } else {
+          arena_.execute([&] {
+            if (cell_bricks_.lo.empty()) {
+              const auto b0 = std::chrono::steady_clock::now();
+              cell_bricks_ = cell_bricks(voxels_);
+              cell_bricks_ms =
+                  std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - b0)
+                      .count();
+            }
+            cell_distance_bricks(voxels_, cell_bricks_, transparent_max_, &next.field);
+          });
+        }
+        cell_dists_.push_back(std::move(next));
         cell_dist_ms =
             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
                 .count();
@@ -744,6 +778,8 @@ Frame SoftwareRenderer::render_impl(const Camera& camera, int width, int height,
   st.counters["tasks"] = double(tasks.size());
   st.counters["cell_distance_ms"] = cell_dist_ms;
   st.counters["cell_distance_built"] = cell_dist_built ? 1.0 : 0.0;
+  st.counters["cell_bricks_ms"] = cell_bricks_ms;
+  st.counters["ds_pad_ms"] = ds_pad_ms_;
   st.counters["leap_packets"] = mode == LeapMode::kLossless && job.packets ? 1.0 : 0.0;
   st.counters["walk_packets"] = job.walk ? 1.0 : 0.0;
   st.counters["occupancy_test"] = occupancy_ ? 1.0 : 0.0;

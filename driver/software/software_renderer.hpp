@@ -22,7 +22,11 @@ namespace leapcast::software {
 // depth, default one cell diagonal), "zbuffer_dilate" (pixels, default 2), "zbuffer_exact" = 1 (the
 // paper's start at the depth itself), see zbuffer.hpp; "layout" = "rows" (default) or "bricks" and
 // "brick" = 2 to 32 cells per edge (default 8): how the padded volume, cell grids and Ds are
-// ordered in memory (padded_grid.hpp). Every layout gives the same frame, bit for bit.
+// ordered in memory (padded_grid.hpp). Every layout gives the same frame, bit for bit;
+// "cell_distance" = "bricks" (default) or "exact": how the lossless leap's cell distance is built
+// for a new transparent prefix, as a lower bound from a per-volume brick summary in tens of
+// milliseconds (cell_distance_bricks) or exactly in seconds (cell_distance). Both give the same
+// frame; only the leap and iteration counts differ.
 class SoftwareRenderer final : public Renderer {
  public:
   explicit SoftwareRenderer(const RendererOptions& options);
@@ -45,8 +49,9 @@ class SoftwareRenderer final : public Renderer {
   enum class Packets { kOff, kLeap, kOn };
 
   static std::vector<std::string> param_names() {
-    return {"partition",      "tile",           "interleave",    "lanes",  "packets", "occupancy",
-            "zbuffer_margin", "zbuffer_dilate", "zbuffer_exact", "layout", "brick"};
+    return {"partition",     "tile",      "interleave",     "lanes",
+            "packets",       "occupancy", "zbuffer_margin", "zbuffer_dilate",
+            "zbuffer_exact", "layout",    "brick",          "cell_distance"};
   }
 
  private:
@@ -81,15 +86,19 @@ class SoftwareRenderer final : public Renderer {
   const DistanceField* padded_ds_source_ = nullptr;
   double padded_ds_step_ = 0.0;
   PaddedDistance padded_ds_;
-  // Lossless leap: cell_distance() of voxels_ for the last few transparent prefixes, most
-  // recently used first. Building one takes seconds on a patient-sized volume, and interactive
-  // work toggles between a few TFs (wall, biopsy), so a toggle back must not rebuild.
+  double ds_pad_ms_ = 0.0;  // pad_distance() on this frame, for the stats
+  // Lossless leap: the cell distance of voxels_ for the last few transparent prefixes, most
+  // recently used first. An exact one takes seconds on a patient-sized volume, and interactive
+  // work toggles between a few TFs (wall, biopsy), so a toggle back must not rebuild; the brick
+  // bound takes tens of milliseconds and keeps one, whose allocation the next prefix reuses.
   struct CellDistance {
     int transparent_max = -2;
     GridVector<uint8_t> field;
   };
   static constexpr size_t kCellDistanceCache = 3;
+  bool exact_cell_distance_ = false;  // params "cell_distance"
   std::vector<CellDistance> cell_dists_;
+  CellBricks cell_bricks_;  // built on the first lossless frame of a volume, bricks only
 
   // Biopsy reuse: the first possibly visible sample of every ray of the previous frame, valid for
   // the same rays and a TF whose transparent prefix is at least as long.

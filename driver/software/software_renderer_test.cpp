@@ -515,9 +515,59 @@ TEST(SoftwareRenderer, BiopsyReuseStartsAtThePreviousHitLosslessly) {
   EXPECT_EQ(r.render(moved, 40, 32).stats.counters.at("biopsy_reused"), 0.0);
 }
 
+// An interactive edit: one renderer, the opacity threshold swept and then ramps of several widths,
+// each edit's first frame (the one that builds the cell distance) and a second one checked
+// against pure byte for byte, with the brick bound and with the exact cell distance.
+TEST(SoftwareRenderer, EveryFrameOfATfEditSequenceEqualsPure) {
+  std::vector<TransferFunction> edits;
+  for (int t = -650; t <= 250; t += 150) {
+    edits.push_back(TransferFunction({{double(t), 0.9, 0.6, 0.5, 0.0},
+                                      {double(t + 100), 0.9, 0.6, 0.5, 0.8},
+                                      {3071, 1, 1, 1, 1}}));
+  }
+  for (double width : {20.0, 400.0, 60.0}) {
+    edits.push_back(TransferFunction(
+        {{-300, 0.9, 0.6, 0.5, 0.0}, {-300 + width, 0.9, 0.6, 0.5, 0.3}, {3071, 1, 1, 1, 1}}));
+  }
+  const auto cams = lumen_poses(41, 2);
+  for (const char* mode : {"bricks", "exact"}) {
+    SCOPED_TRACE(mode);
+    SoftwareRenderer leap({1, {{"cell_distance", mode}}});
+    SoftwareRenderer pure({1, {}});
+    Effects pure_fx;
+    pure_fx.leap = LeapMode::kPure;
+    pure.set_effects(pure_fx);
+    for (SoftwareRenderer* r : {&leap, &pure}) {
+      r->set_volume(tube().volume);
+      r->set_distance_field(tube().field);
+    }
+    for (size_t e = 0; e < edits.size(); ++e) {
+      SCOPED_TRACE("edit " + std::to_string(e));
+      ASSERT_GE(edits[e].transparent_up_to(), tube().field->lumen_max_hu);
+      leap.set_transfer_function(edits[e]);
+      pure.set_transfer_function(edits[e]);
+      for (size_t k = 0; k < cams.size(); ++k) {
+        std::vector<uint32_t> it_leap, it_pure;
+        const Frame a = leap.render_with_iterations(cams[k], 36, 28, &it_leap);
+        const Frame b = pure.render_with_iterations(cams[k], 36, 28, &it_pure);
+        const bool new_prefix =
+            e == 0 || edits[e].transparent_up_to() != edits[e - 1].transparent_up_to();
+        EXPECT_EQ(a.stats.counters.at("cell_distance_built"), k == 0 && new_prefix ? 1.0 : 0.0);
+        EXPECT_EQ(a.stats.leap_status, "valid");
+        EXPECT_TRUE(a.image.rgba == b.image.rgba) << "pose " << k;
+        EXPECT_EQ(a.stats.shaded, b.stats.shaded);
+        EXPECT_EQ(b.stats.samples,
+                  a.stats.samples + uint64_t(a.stats.counters.at("skipped_samples")));
+        for (size_t i = 0; i < it_leap.size(); ++i) ASSERT_LE(it_leap[i], it_pure[i]) << i;
+      }
+    }
+  }
+  EXPECT_THROW(SoftwareRenderer({0, {{"cell_distance", "fast"}}}), InputError);
+}
+
 TEST(SoftwareRenderer, TogglingBackToAKnownTfReusesItsCellDistance) {
   const Camera cam = lumen_poses(22, 1)[0];
-  SoftwareRenderer r({});
+  SoftwareRenderer r({0, {{"cell_distance", "exact"}}});
   r.set_volume(tube().volume);
   r.set_distance_field(tube().field);
   const auto built = [&](const char* tf) {
