@@ -311,24 +311,32 @@ CellBricks cell_bricks(const PaddedVolume& volume) {
   out.hi.assign(count, 0);
   const ptrdiff_t sy = L.address.sy, sz = L.address.sz;
   const int bx = out.dims.x;
+  const int nx = L.padded.x;
   for_slices(out.dims.z, [&](int z) {
-    std::vector<uint16_t> lo(static_cast<size_t>(bx)), hi(static_cast<size_t>(bx));
+    // The brick row's cells folded over its y and z first (contiguous, vectorised), then over x.
+    std::vector<uint16_t> lo(static_cast<size_t>(nx)), hi(static_cast<size_t>(nx));
     for (int y = 0; y < out.dims.y; ++y) {
       std::fill(lo.begin(), lo.end(), uint16_t(0xFFFF));
       std::fill(hi.begin(), hi.end(), uint16_t(0));
       for (int cz = z * kEdge; cz < std::min(z * kEdge + kEdge, L.padded.z); ++cz) {
         for (int cy = y * kEdge; cy < std::min(y * kEdge + kEdge, L.padded.y); ++cy) {
           const uint16_t* m = &cell_max[size_t(cz * sz + cy * sy)];
-          for (int x = 0; x < L.padded.x; ++x) {
-            const int b = x >> kCellBrickLog2;
-            lo[size_t(b)] = std::min(lo[size_t(b)], m[x]);
-            hi[size_t(b)] = std::max(hi[size_t(b)], m[x]);
+          for (int x = 0; x < nx; ++x) {
+            lo[size_t(x)] = std::min(lo[size_t(x)], m[x]);
+            hi[size_t(x)] = std::max(hi[size_t(x)], m[x]);
           }
         }
       }
       const size_t row = (size_t(z) * size_t(out.dims.y) + size_t(y)) * size_t(bx);
-      std::copy(lo.begin(), lo.end(), out.lo.begin() + ptrdiff_t(row));
-      std::copy(hi.begin(), hi.end(), out.hi.begin() + ptrdiff_t(row));
+      for (int b = 0; b < bx; ++b) {
+        uint16_t l = 0xFFFF, h = 0;
+        for (int x = b * kEdge; x < std::min(b * kEdge + kEdge, nx); ++x) {
+          l = std::min(l, lo[size_t(x)]);
+          h = std::max(h, hi[size_t(x)]);
+        }
+        out.lo[row + size_t(b)] = l;
+        out.hi[row + size_t(b)] = h;
+      }
     }
   });
   return out;
@@ -378,37 +386,58 @@ void cell_distance_bricks(const PaddedVolume& volume, const CellBricks& bricks, 
   });
   chessboard_yz(d.data(), scratch.data(), nb.x, nb.y, nb.z, uint8_t(kCap));
 
+  // Per brick, what its cells get: 0 (solid), kMixed (each cell's own test), or the bound of its
+  // boundary cells; the cells inside the brick's central 2x2x2 get one more.
+  constexpr uint8_t kMixed = 0xFF;
+  static_assert(kCellDistanceCap + 1 < kMixed);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, count, 1 << 14), [&](const auto& r) {
+    for (size_t i = r.begin(); i != r.end(); ++i) {
+      kind[i] = kind[i] == 0   ? uint8_t(0)
+                : kind[i] == 1 ? kMixed
+                               : uint8_t(std::min((int(d[i]) - 1) * kEdge + 1, kCellDistanceCap));
+    }
+  });
   const bool rows = volume.layout.order == GridOrder::kRows;
   GridVector<uint8_t> row_grid;
   GridVector<uint8_t>& cells = rows ? *out : row_grid;
   cells.resize(L.size());
   const int nx = L.padded.x, ny = L.padded.y, nz = L.padded.z;
   const ptrdiff_t sy = L.address.sy, sz = L.address.sz;
+  const int whole = nx / kEdge;  // bricks that lie wholly inside a row; the rest cell by cell
+  const auto cap = [](int v) { return uint32_t(std::min(v, kCellDistanceCap)); };
   for_slices(nz, [&](int z) {
     const int lz = z & (kEdge - 1);
     const bool in_z = lz != 0 && lz != kEdge - 1;
     for (int y = 0; y < ny; ++y) {
       const int ly = y & (kEdge - 1);
       const bool inner = in_z && ly != 0 && ly != kEdge - 1;
-      const size_t brick_row =
-          (size_t(z >> kCellBrickLog2) * size_t(nb.y) + size_t(y >> kCellBrickLog2)) * size_t(nb.x);
+      const uint8_t* level =
+          &kind[(size_t(z >> kCellBrickLog2) * size_t(nb.y) + size_t(y >> kCellBrickLog2)) *
+                size_t(nb.x)];
       const size_t row = size_t(z * sz + y * sy);
       uint8_t* o = &cells[row];
       const uint16_t* m = &cell_max[row];
-      for (int x0 = 0; x0 < nx; x0 += kEdge) {
-        const size_t b = brick_row + size_t(x0 >> kCellBrickLog2);
-        const int n = std::min(kEdge, nx - x0);
-        if (kind[b] == 0) {
-          std::fill_n(o + x0, n, uint8_t(0));
-        } else if (kind[b] == 1) {
-          for (int j = 0; j < n; ++j) o[x0 + j] = m[x0 + j] > transparent_max ? 0 : 1;
+      const auto one = [&](int x) {
+        const int v = level[x >> kCellBrickLog2];
+        const int lx = x & (kEdge - 1);
+        if (v == kMixed) return uint32_t(m[x] > transparent_max ? 0 : 1);
+        if (v == 0) return uint32_t(0);
+        return cap(v + (inner && lx != 0 && lx != kEdge - 1 ? 1 : 0));
+      };
+      for (int bx = 0; bx < whole; ++bx) {
+        const int x0 = bx * kEdge, v = level[bx];
+        uint32_t w;
+        if (v == 0) {
+          w = 0;
+        } else if (v == kMixed) {
+          w = one(x0) | one(x0 + 1) << 8 | one(x0 + 2) << 16 | one(x0 + 3) << 24;
         } else {
-          const int base = (int(d[b]) - 1) * kEdge + 1;
-          const uint8_t edge = uint8_t(std::min(base, kCellDistanceCap));
-          const uint8_t mid = uint8_t(std::min(base + (inner ? 1 : 0), kCellDistanceCap));
-          for (int j = 0; j < n; ++j) o[x0 + j] = (j == 0 || j == kEdge - 1) ? edge : mid;
+          const uint32_t e = cap(v), c = inner ? cap(v + 1) : e;
+          w = e | c << 8 | c << 16 | e << 24;  // little-endian: x0 first
         }
+        std::memcpy(o + x0, &w, sizeof w);
       }
+      for (int x = whole * kEdge; x < nx; ++x) o[x] = uint8_t(one(x));
     }
   });
   // The allocation's slack past the last cell is read by 64-bit gathers but never used.
@@ -429,7 +458,9 @@ PaddedDistance pad_distance(const DistanceField& field, double unit_mm, GridOrde
       const float* in = &field.ds_mm[(static_cast<size_t>(z) * field.dims.y + y) * field.dims.x];
       uint16_t* out = &d.units[d.layout.index(0, y, z)];
       for (int x = 0; x < field.dims.x; ++x) {
-        const double units = std::floor(static_cast<double>(in[x]) * inv_unit);
+        // The conversion truncates, which is floor() for the values >= 0 it sees: without SSE4.1
+        // std::floor is a library call per voxel, a second of the first leap frame.
+        const double units = static_cast<double>(in[x]) * inv_unit;
         // NaN and negatives are treated as wall: no leap.
         out[x] = units >= 0.0 ? static_cast<uint16_t>(std::min(units, 65535.0)) : 0;
       }
