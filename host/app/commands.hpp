@@ -77,8 +77,10 @@ struct BenchArgs {
   bool volumepro = false;  // VolumePro 500's conditions instead (cmd_volumepro.cpp)
   int vp_size = 256;       // --volumepro: image side
   int vp_volume = 256;     // --volumepro: volume side
+  bool tf_edits = false;   // the scripted TF edits at one view instead (cmd_tf_edits.cpp)
 };
 int run_bench(const BenchArgs& a);
+int run_bench_tf_edits(const BenchArgs& a);
 int run_bench_volumepro(const BenchArgs& a);
 
 struct MeshArgs {

@@ -119,6 +119,10 @@ int main(int argc, char** argv) {
   be->add_flag(
       "--volumepro", bench.volumepro,
       "VolumePro 500's conditions on the accelerator model instead (docs/architecture.md)");
+  be->add_flag(
+      "--tf-edits", bench.tf_edits,
+      "20 scripted TF edits at one colon view instead: each edit's time to its first "
+      "lossless leap frame and its frame time (one --sizes, default 512; --hw adds systemc)");
   be->add_option("--size", bench.vp_size, "--volumepro: image side (default 256)");
   be->add_option("--volume-size", bench.vp_volume, "--volumepro: volume side (default 256)");
   be->add_flag("--hw", bench.hw, "Also model the accelerator (systemc) at 4, 9, 16 pipelines");
@@ -236,7 +240,10 @@ int main(int argc, char** argv) {
     if (*re) return run_render(render);
     if (*me) return run_mesh(mesh);
     if (*de) return run_demo(demo);
-    if (*be) return bench.volumepro ? run_bench_volumepro(bench) : run_bench(bench);
+    if (*be) {
+      if (bench.tf_edits) return run_bench_tf_edits(bench);
+      return bench.volumepro ? run_bench_volumepro(bench) : run_bench(bench);
+    }
     if (*fl) return run_fly(fly);
     if (*vw) return run_view(view);
     if (*ac) return run_accuracy(accuracy);
