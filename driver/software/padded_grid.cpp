@@ -248,6 +248,27 @@ void chessboard_pass_narrow(const uint8_t* in, uint8_t* out, ptrdiff_t stride, i
 
 }  // namespace
 
+namespace {
+
+// The y and z passes of the chessboard transform on an nx x ny x nz row grid whose x pass is in
+// `a`; the result ends in `a`, `b` is scratch of the same size.
+void chessboard_yz(uint8_t* a, uint8_t* b, int nx, int ny, int nz, uint8_t cap) {
+  const ptrdiff_t sy = nx, sz = ptrdiff_t(nx) * ny;
+  const std::vector<uint8_t> cap_row(size_t(nx), cap);
+  const auto pass = nx >= 64 ? &chessboard_pass : &chessboard_pass_narrow;
+  // y within each slice (a -> b), then z across slices (b -> a).
+  for_slices(nz, [&](int z) {
+    for (int y = 0; y < ny; ++y)
+      pass(&a[size_t(z * sz)], &b[size_t(z * sz)], sy, ny, nx, y, cap_row.data());
+  });
+  for_slices(nz, [&](int z) {
+    for (int y = 0; y < ny; ++y)
+      pass(&b[size_t(y * sy)], &a[size_t(y * sy)], sz, nz, nx, z, cap_row.data());
+  });
+}
+
+}  // namespace
+
 GridVector<uint8_t> cell_distance(const PaddedVolume& volume, int transparent_max) {
   // The sweeps run along rows, so in row order; bricks get the result reordered.
   const PaddedLayout L(volume.layout.dims);
@@ -274,20 +295,154 @@ GridVector<uint8_t> cell_distance(const PaddedVolume& volume, int transparent_ma
       }
     }
   });
-  // y within each slice (a -> b), then z across slices (b -> a).
-  const std::vector<uint8_t> cap_row(size_t(nx), cap);
-  const auto pass = nx >= 64 ? &chessboard_pass : &chessboard_pass_narrow;
-  for_slices(nz, [&](int z) {
-    for (int y = 0; y < ny; ++y) {
-      pass(&a[size_t(z * sz)], &b[size_t(z * sz)], sy, ny, nx, y, cap_row.data());
-    }
-  });
-  for_slices(nz, [&](int z) {
-    for (int y = 0; y < ny; ++y) {
-      pass(&b[size_t(y * sy)], &a[size_t(y * sy)], sz, nz, nx, z, cap_row.data());
-    }
-  });
+  chessboard_yz(a.data(), b.data(), nx, ny, nz, cap);
   return volume.layout.order == GridOrder::kRows ? a : reorder(a, volume.layout);
+}
+
+CellBricks cell_bricks(const PaddedVolume& volume) {
+  const PaddedLayout L(volume.layout.dims);
+  const GridVector<uint16_t>& cell_max =
+      volume.layout.order == GridOrder::kRows ? volume.cell_max : volume.cell_max_rows;
+  constexpr int kEdge = 1 << kCellBrickLog2;
+  CellBricks out;
+  out.dims = (L.padded + glm::ivec3(kEdge - 1)) / kEdge;
+  const size_t count = size_t(out.dims.x) * size_t(out.dims.y) * size_t(out.dims.z);
+  out.lo.assign(count, 0);
+  out.hi.assign(count, 0);
+  const ptrdiff_t sy = L.address.sy, sz = L.address.sz;
+  const int bx = out.dims.x;
+  const int nx = L.padded.x;
+  for_slices(out.dims.z, [&](int z) {
+    // The brick row's cells folded over its y and z first (contiguous, vectorised), then over x.
+    std::vector<uint16_t> lo(static_cast<size_t>(nx)), hi(static_cast<size_t>(nx));
+    for (int y = 0; y < out.dims.y; ++y) {
+      std::fill(lo.begin(), lo.end(), uint16_t(0xFFFF));
+      std::fill(hi.begin(), hi.end(), uint16_t(0));
+      for (int cz = z * kEdge; cz < std::min(z * kEdge + kEdge, L.padded.z); ++cz) {
+        for (int cy = y * kEdge; cy < std::min(y * kEdge + kEdge, L.padded.y); ++cy) {
+          const uint16_t* m = &cell_max[size_t(cz * sz + cy * sy)];
+          for (int x = 0; x < nx; ++x) {
+            lo[size_t(x)] = std::min(lo[size_t(x)], m[x]);
+            hi[size_t(x)] = std::max(hi[size_t(x)], m[x]);
+          }
+        }
+      }
+      const size_t row = (size_t(z) * size_t(out.dims.y) + size_t(y)) * size_t(bx);
+      for (int b = 0; b < bx; ++b) {
+        uint16_t l = 0xFFFF, h = 0;
+        for (int x = b * kEdge; x < std::min(b * kEdge + kEdge, nx); ++x) {
+          l = std::min(l, lo[size_t(x)]);
+          h = std::max(h, hi[size_t(x)]);
+        }
+        out.lo[row + size_t(b)] = l;
+        out.hi[row + size_t(b)] = h;
+      }
+    }
+  });
+  return out;
+}
+
+void cell_distance_bricks(const PaddedVolume& volume, const CellBricks& bricks, int transparent_max,
+                          GridVector<uint8_t>* out) {
+  const PaddedLayout L(volume.layout.dims);
+  const GridVector<uint16_t>& cell_max =
+      volume.layout.order == GridOrder::kRows ? volume.cell_max : volume.cell_max_rows;
+  constexpr int kEdge = 1 << kCellBrickLog2;
+  const glm::ivec3 nb = bricks.dims;
+  const size_t count = size_t(nb.x) * size_t(nb.y) * size_t(nb.z);
+  if (bricks.lo.size() != count || nb != (L.padded + glm::ivec3(kEdge - 1)) / kEdge) {
+    throw std::invalid_argument("cell_distance_bricks: the brick summary is of another volume");
+  }
+  // Brick distance D in bricks; D - 1 bricks of transparent cells then surround the brick on
+  // every side, so a cell at local position l is at least (D - 1) * kEdge + 1 + min_a min(l_a,
+  // kEdge - 1 - l_a) cells from any cell that is not transparent. Saturating D at `cap` bricks
+  // already reaches kCellDistanceCap cells.
+  constexpr int kCap = (kCellDistanceCap - 1 + kEdge - 1) / kEdge + 1;
+  static_assert((kCap - 1) * kEdge + 1 >= kCellDistanceCap);
+  // 0: not transparent anywhere, 1: mixed, 2: all transparent.
+  std::vector<uint8_t> kind(count), d(count), scratch(count);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, count, 1 << 14), [&](const auto& r) {
+    for (size_t i = r.begin(); i != r.end(); ++i) {
+      const bool clear = bricks.hi[i] <= transparent_max;
+      kind[i] = clear ? 2 : (bricks.lo[i] > transparent_max ? 0 : 1);
+      d[i] = clear ? uint8_t(kCap) : 0;
+    }
+  });
+  // x pass on the brick grid, then y and z as for the cells.
+  for_slices(nb.z, [&](int z) {
+    for (int y = 0; y < nb.y; ++y) {
+      uint8_t* o = &d[(size_t(z) * size_t(nb.y) + size_t(y)) * size_t(nb.x)];
+      int run = kCap;
+      for (int x = 0; x < nb.x; ++x) {
+        run = o[x] == 0 ? 0 : std::min(run + 1, kCap);
+        o[x] = uint8_t(run);
+      }
+      run = kCap;
+      for (int x = nb.x - 1; x >= 0; --x) {
+        run = o[x] == 0 ? 0 : std::min(run + 1, kCap);
+        o[x] = uint8_t(std::min(int(o[x]), run));
+      }
+    }
+  });
+  chessboard_yz(d.data(), scratch.data(), nb.x, nb.y, nb.z, uint8_t(kCap));
+
+  // Per brick, what its cells get: 0 (solid), kMixed (each cell's own test), or the bound of its
+  // boundary cells; the cells inside the brick's central 2x2x2 get one more.
+  constexpr uint8_t kMixed = 0xFF;
+  static_assert(kCellDistanceCap + 1 < kMixed);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, count, 1 << 14), [&](const auto& r) {
+    for (size_t i = r.begin(); i != r.end(); ++i) {
+      kind[i] = kind[i] == 0   ? uint8_t(0)
+                : kind[i] == 1 ? kMixed
+                               : uint8_t(std::min((int(d[i]) - 1) * kEdge + 1, kCellDistanceCap));
+    }
+  });
+  const bool rows = volume.layout.order == GridOrder::kRows;
+  GridVector<uint8_t> row_grid;
+  GridVector<uint8_t>& cells = rows ? *out : row_grid;
+  cells.resize(L.size());
+  const int nx = L.padded.x, ny = L.padded.y, nz = L.padded.z;
+  const ptrdiff_t sy = L.address.sy, sz = L.address.sz;
+  const int whole = nx / kEdge;  // bricks that lie wholly inside a row; the rest cell by cell
+  const auto cap = [](int v) { return uint32_t(std::min(v, kCellDistanceCap)); };
+  for_slices(nz, [&](int z) {
+    const int lz = z & (kEdge - 1);
+    const bool in_z = lz != 0 && lz != kEdge - 1;
+    for (int y = 0; y < ny; ++y) {
+      const int ly = y & (kEdge - 1);
+      const bool inner = in_z && ly != 0 && ly != kEdge - 1;
+      const uint8_t* level =
+          &kind[(size_t(z >> kCellBrickLog2) * size_t(nb.y) + size_t(y >> kCellBrickLog2)) *
+                size_t(nb.x)];
+      const size_t row = size_t(z * sz + y * sy);
+      uint8_t* o = &cells[row];
+      const uint16_t* m = &cell_max[row];
+      const auto one = [&](int x) {
+        const int v = level[x >> kCellBrickLog2];
+        const int lx = x & (kEdge - 1);
+        if (v == kMixed) return uint32_t(m[x] > transparent_max ? 0 : 1);
+        if (v == 0) return uint32_t(0);
+        return cap(v + (inner && lx != 0 && lx != kEdge - 1 ? 1 : 0));
+      };
+      for (int bx = 0; bx < whole; ++bx) {
+        const int x0 = bx * kEdge, v = level[bx];
+        uint32_t w;
+        if (v == 0) {
+          w = 0;
+        } else if (v == kMixed) {
+          w = one(x0) | one(x0 + 1) << 8 | one(x0 + 2) << 16 | one(x0 + 3) << 24;
+        } else {
+          const uint32_t e = cap(v), c = inner ? cap(v + 1) : e;
+          w = e | c << 8 | c << 16 | e << 24;  // little-endian: x0 first
+        }
+        std::memcpy(o + x0, &w, sizeof w);
+      }
+      for (int x = whole * kEdge; x < nx; ++x) o[x] = uint8_t(one(x));
+    }
+  });
+  // The allocation's slack past the last cell is read by 64-bit gathers but never used.
+  std::fill(cells.begin() + ptrdiff_t(size_t(nz) * size_t(sz)), cells.end(), uint8_t(0));
+  if (!rows) *out = reorder(row_grid, volume.layout);
 }
 
 PaddedDistance pad_distance(const DistanceField& field, double unit_mm, GridOrder order,
@@ -303,7 +458,9 @@ PaddedDistance pad_distance(const DistanceField& field, double unit_mm, GridOrde
       const float* in = &field.ds_mm[(static_cast<size_t>(z) * field.dims.y + y) * field.dims.x];
       uint16_t* out = &d.units[d.layout.index(0, y, z)];
       for (int x = 0; x < field.dims.x; ++x) {
-        const double units = std::floor(static_cast<double>(in[x]) * inv_unit);
+        // The conversion truncates, which is floor() for the values >= 0 it sees: without SSE4.1
+        // std::floor is a library call per voxel, a second of the first leap frame.
+        const double units = static_cast<double>(in[x]) * inv_unit;
         // NaN and negatives are treated as wall: no leap.
         out[x] = units >= 0.0 ? static_cast<uint16_t>(std::min(units, 65535.0)) : 0;
       }

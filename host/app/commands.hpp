@@ -78,8 +78,10 @@ struct BenchArgs {
   int vp_size = 256;       // --volumepro: image side
   int vp_volume = 256;     // --volumepro: volume side
   bool roofline = false;   // the machine's limits beside a colon frame's demand (cmd_roofline.cpp)
+  bool tf_edits = false;   // the scripted TF edits at one view instead (cmd_tf_edits.cpp)
 };
 int run_bench(const BenchArgs& a);
+int run_bench_tf_edits(const BenchArgs& a);
 int run_bench_volumepro(const BenchArgs& a);
 int run_bench_roofline(const BenchArgs& a);
 

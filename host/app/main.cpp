@@ -127,6 +127,11 @@ int main(int argc, char** argv) {
                "This machine's gather, memory and SIMD limits beside a colon leap and pure frame "
                "(the last of --sizes and --threads; docs/performance.md)")
       ->excludes(vp);
+  be->add_flag(
+        "--tf-edits", bench.tf_edits,
+        "20 scripted TF edits at one colon view instead: each edit's time to its first "
+        "lossless leap frame and its frame time (one --sizes, default 512; --hw adds systemc)")
+      ->excludes(vp);
   be->add_flag("--hw", bench.hw, "Also model the accelerator (systemc) at 4, 9, 16 pipelines");
   be->add_option("--hw-sizes", bench.hw_sizes, "Image sizes for --hw")->delimiter(',');
   be->add_flag("--mesh", bench.mesh, "Also write each phantom's Marching Cubes surface (PLY)");
@@ -243,6 +248,7 @@ int main(int argc, char** argv) {
     if (*me) return run_mesh(mesh);
     if (*de) return run_demo(demo);
     if (*be) {
+      if (bench.tf_edits) return run_bench_tf_edits(bench);
       if (bench.volumepro) return run_bench_volumepro(bench);
       return bench.roofline ? run_bench_roofline(bench) : run_bench(bench);
     }
