@@ -26,6 +26,13 @@ module leapcast_frame_top #(
   input  logic [6:0]                    ports_i,
   input  logic                          cell_reuse_i,
   input  logic                          gradient_block_i,
+  // memory=cache: a brick cache per pipeline (leapcast_brick_cache) instead of the banks.
+  input  logic                          cache_i,
+  input  logic                          prefetch_i,
+  input  logic [6:0]                    ways_i,
+  input  logic [15:0]                   sets_i,
+  input  logic [2:0]                    brick_log2_i,
+  input  logic [8:0]                    ray_tile_i,    // 0: pixels interleaved; N: N x N tiles
 
   // Frame registers.
   input  logic [15:0]                   img_w_i,
@@ -51,11 +58,11 @@ module leapcast_frame_top #(
   // Memory ports, pipeline p in slice p.
   output logic [MaxPipes-1:0]           vox_req_o,
   output logic [MaxPipes*8-1:0]         vox_req_tag_o,
-  output logic [MaxPipes*6*8*32-1:0]    vox_req_addr_o,
-  output logic [MaxPipes*6*8-1:0]       vox_req_valid_o,
+  output logic [MaxPipes*7*8*32-1:0]    vox_req_addr_o,
+  output logic [MaxPipes*7*8-1:0]       vox_req_valid_o,
   input  logic [MaxPipes-1:0]           vox_rsp_i,
   input  logic [MaxPipes*8-1:0]         vox_rsp_tag_i,
-  input  logic [MaxPipes*6*8*16-1:0]    vox_rsp_data_i,
+  input  logic [MaxPipes*7*8*16-1:0]    vox_rsp_data_i,
   output logic [MaxPipes-1:0]           ds_req_o,
   output logic [MaxPipes*8-1:0]         ds_req_tag_o,
   output logic [MaxPipes*8*32-1:0]      ds_req_addr_o,
@@ -79,6 +86,14 @@ module leapcast_frame_top #(
   output logic [MaxPipes*32-1:0]        fb_addr_o,
   output logic [MaxPipes*32-1:0]        fb_data_o,
 
+  // memory=cache: the caches' DRAM requests, pipeline p in slice p, each cycle's in the order
+  // pipelines rot_o, rot_o + 1, ... (mod pipes_i) and, within one, slice order; and their
+  // fills, each pipeline's in the order of its requests.
+  output logic [7:0]                    rot_o,
+  output logic [MaxPipes*16-1:0]        dram_req_o,
+  output logic [MaxPipes*16*32-1:0]     dram_addr_o,
+  input  logic [MaxPipes-1:0]           fill_i,
+
   // Frame counters, summed over the pipelines.
   output logic [63:0]                   cnt_iterations_o,
   output logic [63:0]                   cnt_samples_o,
@@ -87,7 +102,12 @@ module leapcast_frame_top #(
   output logic [63:0]                   cnt_hit_steps_o,
   output logic [31:0]                   cnt_rays_o,
   output logic [31:0]                   cnt_rays_hit_o,
-  output logic [31:0]                   cnt_terminated_o
+  output logic [31:0]                   cnt_terminated_o,
+  output logic [63:0]                   cnt_brick_hits_o,
+  output logic [63:0]                   cnt_brick_misses_o,
+  output logic [63:0]                   cnt_access_hits_o,
+  output logic [63:0]                   cnt_access_misses_o,
+  output logic [63:0]                   cnt_prefetches_o
 );
   logic        run_q;
   logic [31:0] now_q;
@@ -106,6 +126,11 @@ module leapcast_frame_top #(
   logic [31:0] c_rays [MaxPipes];
   logic [31:0] c_rhit [MaxPipes];
   logic [31:0] c_term [MaxPipes];
+  logic [31:0] c_bhit [MaxPipes];
+  logic [31:0] c_bmis [MaxPipes];
+  logic [31:0] c_ahit [MaxPipes];
+  logic [31:0] c_amis [MaxPipes];
+  logic [31:0] c_pref [MaxPipes];
 
   for (genvar p = 0; p < int'(MaxPipes); p++) begin : g_pipe
     leapcast_ray_sched #(.Slots(Slots)) u_sched (
@@ -115,6 +140,7 @@ module leapcast_frame_top #(
       .now_i           (now_q),
       .pipe_i          (8'(p)),
       .pipes_i, .slots_i, .banks_i, .cell_reuse_i, .gradient_block_i,
+      .cache_i, .prefetch_i, .ways_i, .sets_i, .brick_log2_i, .ray_tile_i,
       .img_w_i, .img_h_i, .shading_i, .grad_cell_i, .leap_i, .ert_i, .dims_i, .eye_i,
       .dir_base_i, .dir_du_i, .dir_dv_i, .step_idx_i, .grad_scale_i, .margin_i, .inv_step_i,
       .ert_threshold_i, .ka_i, .kd_i, .ks_i,
@@ -124,11 +150,14 @@ module leapcast_frame_top #(
       .ds_grant_i      (ds_grant[p*40 +: 40]),
       .vox_req_o       (vox_req_o[p]),
       .vox_req_tag_o   (vox_req_tag_o[p*8 +: 8]),
-      .vox_req_addr_o  (vox_req_addr_o[p*1536 +: 1536]),
-      .vox_req_valid_o (vox_req_valid_o[p*48 +: 48]),
+      .vox_req_addr_o  (vox_req_addr_o[p*1792 +: 1792]),
+      .vox_req_valid_o (vox_req_valid_o[p*56 +: 56]),
       .vox_rsp_i       (vox_rsp_i[p]),
       .vox_rsp_tag_i   (vox_rsp_tag_i[p*8 +: 8]),
-      .vox_rsp_data_i  (vox_rsp_data_i[p*768 +: 768]),
+      .vox_rsp_data_i  (vox_rsp_data_i[p*896 +: 896]),
+      .dram_req_o      (dram_req_o[p*16 +: 16]),
+      .dram_addr_o     (dram_addr_o[p*512 +: 512]),
+      .fill_i          (fill_i[p]),
       .ds_req_o        (ds_req_o[p]),
       .ds_req_tag_o    (ds_req_tag_o[p*8 +: 8]),
       .ds_req_addr_o   (ds_req_addr_o[p*256 +: 256]),
@@ -160,7 +189,12 @@ module leapcast_frame_top #(
       .cnt_hit_steps_o (c_hits[p]),
       .cnt_rays_o      (c_rays[p]),
       .cnt_rays_hit_o  (c_rhit[p]),
-      .cnt_terminated_o(c_term[p])
+      .cnt_terminated_o(c_term[p]),
+      .cnt_brick_hits_o(c_bhit[p]),
+      .cnt_brick_misses_o(c_bmis[p]),
+      .cnt_access_hits_o(c_ahit[p]),
+      .cnt_access_misses_o(c_amis[p]),
+      .cnt_prefetches_o(c_pref[p])
     );
   end
 
@@ -170,6 +204,8 @@ module leapcast_frame_top #(
   leapcast_bank_arb #(.MaxPipes(MaxPipes)) u_ds_arb (
     .pipes_i, .rot_i(rot_q), .ports_i, .need_i(ds_need), .grant_o(ds_grant)
   );
+
+  assign rot_o = rot_q;
 
   logic [31:0] issued_d;
   always_comb begin
@@ -221,6 +257,11 @@ module leapcast_frame_top #(
     cnt_rays_o = '0;
     cnt_rays_hit_o = '0;
     cnt_terminated_o = '0;
+    cnt_brick_hits_o = '0;
+    cnt_brick_misses_o = '0;
+    cnt_access_hits_o = '0;
+    cnt_access_misses_o = '0;
+    cnt_prefetches_o = '0;
     for (int p = 0; p < int'(MaxPipes); p++) begin
       cnt_iterations_o += c_iter[p];
       cnt_samples_o += c_samp[p];
@@ -230,6 +271,11 @@ module leapcast_frame_top #(
       cnt_rays_o += c_rays[p];
       cnt_rays_hit_o += c_rhit[p];
       cnt_terminated_o += c_term[p];
+      cnt_brick_hits_o += 64'(c_bhit[p]);
+      cnt_brick_misses_o += 64'(c_bmis[p]);
+      cnt_access_hits_o += 64'(c_ahit[p]);
+      cnt_access_misses_o += 64'(c_amis[p]);
+      cnt_prefetches_o += 64'(c_pref[p]);
     end
   end
 endmodule

@@ -27,6 +27,14 @@ module leapcast_ray_sched #(
   input  logic [3:0]          banks_i,         // physical banks 1, 2, 4 or 8
   input  logic                cell_reuse_i,
   input  logic                gradient_block_i,
+  // memory=cache: the brick cache (leapcast_brick_cache) serves the voxel stage, one lookup a
+  // cycle, and a central gradient's six neighbour cells come with the sample's cell.
+  input  logic                cache_i,
+  input  logic                prefetch_i,
+  input  logic [6:0]          ways_i,
+  input  logic [15:0]         sets_i,
+  input  logic [2:0]          brick_log2_i,
+  input  logic [8:0]          ray_tile_i,      // 0: pixels interleaved; N: N x N tiles
 
   // Frame registers.
   input  logic [15:0]         img_w_i,
@@ -56,14 +64,20 @@ module leapcast_ray_sched #(
   output logic [8*5-1:0]      ds_need_o,
   input  logic [8*5-1:0]      ds_grant_i,
 
-  // Voxel memory: up to six cells of 8 bank words (a sample cell uses cell 0).
+  // Voxel memory: up to seven cells of 8 bank words (a sample cell uses cell 0, a gradient
+  // block cells 0-5, the cache's fused access the sample cell and its neighbours in 1-6).
   output logic                vox_req_o,
   output logic [7:0]          vox_req_tag_o,
-  output logic [6*8*32-1:0]   vox_req_addr_o,
-  output logic [6*8-1:0]      vox_req_valid_o,
+  output logic [7*8*32-1:0]   vox_req_addr_o,
+  output logic [7*8-1:0]      vox_req_valid_o,
   input  logic                vox_rsp_i,
   input  logic [7:0]          vox_rsp_tag_i,
-  input  logic [6*8*16-1:0]   vox_rsp_data_i,   // bank order, invalid banks 0
+  input  logic [7*8*16-1:0]   vox_rsp_data_i,   // bank order, invalid banks 0
+
+  // memory=cache: the cache's DRAM requests (in order) and their fills.
+  output logic [15:0]         dram_req_o,
+  output logic [16*32-1:0]    dram_addr_o,
+  input  logic                fill_i,
 
   // Distance memory: one cell of 8 bank words (lossless reads one of them).
   output logic                ds_req_o,
@@ -102,7 +116,12 @@ module leapcast_ray_sched #(
   output logic [63:0]         cnt_hit_steps_o,
   output logic [31:0]         cnt_rays_o,
   output logic [31:0]         cnt_rays_hit_o,
-  output logic [31:0]         cnt_terminated_o
+  output logic [31:0]         cnt_terminated_o,
+  output logic [31:0]         cnt_brick_hits_o,
+  output logic [31:0]         cnt_brick_misses_o,
+  output logic [31:0]         cnt_access_hits_o,
+  output logic [31:0]         cnt_access_misses_o,
+  output logic [31:0]         cnt_prefetches_o
 );
   // The operations of a ray, in trace_ray order, and the stage each runs on.
   localparam logic [4:0] OP_SETUP = 5'd0, OP_POSITION = 5'd1, OP_SKIP_ADDR = 5'd2,
@@ -172,6 +191,39 @@ module leapcast_ray_sched #(
     return n;
   endfunction
 
+  // Tiled ray order (model/sc Pipeline::next_pixel): a cursor {more, tile index, column, row}
+  // walks this pipeline's tiles (pipe_i, pipe_i + pipes_i, ...) in row order within each, past
+  // the parts of the edge tiles that lie outside the image.
+  function automatic logic [50:0] tile_next(logic [49:0] c, logic [15:0] w, logic [15:0] h,
+                                            logic [8:0] t, logic [7:0] pipes);
+    logic [31:0] tix, tiles_x, tiles, x0, y0;
+    logic [8:0] ix, iy;
+    tix = c[49:18];
+    ix = c[17:9];
+    iy = c[8:0];
+    tiles_x = (32'(w) + 32'(t) - 32'd1) / 32'(t);
+    tiles = tiles_x * ((32'(h) + 32'(t) - 32'd1) / 32'(t));
+    x0 = (tix % tiles_x) * 32'(t);
+    y0 = (tix / tiles_x) * 32'(t);
+    if (32'(ix) + 32'd1 < 32'(t) && x0 + 32'(ix) + 32'd1 < 32'(w)) begin
+      ix = ix + 9'd1;
+    end else if (32'(iy) + 32'd1 < 32'(t) && y0 + 32'(iy) + 32'd1 < 32'(h)) begin
+      ix = '0;
+      iy = iy + 9'd1;
+    end else begin
+      ix = '0;
+      iy = '0;
+      tix = tix + 32'(pipes);
+    end
+    tile_next = {tix < tiles, tix, ix, iy};
+  endfunction
+  function automatic logic [31:0] tile_pix(logic [49:0] c, logic [15:0] w, logic [8:0] t);
+    logic [31:0] tiles_x;
+    tiles_x = (32'(w) + 32'(t) - 32'd1) / 32'(t);
+    tile_pix = ((c[49:18] / tiles_x) * 32'(t) + 32'(c[8:0])) * 32'(w) +
+               (c[49:18] % tiles_x) * 32'(t) + 32'(c[17:9]);
+  endfunction
+
   // ---------------------------------------------------------------------------------------------
   // Slot state.
   // ---------------------------------------------------------------------------------------------
@@ -222,7 +274,16 @@ module leapcast_ray_sched #(
   logic [16:0]       shi_q   [Slots];
   logic [4*17-1:0]   acc_q   [Slots];
   logic              hit_q   [Slots];
+  logic              filled_q[Slots];  // memory=cache: the fill it waited for has arrived
+  logic              fwait_q [Slots];  // memory=cache: out of the queue, waiting for a fill
+  logic [31:0]       need_q  [Slots];  // the request number of that fill
   logic [31:0]       next_pix_q;
+  logic [50:0]       cur_q;            // ray_tile_i > 0: the cursor of the next pixel
+  logic [31:0]       nxt_pix;          // the pixel the next ray takes
+  // memory=cache with a central gradient: the six neighbour cells are addressed with the sample
+  // cell, fetched with it in one cache access and interpolated with it (model/sc fused_gradient).
+  logic              fused;
+  assign fused = cache_i && shading_i != SHADE_NONE && !grad_cell_i;
   logic [31:0]       pix_count;
   assign pix_count = 32'(img_w_i) * 32'(img_h_i);
 
@@ -344,6 +405,13 @@ module leapcast_ray_sched #(
     .bank_addr_o (ad_ba),
     .bank_valid_o(ad_bv)
   );
+  // memory=cache, fused gradient: six more address units, one per neighbour (instances below).
+  logic [6*3*10-1:0] nb_ad_w;
+  logic [6*3-1:0]    nb_ad_par;
+  logic [6*8*32-1:0] nb_ad_ba;
+  logic [6*8-1:0]    nb_ad_bv;
+  // ... and six more interpolators.
+  logic [6*32-1:0]   nb_tr_val;
   logic unused_ad_v;
   leapcast_delay #(.Width(5 + SW), .Depth(leapcast_hw_pkg::SAMPLE_ADDR_CYCLES)) u_ad_tag (
     .clk_i, .rst_ni, .valid_i(iss[ST_ADDRESS]), .data_i({sel_op[ST_ADDRESS], sel[ST_ADDRESS]}),
@@ -554,7 +622,12 @@ module leapcast_ray_sched #(
     vx_next = op_q[vx_t] == OP_VOX_FETCH ? OP_INTERP : OP_GRAD_INTERP;
     vx_cor = gather(par_q[vx_t], bv_q[vx_t], vox_rsp_data_i[0 +: 128]);
     vx_ncor = ncor_q[vx_t];
-    if (gradient_block_i) begin
+    if (fused) begin
+      for (int n = 0; n < 6; n++) begin
+        vx_ncor[128*n +: 128] = gather(npar_q[vx_t][3*n +: 3], nbv_q[vx_t][8*n +: 8],
+                                       vox_rsp_data_i[128*(n + 1) +: 128]);
+      end
+    end else if (gradient_block_i) begin
       for (int n = 0; n < 6; n++) begin
         vx_ncor[128*n +: 128] = gather(npar_q[vx_t][3*n +: 3], nbv_q[vx_t][8*n +: 8],
                                        vox_rsp_data_i[128*n +: 128]);
@@ -576,6 +649,7 @@ module leapcast_ray_sched #(
     cl_idx  = idx_q[cl_t] + step;
     cl_next = cl_transp                ? OP_POSITION :
               shading_i == SHADE_NONE  ? OP_COMPOSITE :
+              fused                    ? OP_GRADIENT :
               !grad_cell_i             ? OP_GRAD_ADDR : OP_GRADIENT;
     gr_next = OP_SHADE_COS;
     co_next = shading_i == SHADE_PHONG ? OP_SPEC_READ : OP_SHADE;
@@ -583,7 +657,7 @@ module leapcast_ray_sched #(
     sh_next = OP_COMPOSITE;
     cm_idx  = idx_q[cm_t] + step;
     cm_next = (ert_i && cm_term) ? OP_PIXEL : OP_POSITION;
-    new_ray = next_pix_q < pix_count;
+    new_ray = ray_tile_i != '0 ? cur_q[50] : next_pix_q < pix_count;
   end
 
   // ---------------------------------------------------------------------------------------------
@@ -597,11 +671,15 @@ module leapcast_ray_sched #(
   logic [6*8*32-1:0] blk_ba_fw;
   logic [6*8-1:0]    blk_bv_fw;
   logic [6*8*16-1:0] tr_ncor_fw;
+  logic [6*3*10-1:0] tr_nw_fw;
+  logic [6*8*32-1:0] fu_ba_fw;
+  logic [6*8-1:0]    fu_bv_fw;
+  logic [3*16-1:0]   vx_base_fw;
   always_comb begin
     logic [SW-1:0] s;
     // Setup: the pixel a finished ray's slot takes next.
     s = sel[ST_SETUP];
-    pix_fw = (px_v && px_t == s) ? next_pix_q : pix_q[s];
+    pix_fw = (px_v && px_t == s) ? nxt_pix : pix_q[s];
 
     // Position: the loop index and the ray state.
     s = sel[ST_POSITION];
@@ -659,6 +737,9 @@ module leapcast_ray_sched #(
       blk_ba_fw[256*gn_q[s] +: 256] = ad_ba;
       blk_bv_fw[8*gn_q[s] +: 8] = ad_bv;
     end
+    fu_ba_fw = (ad_v && ad_t == s && ad_op == OP_ADDRESS) ? nb_ad_ba : nba_q[s];
+    fu_bv_fw = (ad_v && ad_t == s && ad_op == OP_ADDRESS) ? nb_ad_bv : nbv_q[s];
+    vx_base_fw = (ad_v && ad_t == s) ? ad_base : base_q[s];
     if (sel_op[ST_VOX_MEM] == OP_VOX_FETCH) begin
       vx_ba_fw = (ad_v && ad_t == s) ? ad_ba : ba_q[s];
       vx_bv_fw = (ad_v && ad_t == s) ? ad_bv : bv_q[s];
@@ -677,6 +758,7 @@ module leapcast_ray_sched #(
     if (tr_v && tr_t == s) gn_tr_fw = tr_gn;
     if (ad_v && ad_t == s) gn_tr_fw = ad_gn;
     tr_ncor_fw = (vx_v && vx_t == s) ? vx_ncor : ncor_q[s];
+    tr_nw_fw = (ad_v && ad_t == s && ad_op == OP_ADDRESS) ? nb_ad_w : nw_q[s];
     nw_sel = nw_q[s][30*gn_tr_fw +: 30];
     if (ad_v && ad_t == s && ad_op == OP_GRAD_ADDR && gn_q[s] == gn_tr_fw) nw_sel = ad_w;
     unique case (sel_op[ST_INTERP])
@@ -725,6 +807,43 @@ module leapcast_ray_sched #(
     px_acc_fw = (cm_v && cm_t == s) ? cm_acc : acc_q[s];
   end
 
+  // memory=cache, fused gradient: the neighbour cells of the sample (+x, -x, +y, -y, +z, -z),
+  // addressed in the sample's Address operation and interpolated in its Interp operation.
+  for (genvar n = 0; n < 6; n++) begin : g_nb
+    logic [3*32-1:0] pos;
+    logic [3*16-1:0] nb_unused_base;
+    logic            nb_unused_ad_v, nb_unused_tr_v;
+    always_comb begin
+      pos = ad_pos_fw;
+      pos[32*(n/2) +: 32] = ad_pos_fw[32*(n/2) +: 32] + (n % 2 == 1 ? -32'(ONE) : 32'(ONE));
+    end
+    leapcast_sample_addr u_sample_addr (
+      .clk_i, .rst_ni,
+      .valid_i     (iss[ST_ADDRESS]),
+      .pos_i       (pos),
+      .dims_i      ({dims_i[64 +: 11], dims_i[32 +: 11], dims_i[0 +: 11]}),
+      .valid_o     (nb_unused_ad_v),
+      .base_o      (nb_unused_base),
+      .w_o         (nb_ad_w[30*n +: 30]),
+      .parity_o    (nb_ad_par[3*n +: 3]),
+      .bank_addr_o (nb_ad_ba[256*n +: 256]),
+      .bank_valid_o(nb_ad_bv[8*n +: 8])
+    );
+    leapcast_trilinear u_trilinear (
+      .clk_i, .rst_ni,
+      .valid_i        (iss[ST_INTERP]),
+      .corners_i      (tr_ncor_fw[128*n +: 128]),
+      .w_i            (tr_nw_fw[30*n +: 30]),
+      .out_frac_bits_i(5'(VF)),
+      .valid_o        (nb_unused_tr_v),
+      .value_o        (nb_tr_val[32*n +: 32])
+    );
+  end
+
+  // The brick cache's answer to the voxel stage's head (instance below the memory stages).
+  logic        c_lookup, c_hit, c_miss;
+  logic [31:0] c_need, c_done;
+
   // ---------------------------------------------------------------------------------------------
   // Selection: per stage the waiting slot with the smallest (ready cycle, index).
   // ---------------------------------------------------------------------------------------------
@@ -757,6 +876,14 @@ module leapcast_ray_sched #(
       wait_eff[px_t] = new_ray;
       arr_eff[px_t] = now_i;
     end
+    // A fill forwards its brick to the rays that waited for it: they rejoin the voxel stage's
+    // queue in the cycle it arrives, as a write-back would.
+    for (int k = 0; k < int'(Slots); k++) begin
+      if (fwait_q[k] && fill_i && c_done == need_q[k]) begin
+        wait_eff[k] = 1'b1;
+        arr_eff[k] = now_i;
+      end
+    end
     cand = '0;
     for (int k = 0; k < STAGES; k++) begin
       best[k] = '1;
@@ -780,24 +907,67 @@ module leapcast_ray_sched #(
   logic        wait_d[Slots];
   logic [31:0] arr_d [Slots];
   logic [31:0] pix_d [Slots];
+  logic        filled_d[Slots];
+  logic        fwait_d [Slots];
+  logic [31:0] need_d  [Slots];
+  // The frame's first pixels: slot k takes the pipeline's k-th; the cursor after them.
+  logic [31:0] start_pix [Slots];
+  logic        start_ok  [Slots];
+  logic [50:0] start_cur;
+  logic [8:0]  tile_t;  // the tile edge, 1 when pixels interleave (no division by zero)
+  assign tile_t = ray_tile_i == '0 ? 9'd1 : ray_tile_i;
   always_comb begin
-    logic [31:0] first;
-    first = '0;
+    logic [31:0] tiles;
+    logic [50:0] cur;
+    tiles = ((32'(img_w_i) + 32'(tile_t) - 32'd1) / 32'(tile_t)) *
+            ((32'(img_h_i) + 32'(tile_t) - 32'd1) / 32'(tile_t));
+    cur = {32'(pipe_i) < tiles, 32'(pipe_i), 9'd0, 9'd0};
+    for (int k = 0; k < int'(Slots); k++) begin
+      if (ray_tile_i == '0) begin
+        start_pix[k] = 32'(pipe_i) + 32'(k) * 32'(pipes_i);
+        start_ok[k] = start_pix[k] < pix_count;
+      end else begin
+        start_pix[k] = tile_pix(cur[49:0], img_w_i, tile_t);
+        start_ok[k] = cur[50];
+        if (k < int'(slots_i)) cur = tile_next(cur[49:0], img_w_i, img_h_i, tile_t, pipes_i);
+      end
+    end
+    start_cur = cur;
+  end
+  assign nxt_pix = ray_tile_i != '0 ? tile_pix(cur_q[49:0], img_w_i, tile_t) : next_pix_q;
+
+  always_comb begin
     op_d = op_eff;
     wait_d = wait_eff;
     arr_d = arr_eff;
     pix_d = pix_q;
+    filled_d = filled_q;
+    fwait_d = fwait_q;
+    need_d = need_q;
     for (int st = 0; st < STAGES; st++) begin
       if (iss[st]) wait_d[sel[st]] = 1'b0;
     end
-    if (px_v) pix_d[px_t] = next_pix_q;
+    for (int k = 0; k < int'(Slots); k++) begin
+      if (fwait_q[k] && fill_i && c_done == need_q[k]) fwait_d[k] = 1'b0;
+    end
+    // A miss takes the ray out of the queue until its last brick arrives; the lookup was this
+    // cycle's use of the cache port, and the ray's next try needs none.
+    if (c_miss) begin
+      wait_d[sel[ST_VOX_MEM]] = 1'b0;
+      fwait_d[sel[ST_VOX_MEM]] = 1'b1;
+      filled_d[sel[ST_VOX_MEM]] = 1'b1;
+      need_d[sel[ST_VOX_MEM]] = c_need;
+    end
+    if (iss[ST_VOX_MEM]) filled_d[sel[ST_VOX_MEM]] = 1'b0;
+    if (px_v) pix_d[px_t] = nxt_pix;
     if (start_i) begin
       for (int k = 0; k < int'(Slots); k++) begin
-        first = 32'(pipe_i) + 32'(k) * 32'(pipes_i);
         op_d[k] = OP_SETUP;
-        wait_d[k] = k < int'(slots_i) && first < pix_count;
+        filled_d[k] = 1'b0;
+        fwait_d[k] = 1'b0;
+        wait_d[k] = k < int'(slots_i) && start_ok[k];
         arr_d[k] = '0;
-        pix_d[k] = first;
+        pix_d[k] = start_pix[k];
       end
     end
   end
@@ -837,7 +1007,7 @@ module leapcast_ray_sched #(
       vneed_init = cell_need(vx_bv_fw, banks_i);
     end
     vox_need_o = '0;
-    if (cand[ST_VOX_MEM]) vox_need_o = (vcur_v_q && vcur_q == sel[ST_VOX_MEM]) ? vneed_q : vneed_init;
+    if (cand[ST_VOX_MEM] && !cache_i) vox_need_o = (vcur_v_q && vcur_q == sel[ST_VOX_MEM]) ? vneed_q : vneed_init;
 
     // Distance stage.
     if (sel_op[ST_DS_MEM] == OP_DS_READ) begin
@@ -859,7 +1029,8 @@ module leapcast_ray_sched #(
 
   always_comb begin
     iss = cand;
-    iss[ST_VOX_MEM] = cand[ST_VOX_MEM] && vleft == '0;
+    iss[ST_VOX_MEM] = cache_i ? cand[ST_VOX_MEM] && (filled_q[sel[ST_VOX_MEM]] || c_hit)
+                              : cand[ST_VOX_MEM] && vleft == '0;
     iss[ST_DS_MEM] = cand[ST_DS_MEM] && dleft == '0;
   end
 
@@ -881,6 +1052,57 @@ module leapcast_ray_sched #(
     end
   end
 
+  // memory=cache: the head's box (its cell, or with the fused gradient the 4x4x4 voxels around
+  // it) and, with prefetch, the same box one brick further along the ray's main axis: the rays
+  // of a tile cross brick boundaries together, so without it they would all wait for DRAM.
+  logic [3*18-1:0] c_lo, c_hi, c_pf_lo, c_pf_hi;
+  always_comb begin
+    logic [3*32-1:0] inc;
+    logic [31:0] mag [3];
+    int axis;
+    logic signed [17:0] b, shift;
+    inc = inc_q[sel[ST_VOX_MEM]];
+    for (int a = 0; a < 3; a++) begin
+      mag[a] = inc[32*a + 31] ? 32'd0 - inc[32*a +: 32] : inc[32*a +: 32];
+    end
+    axis = 0;
+    if (mag[1] > mag[axis]) axis = 1;
+    if (mag[2] > mag[axis]) axis = 2;
+    shift = 18'sd1 <<< brick_log2_i;
+    if (inc[32*axis + 31]) shift = 18'sd0 - shift;
+    for (int a = 0; a < 3; a++) begin
+      b = 18'($signed(vx_base_fw[16*a +: 16]));
+      c_lo[18*a +: 18] = b - (fused ? 18'sd1 : 18'sd0);
+      c_hi[18*a +: 18] = b + (fused ? 18'sd2 : 18'sd1);
+      c_pf_lo[18*a +: 18] = c_lo[18*a +: 18] + (a == axis ? shift : 18'sd0);
+      c_pf_hi[18*a +: 18] = c_hi[18*a +: 18] + (a == axis ? shift : 18'sd0);
+    end
+  end
+  assign c_lookup = cache_i && cand[ST_VOX_MEM] && !filled_q[sel[ST_VOX_MEM]];
+  assign c_miss = c_lookup && !c_hit;
+  leapcast_brick_cache u_cache (
+    .clk_i, .rst_ni,
+    .start_i,
+    .ways_i, .sets_i, .brick_log2_i, .dims_i,
+    .lookup_i           (c_lookup),
+    .lo_i               (c_lo),
+    .hi_i               (c_hi),
+    .prefetch_i         (c_lookup && prefetch_i),
+    .pf_lo_i            (c_pf_lo),
+    .pf_hi_i            (c_pf_hi),
+    .hit_o              (c_hit),
+    .need_o             (c_need),
+    .dram_req_o,
+    .dram_addr_o,
+    .fill_i,
+    .done_o             (c_done),
+    .cnt_brick_hits_o,
+    .cnt_brick_misses_o,
+    .cnt_access_hits_o,
+    .cnt_access_misses_o,
+    .cnt_prefetches_o
+  );
+
   // Memory requests, sent when the last read is granted.
   always_comb begin
     logic [SW-1:0] s;
@@ -890,11 +1112,15 @@ module leapcast_ray_sched #(
     vox_req_addr_o = '0;
     vox_req_valid_o = '0;
     if (sel_op[ST_VOX_MEM] == OP_GRAD_FETCH && gradient_block_i) begin
-      vox_req_addr_o = blk_ba_fw;
-      vox_req_valid_o = blk_bv_fw;
+      vox_req_addr_o[0 +: 1536] = blk_ba_fw;
+      vox_req_valid_o[0 +: 48] = blk_bv_fw;
     end else begin
       vox_req_addr_o[0 +: 256] = vx_ba_fw;
       vox_req_valid_o[0 +: 8] = vx_bv_fw;
+      if (fused) begin
+        vox_req_addr_o[256 +: 1536] = fu_ba_fw;
+        vox_req_valid_o[8 +: 48] = fu_bv_fw;
+      end
     end
     s = sel[ST_DS_MEM];
     ds_req_o = iss[ST_DS_MEM];
@@ -934,8 +1160,12 @@ module leapcast_ray_sched #(
     wait_q <= wait_d;
     arr_q <= arr_d;
     pix_q <= pix_d;
+    filled_q <= filled_d;
+    fwait_q <= fwait_d;
+    need_q <= need_d;
     if (start_i) begin
       next_pix_q <= 32'(pipe_i) + 32'(slots_i) * 32'(pipes_i);
+      cur_q <= start_cur;
     end else begin
       // A ray's registers start empty: its set-up issues before anything reads them.
       if (iss[ST_SETUP]) begin
@@ -984,6 +1214,12 @@ module leapcast_ray_sched #(
             par_q[ad_t] <= ad_par;
             ba_q[ad_t] <= ad_ba;
             bv_q[ad_t] <= ad_bv;
+            if (fused) begin
+              nw_q[ad_t] <= nb_ad_w;
+              npar_q[ad_t] <= nb_ad_par;
+              nba_q[ad_t] <= nb_ad_ba;
+              nbv_q[ad_t] <= nb_ad_bv;
+            end
           end
           default: begin
             nw_q[ad_t][30*gn_q[ad_t] +: 30] <= ad_w;
@@ -999,6 +1235,7 @@ module leapcast_ray_sched #(
           cor_q[vx_t] <= vx_cor;
           held_q[vx_t] <= 1'b1;
           hbase_q[vx_t] <= base_q[vx_t];
+          if (fused) ncor_q[vx_t] <= vx_ncor;
         end else begin
           ncor_q[vx_t] <= vx_ncor;
           if (gradient_block_i) begin
@@ -1013,7 +1250,12 @@ module leapcast_ray_sched #(
             ds_q[tr_t] <= tr_val[15:0];
             dsv_q[tr_t] <= 1'b1;
           end
-          OP_INTERP: val_q[tr_t] <= tr_val;
+          OP_INTERP: begin
+            val_q[tr_t] <= tr_val;
+            if (fused) begin
+              for (int n = 0; n < 6; n++) gin_q[tr_t][32*gin_slot(3'(n)) +: 32] <= nb_tr_val[32*n +: 32];
+            end
+          end
           default: begin
             gin_q[tr_t][32*gin_slot(gn_q[tr_t]) +: 32] <= tr_val;
             gn_q[tr_t] <= tr_gn;
@@ -1047,7 +1289,10 @@ module leapcast_ray_sched #(
         if (!(ert_i && cm_term)) idx_q[cm_t] <= cm_idx;
       end
       // The slot takes the pipeline's next pixel.
-      if (px_v && new_ray) next_pix_q <= next_pix_q + 32'(pipes_i);
+      if (px_v && new_ray) begin
+        next_pix_q <= next_pix_q + 32'(pipes_i);
+        cur_q <= tile_next(cur_q[49:0], img_w_i, img_h_i, tile_t, pipes_i);
+      end
     end
   end
 

@@ -9,18 +9,24 @@ if(NOT TARGET leapcast_systemc)
   target_compile_definitions(leapcast_systemc INTERFACE SC_CPLUSPLUS=201703L)
 endif()
 
+# The brick cache and the DRAM timing behind it, without SystemC: the RTL frame top's harness
+# (model/rtl_bridge) times its DRAM with this same code.
+add_library(leapcast_sc_dram STATIC src/voxel_cache.cpp)
+target_include_directories(leapcast_sc_dram PUBLIC include)
+target_link_libraries(leapcast_sc_dram PUBLIC leapcast_datapath PRIVATE leapcast_warnings)
+set_target_properties(leapcast_sc_dram PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
 add_library(leapcast_scmodel STATIC
   src/sim_config.cpp
   src/cpp_units.cpp
   src/counters.cpp
   src/bank_ports.cpp
-  src/voxel_cache.cpp
   src/pipeline.cpp
   src/frame_engine.cpp
   src/accelerator.cpp
   src/sim_top.cpp)
 target_include_directories(leapcast_scmodel PUBLIC include)
-target_link_libraries(leapcast_scmodel PUBLIC leapcast_datapath leapcast_systemc
+target_link_libraries(leapcast_scmodel PUBLIC leapcast_datapath leapcast_sc_dram leapcast_systemc
   PRIVATE leapcast_warnings)
 
 # The Verilated units (model/rtl_bridge), when that library is part of the build. Generator

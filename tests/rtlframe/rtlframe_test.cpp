@@ -56,6 +56,14 @@ rtl::FrameTopConfig dev(int pipelines, int rays = 64) {
   return c;
 }
 
+// memory=cache at the JSON's cache and DRAM defaults.
+rtl::FrameTopConfig cache_dev(int pipelines, bool prefetch, int rays = 64) {
+  rtl::FrameTopConfig c = dev(pipelines, rays);
+  c.cache = true;
+  c.cache_prefetch = prefetch;
+  return c;
+}
+
 sc::SimConfig sim_config(const rtl::FrameTopConfig& d) {
   sc::SimConfig s;
   s.pipelines = d.pipelines;
@@ -67,6 +75,18 @@ sc::SimConfig sim_config(const rtl::FrameTopConfig& d) {
   s.lut_latency = d.lut_latency;
   s.cell_reuse = d.cell_reuse;
   s.gradient_block = d.gradient_block;
+  s.ray_tile = d.ray_tile;
+  s.memory = d.cache ? sc::SimConfig::Memory::kCache : sc::SimConfig::Memory::kBanks;
+  s.cache_bricks = d.cache_bricks;
+  s.cache_ways = d.cache_ways;
+  s.brick_log2 = d.brick_log2;
+  s.cache_latency = d.cache_latency;
+  s.cache_prefetch = d.cache_prefetch;
+  s.dram_bytes_per_cycle = d.dram_bytes_per_cycle;
+  s.dram_banks = d.dram_banks;
+  s.dram_row_bytes = d.dram_row_bytes;
+  s.dram_row_hit_cycles = d.dram_row_hit_cycles;
+  s.dram_row_miss_cycles = d.dram_row_miss_cycles;
   return s;
 }
 
@@ -141,6 +161,27 @@ void compare(const Scene& s) {
   EXPECT_EQ(r.hit_steps, sc_cnt.hit_steps);
   EXPECT_EQ(r.rays_hit, sc_cnt.rays_hit);
   EXPECT_EQ(r.terminated, sc_cnt.terminated);
+  if (s.dev.cache) {
+    // The same cache behaviour, brick for brick, and the same DRAM traffic.
+    std::printf(
+        "rtlframe %s: cache bricks hit %llu / missed %llu (systemc %llu / %llu), "
+        "accesses hit %llu / missed %llu, prefetches %llu, DRAM %llu bytes\n",
+        ::testing::UnitTest::GetInstance()->current_test_info()->name(),
+        (unsigned long long)r.cache_brick_hits, (unsigned long long)r.cache_brick_misses,
+        (unsigned long long)sc_cnt.cache_brick_hits, (unsigned long long)sc_cnt.cache_brick_misses,
+        (unsigned long long)r.cache_access_hits, (unsigned long long)r.cache_access_misses,
+        (unsigned long long)r.cache_prefetches, (unsigned long long)r.dram_bytes);
+    EXPECT_EQ(r.cache_brick_hits, sc_cnt.cache_brick_hits);
+    EXPECT_EQ(r.cache_brick_misses, sc_cnt.cache_brick_misses);
+    EXPECT_EQ(r.cache_access_hits, sc_cnt.cache_access_hits);
+    EXPECT_EQ(r.cache_access_misses, sc_cnt.cache_access_misses);
+    EXPECT_EQ(r.cache_prefetches, sc_cnt.cache_prefetches);
+    EXPECT_EQ(r.dram_bytes, sc_cnt.dram_bytes);
+    EXPECT_EQ(r.dram_row_hits, sc_cnt.dram_row_hits);
+    EXPECT_EQ(r.dram_row_misses, sc_cnt.dram_row_misses);
+    EXPECT_GT(r.cache_brick_misses, 0u);
+    EXPECT_GT(r.cache_brick_hits, 0u);
+  }
   EXPECT_EQ(rtl_fb, sc_fb);
   ASSERT_EQ(ref.image.rgba.size(), bytes);
   EXPECT_TRUE(std::equal(rtl_fb.begin(), rtl_fb.end(), ref.image.rgba.begin()))
@@ -219,6 +260,62 @@ TEST(RtlFrame, ColonPaperUnshadedNoCellReuse) {
   d.ds_mem_latency = 3;
   d.lut_latency = 2;
   compare({"colon", fx(Shading::kNone, LeapMode::kPaper), "wall", 32, d, {}});
+}
+
+// memory=cache: the brick caches over the SystemC model's DRAM timing.
+TEST(RtlFrame, CachePipeLosslessPhongFusedNoPrefetch) {
+  compare({"pipe", fx(Shading::kPhong, LeapMode::kLossless), "wall", 32, cache_dev(4, false), {}});
+}
+
+TEST(RtlFrame, CachePipePurePhongFused) {
+  compare({"pipe", fx(Shading::kPhong, LeapMode::kPure), "wall", 32, cache_dev(4, true), {}});
+}
+
+TEST(RtlFrame, CacheColonLosslessDiffuseFused) {
+  compare(
+      {"colon", fx(Shading::kDiffuse, LeapMode::kLossless), "wall", 32, cache_dev(2, true), {}});
+}
+
+TEST(RtlFrame, CachePipeUnshadedOnePipeline) {
+  compare({"pipe", fx(Shading::kNone, LeapMode::kPure), "wall", 24, cache_dev(1, true), {}});
+}
+
+TEST(RtlFrame, CacheColonPaperCellGradientSmallCache) {
+  // 64 bricks in 4 ways: evictions, and lines re-allocated while their fills are in flight.
+  rtl::FrameTopConfig d = cache_dev(3, true, 32);
+  d.cache_bricks = 64;
+  d.cache_ways = 4;
+  d.dram_bytes_per_cycle = 8;
+  d.cache_latency = 3;
+  compare({"colon", fx(Shading::kDiffuse, LeapMode::kPaper, Gradient::kCell), "wall", 32, d, {}});
+}
+
+TEST(RtlFrame, CachePipeLargeBricksNoCellReuse) {
+  rtl::FrameTopConfig d = cache_dev(2, true);
+  d.brick_log2 = 3;
+  d.cell_reuse = false;
+  d.cache_ways = 2;
+  d.cache_bricks = 64;
+  compare({"pipe", fx(Shading::kPhong, LeapMode::kLossless), "wall", 28, d, {}});
+}
+
+TEST(RtlFrame, CachePipeTiles8PhongFused) {
+  rtl::FrameTopConfig d = cache_dev(4, true);
+  d.ray_tile = 8;
+  compare({"pipe", fx(Shading::kPhong, LeapMode::kLossless), "wall", 36, d, {}});
+}
+
+TEST(RtlFrame, CacheColonTiles5EdgeTilesFewSlots) {
+  // 5 x 5 tiles on a 27-pixel image: partial tiles at the right and bottom edges.
+  rtl::FrameTopConfig d = cache_dev(3, true, 16);
+  d.ray_tile = 5;
+  compare({"colon", fx(Shading::kDiffuse, LeapMode::kLossless), "wall", 27, d, {}});
+}
+
+TEST(RtlFrame, BanksPipeTiles4) {
+  rtl::FrameTopConfig d = dev(2);
+  d.ray_tile = 4;
+  compare({"pipe", fx(Shading::kPhong, LeapMode::kLossless), "wall", 30, d, {}});
 }
 
 #else

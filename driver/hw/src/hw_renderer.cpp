@@ -201,11 +201,6 @@ HwRenderer::HwRenderer(sc::UnitImpl impl, const RendererOptions& options)
                        std::to_string(rtl::kFrameTopMaxSlots) + " rays in flight");
     }
     if (!sim_cfg_.skip_unit) throw InputError("rtl: rtl_top=frame always has a skip unit");
-    // The frame top models the banked fixed-latency memory only (memory=banks, pixels in
-    // order); the brick cache and tiled ray order are the SystemC model's alone so far.
-    if (sim_cfg_.memory != sc::SimConfig::Memory::kBanks || sim_cfg_.ray_tile != 0) {
-      throw InputError("rtl: rtl_top=frame models memory=banks with ray_tile=0 only");
-    }
 #else
     throw InputError("rtl: rtl_top=frame needs a build with the Verilated RTL");
 #endif
@@ -399,6 +394,18 @@ Frame HwRenderer::render_frame_top(const program::FrameProgram& fp, const LeapPl
   c.lut_latency = sim_cfg_.lut_latency;
   c.cell_reuse = sim_cfg_.cell_reuse;
   c.gradient_block = sim_cfg_.gradient_block;
+  c.ray_tile = sim_cfg_.ray_tile;
+  c.cache = sim_cfg_.memory == sc::SimConfig::Memory::kCache;
+  c.cache_bricks = sim_cfg_.cache_bricks;
+  c.cache_ways = sim_cfg_.cache_ways;
+  c.brick_log2 = sim_cfg_.brick_log2;
+  c.cache_latency = sim_cfg_.cache_latency;
+  c.cache_prefetch = sim_cfg_.cache_prefetch;
+  c.dram_bytes_per_cycle = sim_cfg_.dram_bytes_per_cycle;
+  c.dram_banks = sim_cfg_.dram_banks;
+  c.dram_row_bytes = sim_cfg_.dram_row_bytes;
+  c.dram_row_hit_cycles = sim_cfg_.dram_row_hit_cycles;
+  c.dram_row_miss_cycles = sim_cfg_.dram_row_miss_cycles;
   const auto sim0 = std::chrono::steady_clock::now();
   const rtl::FrameTopResult r =
       rtl::run_frame_top(fp.regs, mem, c, frame.image.rgba.data(), frame_trace_);
@@ -429,6 +436,17 @@ Frame HwRenderer::render_frame_top(const program::FrameProgram& fp, const LeapPl
   st.counters["fps_modelled"] = cycles > 0 ? sim_cfg_.clock_mhz * 1e6 / cycles : 0.0;
   st.counters["sim.wall_s"] = sim_s;
   st.counters["sim.cycles_per_s"] = sim_s > 0 ? double(r.simulated_cycles) / sim_s : 0.0;
+  if (c.cache) {
+    // The SystemC model's names for the same counters (sc::FrameCounters).
+    st.counters["mem.cache_access_hits"] = double(r.cache_access_hits);
+    st.counters["mem.cache_access_misses"] = double(r.cache_access_misses);
+    st.counters["mem.cache_brick_hits"] = double(r.cache_brick_hits);
+    st.counters["mem.cache_brick_misses"] = double(r.cache_brick_misses);
+    st.counters["mem.cache_prefetches"] = double(r.cache_prefetches);
+    st.counters["mem.dram_bytes"] = double(r.dram_bytes);
+    st.counters["mem.dram_row_hits"] = double(r.dram_row_hits);
+    st.counters["mem.dram_row_misses"] = double(r.dram_row_misses);
+  }
 #else
   (void)fp;
   (void)plan;

@@ -1,5 +1,6 @@
 #include "leapcast/rtl/frame_top.hpp"
 
+#include <algorithm>
 #include <deque>
 #include <memory>
 #include <stdexcept>
@@ -7,6 +8,7 @@
 #include <vector>
 
 #include "Vleapcast_frame_top.h"
+#include "leapcast/sc/voxel_cache.hpp"
 #include "verilated.h"
 #include "verilated_fst_c.h"
 
@@ -105,6 +107,44 @@ FrameTopResult run_frame_top(const dp::FrameRegs& regs, const dp::DeviceMemory& 
   if (cfg.voxel_mem_latency < 1 || cfg.ds_mem_latency < 1 || cfg.lut_latency < 1) {
     throw std::invalid_argument("rtl frame top: memory latencies must be at least 1 cycle");
   }
+  if (cfg.ray_tile < 0 || cfg.ray_tile > 256) {
+    throw std::invalid_argument("rtl frame top: ray_tile must be in [0, 256] pixels");
+  }
+  // The DRAM behind the caches: the SystemC model's timing, with the same knobs.
+  sc::SimConfig dram_cfg;
+  dram_cfg.dram_bytes_per_cycle = cfg.dram_bytes_per_cycle;
+  dram_cfg.dram_banks = cfg.dram_banks;
+  dram_cfg.dram_row_bytes = cfg.dram_row_bytes;
+  dram_cfg.dram_row_hit_cycles = cfg.dram_row_hit_cycles;
+  dram_cfg.dram_row_miss_cycles = cfg.dram_row_miss_cycles;
+  const int sets = cfg.cache ? cfg.cache_bricks / std::max(1, cfg.cache_ways) : 1;
+  if (cfg.cache) {
+    if (cfg.cache_ways < 1 || cfg.cache_ways > kFrameTopMaxCacheWays) {
+      throw std::invalid_argument("rtl frame top: cache_ways must be in [1, " +
+                                  std::to_string(kFrameTopMaxCacheWays) + "]");
+    }
+    if (cfg.cache_bricks % cfg.cache_ways != 0 || sets < 1 || sets > kFrameTopMaxCacheSets ||
+        (sets & (sets - 1)) != 0) {
+      throw std::invalid_argument(
+          "rtl frame top: cache_bricks / cache_ways must be a power of two of at most " +
+          std::to_string(kFrameTopMaxCacheSets) + " sets");
+    }
+    // A box of 4 voxels per axis (the fused gradient's) spans at most 2 bricks of 4 or more.
+    if (cfg.brick_log2 < 2 || cfg.brick_log2 > 4) {
+      throw std::invalid_argument("rtl frame top: cache_brick_log2 must be in [2, 4]");
+    }
+    if (cfg.cache_latency < 1) {
+      throw std::invalid_argument("rtl frame top: cache_latency must be at least 1 cycle");
+    }
+    if (cfg.dram_bytes_per_cycle < 1 || cfg.dram_banks < 1 || cfg.dram_row_bytes < 1 ||
+        cfg.dram_row_hit_cycles < 1 || cfg.dram_row_miss_cycles < cfg.dram_row_hit_cycles) {
+      throw std::invalid_argument(
+          "rtl frame top: DRAM knobs must be positive, dram_row_miss_cycles >= "
+          "dram_row_hit_cycles");
+    }
+  }
+  sc::Dram dram(dram_cfg);
+  sc::FrameCounters dram_cnt;
 
   auto ctx = std::make_unique<VerilatedContext>();
   ctx->traceEverOn(!fst_path.empty());
@@ -129,6 +169,13 @@ FrameTopResult run_frame_top(const dp::FrameRegs& regs, const dp::DeviceMemory& 
   top->ports_i = uint8_t(cfg.mem_ports);
   top->cell_reuse_i = cfg.cell_reuse;
   top->gradient_block_i = cfg.gradient_block;
+  top->cache_i = cfg.cache;
+  top->prefetch_i = cfg.cache_prefetch;
+  top->ways_i = uint8_t(cfg.cache ? cfg.cache_ways : 1);
+  top->sets_i = uint16_t(sets);
+  top->brick_log2_i = uint8_t(cfg.cache ? cfg.brick_log2 : 2);
+  top->fill_i = 0;
+  top->ray_tile_i = uint16_t(cfg.ray_tile);
   top->img_w_i = regs.img_w;
   top->img_h_i = regs.img_h;
   top->shading_i = uint8_t(regs.flags.shading);
@@ -166,14 +213,17 @@ FrameTopResult run_frame_top(const dp::FrameRegs& regs, const dp::DeviceMemory& 
   top->clk_i = 0;
   top->start_i = 0;
 
-  using Cells = std::array<uint16_t, 48>;
+  using Cells = std::array<uint16_t, 56>;
   using Cell = std::array<uint16_t, 8>;
   std::array<Port<Cells>, kP> vox;
   std::array<Port<Cell>, kP> ds;
   std::array<Port<uint64_t>, kP> lut;
   std::array<Port<std::array<uint32_t, 2>>, kP> spec;
+  // memory=cache: each pipeline's outstanding fills, the cycle each arrives, in request order.
+  std::array<std::deque<uint64_t>, kP> fills;
+  const uint32_t brick_bytes = 2u << (3 * cfg.brick_log2);
   for (int p = 0; p < kP; ++p) {
-    vox[size_t(p)].latency = cfg.voxel_mem_latency;
+    vox[size_t(p)].latency = cfg.cache ? cfg.cache_latency : cfg.voxel_mem_latency;
     ds[size_t(p)].latency = cfg.ds_mem_latency;
     lut[size_t(p)].latency = cfg.lut_latency;
     spec[size_t(p)].latency = cfg.lut_latency;
@@ -190,8 +240,12 @@ FrameTopResult run_frame_top(const dp::FrameRegs& regs, const dp::DeviceMemory& 
       put(top->vox_rsp_i, p, 1, v != nullptr);
       if (v) {
         put(top->vox_rsp_tag_i, 8 * p, 8, v->tag);
-        for (int k = 0; k < 48; ++k) put(top->vox_rsp_data_i, 768 * p + 16 * k, 16, v->data[k]);
+        for (int k = 0; k < 56; ++k) put(top->vox_rsp_data_i, 896 * p + 16 * k, 16, v->data[k]);
       }
+      auto& f = fills[size_t(p)];
+      const bool fill = !f.empty() && f.front() == now;
+      put(top->fill_i, p, 1, fill);
+      if (fill) f.pop_front();
       const auto* d = ds[size_t(p)].due(now);
       put(top->ds_rsp_i, p, 1, d != nullptr);
       if (d) {
@@ -221,15 +275,32 @@ FrameTopResult run_frame_top(const dp::FrameRegs& regs, const dp::DeviceMemory& 
     eval();
     if (!top->busy_o) break;
 
+    // The caches' DRAM reads, in the order the SystemC model's pipelines issue in this cycle.
+    if (cfg.cache) {
+      const int rot = int(top->rot_o);
+      for (int k = 0; k < cfg.pipelines; ++k) {
+        const int p = (rot + k) % cfg.pipelines;
+        for (int j = 0; j < 16; ++j) {
+          if (!get(top->dram_req_o, 16 * p + j, 1)) continue;
+          const uint64_t a = get(top->dram_addr_o, 512 * p + 32 * j, 32);
+          const uint64_t ready = dram.read(a, brick_bytes, now, dram_cnt);
+          auto& f = fills[size_t(p)];
+          if (ready <= now || (!f.empty() && ready <= f.back())) {
+            throw std::runtime_error("rtl frame top: DRAM fills out of order");
+          }
+          f.push_back(ready);
+        }
+      }
+    }
     // This cycle's requests and frame-buffer writes.
     for (int p = 0; p < kP; ++p) {
       if (get(top->vox_req_o, p, 1)) {
         Cells c{};
-        for (int n = 0; n < 6; ++n) {
+        for (int n = 0; n < 7; ++n) {
           for (int b = 0; b < 8; ++b) {
             const int k = 8 * n + b;
-            if (!get(top->vox_req_valid_o, 48 * p + k, 1)) continue;
-            const uint64_t a = get(top->vox_req_addr_o, 1536 * p + 32 * k, 32);
+            if (!get(top->vox_req_valid_o, 56 * p + k, 1)) continue;
+            const uint64_t a = get(top->vox_req_addr_o, 1792 * p + 32 * k, 32);
             c[size_t(k)] = mem.voxel_banks[size_t(b)][a];
           }
         }
@@ -283,6 +354,14 @@ FrameTopResult run_frame_top(const dp::FrameRegs& regs, const dp::DeviceMemory& 
   r.rays = top->cnt_rays_o;
   r.rays_hit = top->cnt_rays_hit_o;
   r.terminated = top->cnt_terminated_o;
+  r.cache_brick_hits = top->cnt_brick_hits_o;
+  r.cache_brick_misses = top->cnt_brick_misses_o;
+  r.cache_access_hits = top->cnt_access_hits_o;
+  r.cache_access_misses = top->cnt_access_misses_o;
+  r.cache_prefetches = top->cnt_prefetches_o;
+  r.dram_bytes = dram_cnt.dram_bytes;
+  r.dram_row_hits = dram_cnt.dram_row_hits;
+  r.dram_row_misses = dram_cnt.dram_row_misses;
   r.simulated_cycles = now + 1;
   top->final();
   if (fst) fst->close();

@@ -1,7 +1,9 @@
 // A whole frame on the Verilated leapcast_frame_top (rtl/leapcast_frame_top.sv): the RTL ray
-// pipelines, schedulers and bank arbiters, against a C++ memory model that holds the voxel and
-// distance banks, the LUTs and the frame buffer and answers each request a fixed latency later.
-// The clock is stepped from a C++ loop, one cycle per iteration.
+// pipelines, schedulers, bank arbiters and brick caches, against a C++ memory model that holds
+// the voxel and distance banks (or the caches' data arrays), the LUTs and the frame buffer and
+// answers each request a fixed latency later. With memory=cache the DRAM behind the caches is
+// the SystemC model's own timing code (sc::Dram), called in the order the SystemC model calls
+// it. The clock is stepped from a C++ loop, one cycle per iteration.
 #pragma once
 
 #include <cstdint>
@@ -9,12 +11,16 @@
 
 #include "leapcast/dp/frame.hpp"
 #include "leapcast/dp/trace.hpp"
+#include "leapcast/hw/config.hpp"
 
 namespace leapcast::rtl {
 
 // The size the frame top is built with; the knobs below choose up to these at run time.
 inline constexpr int kFrameTopMaxPipelines = 4;
 inline constexpr int kFrameTopMaxSlots = 64;
+// The brick cache is built with the JSON's ways and sets (leapcast_brick_cache's defaults).
+inline constexpr int kFrameTopMaxCacheWays = hw::kCacheWays;
+inline constexpr int kFrameTopMaxCacheSets = hw::kCacheBricks / hw::kCacheWays;
 
 // The device knobs the RTL frame top takes, with the SystemC model's (sc::SimConfig) meaning.
 struct FrameTopConfig {
@@ -27,12 +33,29 @@ struct FrameTopConfig {
   int lut_latency = 1;
   bool cell_reuse = true;
   bool gradient_block = true;
+  int ray_tile = 0;  // 0: pixels interleaved over the pipelines; N: N x N tiles (<= 256)
+  // memory=cache (sc::SimConfig::Memory::kCache) and its knobs.
+  bool cache = false;
+  int cache_bricks = hw::kCacheBricks;
+  int cache_ways = hw::kCacheWays;
+  int brick_log2 = hw::kCacheBrickLog2;
+  int cache_latency = hw::kCacheLatency;
+  bool cache_prefetch = true;
+  int dram_bytes_per_cycle = hw::kDramBytesPerCycle;
+  int dram_banks = hw::kDramBanks;
+  int dram_row_bytes = hw::kDramRowBytes;
+  int dram_row_hit_cycles = hw::kDramRowHitCycles;
+  int dram_row_miss_cycles = hw::kDramRowMissCycles;
 };
 
 struct FrameTopResult {
   uint64_t cycles = 0;  // the frame's cycles, as the SystemC model counts them
   uint64_t iterations = 0, samples = 0, shaded = 0, leaps = 0, hit_steps = 0;
   uint64_t rays = 0, rays_hit = 0, terminated = 0;
+  // memory=cache: the caches' and the DRAM's counters (sc::FrameCounters' names).
+  uint64_t cache_brick_hits = 0, cache_brick_misses = 0;
+  uint64_t cache_access_hits = 0, cache_access_misses = 0, cache_prefetches = 0;
+  uint64_t dram_bytes = 0, dram_row_hits = 0, dram_row_misses = 0;
   uint64_t simulated_cycles = 0;  // clock cycles stepped, start and drain included
 };
 
