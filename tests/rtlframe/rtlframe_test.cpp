@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cstdio>
 #include <ctime>
+#include <filesystem>
 #include <functional>
 #include <map>
 #include <memory>
@@ -90,7 +91,8 @@ sc::SimConfig sim_config(const rtl::FrameTopConfig& d) {
   return s;
 }
 
-void compare(const Scene& s) {
+// `fst` non-empty: the RTL's waveform goes there.
+void compare(const Scene& s, const std::string& fst = {}) {
   const Prepared& p = phantom(s.phantom);
   Camera cam = p.camera;
   if (s.camera) s.camera(cam, p);
@@ -130,7 +132,7 @@ void compare(const Scene& s) {
   std::vector<uint8_t> rtl_fb(bytes, 0);
   const auto t0 = std::chrono::steady_clock::now();
   const std::clock_t c0 = std::clock();
-  const rtl::FrameTopResult r = rtl::run_frame_top(fp.regs, mem, s.dev, rtl_fb.data());
+  const rtl::FrameTopResult r = rtl::run_frame_top(fp.regs, mem, s.dev, rtl_fb.data(), fst);
   const double cpu = double(std::clock() - c0) / CLOCKS_PER_SEC;
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
@@ -310,6 +312,17 @@ TEST(RtlFrame, CacheColonTiles5EdgeTilesFewSlots) {
   rtl::FrameTopConfig d = cache_dev(3, true, 16);
   d.ray_tile = 5;
   compare({"colon", fx(Shading::kDiffuse, LeapMode::kLossless), "wall", 27, d, {}});
+}
+
+TEST(RtlFrame, CacheWaveform) {
+  // The FST holds the RTL's own signals, the caches' among them (u_cache: lines, ranks, fills).
+  const std::string fst =
+      (std::filesystem::temp_directory_path() / "leapcast_rtlframe_cache.fst").string();
+  std::filesystem::remove(fst);
+  compare({"pipe", fx(Shading::kDiffuse, LeapMode::kLossless), "wall", 8, cache_dev(2, true), {}},
+          fst);
+  ASSERT_TRUE(std::filesystem::exists(fst));
+  EXPECT_GT(std::filesystem::file_size(fst), 0u);
 }
 
 TEST(RtlFrame, BanksPipeTiles4) {
