@@ -199,6 +199,8 @@ TEST(ScModel, LeapFramesAreRejectedWithoutASkipUnit) {
   const FrameOut ok = run_frame(sim(), loaded().map, pure);
   EXPECT_EQ(ok.status & r::STATUS_ERROR_MASK, 0u);
   EXPECT_EQ(ok.rgba, reference_frame(s, pure).rgba);
+  // The simulator is shared by every test in this process: give the next one the default device.
+  sim().device().configure(SimConfig{});
 }
 
 TEST(ScModel, SkipUnitCutsCycles) {
