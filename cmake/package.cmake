@@ -1,0 +1,82 @@
+# The installed package (README "Using leapcast as a library").
+#
+# Outside programs get one shared library, libleapcast, holding the Renderer API, its types and
+# every backend of this build, behind the public headers of driver/include and nothing else. The
+# backends' internals, SystemC, Verilator, TBB and Highway stay inside the library, so a program
+# that uses it compiles with glm and C++20 only; no SystemC header reaches it, which is why the
+# package exports no SC_CPLUSPLUS define (the C++17 ABI pin stays on leapcast_systemc, inside).
+include(CMakePackageConfigHelpers)
+
+add_library(leapcast_renderer SHARED $<TARGET_OBJECTS:leapcast_types>
+                                     $<TARGET_OBJECTS:leapcast_driver>)
+# The two object sets above are whole; the backends are pulled from their static libraries by
+# the factory's references.
+target_link_libraries(leapcast_renderer PRIVATE leapcast_driver)
+target_link_libraries(leapcast_renderer INTERFACE glm::glm)
+target_include_directories(leapcast_renderer INTERFACE
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/driver/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(leapcast_renderer INTERFACE cxx_std_20)
+set_target_properties(leapcast_renderer PROPERTIES
+  OUTPUT_NAME leapcast EXPORT_NAME renderer
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+add_library(leapcast::renderer ALIAS leapcast_renderer)
+
+# leapcast::hw names the hardware backends: it exists only in a package built with them, so a
+# program that needs `systemc` and `rtl` fails at configure time, not at make_renderer().
+set(LEAPCAST_EXPORT_TARGETS leapcast_renderer)
+if(LEAPCAST_WITH_HW)
+  add_library(leapcast_hw_backends INTERFACE)
+  target_link_libraries(leapcast_hw_backends INTERFACE leapcast_renderer)
+  target_compile_definitions(leapcast_hw_backends INTERFACE LEAPCAST_HAS_HW_BACKENDS=1)
+  set_target_properties(leapcast_hw_backends PROPERTIES EXPORT_NAME hw)
+  add_library(leapcast::hw ALIAS leapcast_hw_backends)
+  list(APPEND LEAPCAST_EXPORT_TARGETS leapcast_hw_backends)
+endif()
+
+install(TARGETS ${LEAPCAST_EXPORT_TARGETS} EXPORT leapcast-targets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT runtime NAMELINK_COMPONENT dev)
+# The public headers: the Renderer API and its types. Everything else is internal.
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/driver/include/leapcast
+  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONENT dev FILES_MATCHING PATTERN "*.hpp")
+
+set(LEAPCAST_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/leapcast)
+install(EXPORT leapcast-targets NAMESPACE leapcast:: DESTINATION ${LEAPCAST_CMAKE_DIR}
+  COMPONENT dev)
+set(LEAPCAST_HAS_HW ${LEAPCAST_WITH_HW})
+configure_package_config_file(${CMAKE_CURRENT_LIST_DIR}/leapcast-config.cmake.in
+  ${PROJECT_BINARY_DIR}/leapcast-config.cmake INSTALL_DESTINATION ${LEAPCAST_CMAKE_DIR})
+# 0.x: minor versions may break the API, so only the same minor version is compatible.
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/leapcast-config-version.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/leapcast-config.cmake
+              ${PROJECT_BINARY_DIR}/leapcast-config-version.cmake
+  DESTINATION ${LEAPCAST_CMAKE_DIR} COMPONENT dev)
+
+# pkg-config: the same library and include folder; glm's own .pc supplies its flags. The prefix
+# is found from the .pc file's own place, so `cmake --install --prefix` anywhere stays right.
+file(RELATIVE_PATH LEAPCAST_PC_UP /p/${CMAKE_INSTALL_LIBDIR}/pkgconfig /p)
+string(REGEX REPLACE "/$" "" LEAPCAST_PC_UP "${LEAPCAST_PC_UP}")
+set(LEAPCAST_PC_HW "")
+if(LEAPCAST_WITH_HW)
+  set(LEAPCAST_PC_HW ", systemc, rtl")
+endif()
+configure_file(${CMAKE_CURRENT_LIST_DIR}/leapcast.pc.in ${PROJECT_BINARY_DIR}/leapcast.pc @ONLY)
+install(FILES ${PROJECT_BINARY_DIR}/leapcast.pc
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig COMPONENT dev)
+
+# CPack: `cpack -G DEB` in the build folder makes one .deb of everything installed.
+set(CPACK_PACKAGE_NAME leapcast)
+set(CPACK_PACKAGE_VENDOR "leapcast")
+set(CPACK_PACKAGE_CONTACT "leapcast maintainers <leapcast@localhost>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY
+  "Potential-field-assisted volume rendering for virtual endoscopy, with an accelerator model")
+set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
+set(CPACK_PACKAGE_INSTALL_DIRECTORY leapcast)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+# dpkg-shlibdeps derives Depends from the shared libraries the binaries actually link.
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "libglm-dev")
+set(CPACK_GENERATOR DEB)
+include(CPack)
