@@ -49,3 +49,13 @@ endif()
 if((EXPECT_HW AND NOT out MATCHES " rtl ") OR NOT out MATCHES " exact ")
   message(FATAL_ERROR "install_host_app: host_app did not render with every backend")
 endif()
+
+# The installed Python module, when the build has one, imports from the prefix alone.
+if(PYTHON)
+  execute_process(COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${prefix}/${PYTHON_DIR}
+    ${PYTHON} -c "import leapcast; assert leapcast.__file__.startswith('${prefix}/'); print('python:', leapcast.__file__, leapcast.backends())"
+    RESULT_VARIABLE rc)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "install_host_app: the installed Python module does not import")
+  endif()
+endif()

@@ -2,6 +2,7 @@
 #
 # Not under the sanitizers: the module would need the ASan runtime preloaded into an
 # uninstrumented Python, which proves nothing about our code that the C++ tests do not.
+set(LEAPCAST_PYTHON_EXECUTABLE "" CACHE INTERNAL "Python the module is built for")
 if(LEAPCAST_SANITIZE)
   message(STATUS "leapcast: Python module skipped under LEAPCAST_SANITIZE")
   return()
@@ -27,6 +28,8 @@ target_link_libraries(leapcast_python PRIVATE leapcast_driver leapcast_io leapca
 set(LEAPCAST_PYTHON_DIR lib/python3/dist-packages CACHE STRING
     "Where the Python module is installed, relative to the prefix")
 install(TARGETS leapcast_python LIBRARY DESTINATION ${LEAPCAST_PYTHON_DIR} COMPONENT python)
+# For the install test (examples/), which imports the installed module.
+set(LEAPCAST_PYTHON_EXECUTABLE ${Python3_EXECUTABLE} CACHE INTERNAL "Python the module is built for")
 
 # pytest on the module as built (PYTHONPATH is this folder), with the interpreter it is built for.
 execute_process(COMMAND ${Python3_EXECUTABLE} -c "import numpy, pytest"
