@@ -325,28 +325,28 @@ TEST(SyntheticDicom, RefusesAnElementWhoseVrIsNoRealVr) {
 }
 
 TEST(SyntheticDicom, RefusesAnEmptyPixelDataElement) {
-  // Found by fuzz_dicom: an empty (7FE0,0010) followed by bytes that GDCM read on into, where an
-  // invalid VR became a 1.1 GB allocation. The file is refused before GDCM sees it.
+  // A slice with no pixels; it starts with (0008,0060), which GDCM reads as little endian.
   TempDir dir;
   write_all(dir, axial_stack());
-  const std::vector<uint8_t> bytes = {0x28, 0x00, 0x53, 0x10, 'D',  'S',  0x02, 0x00, '0',  ' ',
-                                      0xe0, 0x7f, 0x10, 0x00, 'O',  'W',  0x00, 0x00, 0x00, 0x00,
-                                      0x00, 0x00, 0x49, 0xb0, 0x60, 0x00, 0xed, 0x03, 0xee, 0x43};
+  const std::vector<uint8_t> bytes = {0x08, 0x00, 0x60, 0x00, 'C',  'S',  0x02, 0x00,
+                                      'C',  'T',  0xe0, 0x7f, 0x10, 0x00, 'O',  'W',
+                                      0x00, 0x00, 0x00, 0x00, 0x00, 0x00};
   test::write_bytes(dir.file("p.dcm"), bytes);
   expect_input_error([&] { read_dicom_series(dir.path()); }, "p.dcm", {"pixel data", "empty"});
 }
 
-TEST(SyntheticDicom, RefusesGarbageAfterThePixelDataOfAFileWithoutPreamble) {
-  // Found by fuzz_dicom: without the Part-10 preamble GDCM read on past the pixel data into
-  // bytes that made it assert and abort. Those bytes are now walked (and refused) first.
+TEST(SyntheticDicom, ReadsAFileWithoutPreambleInTheByteOrderGdcmGuesses) {
+  // Found by fuzz_dicom (three times: a 1.1 GB and a 3 GB allocation, an aborting assertion):
+  // GDCM reads a file whose first tag has a group or element above 0xFF as big endian. This one
+  // is well formed little endian, (0028,1053) first, and read big endian its first length
+  // (0x0200) runs past the end, so the walk refuses it before GDCM reads it byte-swapped.
   TempDir dir;
   write_all(dir, axial_stack());
   const std::vector<uint8_t> bytes = {0x28, 0x00, 0x53, 0x10, 'D',  'S',  0x02, 0x00, '0',
                                       ' ',  0xe0, 0x7f, 0x10, 0x00, 'O',  'W',  0x00, 0x00,
-                                      0x04, 0x00, 0x00, 0x00, 0xe8, 0x6f, 0x1c, 0x00, 0x53,
-                                      0x00, 0x31, 0x2e, 0x32, 0x2e, 0x33, 0x2e, 0x34, 0x2e};
+                                      0x04, 0x00, 0x00, 0x00, 0xe8, 0x03, 0xe9, 0x03};
   test::write_bytes(dir.file("q.dcm"), bytes);
-  expect_input_error([&] { read_dicom_series(dir.path()); }, "q.dcm", {"no valid VR"});
+  expect_input_error([&] { read_dicom_series(dir.path()); }, "q.dcm", {"not a readable DICOM"});
 }
 
 TEST(SyntheticDicom, RefusesASequenceInTheFileMetaGroup) {

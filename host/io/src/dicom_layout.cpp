@@ -73,11 +73,22 @@ class Walker {
       pos = walk_meta(132);
     }
     if (layout_.transfer_syntax.empty()) {
-      // No meta header: guess from the first element, as GDCM does.
+      // No meta header: guess the data set's syntax from its first element, as GDCM's
+      // FileMetaInformation::ReadCompat does. Its last rule reads a file whose first tag has a
+      // group or element above 0xFF as big endian; missing that rule let files through that
+      // GDCM then read byte-swapped, into a 3 GB allocation and an aborting assertion (found by
+      // fuzz_dicom).
       unsigned char head[6] = {};
       need(pos, 6, Tag{0, 0});
       read_at(pos, head, 6);
+      const uint16_t group = u16(head, false), element = u16(head + 2, false);
       explicit_vr_ = looks_like_vr(head + 4);
+      if (group == 0x0800) {
+        big_endian_ = true;  // ACR-NEMA, (0008,xxxx) byte-swapped
+      } else if (group != 0x0008 && element != 0x0010 && explicit_vr_) {
+        big_endian_ = group > 0xff || element > 0xff;
+      }
+      layout_.big_endian = big_endian_;
     } else if (layout_.transfer_syntax == "1.2.840.10008.1.2") {
       explicit_vr_ = false;
     } else if (layout_.transfer_syntax == "1.2.840.10008.1.2.2") {
@@ -230,29 +241,21 @@ class Walker {
         layout_.has_pixel_data = true;
         layout_.pixel_value_start = e.value_start;
         layout_.pixel_length = e.length;
-        // GDCM's header pass does not stop at an empty pixel data element: it reads on, and
-        // whatever follows (found by fuzz_dicom: zeros, then an invalid VR read as a 1.1 GB
-        // implicit length) is allocated before it is read. A slice has pixels, so refuse it.
+        // A slice has pixels. (fuzz_dicom's first input with an empty one was really a
+        // big-endian guess, see run(); the check stays, as nothing can be read from it.)
         if (e.length == 0) {
           fail(file_,
                "the pixel data element (7FE0,0010) at byte " + std::to_string(pos) + " is empty");
         }
-        uint64_t after = 0;
         if (e.length == kUndefined) {
           layout_.encapsulated = true;
-          after = walk_fragments(e.value_start);
+          walk_fragments(e.value_start);
         } else if (e.value_start + e.length > size_) {
           fail(file_, "the pixel data is truncated: " + std::to_string(size_ - e.value_start) +
                           " of " + std::to_string(e.length) + " bytes are present");
-        } else {
-          after = e.value_start + e.length;
         }
-        // GDCM's header pass of a Part-10 file stops here too. Without the preamble GDCM may
-        // read on past the pixel data (found by fuzz_dicom: an assertion that aborts, and a
-        // 1.1 GB allocation), so there everything after it must be well formed as well.
-        if (part10_) return size_;
-        pos = after;
-        continue;
+        // GDCM's header pass stops here too.
+        return size_;
       }
       if (e.sequence) {
         const bool inner_explicit = explicit_vr && !e.unknown;
@@ -292,11 +295,10 @@ class Walker {
     }
   }
 
-  // Returns the position after the sequence delimiter.
-  uint64_t walk_fragments(uint64_t pos) {
+  void walk_fragments(uint64_t pos) {
     for (;;) {
       const Element item = read_element(pos, false, big_endian_);
-      if (item.tag == kSequenceEnd) return item.value_start;
+      if (item.tag == kSequenceEnd) return;
       if (!(item.tag == kItem) || item.length == kUndefined) {
         bad(false, "bad pixel data fragment at byte " + std::to_string(pos));
       }
