@@ -47,6 +47,14 @@ const CMOS_TRANSISTORS = {
   $_NMUX_: 10, $_DFF_P_: 16, $_DFF_N_: 16, $_DFF_PN0_: 20,
 };
 
+// One pipeline: the datapath (pipe top), the skip unit beside it, and the frame RTL's per-ray
+// units (set-up, position). The bank arbiters (voxel and distance) are shared by all pipelines, so
+// they are priced once, in `shared`. The ray scheduler's slot logic is not synthesized
+// (docs/synthesis.md).
+const PIPE_MODULES = ['leapcast_pipe_top', 'leapcast_skip_unit', 'leapcast_ray_setup',
+                      'leapcast_position'];
+const SHARED_MODULES = ['leapcast_bank_arb', 'leapcast_bank_arb'];
+
 const fmax = (depth) => 1e6 / (depth * TECH.gate_delay_ps + TECH.flop_overhead_ps);
 const round = (x, digits) => Number(x.toFixed(digits));
 
@@ -93,6 +101,7 @@ if (opts.mode === 'table') {
   if (!fs.existsSync(opts.results)) fail(2, `results file ${opts.results} does not exist`);
   const r = JSON.parse(fs.readFileSync(opts.results, 'utf8'));
   const fo4x2 = (d) => (1e6 / (2 * d * r.gate_delay_ps + r.flop_overhead_ps)).toFixed(0);
+  const fp = (f, k) => (f ? f[k] : 'n/a');
   console.log('| unit | cells | flops | transistors | GE | um^2 | depth | longest path | ' +
               'Fmax MHz | Fmax at 2 FO4/level | ECP5 LUT4 | CCU2C | FF | DSP | BRAM |');
   console.log('|---|---:|---:|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|');
@@ -100,15 +109,16 @@ if (opts.mode === 'table') {
     console.log(`| \`${name}\` | ${u.cells} | ${u.flops} | ${u.transistors} | ${u.ge} | ` +
                 `${u.area_um2} | ${u.logic_depth} | \`${u.critical_path.from}\` → ` +
                 `\`${u.critical_path.to}\` | ${u.fmax_mhz} | ` +
-                `${fo4x2(u.logic_depth)} | ${u.fpga.luts} | ${u.fpga.carry_ccu2c} | ` +
-                `${u.fpga.ffs} | ${u.fpga.dsps} | ${u.fpga.brams} |`);
+                `${fo4x2(u.logic_depth)} | ${fp(u.fpga, 'luts')} | ` +
+                `${fp(u.fpga, 'carry_ccu2c')} | ` +
+                `${fp(u.fpga, 'ffs')} | ${fp(u.fpga, 'dsps')} | ${fp(u.fpga, 'brams')} |`);
   }
-  if (r.pipeline) {
-    const p = r.pipeline;
-    console.log(`| pipeline (${p.modules.join(' + ')}) | ${p.cells} | ${p.flops} | ` +
+  for (const [label, p] of [['pipeline', r.pipeline], ['shared', r.shared]]) {
+    if (!p) continue;
+    console.log(`| ${label} (${p.modules.join(' + ')}) | ${p.cells} | ${p.flops} | ` +
                 `${p.transistors} | ${p.ge} | ${p.area_um2} | ${p.logic_depth} | | ` +
-                `${p.fmax_mhz} | ${fo4x2(p.logic_depth)} | ${p.fpga.luts} | | ${p.fpga.ffs} | ` +
-                `${p.fpga.dsps} | ${p.fpga.brams} |`);
+                `${p.fmax_mhz} | ${fo4x2(p.logic_depth)} | ${fp(p.fpga, 'luts')} | | ` +
+                `${fp(p.fpga, 'ffs')} | ${fp(p.fpga, 'dsps')} | ${fp(p.fpga, 'brams')} |`);
   }
   process.exit(0);
 }
@@ -276,7 +286,7 @@ if (opts.mode === 'check') {
   process.exit(ok ? 0 : 1);
 }
 
-// Report: every unit, then the pipeline (pipe top + skip unit), then write atomically.
+// Report: every unit, then the pipeline and the shared logic (addPipeline), then write atomically.
 const version = await (async () => {
   let v = '';
   await runYosys(['-V'], {}, { stdout: (b) => { if (b) v += Buffer.from(b).toString(); },
@@ -331,15 +341,13 @@ function writeResults(results) {
   console.log(`wrote ${opts.results}`);
 }
 
-function addPipeline(results) {
-const pipeMods = ['leapcast_pipe_top', 'leapcast_skip_unit'];
-delete results.pipeline;
-if (pipeMods.every((m) => results.units[m]?.ge !== undefined && results.units[m]?.fpga)) {
-  const u = pipeMods.map((m) => results.units[m]);
+function sumOf(results, mods) {
+  const u = mods.map((m) => results.units[m]);
   const sum = (f) => u.reduce((s, x) => s + f(x), 0);
   const ge = sum((x) => x.ge);
-  results.pipeline = {
-    modules: pipeMods,
+  const withFpga = u.every((x) => x.fpga);
+  return {
+    modules: mods,
     cells: sum((x) => x.cells),
     flops: sum((x) => x.flops),
     transistors: sum((x) => x.transistors),
@@ -347,14 +355,31 @@ if (pipeMods.every((m) => results.units[m]?.ge !== undefined && results.units[m]
     area_um2: round(ge * TECH.ge_area_um2, 1),
     logic_depth: Math.max(...u.map((x) => x.logic_depth)),
     fmax_mhz: Math.min(...u.map((x) => x.fmax_mhz)),
-    skip_unit_share: round(results.units.leapcast_skip_unit.ge / ge, 4),
-    fpga: {
+    fpga: withFpga ? {
       flow: 'synth_ecp5',
       luts: sum((x) => x.fpga.luts),
       ffs: sum((x) => x.fpga.ffs),
       dsps: sum((x) => x.fpga.dsps),
       brams: sum((x) => x.fpga.brams),
-    },
+    } : undefined,
   };
 }
+
+function addPipeline(results) {
+  delete results.pipeline;
+  delete results.shared;
+  const required = ['leapcast_pipe_top', 'leapcast_skip_unit'];
+  if (!required.every((m) => results.units[m]?.ge !== undefined)) return;
+  // A frame unit not (yet) in the file is left out; `modules` records what was summed.
+  const present = (mods) => mods.filter((m) => results.units[m]?.ge !== undefined);
+  const p = sumOf(results, present(PIPE_MODULES));
+  const shared = present(SHARED_MODULES);
+  if (shared.length > 0) {
+    results.shared = sumOf(results, shared);
+    // The clock every pipeline stage and the shared arbitration must reach.
+    p.fmax_mhz = Math.min(p.fmax_mhz, results.shared.fmax_mhz);
+    p.logic_depth = Math.max(p.logic_depth, results.shared.logic_depth);
+  }
+  p.skip_unit_share = round(results.units.leapcast_skip_unit.ge / p.ge, 4);
+  results.pipeline = p;
 }

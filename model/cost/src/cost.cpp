@@ -1,5 +1,6 @@
 #include "leapcast/cost/cost.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
@@ -115,7 +116,7 @@ MemoryArea memory_area(const MemoryConfig& m) {
 
 double SynthResults::logic_mm2(int pipelines, bool skip_unit) const {
   const double ge = pipeline_ge - (skip_unit ? 0.0 : skip_unit_ge);
-  return double(pipelines) * ge * ge_area_um2 * 1e-6;
+  return (double(pipelines) * ge + (pipelines > 0 ? shared_ge : 0.0)) * ge_area_um2 * 1e-6;
 }
 
 std::optional<SynthResults> load_synth_results(const std::string& path) {
@@ -151,6 +152,13 @@ std::optional<SynthResults> load_synth_results(const std::string& path) {
   const nlohmann::json& skip = field(units, "leapcast_skip_unit", "units.leapcast_skip_unit");
   r.skip_unit_ge =
       number(field(skip, "ge", "units.leapcast_skip_unit.ge"), "units.leapcast_skip_unit.ge");
+  // Optional: results written before the frame RTL was synthesized have no shared logic.
+  if (j.contains("shared")) {
+    const nlohmann::json& shared = j.at("shared");
+    r.shared_ge = number(field(shared, "ge", "shared.ge"), "shared.ge");
+    r.fmax_mhz = std::min(r.fmax_mhz,
+                          number(field(shared, "fmax_mhz", "shared.fmax_mhz"), "shared.fmax_mhz"));
+  }
   if (r.ge_area_um2 <= 0 || r.pipeline_ge <= 0 || r.fmax_mhz <= 0) {
     throw std::invalid_argument(path +
                                 ": ge_area_um2, pipeline.ge and pipeline.fmax_mhz must be "

@@ -160,6 +160,16 @@ TEST(SynthResults, LoadsTheSchemaAndPricesLogic) {
   EXPECT_DOUBLE_EQ(r->logic_mm2(2, false), 2 * 98000 * 0.8 * 1e-6);
 }
 
+TEST(SynthResults, SharedLogicIsPricedOnceAndItsClockCounts) {
+  const auto r =
+      load_synth_results(std::string(LEAPCAST_COST_FIXTURES) + "/synth_results_shared.json");
+  ASSERT_TRUE(r);
+  EXPECT_DOUBLE_EQ(r->shared_ge, 5000);
+  EXPECT_DOUBLE_EQ(r->fmax_mhz, 200);
+  EXPECT_DOUBLE_EQ(r->logic_mm2(4, true), (4 * 100000 + 5000) * 0.8 * 1e-6);
+  EXPECT_DOUBLE_EQ(r->logic_mm2(1, false), (98000 + 5000) * 0.8 * 1e-6);
+}
+
 TEST(SynthResults, MissingFileIsNoResultAndABadOneNamesTheField) {
   EXPECT_FALSE(load_synth_results(std::string(LEAPCAST_COST_FIXTURES) + "/no_such.json"));
   try {

@@ -70,10 +70,12 @@ struct SynthResults {
   double ge_area_um2 = 0;   // area of one gate equivalent
   double pipeline_ge = 0;   // one pipeline with its skip unit
   double skip_unit_ge = 0;  // units.leapcast_skip_unit.ge
-  double fmax_mhz = 0;      // the pipeline's
+  double shared_ge = 0;     // logic all pipelines share once (shared.ge: the bank arbiters), or 0
+  double fmax_mhz = 0;      // the slowest stage's, pipeline and shared logic
   std::string tool;
   int node_nm = 0;
-  // Logic area of `pipelines` pipelines in mm^2, without the skip units when `skip_unit` is off.
+  // Logic area of `pipelines` pipelines and the logic they share, in mm^2, without the skip
+  // units when `skip_unit` is off.
   double logic_mm2(int pipelines, bool skip_unit) const;
 };
 // Reads the file; nullopt if it does not exist. Throws std::invalid_argument naming the file and
