@@ -363,6 +363,14 @@ TEST(SyntheticDicom, RefusesASequenceInTheFileMetaGroup) {
   expect_input_error([&] { read_dicom_series(dir.path()); }, "a.dcm", {"file meta", "VR SQ"});
 }
 
+TEST(SyntheticDicom, RefusesASequenceInTheFileMetaGroupOfAFileWithoutPreamble) {
+  // Found by fuzz_dicom: these 12 bytes, (0002,0000) as SQ with no preamble, made GDCM abort.
+  TempDir dir;
+  write_all(dir, axial_stack());
+  test::write_bytes(dir.file("s.dcm"), {0x02, 0x00, 0x00, 0x00, 'S', 'Q', 0x0c, 0x00, 0, 0, 0, 0});
+  expect_input_error([&] { read_dicom_series(dir.path()); }, "s.dcm", {"file meta", "VR SQ"});
+}
+
 TEST(SyntheticDicom, RefusesAnImplicitVrFileMetaGroup) {
   // Found by fuzz_dicom: these 8 bytes, (0002,0002) in implicit VR, made GDCM assert and abort.
   TempDir dir;

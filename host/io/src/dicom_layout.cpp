@@ -71,6 +71,10 @@ class Walker {
       part10_ = true;
       layout_.part10 = true;
       pos = walk_meta(132);
+    } else if (unsigned char g[2] = {}; size_ >= 2 && read_at(0, g, 2) && u16(g, false) == 0x0002) {
+      // No preamble, but a meta group: GDCM reads it as one (ReadCompat), so it is checked as
+      // one (found by fuzz_dicom: 12 bytes, (0002,0000) as a sequence, an aborting assertion).
+      pos = walk_meta(0);
     }
     if (layout_.transfer_syntax.empty()) {
       // No meta header: guess the data set's syntax from its first element, as GDCM's
@@ -202,6 +206,12 @@ class Walker {
       unsigned char g[2] = {};
       read_at(pos, g, 2);
       if (u16(g, false) != 0x0002) return pos;
+      unsigned char h[6] = {};
+      read_at(pos, h, 6);
+      if (!looks_like_vr(h + 4)) {
+        bad(false, "file meta element " + tag_text(Tag{0x0002, u16(h + 2, false)}) + " at byte " +
+                       std::to_string(pos) + " is not in explicit VR");
+      }
       const Element e = read_element(pos, true, false);
       if (e.length == kUndefined) fail(file_, "has a corrupt file meta header (undefined length)");
       // PS3.10 Table 7.1-1 uses only these VRs in the file meta group; GDCM asserts and aborts
