@@ -57,8 +57,9 @@ rtl::FrameTopConfig dev(int pipelines, int rays = 64) {
   return c;
 }
 
-// memory=cache at the JSON's cache and DRAM defaults.
-rtl::FrameTopConfig cache_dev(int pipelines, bool prefetch, int rays = 64) {
+// memory=cache at the JSON's cache and DRAM defaults (unused in the full-frame build, which has
+// no cache scene).
+[[maybe_unused]] rtl::FrameTopConfig cache_dev(int pipelines, bool prefetch, int rays = 64) {
   rtl::FrameTopConfig c = dev(pipelines, rays);
   c.cache = true;
   c.cache_prefetch = prefetch;
