@@ -210,7 +210,9 @@ class Walker {
       read_at(pos, h, 6);
       if (!looks_like_vr(h + 4)) {
         bad(false, "file meta element " + tag_text(Tag{0x0002, u16(h + 2, false)}) + " at byte " +
-                       std::to_string(pos) + " is not in explicit VR");
+                       std::to_string(pos) +
+                       " has no valid VR (it is not in explicit VR, which the file meta group "
+                       "must be)");
       }
       const Element e = read_element(pos, true, false);
       if (e.length == kUndefined) fail(file_, "has a corrupt file meta header (undefined length)");
