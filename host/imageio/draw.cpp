@@ -20,6 +20,11 @@ struct Fonts {
   std::mutex lock;
   std::map<int, TTF_Font*> by_scale;
   bool ready = false;
+  // Closed at exit, so that a leak checker sees nothing of SDL_ttf's left behind.
+  ~Fonts() {
+    for (const auto& entry : by_scale) TTF_CloseFont(entry.second);
+    if (ready) TTF_Quit();
+  }
 };
 
 Fonts& fonts() {
