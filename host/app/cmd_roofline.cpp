@@ -24,16 +24,12 @@
 #include "leapcast/io/output_file.hpp"
 #include "leapcast/perf/roofline_probe.hpp"
 #include "leapcast/renderer.hpp"
+#include "stats_json.hpp"
 #include "views.hpp"
 
 namespace leapcast::app {
 
 namespace {
-
-double counter(const Frame& f, const std::string& name) {
-  const auto it = f.stats.counters.find(name);
-  return it == f.stats.counters.end() ? 0.0 : it->second;
-}
 
 struct Demand {
   std::string method;
@@ -60,16 +56,17 @@ Demand measure(Renderer& r, LeapMode mode, const Camera& cam, int size, int fram
   d.rays = double(f.stats.rays);
   d.samples = double(f.stats.samples);
   d.iterations = double(f.stats.iterations);
-  d.lanes = counter(f, "walk.lanes");
-  d.trips = counter(f, "walk.trips");
-  d.leap_trips = counter(f, "walk.leap_trips");
+  d.lanes = counter(f.stats, "walk.lanes");
+  d.trips = counter(f.stats, "walk.trips");
+  d.leap_trips = counter(f.stats, "walk.leap_trips");
   if (d.trips == 0) {
     throw InputError(
         "--roofline: the frame did not take the packet walk (walk.trips is 0); "
         "remove --param walk=off");
   }
-  const double open = counter(f, "walk.trips_open"), dense = counter(f, "walk.trips_dense"),
-               shade = counter(f, "walk.trips_shade");
+  const double open = counter(f.stats, "walk.trips_open"),
+               dense = counter(f.stats, "walk.trips_dense"),
+               shade = counter(f.stats, "walk.trips_shade");
   const double shade_gathers = 6.0 + (e.shading == Shading::kPhong ? 2.0 : 0.0);
   if (mode == LeapMode::kLossless) {
     d.gathers =

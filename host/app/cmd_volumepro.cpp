@@ -16,6 +16,7 @@
 #include "leapcast/io/output_file.hpp"
 #include "leapcast/prep/phantom.hpp"
 #include "leapcast/renderer.hpp"
+#include "stats_json.hpp"
 
 namespace leapcast::app {
 
@@ -37,11 +38,6 @@ TransferFunction everywhere_visible_tf() {
                            {100.0, 0.95, 0.85, 0.75, 0.01},
                            {3071.0, 1.00, 1.00, 1.00, 0.02}},
                           "volumepro");
-}
-
-double counter(const Frame& f, const std::string& name) {
-  const auto it = f.stats.counters.find(name);
-  return it == f.stats.counters.end() ? 0.0 : it->second;
 }
 
 }  // namespace
@@ -119,9 +115,9 @@ int run_bench_volumepro(const BenchArgs& a) {
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
-  const double cycles = counter(f, "cycles");
-  const double clock_mhz = counter(f, "clock_mhz");
-  const double pipelines = counter(f, "pipelines");
+  const double cycles = counter(f.stats, "cycles");
+  const double clock_mhz = counter(f.stats, "clock_mhz");
+  const double pipelines = counter(f.stats, "pipelines");
   const double samples = double(f.stats.samples);
   const double shaded = double(f.stats.shaded);
 
@@ -129,8 +125,8 @@ int run_bench_volumepro(const BenchArgs& a) {
   const double rate = seconds > 0 ? samples / seconds : 0.0;
   const double per_clock = cycles > 0 ? samples / (cycles * pipelines) : 0.0;
   // Traffic and energy as the driver prices every frame (model/cost).
-  const double bytes_per_sample = counter(f, "bytes_per_sample");
-  const double energy_uj = counter(f, "energy.total_uj");
+  const double bytes_per_sample = counter(f.stats, "bytes_per_sample");
+  const double energy_uj = counter(f.stats, "energy.total_uj");
   const double full_samples = std::pow(double(a.vp_volume), 3.0);  // a 256^2 view of 256^3
   const double fps_full = rate / full_samples;
 
@@ -170,7 +166,7 @@ int run_bench_volumepro(const BenchArgs& a) {
                 "| energy per sample (dynamic, 45 nm, docs/cost.md) | %.1f pJ | | |\n",
                 samples > 0 ? energy_uj * 1e6 / samples : 0.0);
   md << line;
-  const double dram = counter(f, "mem.dram_bytes");
+  const double dram = counter(f.stats, "mem.dram_bytes");
   if (dram > 0) {
     std::snprintf(line, sizeof line,
                   "| bytes/sample from the backing store (memory=cache) | %.2f | | |\n",
@@ -179,15 +175,16 @@ int run_bench_volumepro(const BenchArgs& a) {
     // Where a memory=cache frame's time goes: the share of cycles the DRAM data bus moved data
     // (its bandwidth limit is 1.0), the share of brick reads that changed a row, and the share
     // of cache accesses that waited for a fill.
-    const double reads = counter(f, "mem.dram_row_hits") + counter(f, "mem.dram_row_misses");
+    const double reads =
+        counter(f.stats, "mem.dram_row_hits") + counter(f.stats, "mem.dram_row_misses");
     const double accesses =
-        counter(f, "mem.cache_access_hits") + counter(f, "mem.cache_access_misses");
+        counter(f.stats, "mem.cache_access_hits") + counter(f.stats, "mem.cache_access_misses");
     std::snprintf(line, sizeof line,
                   "| DRAM data bus busy / row misses per read / cache accesses that waited | "
                   "%.3f / %.3f / %.4f | | |\n",
-                  cycles > 0 ? counter(f, "mem.dram_bus_cycles") / cycles : 0.0,
-                  reads > 0 ? counter(f, "mem.dram_row_misses") / reads : 0.0,
-                  accesses > 0 ? counter(f, "mem.cache_access_misses") / accesses : 0.0);
+                  cycles > 0 ? counter(f.stats, "mem.dram_bus_cycles") / cycles : 0.0,
+                  reads > 0 ? counter(f.stats, "mem.dram_row_misses") / reads : 0.0,
+                  accesses > 0 ? counter(f.stats, "mem.cache_access_misses") / accesses : 0.0);
     md << line;
   }
   std::snprintf(line, sizeof line,

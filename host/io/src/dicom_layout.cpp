@@ -203,11 +203,10 @@ class Walker {
     for (;;) {
       // GDCM asserts when fewer than a whole element header follow the meta group.
       need(pos, 8, Tag{0x0002, 0});
-      unsigned char g[2] = {};
-      read_at(pos, g, 2);
-      if (u16(g, false) != 0x0002) return pos;
+      // One read of the element's tag and VR serves the checks below.
       unsigned char h[6] = {};
       read_at(pos, h, 6);
+      if (u16(h, false) != 0x0002) return pos;
       if (!looks_like_vr(h + 4)) {
         bad(false, "file meta element " + tag_text(Tag{0x0002, u16(h + 2, false)}) + " at byte " +
                        std::to_string(pos) +
@@ -218,9 +217,7 @@ class Walker {
       if (e.length == kUndefined) fail(file_, "has a corrupt file meta header (undefined length)");
       // PS3.10 Table 7.1-1 uses only these VRs in the file meta group; GDCM asserts and aborts
       // on others there, a sequence for one (found by fuzz_dicom).
-      unsigned char vr[2] = {};
-      read_at(pos + 4, vr, 2);
-      const std::string_view v(reinterpret_cast<const char*>(vr), 2);
+      const std::string_view v(reinterpret_cast<const char*>(h + 4), 2);
       if (v != "UL" && v != "OB" && v != "UI" && v != "AE" && v != "SH" && v != "UR") {
         bad(false, "file meta element " + tag_text(e.tag) + " at byte " + std::to_string(pos) +
                        " has VR " + std::string(v) + ", which the file meta group does not use");
