@@ -8,3 +8,5 @@ find_file(LEAPCAST_FONT_FILE DejaVuSans.ttf PATHS /usr/share/fonts/truetype/deja
 target_compile_definitions(leapcast_imageio PRIVATE LEAPCAST_FONT_FILE="${LEAPCAST_FONT_FILE}")
 target_link_libraries(leapcast_imageio PUBLIC leapcast_types
                       PRIVATE leapcast_io PkgConfig::OIIO SDL2::SDL2 SDL2_ttf::SDL2_ttf leapcast_warnings)
+
+leapcast_add_test(imageio_file_test SOURCES image_file_test.cpp LIBS leapcast_imageio)

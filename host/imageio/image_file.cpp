@@ -3,6 +3,7 @@
 #include <stdlib.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -28,6 +29,30 @@ std::string io_one_line(std::string text) {
   return text;
 }
 
+// A frame is premultiplied (driver/include/leapcast/image.hpp); 8-bit formats such as PNG store
+// straight alpha. OpenImageIO's own conversion truncates, which loses up to one step of colour;
+// rounding to nearest here makes the stored value u satisfy |u - c*255/a| <= 1/2, so
+// premultiplied_from_straight() gives back c exactly (u*a/255 lies within a/510 < 1/2 of c).
+std::vector<uint8_t> straight_from_premultiplied(const std::vector<uint8_t>& rgba) {
+  std::vector<uint8_t> out(rgba);
+  for (size_t i = 0; i + 3 < out.size(); i += 4) {
+    const unsigned a = out[i + 3];
+    for (size_t c = 0; c < 3; ++c) {
+      out[i + c] =
+          a == 0 ? 0 : static_cast<uint8_t>(std::min(255u, (510u * out[i + c] + a) / (2 * a)));
+    }
+  }
+  return out;
+}
+
+void premultiplied_from_straight(std::vector<uint8_t>& rgba) {
+  for (size_t i = 0; i + 3 < rgba.size(); i += 4) {
+    const unsigned a = rgba[i + 3];
+    for (size_t c = 0; c < 3; ++c)
+      rgba[i + c] = static_cast<uint8_t>((2 * rgba[i + c] * a + 255) / 510);
+  }
+}
+
 }  // namespace
 
 namespace {
@@ -48,6 +73,8 @@ std::vector<unsigned char> encode(const Image& image, const std::string& path,
   OIIO::ImageSpec spec(image.width, image.height, 4,
                        is_float ? OIIO::TypeDesc::HALF : OIIO::TypeDesc::UINT8);
   spec.attribute("Software", "leapcast");
+  // The 8-bit path hands OpenImageIO straight alpha, converted with rounding (see above).
+  if (!is_float) spec.attribute("oiio:UnassociatedAlpha", 1);
   std::vector<unsigned char> bytes;
   OIIO::Filesystem::IOVecOutput memory(bytes);
   std::string scratch;
@@ -76,7 +103,7 @@ std::vector<unsigned char> encode(const Image& image, const std::string& path,
     for (size_t i = 0; i < f.size(); ++i) f[i] = float(image.rgba[i]) / 255.0f;
     ok = out->write_image(OIIO::TypeDesc::FLOAT, f.data());
   } else {
-    ok = out->write_image(OIIO::TypeDesc::UINT8, image.rgba.data());
+    ok = out->write_image(OIIO::TypeDesc::UINT8, straight_from_premultiplied(image.rgba).data());
   }
   ok = out->close() && ok;
   if (!ok) {
@@ -103,7 +130,10 @@ void write_image(const Image& image, const std::string& path) {
 }
 
 Image read_image(const std::string& path) {
-  auto in = OIIO::ImageInput::open(path);
+  // Straight alpha as stored, premultiplied here with rounding: the exact inverse of write_image.
+  OIIO::ImageSpec hint;
+  hint.attribute("oiio:UnassociatedAlpha", 1);
+  auto in = OIIO::ImageInput::open(path, &hint);
   if (!in) throw InputError(path + ": cannot read image (" + OIIO::geterror() + ")");
   const OIIO::ImageSpec& spec = in->spec();
   Image img(spec.width, spec.height);
@@ -118,6 +148,10 @@ Image read_image(const std::string& path) {
     }
   }
   in->close();
+  // Formats that store premultiplied alpha (EXR, most TIFFs) do not set the attribute.
+  if (spec.nchannels == 4 && spec.get_int_attribute("oiio:UnassociatedAlpha", 0) != 0) {
+    premultiplied_from_straight(img.rgba);
+  }
   return img;
 }
 

@@ -31,7 +31,8 @@ install(TARGETS leapcast_python LIBRARY DESTINATION ${LEAPCAST_PYTHON_DIR} COMPO
 # For the install test (examples/), which imports the installed module.
 set(LEAPCAST_PYTHON_EXECUTABLE ${Python3_EXECUTABLE} CACHE INTERNAL "Python the module is built for")
 
-# pytest on the module as built (PYTHONPATH is this folder), with the interpreter it is built for.
+# pytest on the module as built (PYTHONPATH is this folder), with the interpreter it is built for;
+# LEAPCAST_CLI names the program, whose renders of the same scene the module must match byte for byte.
 execute_process(COMMAND ${Python3_EXECUTABLE} -c "import numpy, pytest"
   RESULT_VARIABLE LEAPCAST_PYTEST_MISSING OUTPUT_QUIET ERROR_QUIET)
 if(NOT LEAPCAST_PYTEST_MISSING)
@@ -39,7 +40,7 @@ if(NOT LEAPCAST_PYTEST_MISSING)
     COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
             ${CMAKE_CURRENT_SOURCE_DIR}/test_leapcast.py)
   set_tests_properties(python_test PROPERTIES LABELS unit TIMEOUT 300 ENVIRONMENT
-    "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};SYSTEMC_DISABLE_COPYRIGHT_MESSAGE=1;LEAPCAST_HAS_HW=${LEAPCAST_WITH_HW}")
+    "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};SYSTEMC_DISABLE_COPYRIGHT_MESSAGE=1;LEAPCAST_HAS_HW=${LEAPCAST_WITH_HW};LEAPCAST_CLI=$<TARGET_FILE:leapcast>")
 else()
   message(WARNING "leapcast: ${Python3_EXECUTABLE} lacks numpy or pytest, python_test not "
                   "registered (apt-get install python3-numpy python3-pytest)")

@@ -158,3 +158,92 @@ def test_render_without_volume_and_bad_size_raise():
         leapcast.Renderer("exact").render(8, 8)
     with pytest.raises(ValueError):
         scene("software").render(0, 8)
+
+
+def read_png_rgba(path):
+    """Decodes an 8-bit RGBA PNG (what `leapcast render -o x.png` writes) with the stdlib only."""
+    import struct
+    import zlib
+
+    data = path.read_bytes()
+    assert data[:8] == b"\x89PNG\r\n\x1a\n"
+    pos, idat, width, height = 8, b"", 0, 0
+    while pos < len(data):
+        (length,) = struct.unpack(">I", data[pos : pos + 4])
+        kind, body = data[pos + 4 : pos + 8], data[pos + 8 : pos + 8 + length]
+        if kind == b"IHDR":
+            width, height, depth, colour = struct.unpack(">IIBB", body[:10])
+            assert (depth, colour) == (8, 6), "not 8-bit RGBA"
+        elif kind == b"IDAT":
+            idat += body
+        pos += 12 + length
+    raw = zlib.decompress(idat)
+    stride = width * 4
+    out = np.zeros((height, stride), np.int32)
+    for y in range(height):
+        kind = raw[y * (stride + 1)]
+        line = np.frombuffer(raw, np.uint8, stride, y * (stride + 1) + 1).astype(np.int32)
+        up = out[y - 1] if y else np.zeros(stride, np.int32)
+        if kind in (0, 2):
+            out[y] = (line + (up if kind == 2 else 0)) & 255
+            continue
+        row = np.zeros(stride, np.int32)  # Sub, Average and Paeth depend on the pixel to the left
+        for x in range(stride):
+            a = row[x - 4] if x >= 4 else 0
+            b, c = up[x], (up[x - 4] if x >= 4 else 0)
+            if kind == 1:
+                pred = a
+            elif kind == 3:
+                pred = (a + b) // 2
+            else:
+                p = a + b - c
+                pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
+                pred = a if pa <= pb and pa <= pc else (b if pb <= pc else c)
+            row[x] = (line[x] + pred) & 255
+        out[y] = row
+    return out.astype(np.uint8).reshape(height, width, 4)
+
+
+def premultiplied(straight):
+    """PNG stores straight alpha, so the image writer divides a frame's premultiplied colour by
+    alpha (rounding to nearest). Multiplying back and rounding restores the frame's bytes exactly:
+    the stored u is within 0.5 of c*255/a, so u*a/255 is within 0.5*a/255 < 0.5 of c, and never
+    exactly half-way (2*u*a = 255*odd has no integer solution)."""
+    rgb = straight[..., :3].astype(np.int64)
+    a = straight[..., 3:].astype(np.int64)
+    out = straight.copy()
+    out[..., :3] = (2 * rgb * a + 255) // 510  # round(rgb * a / 255)
+    return out
+
+
+@pytest.mark.skipif(not os.environ.get("LEAPCAST_CLI"), reason="LEAPCAST_CLI not set")
+@pytest.mark.parametrize("backend", ["software", "exact"] + (["systemc"] if HAS_HW else []))
+def test_python_renders_the_cli_scene_byte_for_byte(tmp_path, backend):
+    """The same scene through the CLI (scene file) and through the module's setters."""
+    import json
+    import subprocess
+
+    cli = os.environ["LEAPCAST_CLI"]
+    run = dict(check=True, capture_output=True, timeout=120)
+    subprocess.run([cli, "phantom", "pipe", "--size", "48x48x40", "-o", str(tmp_path), "--prep"], **run)
+    png = tmp_path / f"{backend}.png"
+    subprocess.run([cli, "render", str(tmp_path / "scene.json"), "-o", str(png), "--backend", backend,
+                    "--size", "40x32", "--threads", "2"], **run)
+    cli_image = premultiplied(read_png_rgba(png))
+
+    s = json.loads((tmp_path / "scene.json").read_text())
+    r = leapcast.Renderer(backend, threads=2)
+    r.load_volume(str(tmp_path / s["volume"]["path"]))
+    r.load_distance_field(str(tmp_path / "pipe.ds.nrrd"))
+    cam = s["camera"]
+    r.set_camera(position=cam["position"], look_at=cam["look_at"], up=cam["up"],
+                 fov_y_deg=cam["fov_deg"])
+    r.set_transfer_function(s["transfer_function"])
+    r.set_lighting(**s["lighting"])
+    fx = s["effects"]
+    r.set_effects(shading=fx["shading"], gradient=fx["gradient"], leap=s["method"],
+                  step_mm=s["step_mm"], early_termination=fx["early_termination"],
+                  invalid_leap=fx["invalid_leap"], biopsy_reuse=fx["biopsy_reuse"])
+    image = r.render(40, 32)
+    assert cli_image[..., 3].max() > 0, "the CLI frame is empty: the comparison would prove nothing"
+    assert np.array_equal(image, cli_image)
