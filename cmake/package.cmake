@@ -77,6 +77,14 @@ set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
 # dpkg-shlibdeps derives Depends from the shared libraries the binaries actually link.
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+# The headers need glm; the Python module needs numpy and the interpreter it was built for.
 set(CPACK_DEBIAN_PACKAGE_DEPENDS "libglm-dev")
+if(LEAPCAST_PYTHON_VERSION)
+  string(REGEX REPLACE "^([0-9]+)\\.([0-9]+)$" "\\1" LEAPCAST_PY_MAJOR "${LEAPCAST_PYTHON_VERSION}")
+  string(REGEX REPLACE "^([0-9]+)\\.([0-9]+)$" "\\2" LEAPCAST_PY_MINOR "${LEAPCAST_PYTHON_VERSION}")
+  math(EXPR LEAPCAST_PY_NEXT "${LEAPCAST_PY_MINOR} + 1")
+  string(APPEND CPACK_DEBIAN_PACKAGE_DEPENDS ", python3 (>= ${LEAPCAST_PYTHON_VERSION}), "
+         "python3 (<< ${LEAPCAST_PY_MAJOR}.${LEAPCAST_PY_NEXT}), python3-numpy")
+endif()
 set(CPACK_GENERATOR DEB)
 include(CPack)

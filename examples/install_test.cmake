@@ -59,3 +59,12 @@ if(PYTHON)
     message(FATAL_ERROR "install_host_app: the installed Python module does not import")
   endif()
 endif()
+
+# The installed program prices the sweep's logic with its own copy of the synthesis results,
+# not with a path into the source tree it was built from.
+run(${prefix}/bin/leapcast hwsweep plan --grid pipelines=1 --results ${WORK_DIR}/sweep
+    --prep-dir ${WORK_DIR}/sweep-prep --quiet -o ${WORK_DIR}/jobs.txt)
+file(READ ${WORK_DIR}/jobs.txt jobs)
+if(NOT jobs MATCHES "--synth ${prefix}/share/leapcast/synth_results.json")
+  message(FATAL_ERROR "install_host_app: the installed leapcast does not use its installed synthesis results")
+endif()

@@ -37,6 +37,16 @@ namespace leapcast::app {
 namespace fs = std::filesystem;
 using hwsweep::Table;
 
+std::string default_synth_results() {
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const fs::path installed = exe.parent_path() / LEAPCAST_INSTALLED_SYNTH_RESULTS;
+    if (fs::is_regular_file(installed, ec)) return installed.lexically_normal().string();
+  }
+  return LEAPCAST_SYNTH_RESULTS;
+}
+
 namespace {
 
 constexpr const char* kManifest = "hwsweep-prep.json";

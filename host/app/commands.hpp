@@ -138,6 +138,11 @@ struct ViewArgs {
 };
 int run_view(const ViewArgs& a);
 
+// The synthesis results the sweep prices logic with: the installed copy
+// (PREFIX/share/leapcast/synth_results.json) beside an installed program, else the source tree's
+// rtl/synth/results.json, which a build from source keeps current (cmd_hwsweep.cpp).
+std::string default_synth_results();
+
 // leapcast hwsweep plan | point | merge (cmd_hwsweep.cpp, docs/design-space.md).
 struct HwSweepArgs {
   std::string mode;  // plan, point or merge
@@ -149,7 +154,7 @@ struct HwSweepArgs {
   std::string prep_dir = "hwsweep-prep";
   std::string backend = "systemc";
   int threads = 1;
-  std::string synth = LEAPCAST_SYNTH_RESULTS;  // rtl/synth/results.json: logic area and Fmax
+  std::string synth = default_synth_results();  // logic area and Fmax
   // plan
   std::vector<std::string> grid;  // "axis=v1,v2,..."
   std::string results_dir = "results";

@@ -3,6 +3,7 @@
 # Not under the sanitizers: the module would need the ASan runtime preloaded into an
 # uninstrumented Python, which proves nothing about our code that the C++ tests do not.
 set(LEAPCAST_PYTHON_EXECUTABLE "" CACHE INTERNAL "Python the module is built for")
+set(LEAPCAST_PYTHON_VERSION "" CACHE INTERNAL "Python version the module is built for")
 if(LEAPCAST_SANITIZE)
   message(STATUS "leapcast: Python module skipped under LEAPCAST_SANITIZE")
   return()
@@ -30,6 +31,9 @@ set(LEAPCAST_PYTHON_DIR lib/python3/dist-packages CACHE STRING
 install(TARGETS leapcast_python LIBRARY DESTINATION ${LEAPCAST_PYTHON_DIR} COMPONENT python)
 # For the install test (examples/), which imports the installed module.
 set(LEAPCAST_PYTHON_EXECUTABLE ${Python3_EXECUTABLE} CACHE INTERNAL "Python the module is built for")
+# For the .deb: the module is built for this one minor version (its file name says cpython-3XY).
+set(LEAPCAST_PYTHON_VERSION "${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}" CACHE INTERNAL
+    "Python version the module is built for")
 
 # pytest on the module as built (PYTHONPATH is this folder), with the interpreter it is built for;
 # LEAPCAST_CLI names the program, whose renders of the same scene the module must match byte for byte.
