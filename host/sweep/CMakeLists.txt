@@ -4,7 +4,7 @@ target_include_directories(leapcast_hwsweep PUBLIC include)
 target_link_libraries(leapcast_hwsweep PUBLIC leapcast_driver leapcast_cost
   PRIVATE leapcast_hw_config leapcast_warnings)
 
-leapcast_add_test(hwsweep_test SOURCES hwsweep_test.cpp LIBS leapcast_hwsweep)
+leapcast_add_test(hwsweep_test SOURCES hwsweep_test.cpp LIBS leapcast_hwsweep leapcast_hw_config)
 
 # The CLI end to end (label cli: it runs the leapcast binary; with the hardware backends it also
 # renders one point on the systemc model).

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "leapcast/hw/config.hpp"
 #include "leapcast/volume.hpp"
 
 namespace leapcast::hwsweep {
@@ -272,6 +273,34 @@ TEST(HwSweep, TheMemorySystemAndTheRayOrderAreAxes) {
   const Table t = summarise(info, {f});
   EXPECT_EQ(t.at(0, "memory"), "cache");
   EXPECT_EQ(t.at(0, "ray_tile"), "8");
+}
+
+TEST(HwSweep, TheCacheAndDramKnobsAreAxes) {
+  const Grid g =
+      parse_grid({"memory=cache", "ray_tile=16", "ray_tile_rows=0,8", "dram_brick_order=0,1",
+                  "cache_prefetch=on,off", "cache_prefetch_bricks=0,2", "ray_wave_sync=off"});
+  const auto points = expand(g);
+  ASSERT_EQ(points.size(), 16u);
+  const auto params = backend_params(points.back());
+  EXPECT_EQ(params.at("ray_tile_rows"), "8");
+  EXPECT_EQ(params.at("dram_brick_order"), "1");
+  EXPECT_EQ(params.at("cache_prefetch"), "off");
+  EXPECT_EQ(params.at("cache_prefetch_bricks"), "2");
+  EXPECT_NE(error_of([] { parse_grid({"dram_brick_order=2"}); }).find("Morton"), std::string::npos);
+  EXPECT_NE(error_of([] { parse_grid({"ray_wave_sync=1"}); }).find("on or off"), std::string::npos);
+  // A swept knob's column holds the point's value; one not swept, the default the backend used.
+  PointInfo info;
+  info.id = 1;
+  info.phantom = "colon";
+  info.size = 16;
+  info.views = {"colon_b"};
+  info.point = {{"dram_brick_order", "1"}};
+  FrameStats f = frame(1e6, 1);
+  f.counters["cache_bricks"] = 512;
+  const Table t = summarise(info, {f});
+  EXPECT_EQ(t.at(0, "dram_brick_order"), "1");
+  EXPECT_EQ(t.at(0, "ray_tile_rows"), std::to_string(hw::kRayTileRows));
+  EXPECT_EQ(t.at(0, "cache_bricks"), "512");
 }
 
 class MergeTest : public ::testing::Test {

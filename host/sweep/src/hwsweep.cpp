@@ -25,7 +25,15 @@ const std::vector<std::string> kStages = {
     "classify",  "gradient", "shade_cos", "spec_lut",    "shade",  "composite", "pixel"};
 
 bool is_switch(const std::string& axis) {
-  return axis == "skip_unit" || axis == "cell_reuse" || axis == "gradient_block";
+  return axis == "skip_unit" || axis == "cell_reuse" || axis == "gradient_block" ||
+         axis == "ray_wave_sync" || axis == "cache_prefetch";
+}
+
+// Integer axes for which 0 is a value of its own: the plain pixel order (ray_tile), square tiles
+// (ray_tile_rows), linear brick addresses (dram_brick_order) and no prefetch distance.
+bool zero_allowed(const std::string& axis) {
+  return axis == "ray_tile" || axis == "ray_tile_rows" || axis == "dram_brick_order" ||
+         axis == "cache_prefetch_bricks";
 }
 
 // The shared memory ports: one per memory, serving every pipeline.
@@ -54,14 +62,17 @@ std::string check_value(const std::string& axis, const std::string& raw, const s
     }
     return raw;
   }
-  // ray_tile=0 is the plain pixel order, so 0 is a value of its own.
-  if (axis == "ray_tile" && raw == "0") return raw;
+  if (zero_allowed(axis) && raw == "0") return raw;
   if (!is_positive_int(raw)) {
     throw InputError(where + ": " + axis + " needs a positive integer, got '" + raw + "'");
   }
   const std::string v = std::to_string(std::stoi(raw));
   if (axis == "banks" && v != "1" && v != "2" && v != "4" && v != "8") {
     throw InputError(where + ": banks must be 1, 2, 4 or 8, got '" + raw + "'");
+  }
+  if (axis == "dram_brick_order" && v != "1") {
+    throw InputError(where + ": dram_brick_order must be 0 (linear) or 1 (Morton), got '" + raw +
+                     "'");
   }
   return v;
 }
@@ -132,10 +143,12 @@ std::string stall_reason(const std::string& busiest, double util) {
 const std::vector<std::string>& axis_names() {
   static const std::vector<std::string> names = [] {
     std::vector<std::string> n = {
-        "pipelines",      "rays_in_flight", "mem_latency", "skip_unit",
-        "banks",          "mem_ports",      "clock_mhz",   "voxel_mem_latency",
-        "ds_mem_latency", "lut_latency",    "cell_reuse",  "gradient_block",
-        "memory",         "ray_tile"};
+        "pipelines",       "rays_in_flight", "mem_latency",    "skip_unit",
+        "banks",           "mem_ports",      "clock_mhz",      "voxel_mem_latency",
+        "ds_mem_latency",  "lut_latency",    "cell_reuse",     "gradient_block",
+        "memory",          "ray_tile",       "ray_tile_rows",  "ray_wave_sync",
+        "cache_bricks",    "cache_ways",     "cache_prefetch", "cache_prefetch_bricks",
+        "dram_brick_order"};
     for (const hw::NamedValue& l : hw::kLatencies) n.emplace_back(l.name);
     return n;
   }();
@@ -380,6 +393,15 @@ Table summarise(const PointInfo& info, const std::vector<FrameStats>& frames) {
   add("gradient_block", on_off("gradient_block"));
   add("memory", axis("memory", counter(f0, "memory.cache") > 0 ? "cache" : "banks"));
   add("ray_tile", knob("ray_tile"));
+  // The frame's counters do not echo these knobs, so a column not swept holds the default.
+  add("ray_tile_rows", axis("ray_tile_rows", std::to_string(hw::kRayTileRows)));
+  add("ray_wave_sync", axis("ray_wave_sync", hw::kRayWaveSync ? "on" : "off"));
+  add("cache_bricks", knob("cache_bricks"));
+  add("cache_ways", axis("cache_ways", std::to_string(hw::kCacheWays)));
+  add("cache_prefetch", axis("cache_prefetch", "on"));
+  add("cache_prefetch_bricks",
+      axis("cache_prefetch_bricks", std::to_string(hw::kCachePrefetchBricks)));
+  add("dram_brick_order", axis("dram_brick_order", std::to_string(hw::kDramBrickOrder)));
   for (const hw::NamedValue& l : hw::kLatencies) {
     add(l.name, axis(l.name, fixed(counter(f0, std::string("lat.") + l.name), 0)));
   }
