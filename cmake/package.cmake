@@ -22,6 +22,46 @@ set_target_properties(leapcast_renderer PROPERTIES
   VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
 add_library(leapcast::renderer ALIAS leapcast_renderer)
 
+# The library exports the public API only: the classes of namespace leapcast (internals live in
+# lower-case nested namespaces: sc, rtl, software, ...) and the free functions the public headers
+# declare, whose names are read from those headers here, so a new one is exported without an
+# edit. SystemC, TBB, nlohmann and the backends' own symbols stay inside.
+file(GLOB LEAPCAST_PUBLIC_HEADERS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/driver/include/leapcast/*.hpp)
+set(names "")
+foreach(header IN LISTS LEAPCAST_PUBLIC_HEADERS)
+  file(STRINGS ${header} lines REGEX "^[A-Za-z].*[ *&][a-z][a-z0-9_]*\\(")
+  foreach(line IN LISTS lines)
+    if(NOT line MATCHES "^(inline|using|return) " AND line MATCHES "[ *&]([a-z][a-z0-9_]*)\\(")
+      list(APPEND names ${CMAKE_MATCH_1})
+    endif()
+  endforeach()
+endforeach()
+list(REMOVE_DUPLICATES names)
+list(SORT names)
+# '?' stands for the '(' after the name (a version script glob cannot hold a parenthesis).
+set(LEAPCAST_EXPORTED_FUNCTIONS "")
+foreach(name IN LISTS names)
+  string(APPEND LEAPCAST_EXPORTED_FUNCTIONS "      leapcast::${name}?*SEMICOLON\n")
+endforeach()
+string(REPLACE "SEMICOLON" ";" LEAPCAST_EXPORTED_FUNCTIONS "${LEAPCAST_EXPORTED_FUNCTIONS}")
+file(CONFIGURE OUTPUT ${PROJECT_BINARY_DIR}/libleapcast.map CONTENT [=[
+{
+  global:
+    extern "C++" {
+      leapcast::[A-Z]*;
+      typeinfo?for?leapcast::[A-Z]*;
+      typeinfo?name?for?leapcast::[A-Z]*;
+      vtable?for?leapcast::[A-Z]*;
+@LEAPCAST_EXPORTED_FUNCTIONS@    };
+    # libsystemc refers to the program's sc_main; the model defines it inside the library.
+    sc_main;
+  local: *;
+};
+]=] @ONLY)
+target_link_options(leapcast_renderer PRIVATE
+  -Wl,--version-script=${PROJECT_BINARY_DIR}/libleapcast.map)
+set_property(TARGET leapcast_renderer APPEND PROPERTY LINK_DEPENDS ${PROJECT_BINARY_DIR}/libleapcast.map)
+
 # leapcast::hw names the hardware backends: it exists only in a package built with them, so a
 # program that needs `systemc` and `rtl` fails at configure time, not at make_renderer().
 set(LEAPCAST_EXPORT_TARGETS leapcast_renderer)

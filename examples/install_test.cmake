@@ -68,3 +68,22 @@ file(READ ${WORK_DIR}/jobs.txt jobs)
 if(NOT jobs MATCHES "--synth ${prefix}/share/leapcast/synth_results.json")
   message(FATAL_ERROR "install_host_app: the installed leapcast does not use its installed synthesis results")
 endif()
+
+# The library exports the public API and nothing of SystemC, TBB, nlohmann or a backend's
+# internals (cmake/package.cmake's version script).
+file(GLOB libs ${prefix}/${LIBDIR}/libleapcast.so.*.*.*)
+execute_process(COMMAND nm -D --defined-only -C ${libs} OUTPUT_VARIABLE symbols RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0 OR symbols STREQUAL "")
+  message(FATAL_ERROR "install_host_app: cannot list the symbols of '${libs}'")
+endif()
+string(REGEX REPLACE "\n$" "" symbols "${symbols}")
+string(REPLACE "\n" ";" symbols "${symbols}")
+list(LENGTH symbols count)
+foreach(s IN LISTS symbols)
+  if(NOT s MATCHES "^[0-9a-f]+ [A-Za-z] ((typeinfo |typeinfo name |vtable )?for )?leapcast::[A-Z]"
+     AND NOT s MATCHES "^[0-9a-f]+ [A-Za-z] leapcast::[a-z_]+(\\[abi:cxx11\\])?\\("
+     AND NOT s MATCHES "^[0-9a-f]+ [A-Za-z] sc_main$")
+    message(FATAL_ERROR "install_host_app: libleapcast exports a non-API symbol: ${s}")
+  endif()
+endforeach()
+message(STATUS "libleapcast exports ${count} symbols")
