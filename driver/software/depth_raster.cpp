@@ -1,4 +1,4 @@
-#include "depth_raster.hpp"
+#include "leapcast/surface.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -12,7 +12,8 @@
 
 #include "leapcast/volume.hpp"
 
-namespace leapcast::software {
+namespace leapcast {
+namespace software {
 
 namespace {
 
@@ -135,9 +136,11 @@ void raster_polygon(const View& v, const glm::dvec3* poly, int n, const glm::dve
 }
 
 }  // namespace
+}  // namespace software
 
-DepthImage rasterise_depth(const Mesh& mesh, const Camera& camera, int width, int height,
+DepthImage rasterise_depth(const SurfaceMesh& mesh, const Camera& camera, int width, int height,
                            bool cull_back) {
+  using namespace software;
   const View v = make_view(camera, width, height);
   const size_t npix = size_t(width) * size_t(height);
   std::vector<glm::dvec3> cam(mesh.vertices.size());
@@ -211,8 +214,9 @@ DepthImage rasterise_depth(const Mesh& mesh, const Camera& camera, int width, in
   return out;
 }
 
-Image shade_mesh(const Mesh& mesh, const DepthImage& depth, const Camera& camera,
-                 const Lighting& lighting, const float rgb[3]) {
+Image shade_surface(const SurfaceMesh& mesh, const DepthImage& depth, const Camera& camera,
+                    const Lighting& lighting, const float rgb[3]) {
+  using namespace software;
   const View v = make_view(camera, depth.width, depth.height);
   std::vector<glm::dvec3> vn(mesh.vertices.size(), glm::dvec3(0.0));
   for (const glm::uvec3& t : mesh.triangles) {
@@ -258,4 +262,4 @@ Image shade_mesh(const Mesh& mesh, const DepthImage& depth, const Camera& camera
   return img;
 }
 
-}  // namespace leapcast::software
+}  // namespace leapcast

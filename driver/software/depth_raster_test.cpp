@@ -1,4 +1,4 @@
-#include "depth_raster.hpp"
+#include "leapcast/surface.hpp"
 
 #include <cmath>
 
@@ -37,7 +37,7 @@ Volume ball(double r, bool hollow) {
 }
 
 TEST(DepthRaster, PlaneFacingTheCameraHasTheExactRayDistance) {
-  Mesh m;
+  SurfaceMesh m;
   // The plane z = 10 wound so that its normal points to -z, at the eye.
   m.vertices = {{-100, -100, 10}, {100, 100, 10}, {100, -100, 10}, {-100, 100, 10}};
   m.triangles = {{0, 1, 2}, {0, 3, 1}};
@@ -67,7 +67,7 @@ TEST(DepthRaster, PlaneFacingTheCameraHasTheExactRayDistance) {
 }
 
 TEST(DepthRaster, TriangleThroughTheEyePlaneIsClippedNotDropped) {
-  Mesh m;
+  SurfaceMesh m;
   // A wall at x = 2 reaching from behind the eye to far in front.
   m.vertices = {{2, -50, -50}, {2, 50, -50}, {2, 0, 100}};
   m.triangles = {{0, 1, 2}};
@@ -87,7 +87,7 @@ TEST(DepthRaster, TriangleThroughTheEyePlaneIsClippedNotDropped) {
 
 TEST(DepthRaster, BallSeenFromOutsideMatchesTheSphereWithinTheMeshError) {
   const double r = 12.0;
-  const Mesh m = marching_cubes(ball(r, false), 1000.0);
+  const SurfaceMesh m = extract_surface(ball(r, false), 1000.0);
   Camera cam;
   cam.position = {3, -40, 5};
   cam.look_at = {0, 0, 0};
@@ -124,7 +124,7 @@ TEST(DepthRaster, BallSeenFromOutsideMatchesTheSphereWithinTheMeshError) {
 
   const float pink[3] = {0.9f, 0.6f, 0.55f};
   Lighting l;
-  const Image img = shade_mesh(m, d, cam, l, pink);
+  const Image img = shade_surface(m, d, cam, l, pink);
   EXPECT_EQ(img.pixel(0, 0)[3], 0);
   // Near the centre the surface faces the headlight: c ~ 1.
   const uint8_t* c = img.pixel(w / 2, h / 2);
@@ -133,7 +133,7 @@ TEST(DepthRaster, BallSeenFromOutsideMatchesTheSphereWithinTheMeshError) {
 }
 
 TEST(DepthRaster, InsideACavityEveryPixelSeesAFrontFace) {
-  const Mesh m = marching_cubes(ball(15.0, true), 1000.0);
+  const SurfaceMesh m = extract_surface(ball(15.0, true), 1000.0);
   Camera cam;
   cam.position = {2, 1, -3};
   cam.look_at = {5, 2, 8};
@@ -153,7 +153,7 @@ TEST(DepthRaster, InsideACavityEveryPixelSeesAFrontFace) {
 }
 
 TEST(DepthRaster, ResultDoesNotDependOnTheThreadCount) {
-  const Mesh m = marching_cubes(ball(15.0, true), 1000.0);
+  const SurfaceMesh m = extract_surface(ball(15.0, true), 1000.0);
   Camera cam;
   cam.position = {2, 1, -3};
   cam.look_at = {5, 2, 8};
@@ -166,7 +166,7 @@ TEST(DepthRaster, ResultDoesNotDependOnTheThreadCount) {
 }
 
 TEST(DepthRaster, RejectsABadSize) {
-  EXPECT_THROW(rasterise_depth(Mesh{}, Camera{}, 0, 10), InputError);
+  EXPECT_THROW(rasterise_depth(SurfaceMesh{}, Camera{}, 0, 10), InputError);
 }
 
 }  // namespace

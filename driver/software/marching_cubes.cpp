@@ -11,7 +11,8 @@
 #include <tbb/task_arena.h>
 #include <glm/geometric.hpp>
 
-namespace leapcast::software {
+namespace leapcast {
+namespace software {
 
 namespace {
 
@@ -153,7 +154,7 @@ struct Grid {
 // to the next layer) from `base` in raster order, axis fastest. ids gets -1 where nothing crosses;
 // with out != nullptr the vertices are written too. Returns the count.
 uint32_t number_layer(const Grid& g, int gz, const uint16_t* cur, const uint16_t* up, uint32_t base,
-                      int32_t* ids, Mesh* out) {
+                      int32_t* ids, SurfaceMesh* out) {
   uint32_t n = 0;
   const glm::dvec3 o = g.vol->origin_mm, sp = g.vol->spacing_mm;
   for (int y = 0; y < g.ny; ++y) {
@@ -199,7 +200,10 @@ int marching_cubes_case_triangles(int inside) {
   return table().count[size_t(inside)];
 }
 
-Mesh marching_cubes(const Volume& volume, double iso) {
+}  // namespace software
+
+SurfaceMesh extract_surface(const Volume& volume, double iso) {
+  using namespace software;
   volume.validate("marching_cubes: volume");
   if (!std::isfinite(iso)) throw InputError("marching_cubes: iso value is not finite");
   const CaseTable& tab = table();
@@ -245,7 +249,7 @@ Mesh marching_cubes(const Volume& volume, double iso) {
     vbase[size_t(z) + 1] = vbase[size_t(z)] + vcount[size_t(z)];
     tbase[size_t(z) + 1] = tbase[size_t(z)] + tcount[size_t(z)];
   }
-  Mesh mesh;
+  SurfaceMesh mesh;
   mesh.vertices.resize(vbase[size_t(layers)]);
   mesh.triangles.resize(tbase[size_t(layers)]);
 
@@ -299,7 +303,7 @@ Mesh marching_cubes(const Volume& volume, double iso) {
   return mesh;
 }
 
-double Mesh::area() const {
+double SurfaceMesh::area() const {
   double a = 0.0;
   for (const glm::uvec3& t : triangles) {
     const glm::dvec3 p0(vertices[t.x]), p1(vertices[t.y]), p2(vertices[t.z]);
@@ -308,7 +312,7 @@ double Mesh::area() const {
   return a;
 }
 
-double Mesh::signed_volume() const {
+double SurfaceMesh::signed_volume() const {
   double v = 0.0;
   for (const glm::uvec3& t : triangles) {
     const glm::dvec3 p0(vertices[t.x]), p1(vertices[t.y]), p2(vertices[t.z]);
@@ -317,4 +321,4 @@ double Mesh::signed_volume() const {
   return v;
 }
 
-}  // namespace leapcast::software
+}  // namespace leapcast

@@ -62,7 +62,7 @@ double trilinear(const Volume& v, glm::dvec3 world) {
 
 // Closed and consistently oriented: every directed edge occurs once and its reverse once, and no
 // triangle repeats a vertex.
-::testing::AssertionResult watertight(const Mesh& m) {
+::testing::AssertionResult watertight(const SurfaceMesh& m) {
   std::unordered_map<uint64_t, int> directed;
   for (const glm::uvec3& t : m.triangles) {
     if (t.x == t.y || t.y == t.z || t.x == t.z) {
@@ -88,7 +88,7 @@ double trilinear(const Volume& v, glm::dvec3 world) {
   return ::testing::AssertionSuccess();
 }
 
-void expect_on_iso(const Volume& v, const Mesh& m, double iso) {
+void expect_on_iso(const Volume& v, const SurfaceMesh& m, double iso) {
   double worst = 0.0;
   for (const glm::vec3& p : m.vertices) worst = std::max(worst, std::fabs(trilinear(v, p) - iso));
   EXPECT_LT(worst, 2e-3 * std::max(1.0, iso)) << "a vertex is off the iso surface";
@@ -112,7 +112,7 @@ TEST(MarchingCubes, CaseTableCountsForSimpleConfigurations) {
 TEST(MarchingCubes, SingleVoxelGivesAClosedOctahedron) {
   Volume v = blank({5, 5, 5});
   set12(v, 2, 2, 2, 1000);
-  const Mesh m = marching_cubes(v, 500.0);
+  const SurfaceMesh m = extract_surface(v, 500.0);
   EXPECT_EQ(m.triangles.size(), 8u);
   EXPECT_EQ(m.vertices.size(), 6u);
   EXPECT_TRUE(watertight(m));
@@ -125,7 +125,7 @@ TEST(MarchingCubes, AdjacentAndDiagonalPairs) {
   Volume adj = blank({6, 5, 5});
   set12(adj, 2, 2, 2, 1000);
   set12(adj, 3, 2, 2, 1000);
-  const Mesh a = marching_cubes(adj, 500.0);
+  const SurfaceMesh a = extract_surface(adj, 500.0);
   EXPECT_EQ(a.triangles.size(), 16u);
   EXPECT_EQ(a.vertices.size(), 10u);
   EXPECT_TRUE(watertight(a));
@@ -133,7 +133,7 @@ TEST(MarchingCubes, AdjacentAndDiagonalPairs) {
   Volume diag = blank({6, 6, 5});
   set12(diag, 2, 2, 2, 1000);
   set12(diag, 3, 3, 2, 1000);
-  const Mesh d = marching_cubes(diag, 500.0);
+  const SurfaceMesh d = extract_surface(diag, 500.0);
   EXPECT_EQ(d.triangles.size(), 16u);
   EXPECT_EQ(d.vertices.size(), 12u);
   EXPECT_TRUE(watertight(d));
@@ -143,7 +143,7 @@ TEST(MarchingCubes, AdjacentAndDiagonalPairs) {
 TEST(MarchingCubes, VolumeTouchingTheBorderIsClosedByTheSupportBox) {
   Volume v = blank({3, 3, 3});
   for (int16_t& h : v.hu) h = 2000;
-  const Mesh m = marching_cubes(v, 500.0);
+  const SurfaceMesh m = extract_surface(v, 500.0);
   EXPECT_TRUE(watertight(m));
   // Iso 500 of the 0 -> 3024 ramp from the ring outside sits 1 - 500/3024 voxel beyond the outer
   // voxel centres; the corners are chamfered, so the volume lies between the two cubes.
@@ -157,7 +157,7 @@ TEST(MarchingCubes, SphereAreaAndVolumeMatchTheAnalyticOnes) {
   const glm::dvec3 c(20.3, 19.7, 20.1);
   const Volume v = implicit({41, 41, 41}, {1, 1, 1}, {0, 0, 0}, iso, 100.0,
                             [&](glm::dvec3 p) { return glm::length(p - c) - r; });
-  const Mesh m = marching_cubes(v, iso);
+  const SurfaceMesh m = extract_surface(v, iso);
   ASSERT_TRUE(watertight(m));
   expect_on_iso(v, m, iso);
   const double area = 4.0 * kPi * r * r, volume = 4.0 / 3.0 * kPi * r * r * r;
@@ -179,7 +179,7 @@ TEST(MarchingCubes, AnisotropicSpheroidMatchesTheAnalyticOnes) {
     // roughly 1 per mm near it.
     return a * (std::sqrt(d.x * d.x / (a * a) + d.y * d.y / (a * a) + d.z * d.z / (cz * cz)) - 1.0);
   });
-  const Mesh m = marching_cubes(v, iso);
+  const SurfaceMesh m = extract_surface(v, iso);
   ASSERT_TRUE(watertight(m));
   expect_on_iso(v, m, iso);
   const double e = std::sqrt(1.0 - a * a / (cz * cz));
@@ -196,7 +196,7 @@ TEST(MarchingCubes, RandomVolumesAreWatertightAndOnTheIsoValue) {
     Volume v = blank({dim(rng), dim(rng), dim(rng)}, {0.5, 1.0, 1.5});
     for (int16_t& h : v.hu) h = int16_t(val(rng) + Volume::kMinHu);
     const double iso = 300.5 + 100.0 * trial;
-    const Mesh m = marching_cubes(v, iso);
+    const SurfaceMesh m = extract_surface(v, iso);
     EXPECT_TRUE(watertight(m)) << "trial " << trial;
     expect_on_iso(v, m, iso);
     if (!m.triangles.empty()) {
@@ -210,9 +210,9 @@ TEST(MarchingCubes, OutputDoesNotDependOnTheThreadCount) {
   std::uniform_int_distribution<int> val(0, 2000);
   Volume v = blank({23, 17, 61});
   for (int16_t& h : v.hu) h = int16_t(val(rng) + Volume::kMinHu);
-  Mesh one, two;
-  tbb::task_arena(1).execute([&] { one = marching_cubes(v, 1000.5); });
-  tbb::task_arena(2).execute([&] { two = marching_cubes(v, 1000.5); });
+  SurfaceMesh one, two;
+  tbb::task_arena(1).execute([&] { one = extract_surface(v, 1000.5); });
+  tbb::task_arena(2).execute([&] { two = extract_surface(v, 1000.5); });
   ASSERT_GT(one.triangles.size(), 1000u);
   EXPECT_EQ(one.vertices, two.vertices);
   EXPECT_EQ(one.triangles, two.triangles);
@@ -220,7 +220,7 @@ TEST(MarchingCubes, OutputDoesNotDependOnTheThreadCount) {
 
 TEST(MarchingCubes, RejectsANonFiniteIso) {
   const Volume v = blank({2, 2, 2});
-  EXPECT_THROW(marching_cubes(v, std::nan("")), InputError);
+  EXPECT_THROW(extract_surface(v, std::nan("")), InputError);
 }
 
 }  // namespace

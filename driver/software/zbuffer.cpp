@@ -93,7 +93,8 @@ std::vector<int> Zbuffer::start_indices(const std::shared_ptr<const Volume>& vol
   }
   if (!mesh_ || mesh_volume_ != volume || mesh_tmax_ != transparent_max) {
     const auto t0 = std::chrono::steady_clock::now();
-    mesh_ = std::make_shared<const Mesh>(marching_cubes(*volume, double(transparent_max) + 0.5));
+    mesh_ = std::make_shared<const SurfaceMesh>(
+        extract_surface(*volume, double(transparent_max) + 0.5));
     mesh_volume_ = volume;
     mesh_tmax_ = transparent_max;
     t.mesh_ms = ms_since(t0);

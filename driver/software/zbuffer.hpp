@@ -7,10 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "depth_raster.hpp"
 #include "leapcast/camera.hpp"
+#include "leapcast/surface.hpp"
 #include "leapcast/volume.hpp"
-#include "marching_cubes.hpp"
 
 namespace leapcast::software {
 
@@ -54,11 +53,11 @@ class Zbuffer {
                                  ZbufferTimes* times);
 
   // The surface last used (nullptr before the first frame).
-  const Mesh* mesh() const { return mesh_.get(); }
+  const SurfaceMesh* mesh() const { return mesh_.get(); }
   const DepthImage& depth() const { return depth_; }
 
  private:
-  std::shared_ptr<const Mesh> mesh_;
+  std::shared_ptr<const SurfaceMesh> mesh_;
   std::shared_ptr<const Volume> mesh_volume_;  // held, so that its address cannot be reused
   int mesh_tmax_ = -2;
   DepthImage depth_;

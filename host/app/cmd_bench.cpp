@@ -13,16 +13,14 @@
 #include <sstream>
 
 #include "commands.hpp"
-#include "depth_raster.hpp"
 #include "leapcast/accuracy/plot.hpp"
 #include "leapcast/imageio/image_file.hpp"
 #include "leapcast/io/output_file.hpp"
 #include "leapcast/prep/phantom.hpp"
 #include "leapcast/prep/prep.hpp"
 #include "leapcast/renderer.hpp"
-#include "marching_cubes.hpp"
+#include "leapcast/surface.hpp"
 #include "mesh_file.hpp"
-#include "padded_grid.hpp"
 #include "progress.hpp"
 #include "views.hpp"
 
@@ -99,14 +97,15 @@ struct LayoutCell {
   bool same_image = true;  // both methods' frames equal to the first layout's, every view
 };
 
-// A --layouts name as software params: "rows", or "bricksN" for bricks of N cells per edge.
+// A --layouts name as software params: "rows", or "bricksN" for bricks of N cells per edge (the
+// backend checks N and names the sizes it takes).
 std::map<std::string, std::string> layout_params(const std::string& name) {
   if (name == "rows") return {{"layout", "rows"}};
   if (name.rfind("bricks", 0) == 0 && name.size() > 6) {
     return {{"layout", "bricks"}, {"brick", name.substr(6)}};
   }
   throw InputError("--layouts: unknown layout '" + name +
-                   "' (valid: rows, or bricksN with N = " + software::brick_sizes() + ")");
+                   "' (valid: rows, or bricksN for bricks of N cells per edge)");
 }
 
 void compare(const Image& a, const Image& b, size_t* diff_pixels, int* max_diff) {
@@ -124,12 +123,12 @@ void write_surface_images(const std::string& dir, const std::string& kind, const
                           const Camera& camera, int size, bool write_mesh) {
   const TransferFunction tf = transfer_function_preset("wall");
   const int tmax = tf.transparent_up_to() - Volume::kMinHu;
-  const software::Mesh mesh = software::marching_cubes(volume, double(tmax) + 0.5);
-  const software::DepthImage depth = software::rasterise_depth(mesh, camera, size, size);
+  const SurfaceMesh mesh = extract_surface(volume, double(tmax) + 0.5);
+  const DepthImage depth = rasterise_depth(mesh, camera, size, size);
   // The TF's colour where the wall is opaque.
   const TfPoint wall = tf.points().back();
   const float rgb[3] = {float(wall.r), float(wall.g), float(wall.b)};
-  imageio::write_image(software::shade_mesh(mesh, depth, camera, Lighting{}, rgb),
+  imageio::write_image(shade_surface(mesh, depth, camera, Lighting{}, rgb),
                        (fs::path(dir) / (kind + "_surface.png")).string());
   if (write_mesh) {
     imageio::write_text_file((fs::path(dir) / (kind + "_mesh.ply")).string(), mesh_ply(mesh));
@@ -292,7 +291,11 @@ int run_bench(const BenchArgs& a) {
   for (const std::string& name : a.layouts) {
     RendererOptions ro;
     ro.params = layout_params(name);
-    make_renderer("software", ro);  // a bad brick size fails here, before any timing
+    try {
+      make_renderer("software", ro);  // a bad brick size fails here, before any timing
+    } catch (const InputError& e) {
+      throw InputError("--layouts: " + name + ": " + e.what());
+    }
   }
   // A bench that fails keeps the files it wrote, but not a folder it created and left empty.
   io::OutputSet outputs;

@@ -6,11 +6,10 @@
 #include <tbb/task_arena.h>
 
 #include "commands.hpp"
-#include "depth_raster.hpp"
 #include "leapcast/imageio/image_file.hpp"
 #include "leapcast/io/output_file.hpp"
 #include "leapcast/scene/scene.hpp"
-#include "marching_cubes.hpp"
+#include "leapcast/surface.hpp"
 #include "mesh_file.hpp"
 #include "progress.hpp"
 #include "session.hpp"
@@ -33,9 +32,9 @@ int run_mesh(const MeshArgs& a) {
   const int tmax = s.transfer_function.transparent_up_to() - Volume::kMinHu;
   if (tmax < 0) throw InputError("mesh: the transfer function is transparent nowhere: no surface");
   tbb::task_arena arena(a.threads == 0 ? tbb::task_arena::automatic : a.threads);
-  software::Mesh mesh;
+  SurfaceMesh mesh;
   const auto t0 = std::chrono::steady_clock::now();
-  arena.execute([&] { mesh = software::marching_cubes(*loaded.volume, double(tmax) + 0.5); });
+  arena.execute([&] { mesh = extract_surface(*loaded.volume, double(tmax) + 0.5); });
   const double ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   // A PLY or PNG on stdout must hold only its own bytes.
@@ -47,11 +46,11 @@ int run_mesh(const MeshArgs& a) {
                mesh.vertices.size(), ms);
   if (!a.out.empty()) imageio::write_text_file(a.out, mesh_ply(mesh));
   if (!a.png.empty()) {
-    software::DepthImage depth;
-    arena.execute([&] { depth = software::rasterise_depth(mesh, s.camera, s.width, s.height); });
+    DepthImage depth;
+    arena.execute([&] { depth = rasterise_depth(mesh, s.camera, s.width, s.height); });
     const TfPoint wall = s.transfer_function.points().back();
     const float rgb[3] = {float(wall.r), float(wall.g), float(wall.b)};
-    imageio::write_image(software::shade_mesh(mesh, depth, s.camera, s.lighting, rgb), a.png);
+    imageio::write_image(shade_surface(mesh, depth, s.camera, s.lighting, rgb), a.png);
   }
   return 0;
 }

@@ -6,7 +6,7 @@
 
 namespace leapcast::app {
 
-std::string mesh_ply(const software::Mesh& m) {
+std::string mesh_ply(const SurfaceMesh& m) {
   std::ostringstream o;
   o << "ply\nformat binary_little_endian 1.0\ncomment leapcast Marching Cubes, world mm\n"
     << "element vertex " << m.vertices.size() << "\nproperty float x\nproperty float y\n"

@@ -3,11 +3,11 @@
 
 #include <string>
 
-#include "marching_cubes.hpp"
+#include "leapcast/surface.hpp"
 
 namespace leapcast::app {
 
 // The whole file's bytes (header, float xyz per vertex, a uchar 3 + int32 indices per face).
-std::string mesh_ply(const software::Mesh& mesh);
+std::string mesh_ply(const SurfaceMesh& mesh);
 
 }  // namespace leapcast::app

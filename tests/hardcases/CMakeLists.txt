@@ -1,6 +1,6 @@
 # tests/hardcases: brief section 4's hard cases and random-scene properties on every backend in
 # the build (labels hardcases and property).
-set(_hard_libs leapcast_driver leapcast_software leapcast_exact leapcast_reference)
+set(_hard_libs leapcast_driver leapcast_software_internals leapcast_exact_internals leapcast_reference)
 set(_hard_main "")
 set(_hard_no_main "")
 if(LEAPCAST_WITH_HW)
