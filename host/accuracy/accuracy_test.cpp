@@ -1,8 +1,11 @@
 #include <gtest/gtest.h>
+#include <plstream.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <set>
+#include <stdexcept>
 
 #include "leapcast/accuracy/metrics.hpp"
 #include "leapcast/accuracy/plot.hpp"
@@ -30,21 +33,43 @@ TEST(Metrics, ParetoFrontKeepsOnlyUndominatedPoints) {
   EXPECT_EQ(pareto_front(cost, err), (std::vector<size_t>{0, 1, 3}));
 }
 
-TEST(Plot, DrawsPointsInTheirColourInsideTheAxes) {
-  PlotSpec spec;
-  spec.width = 200;
-  spec.height = 150;
-  const Image img = plot({{1.0, 10.0, 2}, {100.0, 50.0, 3}}, spec);
-  ASSERT_EQ(img.width, 200);
-  size_t coloured = 0;
-  const auto c = series_colour(2);
+// Pixels within `tol` of colour c in every channel (PLplot anti-aliases edges).
+size_t count_colour(const Image& img, std::array<uint8_t, 3> c, int tol = 8) {
+  size_t n = 0;
   for (int y = 0; y < img.height; ++y)
     for (int x = 0; x < img.width; ++x) {
       const uint8_t* p = img.pixel(x, y);
-      if (p[0] == c[0] && p[1] == c[1] && p[2] == c[2]) ++coloured;
-      EXPECT_EQ(p[3], 255);
+      bool near = true;
+      for (int k = 0; k < 3; ++k) near = near && std::abs(int(p[k]) - int(c[k])) <= tol;
+      n += near;
     }
-  EXPECT_EQ(coloured, 49u);  // one 7x7 marker
+  return n;
+}
+
+// Pixels that are not white: axes, text and markers.
+size_t count_ink(const Image& img) {
+  size_t n = 0;
+  for (size_t i = 0; i + 3 < img.rgba.size(); i += 4) {
+    n += img.rgba[i] < 250 || img.rgba[i + 1] < 250 || img.rgba[i + 2] < 250;
+  }
+  return n;
+}
+
+TEST(Plot, DrawsPointsInTheirColourOnAnOpaqueWhitePage) {
+  PlotSpec spec;
+  spec.width = 320;
+  spec.height = 240;
+  const Image img = plot({{1.0, 10.0, 2}, {100.0, 50.0, 3}}, spec);
+  ASSERT_EQ(img.width, 320);
+  ASSERT_EQ(img.height, 240);
+  for (size_t i = 3; i < img.rgba.size(); i += 4) ASSERT_EQ(img.rgba[i], 255);
+  EXPECT_EQ(img.pixel(0, 0)[0], 255);  // the margin is white
+  EXPECT_GT(count_colour(img, series_colour(2)), 10u);
+  EXPECT_GT(count_colour(img, series_colour(3)), 10u);
+  EXPECT_EQ(count_colour(img, series_colour(4)), 0u);
+  // Not blank, and mostly page: axes, ticks and two markers.
+  EXPECT_GT(count_ink(img), 300u);
+  EXPECT_LT(count_ink(img), size_t(img.width) * size_t(img.height) / 4);
 }
 
 TEST(Plot, NoTwoSeriesBelowSeventyShareColourAndShape) {
@@ -57,59 +82,48 @@ TEST(Plot, NoTwoSeriesBelowSeventyShareColourAndShape) {
 
 TEST(Plot, LegendLabelsAndOutlinesAreDrawn) {
   PlotSpec spec;
-  spec.width = 400;
-  spec.height = 300;
+  spec.width = 480;
+  spec.height = 320;
   spec.legend = {"", "", "", "", "", "five"};
   spec.x_label = "ms";
   spec.y_label = "PSNR dB";
+  spec.title = "A title in normal case";
   spec.marker_shapes = true;
-  const auto count = [](const Image& img, std::array<uint8_t, 3> c) {
-    size_t n = 0;
-    for (int y = 0; y < img.height; ++y)
-      for (int x = 0; x < img.width; ++x) {
-        const uint8_t* p = img.pixel(x, y);
-        n += p[0] == c[0] && p[1] == c[1] && p[2] == c[2];
-      }
-    return n;
-  };
   PlotSpec plain;
   plain.width = spec.width;
   plain.height = spec.height;
   plain.marker_shapes = true;
   const Image bare = plot({{1.0, 10.0, 5}}, plain);
   const Image with = plot({{1.0, 10.0, 5}}, spec);
-  // The point's marker and the legend's: twice the colour of one marker.
-  EXPECT_EQ(count(with, series_colour(5)), 2 * count(bare, series_colour(5)));
-  EXPECT_GT(count(with, {0, 0, 0}), count(bare, {0, 0, 0}));  // label text
+  // The point's marker and the legend's: about twice the colour of one marker.
+  const size_t one = count_colour(bare, series_colour(5)),
+               two = count_colour(with, series_colour(5));
+  EXPECT_GT(one, 10u);
+  EXPECT_GT(two, one + one / 2);
+  EXPECT_GT(count_ink(with), count_ink(bare) + 200);  // label and title text
   const Image ringed = plot({{1.0, 10.0, 5, true}}, plain);
-  EXPECT_EQ(count(ringed, series_colour(5)), count(bare, series_colour(5)));
-  EXPECT_GT(count(ringed, {0, 0, 0}), count(bare, {0, 0, 0}));
+  EXPECT_GT(count_colour(ringed, {0, 0, 0}, 40), count_colour(bare, {0, 0, 0}, 40));
 }
 
-TEST(Plot, TextIsDrawnAcrossOrUp) {
-  Image a(60, 60), b(60, 60);
-  draw_plot_text(a, 2, 2, "Ab1", {9, 9, 9});
-  draw_plot_text(b, 2, 50, "Ab1", {9, 9, 9}, 1, true);
-  int ax = 0, ay = 0, bx = 0, by = 0;
-  for (int y = 0; y < 60; ++y)
-    for (int x = 0; x < 60; ++x) {
-      if (a.pixel(x, y)[0] == 9) ax = std::max(ax, x), ay = std::max(ay, y);
-      if (b.pixel(x, y)[0] == 9) bx = std::max(bx, x), by = std::max(by, y);
-    }
-  // A real font: advances grow with the text and the scale; capitals are about 7 pixels tall.
-  EXPECT_GT(plot_text_width("Ab1"), plot_text_width("Ab"));
-  EXPECT_GE(plot_text_width("Ab1"), 14);
-  EXPECT_LE(plot_text_width("Ab1"), 24);
-  EXPECT_NEAR(plot_text_width("Ab1", 2), 2 * plot_text_width("Ab1"), 3);
-  EXPECT_GT(ax, 12);  // three glyphs side by side
-  EXPECT_LE(ay, 10);
-  EXPECT_LE(bx, 10);  // rotated: one glyph wide, three tall
-  EXPECT_GT(by, 40);
-  // Normal case: a lower-case letter is not its capital.
-  Image upper(20, 20), lower(20, 20);
-  draw_plot_text(upper, 2, 2, "A", {9, 9, 9});
-  draw_plot_text(lower, 2, 2, "a", {9, 9, 9});
-  EXPECT_FALSE(upper.rgba == lower.rgba);
+TEST(Plot, TextIsSetInNormalCase) {
+  PlotSpec upper, lower;
+  upper.title = "PARETO";
+  lower.title = "pareto";
+  const Image u = plot({{1.0, 10.0, 0}}, upper), l = plot({{1.0, 10.0, 0}}, lower);
+  EXPECT_FALSE(u.rgba == l.rgba);
+  EXPECT_GT(count_ink(u), count_ink(l));  // capitals are larger than lower-case letters
+}
+
+TEST(Plot, PageDrawsWithPlplot) {
+  PlotPage page(200, 100);
+  EXPECT_GT(page.width_mm(), page.height_mm());
+  page.pls().vpor(0, 1, 0, 1);
+  page.pls().wind(0, 1, 0, 1);
+  page.markers({0.5}, {0.5}, 1, {200, 0, 0});
+  const Image img = page.finish();
+  EXPECT_EQ(img.width, 200);
+  EXPECT_EQ(img.height, 100);
+  EXPECT_THROW(PlotPage(0, 100), std::invalid_argument);
 }
 
 TEST(Study, MeasuresSettingsAgainstTheTruth) {

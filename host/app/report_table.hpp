@@ -50,13 +50,13 @@ template <class R>
 std::string csv_table(const std::vector<Column<R>>& columns, const std::vector<R>& rows) {
   std::string out, sep;
   for (const Column<R>& c : columns) {
-    if (*c.csv) out += std::exchange(sep, ",") + c.name;
+    if (*c.csv) out.append(std::exchange(sep, ",")).append(c.name);
   }
   out += "\n";
   for (const R& r : rows) {
     sep.clear();
     for (const Column<R>& c : columns) {
-      if (*c.csv) out += std::exchange(sep, ",") + format_value(c.csv, c.get(r));
+      if (*c.csv) out.append(std::exchange(sep, ",")).append(format_value(c.csv, c.get(r)));
     }
     out += "\n";
   }
@@ -68,14 +68,14 @@ std::string markdown_table(const std::vector<Column<R>>& columns, const std::vec
   std::string head = "|", rule = "|";
   for (const Column<R>& c : columns) {
     if (!*c.md) continue;
-    head += std::string(" ") + c.label + " |";
+    head.append(" ").append(c.label).append(" |");
     rule += "---|";
   }
   std::string out = head + "\n" + rule + "\n";
   for (const R& r : rows) {
     out += "|";
     for (const Column<R>& c : columns) {
-      if (*c.md) out += " " + format_value(c.md, c.get(r)) + " |";
+      if (*c.md) out.append(" ").append(format_value(c.md, c.get(r))).append(" |");
     }
     out += "\n";
   }
@@ -90,11 +90,11 @@ std::string console_line(const std::vector<Column<R>>& columns, const R& r) {
   for (const Column<R>& c : columns) {
     if (c.console == Console::kNo) continue;
     std::string v = format_value(c.md, c.get(r));
-    if (*c.unit) v += std::string(" ") + c.unit;
+    if (*c.unit) v.append(" ").append(c.unit);
     if (c.console == Console::kValue) {
-      keys += (keys.empty() ? "" : " ") + v;
+      keys.append(keys.empty() ? "" : " ").append(v);
     } else {
-      values += (values.empty() ? "" : ", ") + std::string(c.label) + " " + v;
+      values.append(values.empty() ? "" : ", ").append(c.label).append(" ").append(v);
     }
   }
   return keys + ": " + values;

@@ -62,27 +62,6 @@ int cap_offset(TTF_Font* font) {
 
 }  // namespace
 
-void put_pixel(Image& img, int x, int y, Rgb c) {
-  if (x < 0 || y < 0 || x >= img.width || y >= img.height) return;
-  uint8_t* p = img.pixel(x, y);
-  p[0] = c[0];
-  p[1] = c[1];
-  p[2] = c[2];
-  p[3] = 255;
-}
-
-void draw_line(Image& img, int x0, int y0, int x1, int y1, Rgb c, int width) {
-  const int n = std::max(std::abs(x1 - x0), std::abs(y1 - y0));
-  for (int i = 0; i <= n; ++i) {
-    const double t = n ? double(i) / n : 0.0;
-    const int x = int(std::lround(x0 + t * (x1 - x0))), y = int(std::lround(y0 + t * (y1 - y0)));
-    for (int d = 0; d < width; ++d) {
-      put_pixel(img, x, y + d, c);
-      put_pixel(img, x + d, y, c);
-    }
-  }
-}
-
 int text_width(const std::string& text, int scale) {
   if (text.empty()) return 0;
   std::lock_guard<std::mutex> hold(fonts().lock);
@@ -91,7 +70,7 @@ int text_width(const std::string& text, int scale) {
   return w;
 }
 
-void draw_text(Image& img, int x, int y, const std::string& text, Rgb c, int scale, bool vertical) {
+void draw_text(Image& img, int x, int y, const std::string& text, Rgb c, int scale) {
   if (text.empty()) return;
   std::lock_guard<std::mutex> hold(fonts().lock);
   TTF_Font* font = face(std::max(1, scale));
@@ -107,8 +86,7 @@ void draw_text(Image& img, int x, int y, const std::string& text, Rgb c, int sca
     for (int u = 0; u < s->w; ++u) {
       const int a = row[4 * u + 3];
       if (a == 0) continue;
-      // Along the text u, across it v (top to bottom); vertical reads bottom to top from (x, y).
-      const int px = vertical ? x + (v - top) : x + u, py = vertical ? y - u : y + (v - top);
+      const int px = x + u, py = y + (v - top);
       if (px < 0 || py < 0 || px >= img.width || py >= img.height) continue;
       uint8_t* p = img.pixel(px, py);
       for (int k = 0; k < 3; ++k) p[k] = uint8_t((p[k] * (255 - a) + c[size_t(k)] * a + 127) / 255);

@@ -1,54 +1,22 @@
 #include "leapcast/accuracy/plot.hpp"
 
+#include <plstream.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
-
-#include "leapcast/imageio/draw.hpp"
+#include <map>
+#include <stdexcept>
+#include <utility>
 
 namespace leapcast::accuracy {
 
 namespace {
 
-using Rgb = imageio::Rgb;
-
-// Whether (dx, dy) is inside a marker: radius 3 (7x7 box), 4 for the shapes that look smaller
-// than a square.
-bool in_marker(int shape, int dx, int dy) {
-  const int ax = std::abs(dx), ay = std::abs(dy);
-  switch (shape) {
-    case 1:
-      return dx * dx + dy * dy <= 17;  // circle
-    case 2:
-      return dy >= -4 && dy <= 3 && 2 * ax <= dy + 4;  // triangle up
-    case 3:
-      return ax + ay <= 4;  // diamond
-    case 4:
-      return dy <= 4 && dy >= -3 && 2 * ax <= 4 - dy;  // triangle down
-    case 5:
-      return (ax <= 1 && ay <= 4) || (ay <= 1 && ax <= 4);  // plus
-    case 6:
-      return std::abs(ax - ay) <= 1 && ax <= 4;  // cross
-    default:
-      return ax <= 3 && ay <= 3;  // square
-  }
-}
-
-// With an outline, the pixels around the shape (8-neighbours not in it) are drawn black.
-void marker(Image& img, int cx, int cy, int shape, Rgb c, bool outline = false) {
-  for (int dy = -5; dy <= 5; ++dy)
-    for (int dx = -5; dx <= 5; ++dx) {
-      if (in_marker(shape, dx, dy)) {
-        imageio::put_pixel(img, cx + dx, cy + dy, c);
-      } else if (outline) {
-        bool near = false;
-        for (int ey = -1; ey <= 1 && !near; ++ey)
-          for (int ex = -1; ex <= 1 && !near; ++ex) near = in_marker(shape, dx + ex, dy + ey);
-        if (near) imageio::put_pixel(img, cx + dx, cy + dy, {0, 0, 0});
-      }
-    }
-}
+// Text height and marker size in pixels (PLplot's character height, its symbol height).
+constexpr double kTextPx = 12.5, kMarkerPx = 12.0;
+// The colour-map entry every pen colour is loaded into (0 is the background).
+constexpr int kPen = 1;
 
 std::string number(double v) {
   char buf[32];
@@ -60,21 +28,98 @@ std::string number(double v) {
   return buf;
 }
 
+// The axis ranges of a scatter plot: decades on a log x axis, tens on y unless the spec fixes it.
+struct Ranges {
+  double x0, x1, y0, y1;
+};
+
+Ranges ranges(const std::vector<PlotPoint>& points, const PlotSpec& spec) {
+  const auto fx = [&](double x) { return spec.log_x ? std::log10(std::max(x, 1e-12)) : x; };
+  Ranges r{1e300, -1e300, 1e300, -1e300};
+  for (const PlotPoint& p : points) {
+    r.x0 = std::min(r.x0, fx(p.x));
+    r.x1 = std::max(r.x1, fx(p.x));
+    r.y0 = std::min(r.y0, p.y);
+    r.y1 = std::max(r.y1, p.y);
+  }
+  if (points.empty()) r = {0, 1, 0, 1};
+  // A margin around the data, so that no marker sits on the frame: 5 % of the span (a tenth of a
+  // decade at least on a log axis), and a log axis spans a decade at least.
+  const double xm = std::max(0.05 * (r.x1 - r.x0), spec.log_x ? 0.1 : 0.0);
+  r.x0 -= xm;
+  r.x1 += xm;
+  if (spec.log_x && r.x1 - r.x0 < 1.0) {
+    const double c = 0.5 * (r.x0 + r.x1);
+    r.x0 = c - 0.5;
+    r.x1 = c + 0.5;
+  }
+  if (r.x1 <= r.x0) r.x0 -= 0.5, r.x1 += 0.5;
+  if (spec.y_max > spec.y_min) {
+    r.y0 = spec.y_min;
+    r.y1 = spec.y_max;
+  } else {
+    const double span = r.y1 - r.y0;
+    const double ym = span > 0 ? 0.06 * span : std::max(1.0, 0.1 * std::fabs(r.y1));
+    r.y0 -= ym;
+    r.y1 += ym;
+  }
+  return r;
+}
+
+// One legend row: a marker (shape, colour, outline) or, with line set, a line sample.
+struct LegendRow {
+  std::string text;
+  int shape = 0;
+  Rgb colour{0, 0, 0};
+  bool outline = false;
+  bool line = false;
+};
+
+std::vector<LegendRow> legend_rows(const PlotSpec& spec) {
+  std::vector<LegendRow> rows;
+  for (size_t i = 0; i < spec.legend.size(); ++i) {
+    if (spec.legend[i].empty()) continue;
+    const int s = int(i);
+    rows.push_back({spec.legend[i], spec.marker_shapes ? series_marker(s) : 0, series_colour(s),
+                    false, false});
+  }
+  if (!spec.outline_label.empty())
+    rows.push_back({spec.outline_label, 0, {190, 190, 190}, true, false});
+  if (!rows.empty() && !spec.line.empty())
+    rows.push_back({spec.line_label, 0, {0, 0, 0}, false, true});
+  return rows;
+}
+
+// The legend in the box (x0, x1, y0, y1) of normalised page coordinates, rows from the top.
+void draw_legend(PlotPage& page, const std::vector<LegendRow>& rows, double x0, double x1,
+                 double y0, double y1, double row_h) {
+  plstream& p = page.pls();
+  p.vpor(x0, x1, y0, y1);
+  p.wind(0, 1, 0, 1);
+  const double row = row_h / (y1 - y0);
+  const double mark_w = 0.09;
+  for (size_t i = 0; i < rows.size(); ++i) {
+    const double y = 1.0 - (double(i) + 0.5) * row;
+    if (rows[i].line) {
+      page.colour(rows[i].colour);
+      p.width(2.0);
+      const PLFLT lx[2] = {0.0, 2 * mark_w}, ly[2] = {y, y};
+      p.line(2, lx, ly);
+      p.width(1.0);
+    } else {
+      page.markers({mark_w}, {y}, rows[i].shape, rows[i].colour, rows[i].outline);
+    }
+    page.colour({0, 0, 0});
+    p.ptex(2 * mark_w + 0.05, y, 1, 0, 0, rows[i].text.c_str());
+  }
+}
+
 }  // namespace
 
-int plot_text_width(const std::string& text, int scale) {
-  return imageio::text_width(text, scale);
-}
-
-void draw_plot_text(Image& img, int x, int y, const std::string& text, Rgb colour, int scale,
-                    bool vertical) {
-  imageio::draw_text(img, x, y, text, colour, scale, vertical);
-}
-
-std::array<uint8_t, 3> series_colour(int series) {
-  static const std::array<uint8_t, 3> palette[] = {
-      {31, 119, 180}, {255, 127, 14},  {44, 160, 44},   {214, 39, 40},  {148, 103, 189},
-      {140, 86, 75},  {227, 119, 194}, {127, 127, 127}, {188, 189, 34}, {23, 190, 207}};
+Rgb series_colour(int series) {
+  static const Rgb palette[] = {{31, 119, 180},  {255, 127, 14}, {44, 160, 44},   {214, 39, 40},
+                                {148, 103, 189}, {140, 86, 75},  {227, 119, 194}, {127, 127, 127},
+                                {188, 189, 34},  {23, 190, 207}};
   return palette[((series % 10) + 10) % 10];
 }
 
@@ -83,132 +128,144 @@ int series_marker(int series) {
   return (s + s / 10) % 7;
 }
 
+const char* marker_glyph(int shape) {
+  static const char* const glyphs[] = {"■", "●", "▲", "◆", "▼", "✚", "✖"};
+  return glyphs[std::clamp(shape, 0, 6)];
+}
+
+PlotPage::PlotPage(int width, int height) : img_(width, height) {
+  if (width < 16 || height < 16 || width > 8192 || height > 8192) {
+    throw std::invalid_argument("plot: page size must be 16 to 8192 pixels a side");
+  }
+  std::fill(img_.rgba.begin(), img_.rgba.end(), uint8_t(255));
+  pls_ = std::make_unique<plstream>();
+  pls_->sdev("memcairo");
+  // memcairo draws over the RGBA buffer it is given, so the page starts as the white image.
+  pls_->smema(width, height, img_.rgba.data());
+  pls_->scolbg(255, 255, 255);
+  pls_->init();
+  pls_->adv(0);
+  PLFLT x0 = 0, x1 = 0, y0 = 0, y1 = 0;
+  pls_->gspa(x0, x1, y0, y1);
+  width_mm_ = x1 - x0;
+  height_mm_ = y1 - y0;
+  if (!(width_mm_ > 0 && height_mm_ > 0)) {
+    throw std::runtime_error("plot: PLplot's memcairo device did not start (plplot-driver-cairo)");
+  }
+  // Sizes in pixels whatever the page size (PLplot's defaults scale with the page).
+  px_per_mm_ = double(width) / width_mm_;
+  pls_->schr(kTextPx / px_per_mm_, 1.0);
+  colour({0, 0, 0});
+}
+
+PlotPage::~PlotPage() = default;
+
+void PlotPage::colour(Rgb c) {
+  pls_->scol0(kPen, c[0], c[1], c[2]);
+  pls_->col0(kPen);
+}
+
+void PlotPage::markers(const std::vector<double>& x, const std::vector<double>& y, int shape, Rgb c,
+                       bool outline, double scale) {
+  if (x.empty()) return;
+  // plstring draws the glyphs at the text height.
+  if (outline) {
+    colour({0, 0, 0});
+    pls_->schr(kMarkerPx * scale * 1.4 / px_per_mm_, 1.0);
+    pls_->string(PLINT(x.size()), x.data(), y.data(), marker_glyph(shape));
+  }
+  colour(c);
+  pls_->schr(kMarkerPx * scale / px_per_mm_, 1.0);
+  pls_->string(PLINT(x.size()), x.data(), y.data(), marker_glyph(shape));
+  pls_->schr(kTextPx / px_per_mm_, 1.0);
+}
+
+Image PlotPage::finish() {
+  pls_.reset();  // ends the page: memcairo copies it into the buffer
+  return std::move(img_);
+}
+
 Image plot(const std::vector<PlotPoint>& points, const PlotSpec& spec) {
-  Image img(spec.width, spec.height);
-  for (size_t i = 0; i < img.rgba.size(); ++i) img.rgba[i] = 255;
-  const Rgb black{0, 0, 0}, grey{200, 200, 200}, dark{110, 110, 110};
-  constexpr int kScale = 2, kGlyphH = 7 * kScale;
-  std::vector<int> named;
-  size_t longest =
-      std::max(spec.line.empty() ? 0 : spec.line_label.size(), spec.outline_label.size());
-  for (size_t i = 0; i < spec.legend.size(); ++i) {
-    if (spec.legend[i].empty()) continue;
-    named.push_back(int(i));
-    longest = std::max(longest, spec.legend[i].size());
-  }
-  const bool has_legend = !named.empty() || !spec.outline_label.empty();
-  const bool annotated =
-      has_legend || !spec.title.empty() || !spec.x_label.empty() || !spec.y_label.empty();
-  const int legend_w = has_legend ? 40 + plot_text_width(std::string(longest, 'x'), kScale) : 0;
-  const int left = 70 + (spec.y_label.empty() ? 0 : kGlyphH + 10);
-  const int right = 20 + legend_w + (annotated && !spec.y_marks.empty() ? 76 : 0);
-  const int top = 20 + (spec.title.empty() ? 0 : kGlyphH + 14);
-  const int bottom = 50 + (spec.x_label.empty() ? 0 : kGlyphH + 12);
-  const int pw = std::max(spec.width - left - right, 10),
-            ph = std::max(spec.height - top - bottom, 10);
+  PlotPage page(spec.width, spec.height);
+  plstream& p = page.pls();
+  PLFLT def = 0, ch = 0;
+  p.gchr(def, ch);  // text height in mm
+  const double W = page.width_mm(), H = page.height_mm();
+  const std::vector<LegendRow> rows = legend_rows(spec);
+  size_t longest = 0;
+  for (const LegendRow& r : rows) longest = std::max(longest, r.text.size());
+  const double legend_w = rows.empty() ? 0.0 : ch * (3.5 + 0.62 * double(longest));
+  const bool marks = !spec.y_marks.empty();
+  const double left = ch * (spec.y_label.empty() ? 4.5 : 6.5);
+  const double right = ch * (marks ? 4.5 : 1.5) + legend_w;
+  const double top = ch * (spec.title.empty() ? 1.5 : 3.5);
+  const double bottom = ch * (spec.x_label.empty() ? 3.0 : 5.0);
+  const Ranges r = ranges(points, spec);
   const auto fx = [&](double x) { return spec.log_x ? std::log10(std::max(x, 1e-12)) : x; };
-  double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
-  for (const PlotPoint& p : points) {
-    x0 = std::min(x0, fx(p.x));
-    x1 = std::max(x1, fx(p.x));
-    y0 = std::min(y0, p.y);
-    y1 = std::max(y1, p.y);
-  }
-  if (points.empty()) x0 = y0 = 0, x1 = y1 = 1;
-  if (spec.log_x) {
-    x0 = std::floor(x0);
-    x1 = std::max(std::ceil(x1), x0 + 1);
-  } else if (x1 <= x0) {
-    x1 = x0 + 1;
-  }
-  if (spec.y_max > spec.y_min) {
-    y0 = spec.y_min;
-    y1 = spec.y_max;
-  } else {
-    y0 = std::floor(y0 / 10) * 10;
-    y1 = std::max(std::ceil(y1 / 10) * 10, y0 + 10);
-  }
-  const auto sx = [&](double x) { return left + int(std::lround((fx(x) - x0) / (x1 - x0) * pw)); };
-  const auto sy = [&](double y) {
-    return top + ph - int(std::lround((std::clamp(y, y0, y1) - y0) / (y1 - y0) * ph));
-  };
+  p.vpor(left / W, 1.0 - right / W, bottom / H, 1.0 - top / H);
+  p.wind(r.x0, r.x1, r.y0, r.y1);
+
+  page.colour({228, 228, 228});
+  p.box(spec.log_x ? "gl" : "g", 0, 0, "g", 0, 0);
   for (double m : spec.y_marks) {
-    if (!(m > y0 && m < y1)) continue;
-    imageio::draw_line(img, left, sy(m), left + pw, sy(m), grey);
-    if (annotated) {
-      draw_plot_text(img, left + pw + 6, sy(m) - kGlyphH / 2, number(m) + " dB", dark, kScale);
-    }
+    if (!(m > r.y0 && m < r.y1)) continue;
+    page.colour({150, 150, 150});
+    const PLFLT mx[2] = {r.x0, r.x1}, my[2] = {m, m};
+    p.lsty(2);
+    p.line(2, mx, my);
+    p.lsty(1);
+    page.colour({90, 90, 90});
+    p.mtex("rv", 0.6, (m - r.y0) / (r.y1 - r.y0), 0.0, (number(m) + " dB").c_str());
   }
-  imageio::draw_line(img, left, top + ph, left + pw, top + ph, black);
-  imageio::draw_line(img, left, top, left, top + ph, black);
-  const auto tick_label = [&](int x, double v) {
-    const std::string s = number(v);
-    draw_plot_text(img, x - plot_text_width(s, kScale) / 2, top + ph + 12, s, black, kScale);
-  };
+  page.colour({0, 0, 0});
+  p.box(spec.log_x ? "bcstl" : "bcnst", 0, 0, "bcnstv", 0, 0);
   if (spec.log_x) {
-    for (int d = int(x0); d <= int(x1); ++d) {
-      const int x = left + int(std::lround((d - x0) / (x1 - x0) * pw));
-      imageio::draw_line(img, x, top + ph, x, top + ph + 6, black);
-      tick_label(x, std::pow(10.0, d));
-      for (int k = 2; k < 10 && d < int(x1); ++k) {
-        const int xm = left + int(std::lround((d + std::log10(k) - x0) / (x1 - x0) * pw));
-        imageio::draw_line(img, xm, top + ph, xm, top + ph + 3, black);
+    const bool sparse = std::floor(r.x1) - std::ceil(r.x0) < 1.0;
+    for (int d = int(std::floor(r.x0)); d <= int(std::ceil(r.x1)); ++d) {
+      for (double m : {1.0, 2.0, 5.0}) {
+        const double lx = d + std::log10(m);
+        if (lx < r.x0 || lx > r.x1 || (m > 1.0 && !sparse)) continue;
+        p.mtex("b", 1.6, (lx - r.x0) / (r.x1 - r.x0), 0.5, number(std::pow(10.0, lx)).c_str());
       }
     }
-  } else {
-    for (int k = 0; k <= 5; ++k) {
-      const int x = left + pw * k / 5;
-      imageio::draw_line(img, x, top + ph, x, top + ph + 6, black);
-      tick_label(x, x0 + (x1 - x0) * k / 5);
+  }
+  if (!spec.title.empty()) p.mtex("t", 1.6, 0.5, 0.5, spec.title.c_str());
+  if (!spec.x_label.empty()) p.mtex("b", 3.4, 0.5, 0.5, spec.x_label.c_str());
+  if (!spec.y_label.empty()) p.mtex("l", 4.6, 0.5, 0.5, spec.y_label.c_str());
+
+  if (spec.line.size() > 1) {
+    std::vector<PLFLT> lx, ly;
+    for (const PlotPoint& q : spec.line) {
+      lx.push_back(fx(q.x));
+      ly.push_back(std::clamp(q.y, r.y0, r.y1));
     }
+    page.colour({0, 0, 0});
+    p.width(2.0);
+    p.line(PLINT(lx.size()), lx.data(), ly.data());
+    p.width(1.0);
   }
-  for (int k = 0; k <= 5; ++k) {
-    const double v = y0 + (y1 - y0) * k / 5;
-    const int y = sy(v);
-    imageio::draw_line(img, left - 6, y, left, y, black);
-    const std::string s = number(v);
-    draw_plot_text(img, left - 10 - plot_text_width(s, kScale), y - kGlyphH / 2, s, black, kScale);
+  // Points grouped by series and outline, drawn in the order they first appear.
+  std::vector<std::pair<int, bool>> order;
+  std::map<std::pair<int, bool>, std::pair<std::vector<double>, std::vector<double>>> groups;
+  for (const PlotPoint& q : points) {
+    const std::pair<int, bool> key{q.series, q.outline};
+    auto& g = groups[key];
+    if (g.first.empty()) order.push_back(key);
+    g.first.push_back(fx(q.x));
+    g.second.push_back(std::clamp(q.y, r.y0, r.y1));
   }
-  if (!spec.title.empty()) {
-    draw_plot_text(img, std::max(4, left + (pw - plot_text_width(spec.title, kScale)) / 2), 14,
-                   spec.title, black, kScale);
+  for (const auto& key : order) {
+    const auto& g = groups[key];
+    const int shape = spec.marker_shapes ? series_marker(key.first) : 0;
+    page.markers(g.first, g.second, shape, series_colour(key.first), key.second);
   }
-  if (!spec.x_label.empty()) {
-    draw_plot_text(img, left + (pw - plot_text_width(spec.x_label, kScale)) / 2,
-                   top + ph + 12 + kGlyphH + 12, spec.x_label, black, kScale);
+  if (!rows.empty()) {
+    const double x0 = 1.0 - (legend_w + ch) / W, y1 = 1.0 - top / H;
+    const double row_h = 1.7 * ch / H;
+    draw_legend(page, rows, x0, 1.0 - ch / W, std::max(0.0, y1 - row_h * double(rows.size())), y1,
+                row_h);
   }
-  if (!spec.y_label.empty()) {
-    draw_plot_text(img, 8, top + (ph + plot_text_width(spec.y_label, kScale)) / 2, spec.y_label,
-                   black, kScale, true);
-  }
-  for (size_t i = 1; i < spec.line.size(); ++i) {
-    imageio::draw_line(img, sx(spec.line[i - 1].x), sy(spec.line[i - 1].y), sx(spec.line[i].x),
-                       sy(spec.line[i].y), black, 2);
-  }
-  for (const PlotPoint& p : points) {
-    const int shape = spec.marker_shapes ? series_marker(p.series) : 0;
-    marker(img, sx(p.x), sy(p.y), shape, series_colour(p.series), p.outline);
-  }
-  if (has_legend) {
-    const int lx = spec.width - 10 - legend_w, row = kGlyphH + 8;
-    int ly = top;
-    for (int s : named) {
-      const int shape = spec.marker_shapes ? series_marker(s) : 0;
-      marker(img, lx + 10, ly + kGlyphH / 2, shape, series_colour(s));
-      draw_plot_text(img, lx + 26, ly, spec.legend[size_t(s)], black, kScale);
-      ly += row;
-    }
-    if (!spec.outline_label.empty()) {
-      marker(img, lx + 10, ly + kGlyphH / 2, 0, {190, 190, 190}, true);
-      draw_plot_text(img, lx + 26, ly, spec.outline_label, black, kScale);
-      ly += row;
-    }
-    if (!spec.line.empty()) {
-      imageio::draw_line(img, lx + 2, ly + kGlyphH / 2, lx + 18, ly + kGlyphH / 2, black, 2);
-      draw_plot_text(img, lx + 26, ly, spec.line_label, black, kScale);
-    }
-  }
-  return img;
+  return page.finish();
 }
 
 }  // namespace leapcast::accuracy
