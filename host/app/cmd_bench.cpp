@@ -780,6 +780,8 @@ Image plot_times(const std::vector<Config>& configs, const std::vector<std::stri
   spec.width = 900;
   spec.height = 540;
   spec.log_x = false;
+  spec.x_min = 0.0;
+  spec.x_max = hi * 1.05;
   spec.y_min = 0.0;
   spec.y_max = hi * 1.05;
   spec.line = {{0.0, 0.0, 0, false}, {hi, hi, 0, false}};

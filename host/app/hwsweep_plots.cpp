@@ -24,7 +24,7 @@ namespace {
 const Rgb kBlack{0, 0, 0}, kGrid{225, 225, 225}, kDark{90, 90, 90};
 // About the advance of an average character of PLplot's text on these pages, in pixels, for
 // sizing pages to their titles (PLplot does not measure strings).
-constexpr int kCharPx = 8;
+constexpr int kCharPx = 9;
 
 int text_px(const std::string& s) {
   return kCharPx * int(s.size());
@@ -385,9 +385,10 @@ void draw_roofs(PlotPage& page, const std::vector<RoofPoint>& pts, double lx0, d
         line(page, {xa, xb}, {lb - xa, lb - xb}, kDark, 2.0);
         char buf[48];
         std::snprintf(buf, sizeof buf, "%.1f GB/s ", p.bw / 1e9);
+        // Along the diagonal, just above it.
         const double xl = xa + 0.8 * (xb - xa);
         page.colour(kDark);
-        page.pls().ptex(xl, lb - xl, 1, -1, 1.0, buf);
+        page.pls().ptex(xl, lb - xl + 0.06 * (ly1 - ly0), 1, -1, 1.0, buf);
       }
     }
     if (p.issue > 0 && drawn_issue.insert(std::lround(p.issue / 1e3)).second) {

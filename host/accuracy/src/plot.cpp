@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <map>
 #include <stdexcept>
 #include <utility>
@@ -54,6 +55,10 @@ Ranges ranges(const std::vector<PlotPoint>& points, const PlotSpec& spec) {
     r.x1 = c + 0.5;
   }
   if (r.x1 <= r.x0) r.x0 -= 0.5, r.x1 += 0.5;
+  if (spec.x_max > spec.x_min) {
+    r.x0 = fx(spec.x_min);
+    r.x1 = fx(spec.x_max);
+  }
   if (spec.y_max > spec.y_min) {
     r.y0 = spec.y_min;
     r.y1 = spec.y_max;
@@ -155,6 +160,9 @@ PlotPage::PlotPage(int width, int height) : img_(width, height) {
   // Sizes in pixels whatever the page size (PLplot's defaults scale with the page).
   px_per_mm_ = double(width) / width_mm_;
   pls_->schr(kTextPx / px_per_mm_, 1.0);
+  // Tick labels in plain digits: no "(x10^4)" factor beside the axis.
+  pls_->sxax(9, 0);
+  pls_->syax(9, 0);
   colour({0, 0, 0});
 }
 
@@ -194,13 +202,19 @@ Image plot(const std::vector<PlotPoint>& points, const PlotSpec& spec) {
   const std::vector<LegendRow> rows = legend_rows(spec);
   size_t longest = 0;
   for (const LegendRow& r : rows) longest = std::max(longest, r.text.size());
-  const double legend_w = rows.empty() ? 0.0 : ch * (3.5 + 0.62 * double(longest));
+  const double legend_w = rows.empty() ? 0.0 : ch * (4.0 + 0.72 * double(longest));
   const bool marks = !spec.y_marks.empty();
-  const double left = ch * (spec.y_label.empty() ? 4.5 : 6.5);
   const double right = ch * (marks ? 4.5 : 1.5) + legend_w;
   const double top = ch * (spec.title.empty() ? 1.5 : 3.5);
   const double bottom = ch * (spec.x_label.empty() ? 3.0 : 5.0);
   const Ranges r = ranges(points, spec);
+  // The y label goes beyond the widest tick label: as many digits as the largest magnitude, and
+  // two more (sign, point) for decimals on a short axis.
+  char widest[32];
+  std::snprintf(widest, sizeof widest, "%.0f", std::max(std::fabs(r.y0), std::fabs(r.y1)));
+  const double digits = double(std::strlen(widest)) + (r.y1 - r.y0 < 10 ? 2.0 : 0.0);
+  const double y_label_disp = 2.0 + 0.9 * digits;
+  const double left = ch * (spec.y_label.empty() ? y_label_disp : y_label_disp + 1.4);
   const auto fx = [&](double x) { return spec.log_x ? std::log10(std::max(x, 1e-12)) : x; };
   p.vpor(left / W, 1.0 - right / W, bottom / H, 1.0 - top / H);
   p.wind(r.x0, r.x1, r.y0, r.y1);
@@ -231,7 +245,7 @@ Image plot(const std::vector<PlotPoint>& points, const PlotSpec& spec) {
   }
   if (!spec.title.empty()) p.mtex("t", 1.6, 0.5, 0.5, spec.title.c_str());
   if (!spec.x_label.empty()) p.mtex("b", 3.4, 0.5, 0.5, spec.x_label.c_str());
-  if (!spec.y_label.empty()) p.mtex("l", 4.6, 0.5, 0.5, spec.y_label.c_str());
+  if (!spec.y_label.empty()) p.mtex("l", y_label_disp, 0.5, 0.5, spec.y_label.c_str());
 
   if (spec.line.size() > 1) {
     std::vector<PLFLT> lx, ly;

@@ -28,7 +28,8 @@ struct PlotPoint {
 struct PlotSpec {
   int width = 720, height = 480;
   bool log_x = true;
-  double y_min = 0.0, y_max = 0.0;  // equal: from the data
+  double x_min = 0.0, x_max = 0.0;  // equal: from the data
+  double y_min = 0.0, y_max = 0.0;
   // Points joined by a line, in the order given (the Pareto front).
   std::vector<PlotPoint> line;
   // Horizontal reference lines (40 and 50 dB), labelled with their value at the right end.
