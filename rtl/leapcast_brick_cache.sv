@@ -93,6 +93,22 @@ module leapcast_brick_cache #(
       nb[a] = 12'((dims_i[32*a +: 32] + (32'd1 << brick_log2_i) - 32'd1) >> brick_log2_i);
     end
     for (int k = 0; k < STEPS; k++) begin
+      step_v[k] = 1'b0;
+      step_id[k] = '0;
+      step_set[k] = '0;
+    end
+    for (int a = 0; a < 3; a++) begin
+      blo[a] = '0;
+      bhi[a] = '0;
+      bc[a] = '0;
+    end
+    c = '0;
+    h = '0;
+    in = 1'b0;
+    j = 0;
+    // Without a lookup no brick is visited (a prefetch comes only with one); skipping the walk
+    // then changes nothing but spares the simulator 16 brick walks a cycle.
+    if (lookup_i) for (int k = 0; k < STEPS; k++) begin
       j = k % BOX;
       in = k < BOX ? lookup_i : prefetch_i;
       for (int a = 0; a < 3; a++) begin
@@ -154,7 +170,15 @@ module leapcast_brick_cache #(
     dram_req_o = '0;
     dram_addr_o = '0;
     top = RANKW'(ways_i - 7'd1);
-    for (int k = 0; k < STEPS; k++) begin
+    v = '0;
+    t = '0;
+    r = '0;
+    q = '0;
+    found = 1'b0;
+    way = 0;
+    victim = 0;
+    seq = '0;
+    if (lookup_i) for (int k = 0; k < STEPS; k++) begin
       v = val_q[step_set[k]];
       t = tag_q[step_set[k]];
       r = rank_q[step_set[k]];

@@ -35,6 +35,9 @@ module leapcast_ray_sched #(
   input  logic [15:0]         sets_i,
   input  logic [2:0]          brick_log2_i,
   input  logic [8:0]          ray_tile_i,      // 0: pixels interleaved; N: N x N tiles
+  // ray_end_early: the loop test runs in the write-back of the operation that moved the index,
+  // so a finished ray goes to its pixel write without a last trip through the position stage.
+  input  logic                ray_end_early_i,
 
   // Frame registers.
   input  logic [15:0]         img_w_i,
@@ -583,16 +586,20 @@ module leapcast_ray_sched #(
   logic [15:0] ds_word;
   logic [8*16-1:0]   vx_cor;
   logic [6*8*16-1:0] vx_ncor;
+  logic [39:0] su_end40;
   always_comb begin
-    su_next = su_ray_valid ? OP_POSITION : OP_PIXEL;
     su_idx  = leap_i == LEAP_PAPER ? {su_begin, 8'd0} : {8'd0, su_begin};
+    su_end40 = leap_i == LEAP_PAPER ? {su_end, 8'd0} : {8'd0, su_end};
+    su_next = !su_ray_valid                         ? OP_PIXEL :
+              ray_end_early_i && su_idx > su_end40  ? OP_PIXEL : OP_POSITION;
 
     po_next = po_done                    ? OP_PIXEL :
               leap_i == LEAP_LOSSLESS    ? OP_SKIP_ADDR :
               leap_i == LEAP_PAPER       ? OP_DS_ADDR : OP_ADDRESS;
     ka_next = ka_inside ? OP_DS_READ : OP_SKIP_DECIDE;
-    kd_next = kd_adv != 0 ? OP_POSITION : OP_ADDRESS;
     kd_idx  = idx_q[kd_t] + {8'd0, kd_adv};
+    kd_next = kd_adv == 0                                   ? OP_ADDRESS :
+              ray_end_early_i && kd_idx > end_q[kd_t]       ? OP_PIXEL : OP_POSITION;
 
     ad_gn = gn_q[ad_t];
     ad_reuse = 1'b0;
@@ -647,7 +654,8 @@ module leapcast_ray_sched #(
     endcase
 
     cl_idx  = idx_q[cl_t] + step;
-    cl_next = cl_transp                ? OP_POSITION :
+    cl_next = cl_transp                ? (ray_end_early_i && cl_idx > end_q[cl_t] ? OP_PIXEL
+                                                                                : OP_POSITION) :
               shading_i == SHADE_NONE  ? OP_COMPOSITE :
               fused                    ? OP_GRADIENT :
               !grad_cell_i             ? OP_GRAD_ADDR : OP_GRADIENT;
@@ -656,7 +664,8 @@ module leapcast_ray_sched #(
     sp_next = OP_SHADE;
     sh_next = OP_COMPOSITE;
     cm_idx  = idx_q[cm_t] + step;
-    cm_next = (ert_i && cm_term) ? OP_PIXEL : OP_POSITION;
+    cm_next = (ert_i && cm_term)                           ? OP_PIXEL :
+              ray_end_early_i && cm_idx > end_q[cm_t]        ? OP_PIXEL : OP_POSITION;
     new_ray = ray_tile_i != '0 ? cur_q[50] : next_pix_q < pix_count;
   end
 
@@ -689,7 +698,7 @@ module leapcast_ray_sched #(
     inc_fw = inc_q[s];
     if (su_v && su_t == s) begin
       idx_fw = su_idx;
-      end_fw = leap_i == LEAP_PAPER ? {su_end, 8'd0} : {8'd0, su_end};
+      end_fw = su_end40;
       org_fw = su_org;
       inc_fw = su_inc;
     end
@@ -1179,7 +1188,7 @@ module leapcast_ray_sched #(
         inc_q[su_t]   <= su_inc;
         light_q[su_t] <= su_light;
         idx_q[su_t]   <= su_idx;
-        end_q[su_t]   <= leap_i == LEAP_PAPER ? {su_end, 8'd0} : {8'd0, su_end};
+        end_q[su_t]   <= su_end40;
       end
       if (po_v) begin
         pos_q[po_t] <= po_pos;

@@ -71,6 +71,9 @@ int run_bench_volumepro(const BenchArgs& a) {
   ro.params.try_emplace("ray_tile_rows", "8");
   ro.params.try_emplace("rays_in_flight", "128");
   ro.params.try_emplace("dram_brick_order", "1");
+  // The loop test where the index advances: no position trip spent on ending a ray, so the
+  // position stage is no longer the one stage that issues more than once per sample.
+  ro.params.try_emplace("ray_end_early", "1");
   auto renderer = make_renderer(backend, ro);  // bad --param values fail here
   if (!a.out_dir.empty()) {
     std::error_code ec;

@@ -174,7 +174,8 @@ void expect_identical_across_memory_knobs(const Scene& s) {
        {"cache_bricks", "8"},
        {"cache_ways", "2"},
        {"dram_bytes_per_cycle", "1"},
-       {"dram_banks", "1"}},
+       {"dram_banks", "1"},
+       {"ray_end_early", "1"}},
       {{"memory", "cache"},
        {"cache_brick_log2", "3"},
        {"cache_latency", "7"},
@@ -186,7 +187,11 @@ void expect_identical_across_memory_knobs(const Scene& s) {
        {"cache_prefetch_bricks", "3"},
        {"dram_banks", "2"},
        {"ray_wave_sync", "on"}},
-      {{"memory", "banks"}, {"ray_tile", "4"}, {"ray_tile_rows", "8"}, {"ray_wave_sync", "on"}},
+      {{"memory", "banks"},
+       {"ray_tile", "4"},
+       {"ray_tile_rows", "8"},
+       {"ray_wave_sync", "on"},
+       {"ray_end_early", "1"}},
   };
   double banks_cycles = 0.0;
   for (const auto& k : knobs) {

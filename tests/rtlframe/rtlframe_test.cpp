@@ -78,6 +78,7 @@ sc::SimConfig sim_config(const rtl::FrameTopConfig& d) {
   s.cell_reuse = d.cell_reuse;
   s.gradient_block = d.gradient_block;
   s.ray_tile = d.ray_tile;
+  s.ray_end_early = d.ray_end_early ? 1 : 0;
   s.memory = d.cache ? sc::SimConfig::Memory::kCache : sc::SimConfig::Memory::kBanks;
   s.cache_bricks = d.cache_bricks;
   s.cache_ways = d.cache_ways;
@@ -330,6 +331,30 @@ TEST(RtlFrame, BanksPipeTiles4) {
   rtl::FrameTopConfig d = dev(2);
   d.ray_tile = 4;
   compare({"pipe", fx(Shading::kPhong, LeapMode::kLossless), "wall", 30, d, {}});
+}
+
+// ray_end_early: the loop test in the write-backs of set-up, skip decision, classification
+// and compositing; each path that can end a ray meets it (leaps past the end, transparent last
+// samples, composited last samples), and the frames must still match cycle for cycle.
+TEST(RtlFrame, EndEarlyPipeLosslessPhong) {
+  rtl::FrameTopConfig d = dev(4);
+  d.ray_end_early = true;
+  compare({"pipe", fx(Shading::kPhong, LeapMode::kLossless), "wall", 28, d, {}});
+}
+
+TEST(RtlFrame, EndEarlyPipePaperTranslucent) {
+  rtl::FrameTopConfig d = dev(2, 32);
+  d.ray_end_early = true;
+  Effects e = fx(Shading::kDiffuse, LeapMode::kPaper);
+  e.early_termination = 1.0;
+  compare({"pipe", e, "biopsy", 20, d, {}});
+}
+
+TEST(RtlFrame, EndEarlyCachePurePhongTiles) {
+  rtl::FrameTopConfig d = cache_dev(4, true);
+  d.ray_tile = 8;
+  d.ray_end_early = true;
+  compare({"pipe", fx(Shading::kPhong, LeapMode::kPure), "wall", 24, d, {}});
 }
 
 #else

@@ -120,6 +120,7 @@ sc::SimConfig sim_config_from(const RendererOptions& options, std::string* trace
                  : name == "dram_row_miss_cycles"  ? &c.dram_row_miss_cycles
                  : name == "dram_brick_order"      ? &c.dram_brick_order
                  : name == "cache_prefetch_bricks" ? &c.cache_prefetch_bricks
+                 : name == "ray_end_early"         ? &c.ray_end_early
                                                    : nullptr;
     if (!field) field = c.unit_latency_knob(name);
     if (field) {
@@ -158,7 +159,7 @@ sc::SimConfig sim_config_from(const RendererOptions& options, std::string* trace
           "cache_ways, "
           "cache_brick_log2, cache_latency, cache_prefetch, dram_bytes_per_cycle, dram_banks, "
           "dram_row_bytes, dram_row_hit_cycles, dram_row_miss_cycles, dram_brick_order, "
-          "cache_prefetch_bricks, trace, rtl_top, and the "
+          "cache_prefetch_bricks, ray_end_early, trace, rtl_top, and the "
           "unit latencies " +
           unit_latency_names() + ")");
     }
@@ -410,6 +411,7 @@ Frame HwRenderer::render_frame_top(const program::FrameProgram& fp, const LeapPl
   c.cell_reuse = sim_cfg_.cell_reuse;
   c.gradient_block = sim_cfg_.gradient_block;
   c.ray_tile = sim_cfg_.ray_tile;
+  c.ray_end_early = sim_cfg_.ray_end_early != 0;
   c.cache = sim_cfg_.memory == sc::SimConfig::Memory::kCache;
   c.cache_bricks = sim_cfg_.cache_bricks;
   c.cache_ways = sim_cfg_.cache_ways;

@@ -176,6 +176,7 @@ FrameTopResult run_frame_top(const dp::FrameRegs& regs, const dp::DeviceMemory& 
   top->brick_log2_i = uint8_t(cfg.cache ? cfg.brick_log2 : 2);
   top->fill_i = 0;
   top->ray_tile_i = uint16_t(cfg.ray_tile);
+  top->ray_end_early_i = cfg.ray_end_early;
   top->img_w_i = regs.img_w;
   top->img_h_i = regs.img_h;
   top->shading_i = uint8_t(regs.flags.shading);

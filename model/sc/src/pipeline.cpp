@@ -428,7 +428,13 @@ bool Pipeline::cache_fetch(Ray& r, uint16_t slot, uint64_t now) {
 
 void Pipeline::next_iteration(Ray& r) {
   r.idx += setup_.regs.flags.leap == dp::LeapMode::kPaper ? (uint64_t(1) << kTFrac) : 1;
-  r.op = Op::kPosition;
+  r.op = loop_op(r);
+}
+
+Pipeline::Op Pipeline::loop_op(const Ray& r) const {
+  // ray_end_early: the operation that moved the index tests it against the end itself, so the
+  // position stage never spends a trip on a ray that has nothing left to sample.
+  return setup_.sim.ray_end_early != 0 && r.idx > r.end ? Op::kPixel : Op::kPosition;
 }
 
 void Pipeline::execute(Ray& r, uint64_t /*now*/) {
@@ -463,7 +469,7 @@ void Pipeline::execute(Ray& r, uint64_t /*now*/) {
         r.idx = r.state.i_begin;
         r.end = r.state.i_end;
       }
-      r.op = Op::kPosition;
+      r.op = loop_op(r);
       break;
     }
     case Op::kPosition: {
@@ -521,7 +527,7 @@ void Pipeline::execute(Ray& r, uint64_t /*now*/) {
       if (so.advance > 0) {
         ++r.res.leaps;
         r.idx += so.advance;
-        r.op = Op::kPosition;
+        r.op = loop_op(r);
       } else {
         r.op = Op::kAddress;
       }

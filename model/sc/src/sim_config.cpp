@@ -50,6 +50,7 @@ void SimConfig::validate() const {
         "dram_row_miss_cycles must be in [dram_row_hit_cycles, 4096]");
   check(dram_brick_order == 0 || dram_brick_order == 1,
         "dram_brick_order must be 0 (linear) or 1 (Morton)");
+  check(ray_end_early == 0 || ray_end_early == 1, "ray_end_early must be 0 (off) or 1 (on)");
   check(cache_prefetch_bricks >= 1 && cache_prefetch_bricks <= 16,
         "cache_prefetch_bricks must be in [1, 16]");
 }

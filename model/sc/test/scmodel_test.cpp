@@ -215,6 +215,35 @@ TEST(ScModel, SkipUnitCutsCycles) {
   EXPECT_LT(leap.counters.samples, pure.counters.samples);
 }
 
+// ray_end_early moves the loop test into the operations that advance the index: the position
+// stage then issues once per loop trip (without it once more per ray that was set up), and
+// nothing the frame computes changes.
+TEST(ScModel, RayEndEarlySavesThePositionTripThatEndsARay) {
+  const SyntheticScene& s = loaded().scene;
+  for (const LeapMode leap : {LeapMode::kPure, LeapMode::kLossless, LeapMode::kPaper}) {
+    const dp::FrameRegs g = synthetic_frame(s, {5.3, 6.1, -2.0}, 24, 24, 0.25,
+                                            {ShadeMode::kPhong, GradMode::kCentral, leap, false});
+    FrameCounters cnt[2];
+    for (int early : {0, 1}) {
+      SimConfig c;
+      c.ray_end_early = early;
+      sim().device().configure(c);
+      const FrameOut out = run_frame(sim(), loaded().map, g);
+      ASSERT_EQ(out.status & r::STATUS_ERROR_MASK, 0u);
+      EXPECT_EQ(out.rgba, reference_frame(s, g).rgba) << int(leap) << " " << early;
+      cnt[early] = out.counters;
+    }
+    const uint64_t trips = cnt[0].iterations;
+    EXPECT_EQ(cnt[1].iterations, trips);
+    EXPECT_EQ(cnt[1].samples, cnt[0].samples);
+    EXPECT_EQ(cnt[1].stage[int(Stage::kPosition)].ops, trips) << int(leap);
+    EXPECT_GT(cnt[0].stage[int(Stage::kPosition)].ops, trips) << int(leap);
+    EXPECT_LE(cnt[0].stage[int(Stage::kPosition)].ops, trips + cnt[0].rays) << int(leap);
+    EXPECT_LT(cnt[1].cycles, cnt[0].cycles) << int(leap);
+  }
+  sim().device().configure(SimConfig{});
+}
+
 // The model times each stage with the LATENCY localparams the Verilated units were built with
 // (both come from the latencies section of leapcast_hw.json; this checks the RTL really has them).
 TEST(ScModel, StageLatenciesAreTheRtlUnitLatencies) {

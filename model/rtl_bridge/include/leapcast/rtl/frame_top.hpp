@@ -33,7 +33,8 @@ struct FrameTopConfig {
   int lut_latency = 1;
   bool cell_reuse = true;
   bool gradient_block = true;
-  int ray_tile = 0;  // 0: pixels interleaved over the pipelines; N: N x N tiles (<= 256)
+  int ray_tile = 0;            // 0: pixels interleaved over the pipelines; N: N x N tiles (<= 256)
+  bool ray_end_early = false;  // the loop test in the write-backs (sc::SimConfig::ray_end_early)
   // memory=cache (sc::SimConfig::Memory::kCache) and its knobs.
   bool cache = false;
   int cache_bricks = hw::kCacheBricks;

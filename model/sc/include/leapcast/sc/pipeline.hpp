@@ -81,6 +81,9 @@ class Pipeline {
   // Runs the datapath of `r`'s current operation and picks its next one.
   void execute(Ray& r, uint64_t now);
   void next_iteration(Ray& r);
+  // The operation after the index moved: the loop trip, or with ray_end_early the pixel write
+  // of a ray past its end.
+  Op loop_op(const Ray& r) const;
   void schedule(uint16_t slot, uint64_t ready);
 
   int index_;

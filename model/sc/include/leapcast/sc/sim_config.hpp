@@ -57,6 +57,9 @@ struct SimConfig {
   // A pipeline starts new rays in waves: a slot whose ray finished waits until every slot's has,
   // so that rays cast together stay together (no drift apart in depth).
   bool ray_wave_sync = hw::kRayWaveSync != 0;
+  // The loop test runs where the index advances, so a finished ray needs no last position trip
+  // (the position stage then issues once per loop trip, not once more per ray).
+  int ray_end_early = hw::kRayEndEarly;  // 0 off, 1 on
   int cache_bricks = hw::kCacheBricks;
   int cache_ways = hw::kCacheWays;
   int brick_log2 = hw::kCacheBrickLog2;
