@@ -33,7 +33,7 @@ bool is_switch(const std::string& axis) {
 // (ray_tile_rows), linear brick addresses (dram_brick_order) and no prefetch distance.
 bool zero_allowed(const std::string& axis) {
   return axis == "ray_tile" || axis == "ray_tile_rows" || axis == "dram_brick_order" ||
-         axis == "cache_prefetch_bricks";
+         axis == "cache_prefetch_bricks" || axis == "ray_end_early";
 }
 
 // The shared memory ports: one per memory, serving every pipeline.
@@ -69,6 +69,9 @@ std::string check_value(const std::string& axis, const std::string& raw, const s
   const std::string v = std::to_string(std::stoi(raw));
   if (axis == "banks" && v != "1" && v != "2" && v != "4" && v != "8") {
     throw InputError(where + ": banks must be 1, 2, 4 or 8, got '" + raw + "'");
+  }
+  if (axis == "ray_end_early" && v != "1") {
+    throw InputError(where + ": ray_end_early must be 0 or 1, got '" + raw + "'");
   }
   if (axis == "dram_brick_order" && v != "1") {
     throw InputError(where + ": dram_brick_order must be 0 (linear) or 1 (Morton), got '" + raw +
@@ -142,13 +145,28 @@ std::string stall_reason(const std::string& busiest, double util) {
 
 const std::vector<std::string>& axis_names() {
   static const std::vector<std::string> names = [] {
-    std::vector<std::string> n = {
-        "pipelines",       "rays_in_flight", "mem_latency",    "skip_unit",
-        "banks",           "mem_ports",      "clock_mhz",      "voxel_mem_latency",
-        "ds_mem_latency",  "lut_latency",    "cell_reuse",     "gradient_block",
-        "memory",          "ray_tile",       "ray_tile_rows",  "ray_wave_sync",
-        "cache_bricks",    "cache_ways",     "cache_prefetch", "cache_prefetch_bricks",
-        "dram_brick_order"};
+    std::vector<std::string> n = {"pipelines",
+                                  "rays_in_flight",
+                                  "mem_latency",
+                                  "skip_unit",
+                                  "banks",
+                                  "mem_ports",
+                                  "clock_mhz",
+                                  "voxel_mem_latency",
+                                  "ds_mem_latency",
+                                  "lut_latency",
+                                  "cell_reuse",
+                                  "gradient_block",
+                                  "memory",
+                                  "ray_tile",
+                                  "ray_tile_rows",
+                                  "ray_wave_sync",
+                                  "cache_bricks",
+                                  "cache_ways",
+                                  "cache_prefetch",
+                                  "cache_prefetch_bricks",
+                                  "dram_brick_order",
+                                  "ray_end_early"};
     for (const hw::NamedValue& l : hw::kLatencies) n.emplace_back(l.name);
     return n;
   }();
@@ -402,6 +420,7 @@ Table summarise(const PointInfo& info, const std::vector<FrameStats>& frames) {
   add("cache_prefetch_bricks",
       axis("cache_prefetch_bricks", std::to_string(hw::kCachePrefetchBricks)));
   add("dram_brick_order", axis("dram_brick_order", std::to_string(hw::kDramBrickOrder)));
+  add("ray_end_early", axis("ray_end_early", std::to_string(hw::kRayEndEarly)));
   for (const hw::NamedValue& l : hw::kLatencies) {
     add(l.name, axis(l.name, fixed(counter(f0, std::string("lat.") + l.name), 0)));
   }
