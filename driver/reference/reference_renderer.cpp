@@ -49,6 +49,34 @@ struct Grid {
     const double c11 = lerp(value(x, y + 1, z + 1), value(x + 1, y + 1, z + 1), f.x);
     return lerp(lerp(c00, c10, f.y), lerp(c01, c11, f.y), f.z);
   }
+  // The 3x3x3 Sobel gradient at voxel (x, y, z), per index unit: the central difference along
+  // each axis, smoothed with [1 2 1] / 4 along the other two.
+  glm::dvec3 sobel_at(int x, int y, int z) const {
+    static constexpr double w[3] = {0.25, 0.5, 0.25};
+    glm::dvec3 g(0.0);
+    for (int j = -1; j <= 1; ++j)
+      for (int k = -1; k <= 1; ++k) {
+        const double wjk = w[j + 1] * w[k + 1];
+        g.x += wjk * (value(x + 1, y + j, z + k) - value(x - 1, y + j, z + k));
+        g.y += wjk * (value(x + j, y + 1, z + k) - value(x + j, y - 1, z + k));
+        g.z += wjk * (value(x + j, y + k, z + 1) - value(x + j, y + k, z - 1));
+      }
+    return 0.5 * g;
+  }
+  // Trilinear interpolation of the voxels' Sobel gradients at q, per index unit.
+  glm::dvec3 sobel(const glm::dvec3& q) const {
+    const glm::dvec3 b = glm::floor(q);
+    const int x = int(b.x), y = int(b.y), z = int(b.z);
+    const glm::dvec3 f = q - b;
+    glm::dvec3 g(0.0);
+    for (int k = 0; k < 2; ++k)
+      for (int j = 0; j < 2; ++j)
+        for (int i = 0; i < 2; ++i) {
+          const double w = (i ? f.x : 1.0 - f.x) * (j ? f.y : 1.0 - f.y) * (k ? f.z : 1.0 - f.z);
+          g += w * sobel_at(x + i, y + j, z + k);
+        }
+    return g;
+  }
   // The analytic derivative of the trilinear cell around q, per index unit.
   glm::dvec3 cell_derivative(const glm::dvec3& q) const {
     const glm::dvec3 b = glm::floor(q);
@@ -215,6 +243,8 @@ Frame ReferenceRenderer::render(const Camera& camera, int width, int height) {
             e[a] = 1.0;
             g[a] = (grid.sample(q + e) - grid.sample(q - e)) / (2.0 * sp[a]);
           }
+        } else if (fx.gradient == Gradient::kSobel) {
+          g = grid.sobel(q) / sp;
         } else {
           g = grid.cell_derivative(q) / sp;
         }

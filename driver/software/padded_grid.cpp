@@ -122,7 +122,7 @@ template GridVector<VoxelRecord> reorder(const GridVector<VoxelRecord>&, const P
 template GridVector<uint16_t> reorder(const GridVector<uint16_t>&, const PaddedLayout&);
 template GridVector<uint8_t> reorder(const GridVector<uint8_t>&, const PaddedLayout&);
 
-PaddedVolume pad_volume(const Volume& volume, GridOrder order, int brick_log2) {
+PaddedVolume pad_volume(const Volume& volume, GridOrder order, int brick_log2, bool sobel) {
   PaddedVolume out;
   out.layout = PaddedLayout(volume.dims, order, brick_log2);
   // The values in row order, where neighbours are fixed strides apart.
@@ -139,10 +139,27 @@ PaddedVolume pad_volume(const Volume& volume, GridOrder order, int brick_log2) {
   const ptrdiff_t sy = L.address.sy, sz = L.address.sz;
   // Neighbours beyond the padded grid are zeros too, and so is everything next to them: only
   // voxels at least one voxel inside the padded grid get a non-zero record.
-  const auto record = [&](ptrdiff_t i) {
+  const auto central = [&](ptrdiff_t i) {
     return VoxelRecord{int16_t(value[i]), int16_t(value[i + 1] - value[i - 1]),
                        int16_t(value[i + sy] - value[i - sy]),
                        int16_t(value[i + sz] - value[i - sz])};
+  };
+  // Integer weights 1 2 1 across each of the two other axes sum to 16; halved, the lane is
+  // kSobelLaneScale times the normalised Sobel difference.
+  const auto smoothed = [&](ptrdiff_t i, ptrdiff_t along, ptrdiff_t u, ptrdiff_t w) {
+    static constexpr int kW[3] = {1, 2, 1};
+    int sum = 0;
+    for (int a = -1; a <= 1; ++a)
+      for (int b = -1; b <= 1; ++b) {
+        const ptrdiff_t j = i + a * u + b * w;
+        sum += kW[a + 1] * kW[b + 1] * (int(value[j + along]) - int(value[j - along]));
+      }
+    return int16_t(sum >= 0 ? (sum + 1) / 2 : -((-sum + 1) / 2));
+  };
+  const auto record = [&](ptrdiff_t i) {
+    if (!sobel) return central(i);
+    return VoxelRecord{int16_t(value[i]), smoothed(i, 1, sy, sz), smoothed(i, sy, 1, sz),
+                       smoothed(i, sz, 1, sy)};
   };
   // Straight into the layout's order, bricks and aprons included: no copy of the largest grid.
   out.records.assign(out.layout.size(), VoxelRecord{0, 0, 0, 0});

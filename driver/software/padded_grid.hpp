@@ -126,8 +126,14 @@ struct PaddedVolume {
 };
 
 // The volume in the 12-bit renderer format (HU + 1024, clamped to 0..4095), in the given order.
+// sobel: the records' difference lanes hold 8 times the 3x3x3 Sobel difference (the central
+// difference smoothed by [1 2 1] / 4 along the other two axes, rounded to the nearest integer;
+// 8 x 4095 still fits int16) instead of the plain central difference. The value lane and
+// cell_max are the same either way, so every transparency decision (and so every leap) is too.
 PaddedVolume pad_volume(const Volume& volume, GridOrder order = GridOrder::kRows,
-                        int brick_log2 = kDefaultBrickLog2);
+                        int brick_log2 = kDefaultBrickLog2, bool sobel = false);
+// The scale of the difference lanes relative to the central difference v(x + 1) - v(x - 1).
+inline constexpr int kSobelLaneScale = 8;
 
 // The chessboard (L-infinity) distance, in cells, from each cell to the nearest cell that is not
 // in the TF's transparent prefix (cell_max > transparent_max), saturated at kCellDistanceCap;

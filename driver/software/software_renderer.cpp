@@ -434,7 +434,8 @@ TaskFn pick_mode(LeapMode m, bool ert, bool occupancy) {
 }
 template <Shading S>
 TaskFn pick_gradient(Gradient g, LeapMode m, bool ert, bool occupancy) {
-  return g == Gradient::kCentral ? pick_mode<S, Gradient::kCentral>(m, ert, occupancy)
+  // Sobel reads the same lanes as central (they hold the smoothed differences).
+  return g != Gradient::kCell ? pick_mode<S, Gradient::kCentral>(m, ert, occupancy)
                                  : pick_mode<S, Gradient::kCell>(m, ert, occupancy);
 }
 // One choice per frame; the loop below it has no test for a disabled effect.
@@ -469,7 +470,7 @@ SoftwareRenderer::SoftwareRenderer(const RendererOptions& options)
 void SoftwareRenderer::set_volume(std::shared_ptr<const Volume> volume) {
   if (!volume) throw InputError("software: set_volume got no volume");
   volume->validate("software: volume");
-  voxels_ = pad_volume(*volume, grid_order(), brick_log2_);
+  voxels_ = pad_volume(*volume, grid_order(), brick_log2_, sobel_records_);
   volume_ = std::move(volume);
   leap_cache_ = LeapCache{};
   padded_ds_source_ = nullptr;
@@ -517,6 +518,15 @@ void SoftwareRenderer::set_lighting(const Lighting& lighting) {
 void SoftwareRenderer::set_effects(const Effects& effects) {
   effects.validate();
   if (effects.step_mm != effects_.step_mm) lut_dirty_ = true;
+  // The Sobel lanes are built once per volume when asked for; only the difference lanes change,
+  // so cell_max and every cache built from it stay valid.
+  const bool sobel = effects.gradient == Gradient::kSobel;
+  if (sobel != sobel_records_) {
+    sobel_records_ = sobel;
+    if (volume_) {
+      voxels_.records = pad_volume(*volume_, grid_order(), brick_log2_, sobel).records;
+    }
+  }
   effects_ = effects;
   plan_dirty_ = true;
 }
@@ -608,7 +618,9 @@ Frame SoftwareRenderer::render_impl(const Camera& camera, int width, int height,
     f.lo[a] = float(kPad - 1);
     f.hi[a] = float(vol.dims[a] + kPad);
     f.grad_scale[a] = float(effects_.gradient == Gradient::kCentral ? 0.5 / vol.spacing_mm[a]
-                                                                    : 1.0 / vol.spacing_mm[a]);
+                            : effects_.gradient == Gradient::kSobel
+                                ? 0.5 / (kSobelLaneScale * vol.spacing_mm[a])
+                                : 1.0 / vol.spacing_mm[a]);
   }
   f.ka = float(lighting_.ambient);
   f.kd = float(lighting_.diffuse);
@@ -623,7 +635,7 @@ Frame SoftwareRenderer::render_impl(const Camera& camera, int width, int height,
   // packet_walk's lanes share one eye, so orthographic rays take the per-ray kernels.
   job.walk = simd && packets_ == Packets::kOn && !basis.ortho &&
              (mode == LeapMode::kLossless || (mode == LeapMode::kPure && occupancy_)) &&
-             (effects_.gradient == Gradient::kCentral || effects_.shading == Shading::kNone);
+             (effects_.gradient != Gradient::kCell || effects_.shading == Shading::kNone);
   if (job.walk) {
     RaySetup& rs = job.rays;
     for (int a = 0; a < 3; ++a) {

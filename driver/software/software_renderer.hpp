@@ -69,6 +69,7 @@ class SoftwareRenderer final : public Renderer {
 
   std::shared_ptr<const Volume> volume_;
   PaddedVolume voxels_;
+  bool sobel_records_ = false;  // voxels_' difference lanes hold Sobel differences
   std::shared_ptr<const DistanceField> field_;
   TransferFunction tf_;
   Lighting lighting_;

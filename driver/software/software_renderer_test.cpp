@@ -135,7 +135,7 @@ TEST(SoftwareRenderer, LeapEqualsPureForEveryEffectCombination) {
   const uint32_t seed = 777;
   const auto cams = lumen_poses(seed, 3);
   for (Shading sh : {Shading::kNone, Shading::kDiffuse, Shading::kPhong}) {
-    for (Gradient g : {Gradient::kCentral, Gradient::kCell}) {
+    for (Gradient g : {Gradient::kCentral, Gradient::kCell, Gradient::kSobel}) {
       for (double ert : {0.9, 1.0}) {
         Effects fx;
         fx.shading = sh;
@@ -149,6 +149,47 @@ TEST(SoftwareRenderer, LeapEqualsPureForEveryEffectCombination) {
       }
     }
   }
+}
+
+// The Sobel lanes replace only the differences: the value lane and so every classification is
+// the same as with central differences, while the shading changes (and stays close to it).
+TEST(SoftwareRenderer, SobelGradientChangesOnlyTheShading) {
+  const testing::Scene& s = tube();
+  const Camera cam = lumen_poses(5, 1).front();
+  RendererOptions ro;
+  ro.threads = 2;
+  auto r = make_renderer("software", ro);
+  r->set_volume(s.volume);
+  r->set_distance_field(s.field);
+  Effects central, sobel;
+  sobel.gradient = Gradient::kSobel;
+  Effects unshaded = central;
+  unshaded.shading = Shading::kNone;
+  Effects unshaded_sobel = sobel;
+  unshaded_sobel.shading = Shading::kNone;
+  r->set_effects(unshaded);
+  const Frame a = r->render(cam, 48, 48);
+  r->set_effects(unshaded_sobel);
+  const Frame b = r->render(cam, 48, 48);
+  EXPECT_TRUE(a.image.rgba == b.image.rgba);
+  EXPECT_EQ(a.stats.samples, b.stats.samples);
+  r->set_effects(central);
+  const Frame c = r->render(cam, 48, 48);
+  r->set_effects(sobel);
+  const Frame d = r->render(cam, 48, 48);
+  EXPECT_FALSE(c.image.rgba == d.image.rgba);
+  EXPECT_GT(psnr_rgb(c.image, d.image), 25.0);
+  // Back to central: the records are rebuilt and the image is the first one again.
+  r->set_effects(central);
+  EXPECT_TRUE(r->render(cam, 48, 48).image.rgba == c.image.rgba);
+  // The reference backend's Sobel is the same gradient in double precision.
+  auto ref = make_renderer("reference", ro);
+  ref->set_volume(s.volume);
+  ref->set_effects(sobel);
+  const Frame t = ref->render(cam, 48, 48);
+  ref->set_effects(central);
+  const Frame tc = ref->render(cam, 48, 48);
+  EXPECT_GT(psnr_rgb(t.image, d.image), psnr_rgb(tc.image, d.image));
 }
 
 TEST(SoftwareRenderer, TinyAndHugeStepsStayLossless) {

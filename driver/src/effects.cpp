@@ -13,6 +13,10 @@ void Effects::validate() const {
     throw InputError("effects: early_termination must be in (0, 1], got " +
                      std::to_string(early_termination));
   }
+  if (!std::isfinite(prefilter_mm) || prefilter_mm < 0.0 || prefilter_mm > 5.0) {
+    throw InputError("effects: prefilter_mm must be in [0, 5] mm, got " +
+                     std::to_string(prefilter_mm));
+  }
 }
 
 std::string to_string(Shading s) {
@@ -27,7 +31,15 @@ std::string to_string(Shading s) {
   return "?";
 }
 std::string to_string(Gradient g) {
-  return g == Gradient::kCentral ? "central" : "cell";
+  switch (g) {
+    case Gradient::kCentral:
+      return "central";
+    case Gradient::kCell:
+      return "cell";
+    case Gradient::kSobel:
+      return "sobel";
+  }
+  return "?";
 }
 std::string to_string(LeapMode m) {
   switch (m) {
@@ -52,7 +64,8 @@ Shading parse_shading(const std::string& s) {
 Gradient parse_gradient(const std::string& s) {
   if (s == "central") return Gradient::kCentral;
   if (s == "cell") return Gradient::kCell;
-  throw InputError("unknown gradient '" + s + "' (valid: central, cell)");
+  if (s == "sobel") return Gradient::kSobel;
+  throw InputError("unknown gradient '" + s + "' (valid: central, cell, sobel)");
 }
 LeapMode parse_leap_mode(const std::string& s) {
   if (s == "pure") return LeapMode::kPure;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <set>
 
+#include "leapcast/accuracy/continuous.hpp"
 #include "leapcast/accuracy/metrics.hpp"
 #include "leapcast/accuracy/plot.hpp"
 #include "leapcast/accuracy/sweep.hpp"
@@ -22,6 +23,63 @@ TEST(Metrics, CountsPixelsMoreThanOneLsbOff) {
   EXPECT_TRUE(std::isfinite(e.psnr_db));
   EXPECT_TRUE(std::isinf(compare(a, a).psnr_db));
   EXPECT_THROW(compare(a, Image(2, 2)), InputError);
+}
+
+TEST(Metrics, SsimAndRingMeasure) {
+  Image a(64, 64), b(64, 64), c(64, 64);
+  for (int y = 0; y < 64; ++y)
+    for (int x = 0; x < 64; ++x) {
+      const uint8_t v = uint8_t(100 + 50 * std::sin(x * 0.3));
+      for (int k = 0; k < 3; ++k) {
+        a.pixel(x, y)[k] = v;
+        b.pixel(x, y)[k] = uint8_t(v + 10);  // a uniform offset: outside the rings' band
+        c.pixel(x, y)[k] = uint8_t(v + ((x / 3) % 2 ? 10 : 0));  // stripes 3 px wide: inside it
+      }
+    }
+  EXPECT_DOUBLE_EQ(ssim(a, a), 1.0);
+  EXPECT_LT(ssim(a, c), ssim(a, a));
+  EXPECT_NEAR(ring_rms(a, a), 0.0, 1e-12);
+  EXPECT_LT(ring_rms(a, b), 0.01);
+  EXPECT_GT(ring_rms(a, c), 2.0);
+  EXPECT_THROW(ssim(a, Image(2, 2)), InputError);
+  const Image m = error_map(a, c);
+  EXPECT_EQ(m.pixel(0, 0)[0], 0);
+  EXPECT_GT(m.pixel(3, 0)[0], 0);
+}
+
+// A field that trilinear interpolation reproduces exactly (linear along z, constant across) gives
+// the reference backend's image when sampled directly: same camera, TF, lighting, compositing.
+TEST(Continuous, MatchesTheReferenceOnAFieldTrilinearReproduces) {
+  auto v = std::make_shared<Volume>();
+  v->dims = {24, 24, 40};
+  v->spacing_mm = {0.7, 0.7, 1.0};
+  v->hu.resize(v->voxel_count());
+  const auto field = [](const glm::dvec3& w) { return -1000.0 + 60.0 * std::max(0.0, w.z - 12.0); };
+  for (int z = 0; z < v->dims.z; ++z)
+    for (int y = 0; y < v->dims.y; ++y)
+      for (int x = 0; x < v->dims.x; ++x)
+        v->hu[v->index(x, y, z)] = int16_t(field(v->world_of_index(glm::dvec3(x, y, z))));
+  Camera cam;
+  cam.position = {8.0, 8.0, 2.0};
+  cam.look_at = {8.5, 8.2, 30.0};
+  cam.fov_y_deg = 60;
+  RendererOptions ro;
+  ro.params["step_mm"] = "0.05";
+  auto ref = make_renderer("reference", ro);
+  ref->set_volume(v);
+  ref->set_transfer_function(transfer_function_preset("wall"));
+  Effects fx;
+  fx.shading = Shading::kDiffuse;
+  ref->set_effects(fx);
+  const Frame r = ref->render(cam, 32, 32);
+  ContinuousOptions co;
+  co.step_mm = 0.05;
+  const Image c = render_continuous(field, *v, cam, transfer_function_preset("wall"), Lighting{},
+                                    fx, 32, 32, co);
+  EXPECT_GT(psnr_rgb(r.image, c), 45.0);
+  EXPECT_THROW(render_continuous({}, *v, cam, transfer_function_preset("wall"), Lighting{}, fx, 8,
+                                 8, co),
+               InputError);
 }
 
 TEST(Metrics, ParetoFrontKeepsOnlyUndominatedPoints) {

@@ -106,6 +106,11 @@ struct AccuracyArgs {
   std::string out_dir;
   bool quick = false;
   bool quiet = false;
+  // The image-quality study instead (docs/image-quality.md): reconstruction options in the
+  // demo's views against the continuous truth.
+  bool quality = false;
+  double noise_sigma_hu = -1.0;
+  double truth_gradient_h_mm = 0.02;  // quality study: the continuous truth's difference step  // quality study: phantom noise (< 0: the phantom's default)
 };
 int run_accuracy(const AccuracyArgs& a);
 

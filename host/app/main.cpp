@@ -166,6 +166,12 @@ int main(int argc, char** argv) {
   ac->add_option("-o,--out", accuracy.out_dir, "Folder for accuracy.csv, accuracy.md, plots");
   ac->add_flag("--quick", accuracy.quick, "Only the step and leap knobs");
   ac->add_flag("--quiet", accuracy.quiet, "No progress output");
+  ac->add_flag("--quality", accuracy.quality,
+               "Reconstruction options in the demo views against the continuous truth");
+  ac->add_option("--noise", accuracy.noise_sigma_hu,
+                 "Quality study: phantom noise sigma in HU (default: the phantom's)");
+  ac->add_option("--truth-gradient-h", accuracy.truth_gradient_h_mm,
+                 "Quality study: the continuous truth's central-difference step in mm");
 
   FlyArgs fly;
   auto* fl = app.add_subcommand("fly", "Planned fly-through along the centerline, both ways");

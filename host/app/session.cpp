@@ -6,6 +6,7 @@
 #include "leapcast/io/memory_budget.hpp"
 #include "leapcast/io/volume_io.hpp"
 #include "leapcast/prep/phantom.hpp"
+#include "leapcast/prep/prefilter.hpp"
 #include "leapcast/prep/prep.hpp"
 
 namespace leapcast::app {
@@ -31,6 +32,13 @@ LoadedScene load_scene_data(const scene::Scene& s, Progress& progress, int threa
     out.volume = std::make_shared<Volume>(io::read_volume(s.volume.path, read));
     progress.finish("read volume");
   }
+  const bool filtered = s.effects.prefilter_mm > 0.0;
+  if (filtered) {
+    progress.update("prefilter", 0.0);
+    out.volume =
+        std::make_shared<Volume>(prep::prefilter_volume(*out.volume, s.effects.prefilter_mm, threads));
+    progress.finish("prefilter");
+  }
   if (!s.distance_field.empty()) {
     auto f = std::make_shared<DistanceField>(io::read_distance_field(s.distance_field));
     if (f->dims != out.volume->dims) {
@@ -51,7 +59,8 @@ LoadedScene load_scene_data(const scene::Scene& s, Progress& progress, int threa
   }
   const bool leaps = s.effects.leap != LeapMode::kPure && s.effects.leap != LeapMode::kZbuffer;
   if (!out.field && leaps) {
-    prep::PrepResult r = s.volume.phantom.empty()
+    // The cache is keyed to the file's own voxels: a filtered volume is prepared afresh.
+    prep::PrepResult r = s.volume.phantom.empty() && !filtered
                              ? prep::prepare_cached(s.volume.path, *out.volume, {}, "", stage)
                              : prep::prepare(*out.volume, {}, stage);
     progress.finish("prep");

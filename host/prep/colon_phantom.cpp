@@ -15,6 +15,8 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <memory>
+#include <mutex>
 #include <numbers>
 #include <string>
 
@@ -540,6 +542,84 @@ void paint(const ColonModel& m, Volume& vol) {
       });
 }
 
+// colon_value() at any point: the continuous object. The segments, polyps and pockets that can
+// matter are looked up per cubic cell (chosen as paint() chooses them per block, so the value is
+// exactly colon_value() with every segment), built on the first call.
+class ColonField {
+ public:
+  explicit ColonField(ColonModel m) : m_(std::move(m)) {}
+
+  double operator()(const glm::dvec3& p) const {
+    std::call_once(built_, [this] { build(); });
+    const glm::dvec3 c = (p - lo_) / cell_;
+    const glm::ivec3 i(glm::floor(c));
+    if (i.x < 0 || i.y < 0 || i.z < 0 || i.x >= n_.x || i.y >= n_.y || i.z >= n_.z) {
+      return colon_value(m_, p, all_segs_, all_polyps_, all_pockets_);
+    }
+    const Cell& cell = cells_[(size_t(i.z) * size_t(n_.y) + size_t(i.y)) * size_t(n_.x) +
+                              size_t(i.x)];
+    return colon_value(m_, p, cell.segs, cell.polyps, cell.pockets);
+  }
+
+ private:
+  struct Cell {
+    std::vector<const Segment*> segs;
+    std::vector<const PhantomPolyp*> polyps;
+    std::vector<const std::pair<glm::dvec3, double>*> pockets;
+  };
+
+  void build() const {
+    for (const Segment& seg : m_.segments) all_segs_.push_back(&seg);
+    for (const PhantomPolyp& pp : m_.polyps) all_polyps_.push_back(&pp);
+    for (const auto& pk : m_.pockets) all_pockets_.push_back(&pk);
+    const glm::dvec3 margin = 2.0 * m_.sp;
+    lo_ = -margin;
+    const glm::dvec3 size = m_.extent + 2.0 * margin;
+    cell_ = std::max(2.0, std::max({size.x, size.y, size.z}) / 96.0);
+    n_ = glm::ivec3(glm::ceil(size / cell_));
+    cells_.resize(size_t(n_.x) * size_t(n_.y) * size_t(n_.z));
+    const double reach = 0.5 * std::sqrt(3.0) * cell_;
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, cells_.size(), 64),
+                      [&](const tbb::blocked_range<size_t>& r) {
+                        std::vector<double> dist(m_.segments.size());
+                        for (size_t k = r.begin(); k != r.end(); ++k) {
+                          const glm::ivec3 i{int(k % size_t(n_.x)), int((k / size_t(n_.x)) % size_t(n_.y)),
+                                             int(k / (size_t(n_.x) * size_t(n_.y)))};
+                          const glm::dvec3 centre = lo_ + (glm::dvec3(i) + 0.5) * cell_;
+                          Cell& cell = cells_[k];
+                          double nearest = std::numeric_limits<double>::infinity();
+                          for (size_t j = 0; j < m_.segments.size(); ++j) {
+                            dist[j] = segment_distance(m_.segments[j], centre, nullptr);
+                            nearest = std::min(nearest, dist[j]);
+                          }
+                          if (nearest <= m_.influence + reach) {
+                            for (size_t j = 0; j < m_.segments.size(); ++j) {
+                              if (dist[j] <= nearest + 2.0 * reach) cell.segs.push_back(&m_.segments[j]);
+                            }
+                          }
+                          for (const PhantomPolyp& pp : m_.polyps) {
+                            if (glm::length(pp.centre_mm - centre) <= pp.radius_mm + reach + m_.ramp)
+                              cell.polyps.push_back(&pp);
+                          }
+                          for (const auto& pk : m_.pockets) {
+                            if (glm::length(pk.first - centre) <= pk.second + reach + m_.ramp)
+                              cell.pockets.push_back(&pk);
+                          }
+                        }
+                      });
+  }
+
+  ColonModel m_;
+  mutable std::once_flag built_;
+  mutable glm::dvec3 lo_{0.0};
+  mutable double cell_ = 1.0;
+  mutable glm::ivec3 n_{0};
+  mutable std::vector<Cell> cells_;
+  mutable std::vector<const Segment*> all_segs_;
+  mutable std::vector<const PhantomPolyp*> all_polyps_;
+  mutable std::vector<const std::pair<glm::dvec3, double>*> all_pockets_;
+};
+
 }  // namespace
 
 // The lumen keeps a radius of at least 6 voxels however small the grid, so a small grid must still
@@ -586,6 +666,8 @@ Phantom make_colon(const PhantomOptions& options, glm::ivec3 dims) {
   out.volume.origin_mm = {0.0, 0.0, 0.0};
   out.volume.hu = zeroed<int16_t>(out.volume.voxel_count());
   paint(m, out.volume);
+  auto field = std::make_shared<const ColonField>(m);
+  out.hu_at = [field](const glm::dvec3& p) { return (*field)(p); };
   out.polyps = m.polyps;
   out.lumen_path_mm = m.line.pts;
 

@@ -1,5 +1,6 @@
 #include "leapcast/prep/phantom.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -33,6 +34,33 @@ TEST_P(PhantomKinds, SameSeedSameBytesForAnyThreadCount) {
   EXPECT_EQ(one.volume.hu, two.volume.hu);
   EXPECT_EQ(one.volume.hu, again.volume.hu);
   EXPECT_EQ(one.sidecar, two.sidecar);
+}
+
+// The continuous object at a voxel centre is that voxel's value before noise.
+TEST_P(PhantomKinds, ContinuousFieldIsTheNoiseFreeVoxelAtCentres) {
+  PhantomOptions o = small(GetParam(), 3);
+  o.noise_sigma_hu = 0.0;
+  const Phantom p = make_phantom(o);
+  ASSERT_TRUE(p.hu_at);
+  const Volume& v = p.volume;
+  size_t checked = 0, off = 0;
+  for (int z = 0; z < v.dims.z; z += 3)
+    for (int y = 0; y < v.dims.y; y += 2)
+      for (int x = 0; x < v.dims.x; x += 2) {
+        const double c = p.hu_at(v.world_of_index(glm::dvec3(x, y, z)));
+        const double clamped = std::clamp(c, double(Volume::kMinHu), double(Volume::kMaxHu));
+        if (std::abs(clamped - v.at(x, y, z)) > 0.5 + 1e-9) ++off;
+        ++checked;
+      }
+  EXPECT_EQ(off, 0u) << "of " << checked;
+  // Between voxels it is continuous: halfway between two centres it lies between their values
+  // on a wall's ramp far more often than not, and it is never outside the tissue range.
+  for (double t : {0.25, 0.5, 0.75}) {
+    const double c = p.hu_at(v.world_of_index(glm::dvec3(v.dims.x / 2 + t, v.dims.y / 2, 10)));
+    EXPECT_TRUE(std::isfinite(c));
+    EXPECT_GE(c, -1000.0);
+    EXPECT_LE(c, 1100.0);
+  }
 }
 
 TEST_P(PhantomKinds, DifferentSeedDifferentNoise) {

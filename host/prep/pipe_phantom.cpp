@@ -68,6 +68,21 @@ Phantom make_pipe(const PhantomOptions& options, glm::ivec3 dims) {
   v.spacing_mm = sp;
   v.origin_mm = {0.0, 0.0, 0.0};
   v.hu = zeroed<int16_t>(v.voxel_count());
+  const auto value_at = [radius, wall, cx, cy, z_lo, z_hi, ramp,
+                         polyps = out.polyps](const glm::dvec3& w) {
+    const double rr = std::sqrt((w.x - cx) * (w.x - cx) + (w.y - cy) * (w.y - cy));
+    double value = kAirHu;
+    value = blend(value, kPlasticHu, coverage(rr - (radius + wall), ramp));
+    const double lumen = coverage(std::max({rr - radius, z_lo - w.z, w.z - z_hi}), ramp);
+    value = blend(value, kAirHu, lumen);
+    for (const PhantomPolyp& p : polyps) {
+      const double d = glm::length(w - p.centre_mm);
+      if (d > p.radius_mm + ramp) continue;
+      value = blend(value, p.hu, coverage(d - p.radius_mm, ramp) * lumen);
+    }
+    return value;
+  };
+  out.hu_at = value_at;
   const uint64_t seed_key = splitmix64(options.seed);
   const double sigma = options.noise_sigma_hu;
   const size_t rows = static_cast<size_t>(dims.y) * static_cast<size_t>(dims.z);
@@ -78,17 +93,7 @@ Phantom make_pipe(const PhantomOptions& options, glm::ivec3 dims) {
           const int z = static_cast<int>(row / static_cast<size_t>(dims.y));
           const double wy = y * sp.y, wz = z * sp.z;
           for (int x = 0; x < dims.x; ++x) {
-            const double wx = x * sp.x;
-            const double rr = std::sqrt((wx - cx) * (wx - cx) + (wy - cy) * (wy - cy));
-            double value = kAirHu;
-            value = blend(value, kPlasticHu, coverage(rr - (radius + wall), ramp));
-            const double lumen = coverage(std::max({rr - radius, z_lo - wz, wz - z_hi}), ramp);
-            value = blend(value, kAirHu, lumen);
-            for (const PhantomPolyp& p : out.polyps) {
-              const double d = glm::length(glm::dvec3{wx, wy, wz} - p.centre_mm);
-              if (d > p.radius_mm + ramp) continue;
-              value = blend(value, p.hu, coverage(d - p.radius_mm, ramp) * lumen);
-            }
+            const double value = value_at(glm::dvec3{x * sp.x, wy, wz});
             const size_t idx = row * static_cast<size_t>(dims.x) + static_cast<size_t>(x);
             v.hu[idx] = to_hu(value + sigma * voxel_noise(seed_key, idx));
           }

@@ -232,7 +232,8 @@ Scene scene_from_json(const json& j, const std::string& base_dir, const std::str
   if (j.contains("effects")) {
     const json& e = j["effects"];
     only_keys(c, e, "effects",
-              {"shading", "gradient", "early_termination", "invalid_leap", "biopsy_reuse"});
+              {"shading", "gradient", "early_termination", "invalid_leap", "biopsy_reuse",
+               "prefilter_mm"});
     try {
       if (e.contains("shading"))
         s.effects.shading = parse_shading(text(c, e["shading"], "effects.shading"));
@@ -245,6 +246,9 @@ Scene scene_from_json(const json& j, const std::string& base_dir, const std::str
     if (e.contains("early_termination")) {
       s.effects.early_termination =
           number_in(c, e["early_termination"], "effects.early_termination", 1e-6, 1.0);
+    }
+    if (e.contains("prefilter_mm")) {
+      s.effects.prefilter_mm = number_in(c, e["prefilter_mm"], "effects.prefilter_mm", 0, 5);
     }
     if (e.contains("invalid_leap")) {
       const std::string p = text(c, e["invalid_leap"], "effects.invalid_leap");
@@ -328,6 +332,8 @@ json scene_to_json(const Scene& s, const std::string& base_dir) {
                   {"invalid_leap",
                    s.effects.invalid_leap == InvalidLeapPolicy::kRebuild ? "rebuild" : "fallback"},
                   {"biopsy_reuse", s.effects.biopsy_reuse}};
+  // Written only when on, so scenes without it stay as they were.
+  if (s.effects.prefilter_mm > 0.0) j["effects"]["prefilter_mm"] = s.effects.prefilter_mm;
   j["method"] = to_string(s.effects.leap);
   j["step_mm"] = s.effects.step_mm;
   j["image"] = {{"width", s.width}, {"height", s.height}};

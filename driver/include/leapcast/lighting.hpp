@@ -18,6 +18,11 @@ enum class Shading { kNone, kDiffuse, kPhong };
 enum class Gradient {
   kCentral,  // central differences of the interpolated value at p +/- one voxel per axis
   kCell,     // analytic derivative of the trilinear cell (uses only the 8 corner voxels)
+  // Trilinear interpolation of per-voxel 3x3x3 Sobel gradients (central difference along the
+  // axis, [1 2 1] / 4 smoothing across it): smooths the stair-steps a thin partial-volume ramp
+  // leaves in central-difference normals. Software and reference backends only (see
+  // docs/image-quality.md); the fixed-point backends refuse it.
+  kSobel,
 };
 enum class LeapMode {
   kPure,      // regular sampling from the eye
@@ -42,9 +47,13 @@ struct Effects {
   InvalidLeapPolicy invalid_leap = InvalidLeapPolicy::kFallback;
   bool biopsy_reuse =
       false;  // start rays at the previous frame's first hit while only the TF changes
+  // Prep-time reconstruction filter: a Gaussian of this sigma in mm (prep::prefilter_volume),
+  // applied by the host to the volume before preprocessing; 0 = off. Backends ignore it: the
+  // volume they are given is already filtered, which is why every backend supports it.
+  double prefilter_mm = 0.0;
 
   // Throws InputError naming the bad field (step not finite or outside [0.01, 10] mm,
-  // termination threshold outside (0, 1]).
+  // termination threshold outside (0, 1], prefilter outside [0, 5] mm).
   void validate() const;
 };
 

@@ -37,6 +37,10 @@ void DeviceImages::set_effects(const Effects& effects) {
   if (effects.leap == LeapMode::kZbuffer) {
     throw InputError("method 'zbuffer' is implemented by the software backend only");
   }
+  if (effects.gradient == Gradient::kSobel) {
+    throw InputError(
+        "gradient 'sobel' is software-only (the fixed-point datapath has central and cell)");
+  }
   if (effects.step_mm != effects_.step_mm) lut_dirty_ = true;
   effects_ = effects;
   plan_dirty_ = true;

@@ -49,6 +49,10 @@ std::string effects_key(const Effects& fx) {
          to_string(fx.shading);
 }
 
+std::string opt(double v, const char* f) {
+  return std::isnan(v) ? std::string("") : fmt(v, f);
+}
+
 std::string psnr_text(double db) {
   if (std::isnan(db)) return "";
   return std::isinf(db) ? std::string("inf") : fmt(db, "%.2f");
@@ -110,6 +114,12 @@ std::vector<Setting> default_settings() {
     Effects cell;
     cell.gradient = Gradient::kCell;
     add("gradient", "cell", b, cell);
+    // The fixed-point datapath has no Sobel gradient (docs/image-quality.md).
+    if (std::string(b) == "software") {
+      Effects sobel;
+      sobel.gradient = Gradient::kSobel;
+      add("gradient", "sobel", b, sobel);
+    }
     for (double step : {0.125, 0.0625}) {
       for (double ert : {0.99, 0.999, 1.0}) {
         Effects e;
@@ -168,6 +178,27 @@ std::vector<Row> run_study(const std::vector<StudyScene>& scenes,
       return truths.emplace(key, std::move(f)).first->second;
     };
     const Frame& full = truth(1.0);
+    std::map<double, Image> continuous;
+    const auto continuous_truth = [&](double ert) -> const Image& {
+      const double key = ert_key(ert);
+      auto it = continuous.find(key);
+      if (it != continuous.end()) return it->second;
+      if (progress) progress(s.name + ": continuous truth, early termination " + fmt(key, "%g"));
+      ContinuousOptions co;
+      co.step_mm = o.continuous_step_mm;
+      co.early_termination = key;
+      co.threads = o.threads;
+      Image im = render_continuous(s.continuous, *s.volume, s.camera, transfer_function_preset(s.tf),
+                                   Lighting{}, Effects{}, o.size, o.size, co);
+      return continuous.emplace(key, std::move(im)).first->second;
+    };
+    const auto measure_continuous = [&](Row& row, const Image& im, double ert) {
+      if (!s.continuous) return;
+      const Image& ct = continuous_truth(ert);
+      row.psnr_cont_db = psnr_rgb(ct, im);
+      row.ssim_cont = ssim(ct, im);
+      row.ring_cont = ring_rms(ct, im);
+    };
     std::map<std::string, double> cycles_cache;
     const auto cycles_of = [&](const Effects& fx) {
       // Cycles depend on the effects, not on the datapath widths (the RTL has fixed widths).
@@ -224,7 +255,11 @@ std::vector<Row> run_study(const std::vector<StudyScene>& scenes,
           row.psnr_matched_db = m.psnr_db;
           row.max_abs_matched = m.max_abs;
           row.pct_matched = m.pct_over_1lsb;
+          const Image& mt = truth(st.effects.early_termination).image;
+          row.ssim_matched = ssim(mt, f.image);
+          row.ring_matched = ring_rms(mt, f.image);
         }
+        measure_continuous(row, f.image, st.effects.early_termination);
         row.ms = median(ms[i - c0]);
         row.iterations_per_ray = f.stats.mean_iterations_per_ray();
         row.samples_per_ray = f.stats.rays ? double(f.stats.samples) / double(f.stats.rays) : 0.0;
@@ -242,6 +277,19 @@ std::vector<Row> run_study(const std::vector<StudyScene>& scenes,
         rows.push_back(row);
       }
     }
+    if (s.continuous) {
+      // The trilinear truth itself against the continuous one: the reconstruction error that no
+      // setting of today's renderer can go below.
+      Row row;
+      row.scene = s.name;
+      row.knob = "truth";
+      row.value = "trilinear";
+      row.backend = "reference";
+      row.psnr_db = std::numeric_limits<double>::infinity();
+      row.ms = full.stats.ms;
+      measure_continuous(row, full.image, 1.0);
+      rows.push_back(row);
+    }
     if (o.matched_truth) {
       for (const auto& [ert, f] : truths) {
         if (ert >= 1.0) continue;
@@ -258,6 +306,7 @@ std::vector<Row> run_study(const std::vector<StudyScene>& scenes,
         row.psnr_matched_db = std::numeric_limits<double>::infinity();
         row.max_abs_matched = 0;
         row.pct_matched = 0.0;
+        measure_continuous(row, f.image, ert);
         row.ms = f.stats.ms;
         row.iterations_per_ray = f.stats.mean_iterations_per_ray();
         row.samples_per_ray = f.stats.rays ? double(f.stats.samples) / double(f.stats.rays) : 0.0;
@@ -274,7 +323,8 @@ std::string rows_csv(const std::vector<Row>& rows) {
   std::ostringstream os;
   os << "scene,knob,value,backend,psnr_db,max_abs,pct_over_1lsb,ms_median,iterations_per_ray,"
         "samples_per_ray,cycles,pareto,early_termination,psnr_matched_db,max_abs_matched,"
-        "pct_matched,pareto_matched,psnr_vs_float_db,max_abs_vs_float\n";
+        "pct_matched,pareto_matched,psnr_vs_float_db,max_abs_vs_float,ssim_matched,ring_matched,"
+        "psnr_continuous_db,ssim_continuous,ring_continuous\n";
   for (const Row& r : rows) {
     os << r.scene << ',' << r.knob << ',' << r.value << ',' << r.backend << ','
        << psnr_text(r.psnr_db) << ',' << r.max_abs << ',' << fmt(r.pct_over_1lsb, "%.3f") << ','
@@ -285,7 +335,10 @@ std::string rows_csv(const std::vector<Row>& rows) {
        << (r.max_abs_matched < 0 ? std::string("") : std::to_string(r.max_abs_matched)) << ','
        << (std::isnan(r.pct_matched) ? std::string("") : fmt(r.pct_matched, "%.3f")) << ','
        << (r.pareto_matched ? 1 : 0) << ',' << psnr_text(r.psnr_vs_float_db) << ','
-       << (r.max_abs_vs_float < 0 ? std::string("") : std::to_string(r.max_abs_vs_float)) << '\n';
+       << (r.max_abs_vs_float < 0 ? std::string("") : std::to_string(r.max_abs_vs_float)) << ','
+       << opt(r.ssim_matched, "%.4f") << ',' << opt(r.ring_matched, "%.3f") << ','
+       << psnr_text(r.psnr_cont_db) << ',' << opt(r.ssim_cont, "%.4f") << ','
+       << opt(r.ring_cont, "%.3f") << '\n';
   }
   return os.str();
 }
@@ -293,9 +346,10 @@ std::string rows_csv(const std::vector<Row>& rows) {
 std::string rows_markdown(const std::vector<Row>& rows) {
   std::ostringstream os;
   os << "| scene | knob | value | backend | PSNR dB | max abs | % > 1 LSB | PSNR dB, same ERT | "
-        "max abs, same ERT | PSNR dB vs float | ms/frame | iter/ray | samples/ray | cycles | "
-        "Pareto |\n"
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+        "max abs, same ERT | SSIM, same ERT | ring, same ERT | PSNR dB vs continuous | "
+        "SSIM vs continuous | ring vs continuous | PSNR dB vs float | ms/frame | iter/ray | "
+        "samples/ray | cycles | Pareto |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const Row& r : rows) {
     const std::string front = std::string(r.pareto ? "yes" : "") +
                               (r.pareto && r.pareto_matched ? ", " : "") +
@@ -304,7 +358,9 @@ std::string rows_markdown(const std::vector<Row>& rows) {
        << psnr_text(r.psnr_db) << " | " << r.max_abs << " | " << fmt(r.pct_over_1lsb, "%.2f")
        << " | " << psnr_text(r.psnr_matched_db) << " | "
        << (r.max_abs_matched < 0 ? std::string("") : std::to_string(r.max_abs_matched)) << " | "
-       << psnr_text(r.psnr_vs_float_db) << " | " << fmt(r.ms, "%.2f") << " | "
+       << opt(r.ssim_matched, "%.4f") << " | " << opt(r.ring_matched, "%.2f") << " | "
+       << psnr_text(r.psnr_cont_db) << " | " << opt(r.ssim_cont, "%.4f") << " | "
+       << opt(r.ring_cont, "%.2f") << " | " << psnr_text(r.psnr_vs_float_db) << " | " << fmt(r.ms, "%.2f") << " | "
        << fmt(r.iterations_per_ray, "%.1f") << " | " << fmt(r.samples_per_ray, "%.1f") << " | "
        << (r.cycles < 0 ? std::string("-") : fmt(r.cycles, "%.3g")) << " | " << front << " |\n";
   }

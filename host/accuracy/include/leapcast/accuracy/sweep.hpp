@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "leapcast/accuracy/continuous.hpp"
 #include "leapcast/renderer.hpp"
 
 namespace leapcast::accuracy {
@@ -19,6 +20,9 @@ struct StudyScene {
   std::shared_ptr<const DistanceField> field;
   Camera camera;
   std::string tf = "wall";
+  // The continuous object (a phantom's prep::Phantom::hu_at); empty for scanned data, which has
+  // none. When set, every setting is also measured against the continuous truth.
+  HuField continuous;
 };
 
 // One point of a sweep: a backend with its options and the scene's effects.
@@ -51,6 +55,8 @@ struct StudyOptions {
   // Settings whose renderers are alive at once; their timed frames alternate (bounded so that
   // the chest CT's per-renderer memory images stay affordable).
   int interleave = 6;
+  // The continuous truth's step (render_continuous); its early termination is each setting's own.
+  double continuous_step_mm = 0.03125;
 };
 
 struct Row {
@@ -73,6 +79,16 @@ struct Row {
   // the fixed-point datapath alone (NaN / -1: no float render with these effects in the study).
   double psnr_vs_float_db = std::numeric_limits<double>::quiet_NaN();
   int max_abs_vs_float = -1;
+  // Numerical error's SSIM and ring measure (metrics.hpp), against the trilinear truth with the
+  // same early termination (NaN: not measured).
+  double ssim_matched = std::numeric_limits<double>::quiet_NaN();
+  double ring_matched = std::numeric_limits<double>::quiet_NaN();
+  // Reconstruction error: against the continuous truth with the same early termination (NaN:
+  // the scene has no continuous object). Rows of backend "reference" are the trilinear truth
+  // with that threshold against it.
+  double psnr_cont_db = std::numeric_limits<double>::quiet_NaN();
+  double ssim_cont = std::numeric_limits<double>::quiet_NaN();
+  double ring_cont = std::numeric_limits<double>::quiet_NaN();
 };
 
 using StudyProgress = std::function<void(const std::string& what)>;

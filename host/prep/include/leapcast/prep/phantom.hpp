@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -39,6 +40,10 @@ struct Phantom {
   // vertices about one to two millimetres apart.
   std::vector<glm::dvec3> lumen_path_mm;
   std::vector<PhantomPolyp> polyps;
+  // The continuous object: the HU value at any world point (mm), before voxelisation, rounding
+  // and noise. At a voxel centre it is the voxel's value before noise (to within the rounding to
+  // whole HU). Safe to call from several threads; keeps what it needs alive by itself.
+  std::function<double(const glm::dvec3& world_mm)> hu_at;
 };
 
 // "pipe": the paper's phantom, 512x512x107 at 0.5x0.5x1.0 mm. A straight capped plastic pipe

@@ -1,0 +1,108 @@
+#include "leapcast/accuracy/continuous.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <glm/geometric.hpp>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+namespace leapcast::accuracy {
+
+namespace {
+
+constexpr double kOpaque = 1.0 - 1e-9;
+
+uint8_t quantise(double v) {
+  const double s = std::floor(v * 255.0 + 0.5);
+  return uint8_t(std::clamp(s, 0.0, 255.0));
+}
+
+}  // namespace
+
+Image render_continuous(const HuField& hu, const Volume& grid, const Camera& camera,
+                        const TransferFunction& tf, const Lighting& li, const Effects& fx,
+                        int width, int height, const ContinuousOptions& o) {
+  if (!hu) throw InputError("continuous truth: no HU field");
+  if (width < 1 || height < 1 || width > 16384 || height > 16384) {
+    throw InputError("continuous truth: image size outside [1, 16384]");
+  }
+  if (!(o.step_mm > 0.0) || !(o.gradient_h_mm > 0.0)) {
+    throw InputError("continuous truth: step and gradient h must be positive");
+  }
+  const CameraBasis basis = camera_basis(camera);
+  const glm::dvec3 sp = grid.spacing_mm;
+  const glm::dvec3 lo(-1.0), hi = glm::dvec3(grid.dims);
+  const double step = o.step_mm;
+  const double h = o.gradient_h_mm;
+  const double stop_at = o.early_termination < 1.0 ? o.early_termination : kOpaque;
+  const auto value = [&](const glm::dvec3& w) {
+    return std::clamp(hu(w), double(Volume::kMinHu), double(Volume::kMaxHu));
+  };
+  Image image(width, height);
+  const auto inside = [&](const glm::dvec3& q) {
+    return q.x > lo.x && q.x < hi.x && q.y > lo.y && q.y < hi.y && q.z > lo.z && q.z < hi.z;
+  };
+  const auto trace = [&](int px, int py) {
+    const PixelRay ray = pixel_ray(basis, px, py, width, height);
+    const glm::dvec3 dw = ray.dir;
+    const glm::dvec3 di = dw / sp;
+    const glm::dvec3 eye = grid.index_of_world(ray.origin);
+    double tmin = 0.0, tmax = std::numeric_limits<double>::infinity();
+    for (int a = 0; a < 3; ++a) {
+      if (di[a] == 0.0) {
+        if (!(eye[a] > lo[a] && eye[a] < hi[a])) return;
+        continue;
+      }
+      double t1 = (lo[a] - eye[a]) / di[a], t2 = (hi[a] - eye[a]) / di[a];
+      if (t1 > t2) std::swap(t1, t2);
+      tmin = std::max(tmin, t1);
+      tmax = std::min(tmax, t2);
+    }
+    if (!(tmin <= tmax)) return;
+    const auto pos = [&](int64_t i) { return eye + (double(i) * step) * di; };
+    int64_t i0 = int64_t(std::ceil(tmin / step)), i1 = int64_t(std::floor(tmax / step));
+    while (i0 <= i1 && !inside(pos(i0))) ++i0;
+    while (i1 >= i0 && !inside(pos(i1))) --i1;
+    double C[3] = {0, 0, 0}, A = 0.0;
+    for (int64_t i = i0; i <= i1 && A < stop_at; ++i) {
+      const glm::dvec3 w = ray.origin + (double(i) * step) * dw;
+      const TfPoint p = tf.evaluate(value(w));
+      if (!(p.alpha > 0.0)) continue;
+      const double alpha = p.alpha >= 1.0 ? 1.0 : 1.0 - std::pow(1.0 - p.alpha, step);
+      double rgb[3] = {p.r, p.g, p.b};
+      if (fx.shading != Shading::kNone) {
+        glm::dvec3 g;
+        for (int a = 0; a < 3; ++a) {
+          glm::dvec3 e(0.0);
+          e[a] = h;
+          g[a] = (value(w + e) - value(w - e)) / (2.0 * h);
+        }
+        const double len = glm::length(g);
+        const double c = len > 0.0 ? std::min(std::fabs(glm::dot(g, dw)) / len, 1.0) : 1.0;
+        const double light = li.ambient + li.diffuse * c;
+        const double spec =
+            fx.shading == Shading::kPhong ? li.specular * std::pow(c, li.shininess) : 0.0;
+        for (double& ch : rgb) ch = std::min(ch * light + spec, 1.0);
+      }
+      const double wgt = (1.0 - A) * alpha;
+      for (int k = 0; k < 3; ++k) C[k] += wgt * rgb[k];
+      A += wgt;
+    }
+    uint8_t* out = image.pixel(px, py);
+    for (int k = 0; k < 3; ++k) out[k] = quantise(C[k]);
+    out[3] = quantise(A);
+  };
+  tbb::task_arena arena(o.threads > 0 ? o.threads : tbb::task_arena::automatic);
+  arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<int>(0, height), [&](const tbb::blocked_range<int>& r) {
+      for (int y = r.begin(); y < r.end(); ++y)
+        for (int x = 0; x < width; ++x) trace(x, y);
+    });
+  });
+  return image;
+}
+
+}  // namespace leapcast::accuracy
