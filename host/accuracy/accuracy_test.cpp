@@ -62,7 +62,9 @@ TEST(Continuous, MatchesTheReferenceOnAFieldTrilinearReproduces) {
   Camera cam;
   cam.position = {8.0, 8.0, 2.0};
   cam.look_at = {8.5, 8.2, 30.0};
-  cam.fov_y_deg = 60;
+  // Narrow enough that every ray meets the wall inside the grid: past its last voxels the
+  // reference reads air, the continuous field does not.
+  cam.fov_y_deg = 20;
   RendererOptions ro;
   ro.params["step_mm"] = "0.05";
   auto ref = make_renderer("reference", ro);
