@@ -341,6 +341,15 @@ TEST(Exact, OptionsAndInputErrors) {
   far.look_at = {0, 0, 0};
   EXPECT_THROW(ok.render(far, 8, 8), InputError);
   EXPECT_THROW(ok.render(poses(1).front().camera, 0, 8), InputError);
+  // The fixed-point datapath has no Sobel gradient (docs/image-quality.md).
+  Effects sobel;
+  sobel.gradient = Gradient::kSobel;
+  try {
+    ok.set_effects(sobel);
+    ADD_FAILURE() << "sobel accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("software-only"), std::string::npos) << e.what();
+  }
 }
 
 TEST(Exact, IsInTheRegistry) {

@@ -436,7 +436,7 @@ template <Shading S>
 TaskFn pick_gradient(Gradient g, LeapMode m, bool ert, bool occupancy) {
   // Sobel reads the same lanes as central (they hold the smoothed differences).
   return g != Gradient::kCell ? pick_mode<S, Gradient::kCentral>(m, ert, occupancy)
-                                 : pick_mode<S, Gradient::kCell>(m, ert, occupancy);
+                              : pick_mode<S, Gradient::kCell>(m, ert, occupancy);
 }
 // One choice per frame; the loop below it has no test for a disabled effect.
 TaskFn pick_kernel(Shading s, Gradient g, LeapMode m, bool ert, bool occupancy) {
@@ -617,10 +617,10 @@ Frame SoftwareRenderer::render_impl(const Camera& camera, int width, int height,
   for (int a = 0; a < 3; ++a) {
     f.lo[a] = float(kPad - 1);
     f.hi[a] = float(vol.dims[a] + kPad);
-    f.grad_scale[a] = float(effects_.gradient == Gradient::kCentral ? 0.5 / vol.spacing_mm[a]
-                            : effects_.gradient == Gradient::kSobel
-                                ? 0.5 / (kSobelLaneScale * vol.spacing_mm[a])
-                                : 1.0 / vol.spacing_mm[a]);
+    f.grad_scale[a] =
+        float(effects_.gradient == Gradient::kCentral ? 0.5 / vol.spacing_mm[a]
+              : effects_.gradient == Gradient::kSobel ? 0.5 / (kSobelLaneScale * vol.spacing_mm[a])
+                                                      : 1.0 / vol.spacing_mm[a]);
   }
   f.ka = float(lighting_.ambient);
   f.kd = float(lighting_.diffuse);

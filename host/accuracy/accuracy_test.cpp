@@ -79,9 +79,9 @@ TEST(Continuous, MatchesTheReferenceOnAFieldTrilinearReproduces) {
   const Image c = render_continuous(field, *v, cam, transfer_function_preset("wall"), Lighting{},
                                     fx, 32, 32, co);
   EXPECT_GT(psnr_rgb(r.image, c), 45.0);
-  EXPECT_THROW(render_continuous({}, *v, cam, transfer_function_preset("wall"), Lighting{}, fx, 8,
-                                 8, co),
-               InputError);
+  EXPECT_THROW(
+      render_continuous({}, *v, cam, transfer_function_preset("wall"), Lighting{}, fx, 8, 8, co),
+      InputError);
 }
 
 TEST(Metrics, ParetoFrontKeepsOnlyUndominatedPoints) {

@@ -59,9 +59,12 @@ struct QualityOption {
 };
 
 std::vector<QualityOption> quality_options() {
-  return {{"today", 0.0, Gradient::kCentral},        {"sobel", 0.0, Gradient::kSobel},
-          {"prefilter 0.35", 0.35, Gradient::kCentral}, {"prefilter 0.5", 0.5, Gradient::kCentral},
-          {"prefilter 0.7", 0.7, Gradient::kCentral},   {"prefilter 0.35 + sobel", 0.35, Gradient::kSobel},
+  return {{"today", 0.0, Gradient::kCentral},
+          {"sobel", 0.0, Gradient::kSobel},
+          {"prefilter 0.35", 0.35, Gradient::kCentral},
+          {"prefilter 0.5", 0.5, Gradient::kCentral},
+          {"prefilter 0.7", 0.7, Gradient::kCentral},
+          {"prefilter 0.35 + sobel", 0.35, Gradient::kSobel},
           {"prefilter 0.5 + sobel", 0.5, Gradient::kSobel}};
 }
 
@@ -207,20 +210,22 @@ int run_quality(const AccuracyArgs& a) {
       char line[512];
       if (continuous) {
         const double db = psnr_rgb(truth, frames[i].image);
-        std::snprintf(line, sizeof line, "| %s | %s | %.2f | %+.2f | %.4f | %.2f | %.1f | %.2f | %s |\n",
-                      view.c_str(), opts[i].name.c_str(), db, db - base_db,
-                      accuracy::ssim(truth, frames[i].image), accuracy::ring_rms(truth, frames[i].image),
-                      t, t / base_ms, same[i] ? "yes" : "NO");
+        std::snprintf(
+            line, sizeof line, "| %s | %s | %.2f | %+.2f | %.4f | %.2f | %.1f | %.2f | %s |\n",
+            view.c_str(), opts[i].name.c_str(), db, db - base_db,
+            accuracy::ssim(truth, frames[i].image), accuracy::ring_rms(truth, frames[i].image), t,
+            t / base_ms, same[i] ? "yes" : "NO");
       } else {
-        std::snprintf(line, sizeof line, "| %s | %s | - | - | - | - | %.1f | %.2f | %s |\n", view.c_str(),
-                      opts[i].name.c_str(), t, t / base_ms, same[i] ? "yes" : "NO");
+        std::snprintf(line, sizeof line, "| %s | %s | - | - | - | - | %.1f | %.2f | %s |\n",
+                      view.c_str(), opts[i].name.c_str(), t, t / base_ms, same[i] ? "yes" : "NO");
       }
       md << line;
       if (!a.out_dir.empty()) {
         const std::string stem = view + "_" + file_stem(opts[i].name);
         imageio::write_image(frames[i].image, out_path(stem + ".png"));
         if (continuous) {
-          imageio::write_image(accuracy::error_map(truth, frames[i].image), out_path(stem + "_error.png"));
+          imageio::write_image(accuracy::error_map(truth, frames[i].image),
+                               out_path(stem + "_error.png"));
         }
       }
     }

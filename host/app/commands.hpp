@@ -110,7 +110,8 @@ struct AccuracyArgs {
   // demo's views against the continuous truth.
   bool quality = false;
   double noise_sigma_hu = -1.0;
-  double truth_gradient_h_mm = 0.02;  // quality study: the continuous truth's difference step  // quality study: phantom noise (< 0: the phantom's default)
+  double truth_gradient_h_mm = 0.02;  // quality study: the continuous truth's difference step  //
+                                      // quality study: phantom noise (< 0: the phantom's default)
 };
 int run_accuracy(const AccuracyArgs& a);
 

@@ -35,8 +35,8 @@ LoadedScene load_scene_data(const scene::Scene& s, Progress& progress, int threa
   const bool filtered = s.effects.prefilter_mm > 0.0;
   if (filtered) {
     progress.update("prefilter", 0.0);
-    out.volume =
-        std::make_shared<Volume>(prep::prefilter_volume(*out.volume, s.effects.prefilter_mm, threads));
+    out.volume = std::make_shared<Volume>(
+        prep::prefilter_volume(*out.volume, s.effects.prefilter_mm, threads));
     progress.finish("prefilter");
   }
   if (!s.distance_field.empty()) {

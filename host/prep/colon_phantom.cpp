@@ -556,8 +556,8 @@ class ColonField {
     if (i.x < 0 || i.y < 0 || i.z < 0 || i.x >= n_.x || i.y >= n_.y || i.z >= n_.z) {
       return colon_value(m_, p, all_segs_, all_polyps_, all_pockets_);
     }
-    const Cell& cell = cells_[(size_t(i.z) * size_t(n_.y) + size_t(i.y)) * size_t(n_.x) +
-                              size_t(i.x)];
+    const Cell& cell =
+        cells_[(size_t(i.z) * size_t(n_.y) + size_t(i.y)) * size_t(n_.x) + size_t(i.x)];
     return colon_value(m_, p, cell.segs, cell.polyps, cell.pockets);
   }
 
@@ -579,34 +579,34 @@ class ColonField {
     n_ = glm::ivec3(glm::ceil(size / cell_));
     cells_.resize(size_t(n_.x) * size_t(n_.y) * size_t(n_.z));
     const double reach = 0.5 * std::sqrt(3.0) * cell_;
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, cells_.size(), 64),
-                      [&](const tbb::blocked_range<size_t>& r) {
-                        std::vector<double> dist(m_.segments.size());
-                        for (size_t k = r.begin(); k != r.end(); ++k) {
-                          const glm::ivec3 i{int(k % size_t(n_.x)), int((k / size_t(n_.x)) % size_t(n_.y)),
-                                             int(k / (size_t(n_.x) * size_t(n_.y)))};
-                          const glm::dvec3 centre = lo_ + (glm::dvec3(i) + 0.5) * cell_;
-                          Cell& cell = cells_[k];
-                          double nearest = std::numeric_limits<double>::infinity();
-                          for (size_t j = 0; j < m_.segments.size(); ++j) {
-                            dist[j] = segment_distance(m_.segments[j], centre, nullptr);
-                            nearest = std::min(nearest, dist[j]);
-                          }
-                          if (nearest <= m_.influence + reach) {
-                            for (size_t j = 0; j < m_.segments.size(); ++j) {
-                              if (dist[j] <= nearest + 2.0 * reach) cell.segs.push_back(&m_.segments[j]);
-                            }
-                          }
-                          for (const PhantomPolyp& pp : m_.polyps) {
-                            if (glm::length(pp.centre_mm - centre) <= pp.radius_mm + reach + m_.ramp)
-                              cell.polyps.push_back(&pp);
-                          }
-                          for (const auto& pk : m_.pockets) {
-                            if (glm::length(pk.first - centre) <= pk.second + reach + m_.ramp)
-                              cell.pockets.push_back(&pk);
-                          }
-                        }
-                      });
+    tbb::parallel_for(
+        tbb::blocked_range<size_t>(0, cells_.size(), 64), [&](const tbb::blocked_range<size_t>& r) {
+          std::vector<double> dist(m_.segments.size());
+          for (size_t k = r.begin(); k != r.end(); ++k) {
+            const glm::ivec3 i{int(k % size_t(n_.x)), int((k / size_t(n_.x)) % size_t(n_.y)),
+                               int(k / (size_t(n_.x) * size_t(n_.y)))};
+            const glm::dvec3 centre = lo_ + (glm::dvec3(i) + 0.5) * cell_;
+            Cell& cell = cells_[k];
+            double nearest = std::numeric_limits<double>::infinity();
+            for (size_t j = 0; j < m_.segments.size(); ++j) {
+              dist[j] = segment_distance(m_.segments[j], centre, nullptr);
+              nearest = std::min(nearest, dist[j]);
+            }
+            if (nearest <= m_.influence + reach) {
+              for (size_t j = 0; j < m_.segments.size(); ++j) {
+                if (dist[j] <= nearest + 2.0 * reach) cell.segs.push_back(&m_.segments[j]);
+              }
+            }
+            for (const PhantomPolyp& pp : m_.polyps) {
+              if (glm::length(pp.centre_mm - centre) <= pp.radius_mm + reach + m_.ramp)
+                cell.polyps.push_back(&pp);
+            }
+            for (const auto& pk : m_.pockets) {
+              if (glm::length(pk.first - centre) <= pk.second + reach + m_.ramp)
+                cell.pockets.push_back(&pk);
+            }
+          }
+        });
   }
 
   ColonModel m_;

@@ -34,18 +34,20 @@ void pass(std::vector<float>& g, glm::ivec3 dims, int a, const std::vector<float
   const size_t lines = size_t(dims[u]) * size_t(dims[v]);
   const size_t su = u == 0 ? 1 : size_t(dims.x);
   const size_t sv = v == 1 ? size_t(dims.x) : size_t(dims.x) * size_t(dims.y);
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, lines, 64), [&](const tbb::blocked_range<size_t>& rg) {
-    std::vector<float> line(static_cast<size_t>(n));
-    for (size_t l = rg.begin(); l != rg.end(); ++l) {
-      const size_t base = (l % size_t(dims[u])) * su + (l / size_t(dims[u])) * sv;
-      for (int i = 0; i < n; ++i) line[size_t(i)] = g[base + size_t(i) * stride];
-      for (int i = 0; i < n; ++i) {
-        float s = 0.0f;
-        for (int j = -r; j <= r; ++j) s += k[size_t(j + r)] * line[size_t(std::clamp(i + j, 0, n - 1))];
-        g[base + size_t(i) * stride] = s;
-      }
-    }
-  });
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, lines, 64),
+                    [&](const tbb::blocked_range<size_t>& rg) {
+                      std::vector<float> line(static_cast<size_t>(n));
+                      for (size_t l = rg.begin(); l != rg.end(); ++l) {
+                        const size_t base = (l % size_t(dims[u])) * su + (l / size_t(dims[u])) * sv;
+                        for (int i = 0; i < n; ++i) line[size_t(i)] = g[base + size_t(i) * stride];
+                        for (int i = 0; i < n; ++i) {
+                          float s = 0.0f;
+                          for (int j = -r; j <= r; ++j)
+                            s += k[size_t(j + r)] * line[size_t(std::clamp(i + j, 0, n - 1))];
+                          g[base + size_t(i) * stride] = s;
+                        }
+                      }
+                    });
 }
 
 }  // namespace
@@ -64,7 +66,8 @@ Volume prefilter_volume(const Volume& volume, double sigma_mm, int threads) {
     }
     tbb::parallel_for(tbb::blocked_range<size_t>(0, g.size(), 1 << 16),
                       [&](const tbb::blocked_range<size_t>& rg) {
-                        for (size_t i = rg.begin(); i != rg.end(); ++i) out.hu[i] = detail::to_hu(g[i]);
+                        for (size_t i = rg.begin(); i != rg.end(); ++i)
+                          out.hu[i] = detail::to_hu(g[i]);
                       });
   });
   return out;

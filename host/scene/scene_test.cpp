@@ -48,6 +48,23 @@ TEST(Scene, ParsesEveryField) {
   EXPECT_EQ(s.transfer_function.name(), "wall");
 }
 
+TEST(Scene, ReconstructionEffects) {
+  json j = good();
+  EXPECT_DOUBLE_EQ(scene_from_json(j, "", "s.json").effects.prefilter_mm, 0.0);
+  EXPECT_FALSE(
+      scene_to_json(scene_from_json(j, "", "s.json"), "")["effects"].contains("prefilter_mm"));
+  j["effects"]["gradient"] = "sobel";
+  j["effects"]["prefilter_mm"] = 0.5;
+  const Scene s = scene_from_json(j, "", "s.json");
+  EXPECT_EQ(s.effects.gradient, Gradient::kSobel);
+  EXPECT_DOUBLE_EQ(s.effects.prefilter_mm, 0.5);
+  const Scene back = scene_from_json(scene_to_json(s, ""), "", "s.json");
+  EXPECT_EQ(back.effects.gradient, Gradient::kSobel);
+  EXPECT_DOUBLE_EQ(back.effects.prefilter_mm, 0.5);
+  j["effects"]["prefilter_mm"] = 7;
+  EXPECT_NE(error_of(j).find("effects.prefilter_mm"), std::string::npos);
+}
+
 TEST(Scene, RoundTripsThroughJson) {
   json j = good();
   j["transfer_function"] = {{"name", "mine"}, {"points", {{-500, 1, 0, 0, 0}, {0, 1, 1, 1, 0.5}}}};

@@ -188,8 +188,9 @@ std::vector<Row> run_study(const std::vector<StudyScene>& scenes,
       co.step_mm = o.continuous_step_mm;
       co.early_termination = key;
       co.threads = o.threads;
-      Image im = render_continuous(s.continuous, *s.volume, s.camera, transfer_function_preset(s.tf),
-                                   Lighting{}, Effects{}, o.size, o.size, co);
+      Image im =
+          render_continuous(s.continuous, *s.volume, s.camera, transfer_function_preset(s.tf),
+                            Lighting{}, Effects{}, o.size, o.size, co);
       return continuous.emplace(key, std::move(im)).first->second;
     };
     const auto measure_continuous = [&](Row& row, const Image& im, double ert) {
@@ -360,8 +361,9 @@ std::string rows_markdown(const std::vector<Row>& rows) {
        << (r.max_abs_matched < 0 ? std::string("") : std::to_string(r.max_abs_matched)) << " | "
        << opt(r.ssim_matched, "%.4f") << " | " << opt(r.ring_matched, "%.2f") << " | "
        << psnr_text(r.psnr_cont_db) << " | " << opt(r.ssim_cont, "%.4f") << " | "
-       << opt(r.ring_cont, "%.2f") << " | " << psnr_text(r.psnr_vs_float_db) << " | " << fmt(r.ms, "%.2f") << " | "
-       << fmt(r.iterations_per_ray, "%.1f") << " | " << fmt(r.samples_per_ray, "%.1f") << " | "
+       << opt(r.ring_cont, "%.2f") << " | " << psnr_text(r.psnr_vs_float_db) << " | "
+       << fmt(r.ms, "%.2f") << " | " << fmt(r.iterations_per_ray, "%.1f") << " | "
+       << fmt(r.samples_per_ray, "%.1f") << " | "
        << (r.cycles < 0 ? std::string("-") : fmt(r.cycles, "%.3g")) << " | " << front << " |\n";
   }
   return os.str();
