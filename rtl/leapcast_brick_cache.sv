@@ -273,17 +273,16 @@ module leapcast_brick_cache #(
   end
 
 `ifndef SYNTHESIS
+`include "leapcast_assert.svh"
   // The set index is a mask of the hash, and the rank encoding needs the ways it ranks.
-  SetsPowerOfTwo: assert property (@(posedge clk_i) disable iff (!rst_ni)
-      lookup_i |-> sets_i != 0 && (sets_i & (sets_i - 16'd1)) == 0 && 32'(sets_i) <= MaxSets);
-  WaysInRange: assert property (@(posedge clk_i) disable iff (!rst_ni)
-      lookup_i |-> ways_i >= 7'd1 && 32'(ways_i) <= MaxWays);
+  `ASSERT(SetsPowerOfTwo,
+          lookup_i |-> sets_i != 0 && (sets_i & (sets_i - 16'd1)) == 0 && 32'(sets_i) <= MaxSets)
+  `ASSERT(WaysInRange, lookup_i |-> ways_i >= 7'd1 && 32'(ways_i) <= MaxWays)
   // Only SPAN bricks per axis are visited: a wider box would silently skip bricks.
-  BoxSpansTwoBricks: assert property (@(posedge clk_i) disable iff (!rst_ni)
-      lookup_i |-> step_span[0 +: 12] <= 12'(SPAN) && step_span[12 +: 12] <= 12'(SPAN) &&
-                   step_span[24 +: 12] <= 12'(SPAN));
+  `ASSERT(BoxSpansTwoBricks,
+          lookup_i |-> step_span[0 +: 12] <= 12'(SPAN) && step_span[12 +: 12] <= 12'(SPAN) &&
+                       step_span[24 +: 12] <= 12'(SPAN))
   // A fill answers a request: more fills than requests would mark bricks arrived too early.
-  FillAnswersRequest: assert property (@(posedge clk_i) disable iff (!rst_ni)
-      fill_i |-> done_q < req_q);
+  `ASSERT(FillAnswersRequest, fill_i |-> done_q < req_q)
 `endif
 endmodule

@@ -118,10 +118,10 @@ module leapcast_compositor (
   end
 
 `ifndef SYNTHESIS
+`include "leapcast_assert.svh"
+  // The accumulator invariant r, g, b <= a <= 2^AF, under which every result fits ACC_BITS.
   for (genvar ch = 0; ch < 3; ch++) begin : g_invariant
-    assert property (@(posedge clk_i) disable iff (!rst_ni)
-                     valid_i |-> acc_i[ch] <= acc_i[3] && acc_i[3] <= ONE)
-    else $error("accumulator invariant r, g, b <= a <= 2^AF violated on channel %0d", ch);
+    `ASSERT(ChannelAtMostAlpha, valid_i |-> acc_i[ch] <= acc_i[3] && acc_i[3] <= ONE)
   end
   leapcast_latency_check #(.Latency(LATENCY)) u_latency_check (
     .clk_i, .rst_ni, .valid_i, .valid_o

@@ -23,6 +23,9 @@ module leapcast_latency_check #(
     end
   end
 
-  assert property (@(posedge clk_i) disable iff (!rst_ni) valid_o == valid_q[Latency-1])
-  else $error("valid_o is not valid_i delayed by Latency = %0d cycles", Latency);
+`ifndef SYNTHESIS
+`include "leapcast_assert.svh"
+  // valid_o is valid_i delayed by exactly Latency cycles.
+  `ASSERT(ValidDelayedByLatency, valid_o == valid_q[Latency-1])
+`endif
 endmodule

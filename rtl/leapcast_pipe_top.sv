@@ -268,6 +268,7 @@ module leapcast_pipe_top #(
   logic [COS_BITS-1:0]         s_cos;
   logic [SPEC_FRAC_BITS-1:0]   s_spec_frac;
   logic                        s_opaque;
+  logic                        s_valid;  // the sample context at the shader (u_shade_wait below)
   leapcast_shader u_shader (
     .clk_i,
     .rst_ni,
@@ -312,7 +313,6 @@ module leapcast_pipe_top #(
   logic [3:0][ACC_BITS-1:0]  s_acc;
   logic [VALUE_BITS-1:0]     s_value;
   logic                      s_transparent;
-  logic                      s_valid;
   leapcast_delay #(.Width(1 + 1 + 4 * CHAN_BITS + 4 * ACC_BITS + VALUE_BITS),
                    .Depth(TO_SHADE)) u_shade_wait (
     .clk_i,
@@ -396,23 +396,17 @@ module leapcast_pipe_top #(
                            unused_g_light_valid, unused_spec_wait_valid};
 
 `ifndef SYNTHESIS
+`include "leapcast_assert.svh"
   // The side channels must line up with the units' valid outputs, or context would be mixed up.
-  assert property (@(posedge clk_i) disable iff (!rst_ni)
-                   cls_valid == p_ctx_valid && cls_valid == p_cell_valid &&
-                   cls_valid == p_value_valid)
-  else $error("context delay lines are out of step with classification");
-  assert property (@(posedge clk_i) disable iff (!rst_ni) shade_valid |-> comp_in_valid)
-  else $error("shade output out of step with the accumulator");
-  assert property (@(posedge clk_i) disable iff (!rst_ni) comp_valid == (c_valid && c_opaque))
-  else $error("composite output out of step with the sample context");
-  assert property (@(posedge clk_i) disable iff (!rst_ni) pix_valid == valid_o)
-  else $error("pixel channel out of step with the output context");
+  `ASSERT(ContextInStepWithClassify,
+          cls_valid == p_ctx_valid && cls_valid == p_cell_valid && cls_valid == p_value_valid)
+  `ASSERT(ShadeInStepWithAccumulator, shade_valid |-> comp_in_valid)
+  `ASSERT(CompositeInStepWithSample, comp_valid == (c_valid && c_opaque))
+  `ASSERT(PixelInStepWithOutput, pix_valid == valid_o)
   leapcast_latency_check #(.Latency(LATENCY)) u_latency_check (
     .clk_i, .rst_ni, .valid_i, .valid_o
   );
-  initial begin
-    assert (VoxLatency >= 1 && LutLatency >= 1 && SpecLatency >= 1)
-    else $error("memory latencies must be at least one cycle (registered memories)");
-  end
+  // The memories are registered: each read takes at least one cycle.
+  `ASSERT_INIT(MemoryLatenciesAtLeastOne, VoxLatency >= 1 && LutLatency >= 1 && SpecLatency >= 1)
 `endif
 endmodule

@@ -376,14 +376,16 @@ module leapcast_ray_setup (
   end
 
 `ifndef SYNTHESIS
+`include "leapcast_assert.svh"
   // The input domain the widths above rely on.
-  assert property (@(posedge clk_i) disable iff (!rst_ni)
-      valid_i |-> img_w_i != '0 && 32'(img_w_i) <= leapcast_hw_pkg::MAX_IMAGE_DIM &&
-                  32'(img_h_i) <= leapcast_hw_pkg::MAX_IMAGE_DIM &&
-                  pix_i < 32'(img_w_i) * 32'(img_h_i));
-  assert property (@(posedge clk_i) disable iff (!rst_ni)
-      valid_i |-> dims_i[32 +: 32] < 32'(1 << DIM_BITS) && dims_i[0 +: 32] < 32'(1 << DIM_BITS) &&
-                  dims_i[64 +: 32] < 32'(1 << DIM_BITS));
+  `ASSERT(PixelInImage,
+          valid_i |-> img_w_i != '0 && 32'(img_w_i) <= leapcast_hw_pkg::MAX_IMAGE_DIM &&
+                      32'(img_h_i) <= leapcast_hw_pkg::MAX_IMAGE_DIM &&
+                      pix_i < 32'(img_w_i) * 32'(img_h_i))
+  `ASSERT(DimsFitDimBits,
+          valid_i |-> dims_i[32 +: 32] < 32'(1 << DIM_BITS) &&
+                      dims_i[0 +: 32] < 32'(1 << DIM_BITS) &&
+                      dims_i[64 +: 32] < 32'(1 << DIM_BITS))
   leapcast_latency_check #(.Latency(LATENCY)) u_latency_check (
     .clk_i, .rst_ni, .valid_i, .valid_o
   );

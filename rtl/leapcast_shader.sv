@@ -258,11 +258,10 @@ module leapcast_shader (
   end
 
 `ifndef SYNTHESIS
+`include "leapcast_assert.svh"
   // Outside this domain the squares and the dot product need wider adders than are built.
   for (genvar a = 0; a < 3; a++) begin : g_gw_range
-    assert property (@(posedge clk_i) disable iff (!rst_ni)
-                     cos_valid_i |-> gw_mag[a] < (1 << (GW_BITS - 1)))
-    else $error("|g * grad_scale| / 2^%0d >= 2^%0d on axis %0d", GW_SHIFT, GW_BITS - 1, a);
+    `ASSERT(ScaledGradientInRange, cos_valid_i |-> gw_mag[a] < (1 << (GW_BITS - 1)))
   end
   leapcast_latency_check #(.Latency(COS_LATENCY)) u_cos_latency_check (
     .clk_i, .rst_ni, .valid_i(cos_valid_i), .valid_o(cos_valid_o)

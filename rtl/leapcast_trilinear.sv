@@ -107,10 +107,9 @@ module leapcast_trilinear (
   end
 
 `ifndef SYNTHESIS
+`include "leapcast_assert.svh"
   // Beyond 3W fraction bits the model shifts left; no caller needs it, so it is not built.
-  assert property (@(posedge clk_i) disable iff (!rst_ni)
-                   valid_i |-> 32'(out_frac_bits_i) <= 3 * W)
-  else $error("out_frac_bits_i = %0d exceeds 3 * WEIGHT_BITS", out_frac_bits_i);
+  `ASSERT(OutFracBitsAtMost3W, valid_i |-> 32'(out_frac_bits_i) <= 3 * W)
   leapcast_latency_check #(.Latency(LATENCY)) u_latency_check (
     .clk_i, .rst_ni, .valid_i, .valid_o
   );

@@ -1,6 +1,7 @@
 #include "exact_renderer.hpp"
 
 #include <chrono>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -15,62 +16,68 @@ namespace leapcast::exact {
 namespace {
 
 constexpr int kTile = 16;
+constexpr double kInf = std::numeric_limits<double>::infinity();
 
-int parse_width(const std::string& name, const std::string& value) {
-  try {
-    size_t used = 0;
-    const int v = std::stoi(value, &used);
-    if (used == value.size()) return v;
-  } catch (const std::exception&) {
-  }
-  throw InputError("exact: option " + name + " needs an integer, got '" + value + "'");
-}
+struct WidthKnob {
+  const char* name;
+  int dp::DatapathConfig::*field;
+  const char* doc;
+};
+// The DatapathConfig widths, for accuracy sweeps; DatapathConfig::validate() holds their ranges.
+constexpr WidthKnob kWidths[] = {
+    {"pos_frac_bits", &dp::DatapathConfig::pos_frac_bits, "sample position fraction bits"},
+    {"weight_bits", &dp::DatapathConfig::weight_bits, "interpolation weight bits"},
+    {"value_frac_bits", &dp::DatapathConfig::value_frac_bits, "interpolated value fraction bits"},
+    {"lut_color_bits", &dp::DatapathConfig::lut_color_bits, "RGB bits per LUT entry"},
+    {"lut_alpha_bits", &dp::DatapathConfig::lut_alpha_bits, "opacity bits per LUT entry"},
+    {"acc_frac_bits", &dp::DatapathConfig::acc_frac_bits, "colour and opacity fraction bits"},
+};
 
-dp::DatapathConfig config_from(const RendererOptions& options) {
+dp::DatapathConfig config_from(const ParamDict& params) {
   dp::DatapathConfig cfg;
-  for (const auto& [name, value] : options.params) {
-    if (name == "memory") continue;
-    int* field = name == "pos_frac_bits"     ? &cfg.pos_frac_bits
-                 : name == "weight_bits"     ? &cfg.weight_bits
-                 : name == "value_frac_bits" ? &cfg.value_frac_bits
-                 : name == "lut_color_bits"  ? &cfg.lut_color_bits
-                 : name == "lut_alpha_bits"  ? &cfg.lut_alpha_bits
-                 : name == "acc_frac_bits"   ? &cfg.acc_frac_bits
-                                             : nullptr;
-    if (!field) {
-      throw InputError("exact: unknown option '" + name +
-                       "' (valid: pos_frac_bits, weight_bits, value_frac_bits, lut_color_bits, "
-                       "lut_alpha_bits, acc_frac_bits, memory)");
-    }
-    *field = parse_width(name, value);
-  }
+  for (const WidthKnob& k : kWidths) cfg.*k.field = params.get_int(k.name);
   try {
     cfg.validate();
   } catch (const std::invalid_argument& e) {
-    throw InputError(std::string("exact: ") + e.what());
+    params.fail(e.what());
   }
   return cfg;
 }
 
-bool linear_from(const RendererOptions& options) {
-  const auto it = options.params.find("memory");
-  if (it == options.params.end() || it->second == "linear") return true;
-  if (it->second == "banked") return false;
-  throw InputError("exact: memory must be linear or banked, got '" + it->second + "'");
-}
-
-struct Totals {
-  uint64_t iterations = 0, samples = 0, shaded = 0, leaps = 0, terminated = 0, hit = 0;
-  uint64_t hit_t_sum = 0;
+struct Totals : RayCounts {
+  uint64_t hit_t_sum = 0;  // first-hit distances in 1/256 steps
+  Totals& operator+=(const Totals& o) {
+    RayCounts::operator+=(o);
+    hit_t_sum += o.hit_t_sum;
+    return *this;
+  }
 };
 
 }  // namespace
 
+std::vector<ParamSpec> ExactRenderer::params() {
+  const dp::DatapathConfig defaults;
+  std::vector<ParamSpec> specs;
+  for (const WidthKnob& k : kWidths) {
+    specs.push_back(int_param(k.name, defaults.*k.field, -kInf, kInf, k.doc));
+  }
+  specs.push_back(choice_param("memory", {"linear", "banked"},
+                               "cells read from zero-padded linear copies of the device "
+                               "memories, or from the 8 banks as the hardware addresses them; "
+                               "same bits"));
+  return specs;
+}
+
 ExactRenderer::ExactRenderer(const RendererOptions& options)
-    : cfg_(config_from(options)),
-      linear_(linear_from(options)),
+    : ExactRenderer(options, ParamDict("exact", params(), options.params)) {}
+
+ExactRenderer::ExactRenderer(const RendererOptions& options, const ParamDict& params)
+    : cfg_(config_from(params)),
+      linear_(params.get_choice("memory") == "linear"),
       arena_(options.threads > 0 ? options.threads : tbb::task_arena::automatic),
-      images_(cfg_, "exact") {}
+      images_(cfg_, "exact") {
+  params.report_unused();
+}
 
 void ExactRenderer::set_volume(std::shared_ptr<const Volume> volume) {
   images_.set_volume(std::move(volume));
@@ -132,12 +139,8 @@ Frame ExactRenderer::render_rays(const Camera& camera, int width, int height,
               const dp::RayResult ray = dp::trace_ray(fp.regs, cfg_, mem, uint16_t(x), uint16_t(y));
               uint8_t* px = frame.image.pixel(x, y);
               for (int c = 0; c < 4; ++c) px[c] = ray.rgba[c];
-              t.iterations += ray.iterations;
-              t.samples += ray.samples;
-              t.shaded += ray.shaded;
-              t.leaps += ray.leaps;
-              t.terminated += ray.terminated;
-              t.hit += ray.hit;
+              t.add_ray(ray.iterations, ray.samples, ray.shaded, ray.leaps, ray.terminated,
+                        ray.hit);
               if (ray.hit) t.hit_t_sum += ray.first_hit_t;
               if (rays) (*rays)[size_t(y) * size_t(width) + size_t(x)] = ray;
             }
@@ -146,29 +149,11 @@ Frame ExactRenderer::render_rays(const Camera& camera, int width, int height,
         tbb::simple_partitioner());
   });
   Totals total;
-  partial.combine_each([&](const Totals& t) {
-    total.iterations += t.iterations;
-    total.samples += t.samples;
-    total.shaded += t.shaded;
-    total.leaps += t.leaps;
-    total.terminated += t.terminated;
-    total.hit += t.hit;
-    total.hit_t_sum += t.hit_t_sum;
-  });
+  partial.combine_each([&](const Totals& t) { total += t; });
 
   FrameStats& st = frame.stats;
-  st.backend = name();
-  st.method = to_string(plan.mode);
-  st.leap_status = plan.status;
-  st.leap_note = plan.note;
-  st.leap_check_ms = plan.check_ms;
-  st.rays = uint64_t(width) * uint64_t(height);
-  st.iterations = total.iterations;
-  st.samples = total.samples;
-  st.shaded = total.shaded;
-  st.leaps = total.leaps;
-  st.terminated_early = total.terminated;
-  st.rays_hit = total.hit;
+  describe_plan(st, name(), plan);
+  st.counts() = total.counts();
   // Summed as integers first so the figure does not depend on the tiling or thread count.
   st.empty_vox_sum = double(total.hit_t_sum) / 256.0 * fp.step_mm / fp.mean_spacing_mm;
   st.counters["pos_frac_bits"] = cfg_.pos_frac_bits;
@@ -184,6 +169,10 @@ namespace leapcast {
 
 std::unique_ptr<Renderer> make_exact_renderer(const RendererOptions& options) {
   return std::make_unique<exact::ExactRenderer>(options);
+}
+
+std::vector<ParamSpec> exact_params() {
+  return exact::ExactRenderer::params();
 }
 
 }  // namespace leapcast

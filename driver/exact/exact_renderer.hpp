@@ -10,22 +10,20 @@
 #include "leapcast/dp/address.hpp"
 #include "leapcast/dp/config.hpp"
 #include "leapcast/dp/trace.hpp"
+#include "leapcast/params.hpp"
 #include "leapcast/program/device_images.hpp"
 #include "leapcast/program/frame_program.hpp"
 #include "leapcast/renderer.hpp"
 
 namespace leapcast::exact {
 
-// RendererOptions::params it accepts: the DatapathConfig widths by field name
-// ("pos_frac_bits", "weight_bits", "value_frac_bits", "lut_color_bits", "lut_alpha_bits",
-// "acc_frac_bits"), for accuracy sweeps, and "memory": "linear" (default: cells are read from
-// zero-padded linear copies of the device memories) or "banked" (the 8 banks literally, as the
-// hardware addresses them). Both give the same bits. Anything else is an InputError.
+// RendererOptions::params: see params() (docs/params.md lists them).
 class ExactRenderer final : public Renderer {
  public:
   explicit ExactRenderer(const RendererOptions& options);
 
   std::string name() const override { return "exact"; }
+  bool supports(Capability c) const override { return c == Capability::kFixedPoint; }
   void set_volume(std::shared_ptr<const Volume> volume) override;
   void set_distance_field(std::shared_ptr<const DistanceField> field) override;
   void set_transfer_function(const TransferFunction& tf) override;
@@ -37,8 +35,10 @@ class ExactRenderer final : public Renderer {
   Frame render_rays(const Camera& camera, int width, int height, std::vector<dp::RayResult>* rays);
 
   const dp::DatapathConfig& config() const { return cfg_; }
+  static std::vector<ParamSpec> params();
 
  private:
+  ExactRenderer(const RendererOptions& options, const ParamDict& params);
   dp::DatapathConfig cfg_;
   bool linear_ = true;
   tbb::task_arena arena_;

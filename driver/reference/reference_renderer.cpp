@@ -22,16 +22,6 @@ namespace {
 // pixel, and an exactly opaque ray (alpha 1) stops at once.
 constexpr double kOpaque = 1.0 - 1e-9;
 
-double parse_number(const std::string& name, const std::string& text) {
-  try {
-    size_t used = 0;
-    const double v = std::stod(text, &used);
-    if (used == text.size() && std::isfinite(v)) return v;
-  } catch (const std::exception&) {
-  }
-  throw InputError("reference: option " + name + " needs a number, got '" + text + "'");
-}
-
 struct Grid {
   const Volume* vol = nullptr;
   double value(int x, int y, int z) const {
@@ -73,9 +63,13 @@ struct Grid {
   }
 };
 
-struct Totals {
-  uint64_t samples = 0, shaded = 0, hit = 0;
-  double hit_mm = 0.0;
+struct Totals : RayCounts {
+  double hit_mm = 0.0;  // eye to first hit, summed over rays that hit
+  Totals& operator+=(const Totals& o) {
+    RayCounts::operator+=(o);
+    hit_mm += o.hit_mm;
+    return *this;
+  }
 };
 
 uint8_t quantise(double v) {
@@ -85,33 +79,29 @@ uint8_t quantise(double v) {
 
 }  // namespace
 
+std::vector<ParamSpec> ReferenceRenderer::params() {
+  ParamSpec step = number_param("step_mm", 0.0, 0.001, 10.0,
+                                "an absolute step in mm, which wins over oversample");
+  step.fallback = "";  // none: the step follows the scene's
+  return {
+      int_param("oversample", 8, 1, 1024, "the step is the scene's step / N"),
+      step,
+      number_param("early_termination", 1.0, 0.0, 1.0,
+                   "stop once A >= T (docs/rendering-model.md step 7), to tell its effect apart "
+                   "from the other approximations; 1 runs until opaque and the Effects' "
+                   "threshold is ignored",
+                   true),
+  };
+}
+
 ReferenceRenderer::ReferenceRenderer(const RendererOptions& options)
     : arena_(options.threads > 0 ? options.threads : tbb::task_arena::automatic) {
   if (options.threads < 0) throw InputError("reference: threads must be >= 0 (0 = all)");
-  for (const auto& [name, value] : options.params) {
-    if (name == "oversample") {
-      const double v = parse_number(name, value);
-      if (v < 1 || v > 1024 || v != std::floor(v)) {
-        throw InputError("reference: oversample must be an integer in [1, 1024], got " + value);
-      }
-      oversample_ = int(v);
-    } else if (name == "step_mm") {
-      const double v = parse_number(name, value);
-      if (!(v >= 0.001 && v <= 10.0)) {
-        throw InputError("reference: step_mm must be in [0.001, 10], got " + value);
-      }
-      fixed_step_mm_ = v;
-    } else if (name == "early_termination") {
-      const double v = parse_number(name, value);
-      if (!(v > 0.0 && v <= 1.0)) {
-        throw InputError("reference: early_termination must be in (0, 1], got " + value);
-      }
-      stop_at_ = v;
-    } else {
-      throw InputError("reference: unknown option '" + name +
-                       "' (valid: oversample, step_mm, early_termination)");
-    }
-  }
+  const ParamDict d("reference", params(), options.params);
+  oversample_ = d.get_int("oversample");
+  if (d.has("step_mm")) fixed_step_mm_ = d.get_number("step_mm");
+  stop_at_ = d.get_number("early_termination");
+  d.report_unused();
 }
 
 void ReferenceRenderer::set_volume(std::shared_ptr<const Volume> volume) {
@@ -129,6 +119,7 @@ void ReferenceRenderer::set_transfer_function(const TransferFunction& tf) {
 }
 
 void ReferenceRenderer::set_lighting(const Lighting& lighting) {
+  lighting.validate();
   lighting_ = lighting;
 }
 
@@ -203,7 +194,7 @@ Frame ReferenceRenderer::render(const Camera& camera, int width, int height) {
       ++tot.shaded;
       if (!hit) {
         hit = true;
-        ++tot.hit;
+        ++tot.rays_hit;
         tot.hit_mm += double(i) * step;
       }
       double rgb[3] = {p.r, p.g, p.b};
@@ -243,21 +234,16 @@ Frame ReferenceRenderer::render(const Camera& camera, int width, int height) {
     });
   });
   Totals total;
-  partial.combine_each([&](const Totals& t) {
-    total.samples += t.samples;
-    total.shaded += t.shaded;
-    total.hit += t.hit;
-    total.hit_mm += t.hit_mm;
-  });
+  partial.combine_each([&](const Totals& t) { total += t; });
   FrameStats& st = frame.stats;
   st.backend = name();
   st.method = "pure";
   st.leap_status = "off";
+  st.counts() = total.counts();
+  // Rays that miss the volume return before counting; every pixel is one ray, and with no
+  // leaping every iteration is one sample.
   st.rays = uint64_t(width) * uint64_t(height);
   st.iterations = total.samples;
-  st.samples = total.samples;
-  st.shaded = total.shaded;
-  st.rays_hit = total.hit;
   st.empty_vox_sum = total.hit_mm / mean_spacing;
   st.counters["step_mm"] = step;
   st.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -270,6 +256,10 @@ namespace leapcast {
 
 std::unique_ptr<Renderer> make_reference_renderer(const RendererOptions& options) {
   return std::make_unique<reference::ReferenceRenderer>(options);
+}
+
+std::vector<ParamSpec> reference_params() {
+  return reference::ReferenceRenderer::params();
 }
 
 }  // namespace leapcast

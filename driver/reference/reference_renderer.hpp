@@ -11,20 +11,18 @@
 
 #include <tbb/task_arena.h>
 
+#include "leapcast/params.hpp"
 #include "leapcast/renderer.hpp"
 
 namespace leapcast::reference {
 
-// RendererOptions::params: "oversample" = N (the step is the scene's step / N, default 8) or
-// "step_mm" = S (an absolute step, which wins over oversample), "early_termination" = T in (0, 1]
-// (stop once A >= T, as docs/rendering-model.md step 7: the truth of a renderer with early
-// termination, so that its effect can be told apart from the other approximations; default 1 =
-// off, the Effects' threshold is still ignored). Anything else is an InputError.
+// RendererOptions::params: see params() (docs/params.md lists them).
 class ReferenceRenderer final : public Renderer {
  public:
   explicit ReferenceRenderer(const RendererOptions& options);
 
   std::string name() const override { return "reference"; }
+  bool supports(Capability) const override { return false; }
   void set_volume(std::shared_ptr<const Volume> volume) override;
   void set_distance_field(std::shared_ptr<const DistanceField> field) override;
   void set_transfer_function(const TransferFunction& tf) override;
@@ -34,6 +32,7 @@ class ReferenceRenderer final : public Renderer {
 
   // The step it samples with for the current effects, in mm.
   double step_mm() const;
+  static std::vector<ParamSpec> params();
 
  private:
   tbb::task_arena arena_;

@@ -10,6 +10,7 @@
 #include <glm/geometric.hpp>
 #include <glm/vec2.hpp>
 
+#include "leapcast/image.hpp"
 #include "leapcast/volume.hpp"
 
 namespace leapcast::software {
@@ -42,8 +43,9 @@ struct View {
 };
 
 View make_view(const Camera& camera, int width, int height) {
-  if (width < 1 || width > 8192 || height < 1 || height > 8192) {
-    throw InputError("depth raster: image size must be in [1, 8192] x [1, 8192]");
+  if (width < 1 || width > kMaxImageSide || height < 1 || height > kMaxImageSide) {
+    const std::string m = std::to_string(kMaxImageSide);
+    throw InputError("depth raster: image size must be in [1, " + m + "] x [1, " + m + "]");
   }
   View v;
   v.b = camera_basis(camera);  // validates

@@ -71,9 +71,9 @@ void PacketWalkT(const FrameConstants& f, const float* eye, bool ert, WalkBatch&
   };
   const auto high16 = [&](VI w) { return hn::ConvertTo(df, hn::ShiftRight<16>(w)); };
 
-  // The rays with trips left, packed in batch order, so that lanes take them in turn with whole
-  // vector loads; a ray with none (it misses the support box, or its leaps took it past the end)
-  // keeps the counts it came with. kMaxLanes entries of padding after the last ray are empty
+  // The rays with iterations left, packed in batch order, so that lanes take them in turn with
+  // whole vector loads; a ray with none (it misses the support box, or its leaps took it past the
+  // end) keeps the counts it came with. kMaxLanes entries of padding after the last ray are empty
   // rays (i0 > i1, direction 0) for lanes that find the queue dry.
   enum { kDx, kDy, kDz, kWx, kWy, kWz, kInvX, kInvY, kInvZ, kWorkFloats };
   enum { kI0, kI1, kSamples, kLeaps, kDsLeaps, kSkipped, kSlot, kWorkInts };

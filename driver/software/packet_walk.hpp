@@ -14,8 +14,8 @@ namespace leapcast::software {
 inline constexpr int kWalkBatch = 256;
 
 // One batch in structure-of-arrays form. In: each ray as RayWalker::start sees it (the eye is the
-// frame's), and in samples, leaps, ds_leaps and skipped the counts of trips it took before the
-// walk (leap_packet's; zero if none). Out: what RayWalker::result would report for it.
+// frame's), and in samples, leaps, ds_leaps and skipped the counts of the iterations it took
+// before the walk (leap_packet's; zero if none). Out: what RayWalker::result would report for it.
 struct WalkBatch {
   int n = 0;
   alignas(64) float dx[kWalkBatch], dy[kWalkBatch], dz[kWalkBatch];

@@ -1,16 +1,15 @@
 #include "padded_grid.hpp"
 
 #include <algorithm>
-#include <cmath>
 #include <cstring>
 #include <new>
 #include <stdexcept>
 #include <string>
 
-#include <sys/mman.h>
-
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+
+#include "leapcast/huge_pages.hpp"
 
 namespace leapcast::software {
 

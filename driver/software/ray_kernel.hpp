@@ -11,6 +11,7 @@
 #endif
 
 #include "leapcast/lighting.hpp"
+#include "leapcast/stats.hpp"
 #include "padded_grid.hpp"
 
 namespace leapcast::software {
@@ -59,32 +60,27 @@ struct Ray {
   int i0 = 0, i1 = -1;
 };
 
-// Per task; reduced in task order after the frame.
-struct RayStats {
-  uint64_t rays = 0, iterations = 0, samples = 0, shaded = 0, leaps = 0, terminated_early = 0,
-           rays_hit = 0, nonfinite = 0;
+// Per task; reduced in task order after the frame. The counts every backend keeps are the
+// RayCounts base; the rest are this backend's own.
+struct RayStats : RayCounts {
+  uint64_t nonfinite = 0;
   uint64_t skipped = 0;   // sample positions passed over by leaps (inside the ray's index range)
   uint64_t ds_leaps = 0;  // lossless leaps that Ds made longer than the cell distance allowed
   // Sum of the eye-to-first-hit distances in 1/65536 steps.
   uint64_t hit_distance_fixed = 0;
-  // The packet walk's vector trips (WalkBatch::trips and its subsets); zero for scalar walks.
+  // The packet walk's vector iterations (WalkBatch::trips and its subsets: one is one step of all
+  // its SIMD lanes at once); zero for scalar walks.
   uint64_t trips = 0, trips_open = 0, trips_dense = 0, trips_shade = 0;
-  uint64_t leap_trips = 0;  // the leap kernel's vector trips before the walk (leap_packet)
+  uint64_t leap_trips = 0;  // the leap kernel's vector iterations before the walk (leap_packet)
 
   // One finished ray's counts (hit_t: distance from the eye to its first shaded sample, mm).
   void add_ray(uint32_t ray_iterations, uint32_t ray_samples, uint32_t ray_shaded,
                uint32_t ray_leaps, uint32_t ray_ds_leaps, uint64_t ray_skipped, bool terminated,
                bool hit, float hit_t, float step) {
-    ++rays;
-    iterations += ray_iterations;
-    samples += ray_samples;
-    shaded += ray_shaded;
-    leaps += ray_leaps;
+    RayCounts::add_ray(ray_iterations, ray_samples, ray_shaded, ray_leaps, terminated, hit);
     skipped += ray_skipped;
     ds_leaps += ray_ds_leaps;
-    terminated_early += terminated ? 1 : 0;
     if (hit) {
-      ++rays_hit;
       // In fixed point of 1/65536 step, so that the sum is exact and independent of the order
       // in which rays finish.
       // hit_t >= 0, so adding 0.5 and truncating rounds like llround, without its libm call.
@@ -92,14 +88,8 @@ struct RayStats {
     }
   }
 
-  void add(const RayStats& o) {
-    rays += o.rays;
-    iterations += o.iterations;
-    samples += o.samples;
-    shaded += o.shaded;
-    leaps += o.leaps;
-    terminated_early += o.terminated_early;
-    rays_hit += o.rays_hit;
+  RayStats& operator+=(const RayStats& o) {
+    RayCounts::operator+=(o);
     nonfinite += o.nonfinite;
     skipped += o.skipped;
     ds_leaps += o.ds_leaps;
@@ -109,6 +99,7 @@ struct RayStats {
     trips_dense += o.trips_dense;
     trips_shade += o.trips_shade;
     leap_trips += o.leap_trips;
+    return *this;
   }
 };
 
@@ -332,7 +323,7 @@ inline float cell_leap(const float d[3], const float q[3], const int b[3], float
 
 }  // namespace detail
 
-// One ray in flight: its loop state and one loop trip at a time, so that a thread can keep
+// One ray in flight: its loop state and one iteration at a time, so that a thread can keep
 // several rays going at once and overlap their memory latencies (each leap depends on the Ds it
 // has just read, so a single ray is one long chain of dependent loads).
 template <Shading S, Gradient G, LeapMode M, bool kErt, bool kPlain = false>
@@ -365,7 +356,7 @@ class RayWalker {
     acc_.skipped += skipped;
   }
 
-  // One loop trip; false once the ray is done (the trip that finds it done is not counted).
+  // One iteration; false once the ray is done (the call that finds it done is not counted).
   // Forced inline: as a call, every trip loaded and stored the walker's state through `this`.
   [[gnu::always_inline]] inline bool step(const FrameConstants& f) {
     float q[3];

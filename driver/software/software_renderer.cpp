@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cfloat>
-#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -31,93 +30,43 @@ int arena_threads(int threads) {
   return threads == 0 ? tbb::task_arena::automatic : threads;
 }
 
-Partition parse_partition(const std::map<std::string, std::string>& params) {
+Partition parse_partition(const ParamDict& params) {
   Partition p;
-  const auto names = SoftwareRenderer::param_names();
-  for (const auto& [key, value] : params) {
-    if (std::find(names.begin(), names.end(), key) == names.end()) {
-      std::string valid;
-      for (const auto& n : names) valid += (valid.empty() ? "" : ", ") + n;
-      throw InputError("software: unknown parameter '" + key + "' (valid: " + valid + ")");
-    }
+  p.kind = params.get_choice("partition") == "tiles" ? PartitionKind::kTiles
+                                                     : PartitionKind::kInterleaved;
+  if (params.has("tile")) {
+    parse_grid(params.get_text("tile"), params.backend() + ": tile", &p.tile_w, &p.tile_h);
   }
-  if (auto it = params.find("partition"); it != params.end()) {
-    if (it->second == "tiles") {
-      p.kind = PartitionKind::kTiles;
-    } else if (it->second == "interleaved") {
-      p.kind = PartitionKind::kInterleaved;
-    } else {
-      throw InputError("software: unknown partition '" + it->second +
-                       "' (valid: tiles, interleaved)");
-    }
-  }
-  if (auto it = params.find("tile"); it != params.end()) {
-    parse_grid(it->second, "software: tile", &p.tile_w, &p.tile_h);
-  }
-  if (auto it = params.find("interleave"); it != params.end()) {
-    parse_grid(it->second, "software: interleave", &p.px, &p.py);
+  if (params.has("interleave")) {
+    parse_grid(params.get_text("interleave"), params.backend() + ": interleave", &p.px, &p.py);
   }
   return p;
 }
 
-// An on/off parameter: absent gives `fallback`.
-bool parse_switch(const std::map<std::string, std::string>& params, const std::string& name,
-                  bool fallback) {
-  const auto it = params.find(name);
-  if (it == params.end()) return fallback;
-  if (it->second == "on" || it->second == "1") return true;
-  if (it->second == "off" || it->second == "0") return false;
-  throw InputError("software: " + name + " must be on or off, got '" + it->second + "'");
-}
-
-SoftwareRenderer::Packets parse_packets(const std::map<std::string, std::string>& params) {
+SoftwareRenderer::Packets parse_packets(const ParamDict& params) {
   using P = SoftwareRenderer::Packets;
-  const auto it = params.find("packets");
-  if (it == params.end() || it->second == "on" || it->second == "1") return P::kOn;
-  if (it->second == "leap") return P::kLeap;
-  if (it->second == "off" || it->second == "0") return P::kOff;
-  throw InputError("software: packets must be on, leap or off, got '" + it->second + "'");
+  const std::string v = params.get_choice("packets");
+  return v == "on" ? P::kOn : v == "leap" ? P::kLeap : P::kOff;
 }
 
-int parse_lanes(const std::map<std::string, std::string>& params) {
-  const auto it = params.find("lanes");
-  if (it == params.end()) return 1;
-  int lanes = 0;
-  const char* b = it->second.data();
-  const char* e = b + it->second.size();
-  const auto r = std::from_chars(b, e, lanes);
-  if (r.ec != std::errc() || r.ptr != e || lanes < 1 || lanes > kMaxLanes) {
-    throw InputError("software: lanes must be an integer in [1, " + std::to_string(kMaxLanes) +
-                     "], got '" + it->second + "'");
-  }
-  return lanes;
-}
-
-// "layout": rows (default) or bricks; "brick": cells per brick edge, a power of two from
-// padded_grid.hpp's range (default 8). Returns the brick edge's log2, 0 for rows.
-int parse_layout(const std::map<std::string, std::string>& params) {
-  const auto it = params.find("layout");
-  const auto brick = params.find("brick");
-  if (it == params.end() || it->second == "rows") {
-    if (brick != params.end()) throw InputError("software: brick needs layout=bricks");
+// The brick edge's log2, 0 for rows.
+int parse_layout(const ParamDict& params) {
+  if (params.get_choice("layout") == "rows") {
+    if (params.has("brick")) params.fail("brick needs layout=bricks");
     return 0;
   }
-  if (it->second != "bricks") {
-    throw InputError("software: unknown layout '" + it->second + "' (valid: rows, bricks)");
-  }
-  if (brick == params.end()) return kDefaultBrickLog2;
+  const std::string brick = params.get_choice("brick");
   for (int log2 = kMinBrickLog2; log2 <= kMaxBrickLog2; ++log2) {
-    if (brick->second == std::to_string(1 << log2)) return log2;
+    if (brick == std::to_string(1 << log2)) return log2;
   }
-  throw InputError("software: brick must be " + brick_sizes() + " cells, got '" + brick->second +
-                   "'");
+  return kDefaultBrickLog2;
 }
 
-bool parse_exact_cell_distance(const std::map<std::string, std::string>& params) {
-  const auto it = params.find("cell_distance");
-  if (it == params.end() || it->second == "bricks") return false;
-  if (it->second == "exact") return true;
-  throw InputError("software: cell_distance must be bricks or exact, got '" + it->second + "'");
+std::vector<std::string> brick_choices() {
+  std::vector<std::string> c;
+  for (int log2 = kMinBrickLog2; log2 <= kMaxBrickLog2; ++log2)
+    c.push_back(std::to_string(1 << log2));
+  return c;
 }
 
 // What every task of a frame shares besides the FrameConstants.
@@ -271,10 +220,10 @@ void walk_task(const FrameJob& job, const PixelSet& ps, RayStats& st) {
         b.i0[k] = std::max(b.i0[k], start < 0 ? b.i1[k] + 1 : start);
       }
     }
-    // The leap trips up to each ray's first sample first, in the cheaper leap kernel: a walk
-    // lane pays for gathering a sample whether or not its own ray samples. Their counts are where
-    // the walk takes them up (b.iterations is scratch here). The batch's unused tail is a whole
-    // number of empty rays.
+    // The leap iterations up to each ray's first sample run first, in the cheaper leap kernel: a
+    // walk lane pays for gathering a sample whether or not its own ray samples. The leap kernel
+    // leaves its counts in the batch, and the walk adds its own to them (b.iterations is scratch
+    // here). The batch's unused tail is a whole number of empty rays.
     if constexpr (kLossless) {
       const int padded = (b.n + kPacketRays - 1) / kPacketRays * kPacketRays;
       for (int k = b.n; k < padded; ++k) {
@@ -453,16 +402,54 @@ TaskFn pick_kernel(Shading s, Gradient g, LeapMode m, bool ert, bool occupancy) 
 
 }  // namespace
 
+std::vector<ParamSpec> SoftwareRenderer::params() {
+  ParamSpec brick = choice_param("brick", brick_choices(),
+                                 "layout=bricks: cells per brick edge (padded_grid.hpp)");
+  brick.fallback = std::to_string(1 << kDefaultBrickLog2);
+  std::vector<ParamSpec> specs = {
+      choice_param("partition", {"tiles", "interleaved"},
+                   "how the image is split into tasks: square tiles, or the paper's interleaved "
+                   "pixel sets"),
+      text_param("tile", "16x16", "partition=tiles: tile size WxH, each in [1, 4096]"),
+      text_param("interleave", "4x4",
+                 "partition=interleaved: PXxPY pixel sets (4x4: the paper's 16 processors)"),
+      int_param("lanes", 1, 1, kMaxLanes, "rays each thread keeps in flight at once"),
+      choice_param("packets", {"on", "leap", "off"},
+                   "lossless leap in SIMD lanes: whole rays (packet_walk.hpp) where that kernel "
+                   "applies and otherwise the leaping iterations (leap_packet.hpp), only the "
+                   "leaping iterations, or none"),
+      switch_param("occupancy", true, "pure and zbuffer test each cell's maximum first"),
+  };
+  for (ParamSpec& z : ZbufferOptions::params()) specs.push_back(std::move(z));
+  specs.push_back(choice_param("layout", {"rows", "bricks"},
+                               "memory order of the padded volume, cell grids and Ds; every "
+                               "layout gives the same frame, bit for bit"));
+  specs.push_back(std::move(brick));
+  specs.push_back(choice_param("cell_distance", {"bricks", "exact"},
+                               "the lossless leap's cell distance for a new transparent prefix: "
+                               "a lower bound from a brick summary (tens of ms) or exact "
+                               "(seconds); same frame, other leap and iteration counts"));
+  return specs;
+}
+
+std::vector<std::string> SoftwareRenderer::param_names() {
+  return leapcast::param_names(params());
+}
+
 SoftwareRenderer::SoftwareRenderer(const RendererOptions& options)
-    : partition_(parse_partition(options.params)),
-      lanes_(parse_lanes(options.params)),
-      packets_(parse_packets(options.params)),
-      occupancy_(parse_switch(options.params, "occupancy", true)),
-      brick_log2_(parse_layout(options.params)),
-      zbuffer_options_(ZbufferOptions::from_params(options.params)),
+    : SoftwareRenderer(options, ParamDict("software", params(), options.params)) {}
+
+SoftwareRenderer::SoftwareRenderer(const RendererOptions& options, const ParamDict& params)
+    : partition_(parse_partition(params)),
+      lanes_(params.get_int("lanes")),
+      packets_(parse_packets(params)),
+      occupancy_(params.get_switch("occupancy")),
+      brick_log2_(parse_layout(params)),
+      zbuffer_options_(ZbufferOptions::from_params(params)),
       arena_(arena_threads(options.threads)),
       tf_(transfer_function_preset("wall")),
-      exact_cell_distance_(parse_exact_cell_distance(options.params)) {
+      exact_cell_distance_(params.get_choice("cell_distance") == "exact") {
+  params.report_unused();
   set_lighting(Lighting{});
 }
 
@@ -501,11 +488,7 @@ void SoftwareRenderer::set_transfer_function(const TransferFunction& tf) {
 }
 
 void SoftwareRenderer::set_lighting(const Lighting& lighting) {
-  for (double v : {lighting.ambient, lighting.diffuse, lighting.specular, lighting.shininess}) {
-    if (!std::isfinite(v) || v < 0.0) {
-      throw InputError("software: lighting coefficients must be finite and >= 0");
-    }
-  }
+  lighting.validate();
   lighting_ = lighting;
   specular_.resize(kSpecularTable + 1);
   for (int j = 0; j <= kSpecularTable; ++j) {
@@ -569,8 +552,9 @@ Frame SoftwareRenderer::render_impl(const Camera& camera, int width, int height,
                                     std::vector<uint32_t>* iterations) {
   const auto t_start = std::chrono::steady_clock::now();
   if (!volume_) throw std::logic_error("software: render() called before set_volume()");
-  if (width < 1 || width > 8192 || height < 1 || height > 8192) {
-    throw InputError("software: image size must be in [1, 8192] x [1, 8192], got " +
+  if (width < 1 || width > kMaxImageSide || height < 1 || height > kMaxImageSide) {
+    const std::string m = std::to_string(kMaxImageSide);
+    throw InputError("software: image size must be in [1, " + m + "] x [1, " + m + "], got " +
                      std::to_string(width) + "x" + std::to_string(height));
   }
   const CameraBasis basis = camera_basis(camera);  // validates
@@ -754,7 +738,7 @@ Frame SoftwareRenderer::render_impl(const Camera& camera, int width, int height,
                       });
   });
   RayStats total;
-  for (const RayStats& s : task_stats) total.add(s);
+  for (const RayStats& s : task_stats) total += s;
 
   if (reuse_wanted) {
     first_dense_ = std::move(next_first_dense);
@@ -762,18 +746,8 @@ Frame SoftwareRenderer::render_impl(const Camera& camera, int width, int height,
   }
 
   FrameStats& st = frame.stats;
-  st.backend = name();
-  st.method = to_string(mode);
-  st.leap_status = plan_.status;
-  st.leap_note = plan_.note;
-  st.leap_check_ms = plan_.check_ms;
-  st.rays = total.rays;
-  st.iterations = total.iterations;
-  st.samples = total.samples;
-  st.shaded = total.shaded;
-  st.leaps = total.leaps;
-  st.terminated_early = total.terminated_early;
-  st.rays_hit = total.rays_hit;
+  describe_plan(st, name(), plan_);
+  st.counts() = total.counts();
   st.empty_vox_sum =
       double(total.hit_distance_fixed) / 65536.0 * effects_.step_mm * double(f.inv_mean_spacing);
   st.counters["nonfinite_pixels"] = double(total.nonfinite);
@@ -814,6 +788,10 @@ namespace leapcast {
 
 std::unique_ptr<Renderer> make_software_renderer(const RendererOptions& options) {
   return std::make_unique<software::SoftwareRenderer>(options);
+}
+
+std::vector<ParamSpec> software_params() {
+  return software::SoftwareRenderer::params();
 }
 
 }  // namespace leapcast

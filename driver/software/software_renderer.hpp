@@ -9,6 +9,7 @@
 #include <tbb/task_arena.h>
 
 #include "image_partition.hpp"
+#include "leapcast/params.hpp"
 #include "leapcast/renderer.hpp"
 #include "padded_grid.hpp"
 #include "ray_kernel.hpp"
@@ -16,22 +17,13 @@
 
 namespace leapcast::software {
 
-// params: "partition" = "tiles" (default) or "interleaved"; "tile" = "WxH" (default 16x16);
-// "interleave" = "PXxPY" (default 4x4, the paper's 16 processors); "lanes" = rays each thread
-// keeps in flight at once, 1 to 8 (default 1); for method zbuffer, "zbuffer_margin" (mm before the
-// depth, default one cell diagonal), "zbuffer_dilate" (pixels, default 2), "zbuffer_exact" = 1 (the
-// paper's start at the depth itself), see zbuffer.hpp; "layout" = "rows" (default) or "bricks" and
-// "brick" = 2 to 32 cells per edge (default 8): how the padded volume, cell grids and Ds are
-// ordered in memory (padded_grid.hpp). Every layout gives the same frame, bit for bit;
-// "cell_distance" = "bricks" (default) or "exact": how the lossless leap's cell distance is built
-// for a new transparent prefix, as a lower bound from a per-volume brick summary in tens of
-// milliseconds (cell_distance_bricks) or exactly in seconds (cell_distance). Both give the same
-// frame; only the leap and iteration counts differ.
+// RendererOptions::params: see params() (docs/params.md lists them).
 class SoftwareRenderer final : public Renderer {
  public:
   explicit SoftwareRenderer(const RendererOptions& options);
 
   std::string name() const override { return "software"; }
+  bool supports(Capability c) const override { return c == Capability::kZbufferMethod; }
   void set_volume(std::shared_ptr<const Volume> volume) override;
   void set_distance_field(std::shared_ptr<const DistanceField> field) override;
   void set_transfer_function(const TransferFunction& tf) override;
@@ -39,22 +31,19 @@ class SoftwareRenderer final : public Renderer {
   void set_effects(const Effects& effects) override;
   Frame render(const Camera& camera, int width, int height) override;
 
-  // render(), and also each ray's loop trips, row-major, for tests of the iteration bound.
+  // render(), and also each ray's iterations, row-major, for tests of the iteration bound.
   Frame render_with_iterations(const Camera& camera, int width, int height,
                                std::vector<uint32_t>* iterations);
 
-  // params "packets" (lossless leap): "on" walks whole rays in SIMD lanes (packet_walk.hpp) where
-  // that kernel applies and otherwise takes the leap trips there (leap_packet.hpp); "leap" only
-  // the leap trips; "off" none.
+  // params "packets" (lossless leap).
   enum class Packets { kOff, kLeap, kOn };
 
-  static std::vector<std::string> param_names() {
-    return {"partition",     "tile",      "interleave",     "lanes",
-            "packets",       "occupancy", "zbuffer_margin", "zbuffer_dilate",
-            "zbuffer_exact", "layout",    "brick",          "cell_distance"};
-  }
+  // The parameters it takes, and their names.
+  static std::vector<ParamSpec> params();
+  static std::vector<std::string> param_names();
 
  private:
+  SoftwareRenderer(const RendererOptions& options, const ParamDict& params);
   void prepare();
   Frame render_impl(const Camera& camera, int width, int height, std::vector<uint32_t>* iterations);
 

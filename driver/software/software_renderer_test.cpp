@@ -51,7 +51,7 @@ Effects with_mode(Effects fx, LeapMode m) {
 
 // Leap must reproduce pure exactly: pixels, the non-transparent samples, where each ray stops
 // (pure's samples are exactly leap's samples plus the positions its leaps passed over), and per
-// ray no more loop trips. Returns the pure and leap total iterations.
+// ray no more iterations. Returns the pure and leap total iterations.
 std::pair<uint64_t, uint64_t> expect_lossless(
     const Camera& cam, const Effects& fx,
     const TransferFunction& tf = transfer_function_preset("wall")) {

@@ -16,20 +16,6 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
-double parse_double(const std::string& name, const std::string& value) {
-  size_t used = 0;
-  double v = 0.0;
-  try {
-    v = std::stod(value, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != value.size() || value.empty() || !std::isfinite(v)) {
-    throw InputError("software: " + name + " must be a number, got '" + value + "'");
-  }
-  return v;
-}
-
 // True when the eye's cell and its 26 neighbours have every corner at or below the threshold: no
 // triangle lies within a cell of the eye, so it is outside the closed mesh, only front faces can
 // be nearest, and none is so near that the rasteriser's near clip could drop it.
@@ -51,29 +37,23 @@ bool eye_outside(const Volume& v, const glm::dvec3& eye, int transparent_max) {
 
 }  // namespace
 
-ZbufferOptions ZbufferOptions::from_params(const std::map<std::string, std::string>& params) {
+std::vector<ParamSpec> ZbufferOptions::params() {
+  return {
+      number_param("zbuffer_margin", -1.0, -std::numeric_limits<double>::infinity(), 100.0,
+                   "method zbuffer: mm a ray starts before the rasterised depth (negative: one "
+                   "cell diagonal)"),
+      int_param("zbuffer_dilate", 2, 0, 4,
+                "method zbuffer: the depth is the nearest within this many pixels"),
+      switch_param("zbuffer_exact", false,
+                   "method zbuffer: the paper's start at the depth itself, no margin or dilation"),
+  };
+}
+
+ZbufferOptions ZbufferOptions::from_params(const ParamDict& params) {
   ZbufferOptions o;
-  if (auto it = params.find("zbuffer_margin"); it != params.end()) {
-    const double v = parse_double(it->first, it->second);
-    if (v > 100.0) {
-      throw InputError("software: zbuffer_margin must be <= 100 mm, got " + it->second);
-    }
-    o.margin_mm = v;
-  }
-  if (auto it = params.find("zbuffer_dilate"); it != params.end()) {
-    const double v = parse_double(it->first, it->second);
-    if (v != std::floor(v) || v < 0 || v > 4) {
-      throw InputError("software: zbuffer_dilate must be an integer in [0, 4], got " + it->second);
-    }
-    o.dilate = int(v);
-  }
-  if (auto it = params.find("zbuffer_exact"); it != params.end()) {
-    const double v = parse_double(it->first, it->second);
-    if (v != 0.0 && v != 1.0) {
-      throw InputError("software: zbuffer_exact must be 0 or 1, got " + it->second);
-    }
-    o.exact_depth = v == 1.0;
-  }
+  o.margin_mm = params.get_number("zbuffer_margin");
+  o.dilate = params.get_int("zbuffer_dilate");
+  o.exact_depth = params.get_switch("zbuffer_exact");
   return o;
 }
 

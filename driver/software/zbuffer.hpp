@@ -2,13 +2,13 @@
 // transparency threshold, rasterised at the frame's view, gives each ray its first sample.
 #pragma once
 
-#include <map>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "depth_raster.hpp"
 #include "leapcast/camera.hpp"
+#include "leapcast/params.hpp"
 #include "leapcast/volume.hpp"
 #include "marching_cubes.hpp"
 
@@ -27,9 +27,10 @@ struct ZbufferOptions {
   // dilation (not lossless; a measure of what the margin buys).
   bool exact_depth = false;
 
-  // Reads "zbuffer_margin" (mm), "zbuffer_dilate" (pixels, 0..4), "zbuffer_exact" (0 or 1)
-  // from a backend's params, ignoring other names; throws InputError naming a bad value.
-  static ZbufferOptions from_params(const std::map<std::string, std::string>& params);
+  // The parameters "zbuffer_margin", "zbuffer_dilate" and "zbuffer_exact", which a backend
+  // declares among its own, and the options read from them.
+  static std::vector<ParamSpec> params();
+  static ZbufferOptions from_params(const ParamDict& params);
 };
 
 struct ZbufferTimes {

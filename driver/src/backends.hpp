@@ -14,6 +14,7 @@ namespace leapcast {
 struct BackendEntry {
   std::string name;
   std::function<std::unique_ptr<Renderer>(const RendererOptions&)> make;
+  std::function<std::vector<ParamSpec>()> params;
 };
 const std::vector<BackendEntry>& backend_registry();
 
@@ -22,5 +23,10 @@ std::unique_ptr<Renderer> make_exact_renderer(const RendererOptions& options);
 std::unique_ptr<Renderer> make_reference_renderer(const RendererOptions& options);
 std::unique_ptr<Renderer> make_systemc_renderer(const RendererOptions& options);
 std::unique_ptr<Renderer> make_rtl_renderer(const RendererOptions& options);
+
+std::vector<ParamSpec> software_params();
+std::vector<ParamSpec> exact_params();
+std::vector<ParamSpec> reference_params();
+std::vector<ParamSpec> hw_backend_params();  // systemc and rtl
 
 }  // namespace leapcast

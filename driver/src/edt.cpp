@@ -7,12 +7,10 @@
 #include <string>
 #include <thread>
 
-#if defined(__linux__)
-#include <sys/mman.h>
-#endif
-
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+
+#include "leapcast/huge_pages.hpp"
 
 namespace leapcast {
 
@@ -23,22 +21,6 @@ constexpr float kInf = std::numeric_limits<float>::infinity();
 // Columns of the y and z passes are processed in groups of adjacent x so that every gather and
 // scatter touches whole cache lines instead of one float per line.
 constexpr int kColumnGroup = 16;
-
-// A zeroed buffer. On Linux it asks for transparent huge pages before the first touch: on a
-// 10^8-voxel grid the 4 KiB page faults of a plain allocation cost more than a pass of the EDT.
-template <typename T>
-std::vector<T> zeroed(size_t count) {
-  std::vector<T> v;
-  v.reserve(count);
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
-  constexpr uintptr_t kHuge = uintptr_t{2} << 20;
-  const uintptr_t begin = (reinterpret_cast<uintptr_t>(v.data()) + kHuge - 1) & ~(kHuge - 1);
-  const uintptr_t end = (reinterpret_cast<uintptr_t>(v.data() + count)) & ~(kHuge - 1);
-  if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
-#endif
-  v.resize(count);
-  return v;
-}
 
 // Reports progress from the calling thread only, and only when the fraction has moved by at
 // least 1%, so callers need no locking and see few calls.

@@ -1,9 +1,27 @@
 #include <cmath>
+#include <string>
 
 #include "leapcast/lighting.hpp"
 #include "leapcast/volume.hpp"
 
 namespace leapcast {
+
+void Lighting::validate() const {
+  const struct {
+    const char* name;
+    double value, lo, hi;
+  } fields[] = {{"ambient", ambient, 0.0, 1.0},
+                {"diffuse", diffuse, 0.0, 1.0},
+                {"specular", specular, 0.0, 1.0},
+                {"shininess", shininess, 1.0, 256.0}};
+  for (const auto& f : fields) {
+    if (!std::isfinite(f.value) || f.value < f.lo || f.value > f.hi) {
+      throw InputError(std::string("lighting.") + f.name + " must be in [" +
+                       std::to_string(int(f.lo)) + ", " + std::to_string(int(f.hi)) + "], got " +
+                       std::to_string(f.value));
+    }
+  }
+}
 
 void Effects::validate() const {
   if (!std::isfinite(step_mm) || step_mm < 0.01 || step_mm > 10.0) {

@@ -79,4 +79,12 @@ LeapPlan plan_leap(const Effects& effects, const TransferFunction& tf, const Vol
   return plan;
 }
 
+void describe_plan(FrameStats& stats, const std::string& backend, const LeapPlan& plan) {
+  stats.backend = backend;
+  stats.method = to_string(plan.mode);
+  stats.leap_status = plan.status;
+  stats.leap_note = plan.note;
+  stats.leap_check_ms = plan.check_ms;
+}
+
 }  // namespace leapcast

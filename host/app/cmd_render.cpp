@@ -1,9 +1,9 @@
 #include <chrono>
 #include <cstdio>
-#include <filesystem>
 #include <vector>
 
 #include "commands.hpp"
+#include "leapcast/image.hpp"
 #include "leapcast/imageio/image_file.hpp"
 #include "leapcast/io/output_file.hpp"
 #include "leapcast/io/volume_io.hpp"
@@ -70,7 +70,10 @@ int run_render(const RenderArgs& a) {
   if (a.step_mm) s.effects.step_mm = *a.step_mm;
   if (!a.shading.empty()) s.effects.shading = parse_shading(a.shading);
   s.effects.validate();
-  if (s.width > 8192 || s.height > 8192) throw InputError("--size: at most 8192x8192");
+  if (s.width > kMaxImageSide || s.height > kMaxImageSide) {
+    const std::string m = std::to_string(kMaxImageSide);
+    throw InputError("--size: at most " + m + "x" + m);
+  }
   if (a.frames < 1 || a.frames > 1000) throw InputError("--frames: must be in [1, 1000]");
 
   // Both outputs are checked before any work, and removed together if either cannot be written.

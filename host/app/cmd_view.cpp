@@ -7,7 +7,6 @@
 #include <deque>
 #include <fstream>
 #include <iterator>
-#include <map>
 #include <memory>
 #include <set>
 #include <sstream>
@@ -202,11 +201,11 @@ int run_view(const ViewArgs& a) {
 
   const std::vector<std::string> backends = renderer_names();
   const std::vector<std::string> tfs = transfer_function_preset_names();
-  // The Z-buffer comparator exists only on the software backend, so it is last in the cycle and
-  // left out elsewhere.
+  // The Z-buffer comparator is not on every backend, so it is last in the cycle and left out
+  // where it is not supported.
   const LeapMode modes[] = {LeapMode::kPure, LeapMode::kLossless, LeapMode::kPaper,
                             LeapMode::kZbuffer};
-  const auto mode_count = [&] { return renderer->name() == "software" ? 4 : 3; };
+  const auto mode_count = [&] { return renderer->supports(Capability::kZbufferMethod) ? 4 : 3; };
   int mode_i = int(std::find(std::begin(modes), std::end(modes), s.effects.leap) - modes);
   if (mode_i >= mode_count()) mode_i = 1;
   size_t tf_i = 0;

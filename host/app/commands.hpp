@@ -22,6 +22,9 @@ int run_phantom(const PhantomArgs& a);
 
 // rescale: "SLOPE,INTERCEPT" or empty for the file's own.
 int run_info(const std::string& path, const std::string& rescale);
+// The parameters of one backend, or of every one when `backend` is empty, as Markdown tables
+// (docs/params.md holds this output).
+int run_params(const std::string& backend);
 
 struct PrepArgs {
   std::string volume;

@@ -18,6 +18,9 @@ constexpr const char* kRescaleHelp =
     "Stored values to HU as SLOPE,INTERCEPT (HU = SLOPE * value + INTERCEPT), in place of the "
     "file's own rescale; e.g. 1,-1024 for a file in raw scanner units";
 
+constexpr const char* kParamHelp =
+    "Backend parameter NAME=VALUE (repeatable; `leapcast params BACKEND` lists them)";
+
 // A library's message can span lines (OpenImageIO passes on each libtiff error on its own
 // line); the error the user sees stays one line.
 std::string one_line(const char* what) {
@@ -35,16 +38,21 @@ std::string one_line(const char* what) {
   return out;
 }
 
+// Every command that renders or builds fields takes --threads the same way (bench takes a list).
+void add_threads(CLI::App& c, int& threads) {
+  c.add_option("--threads", threads, "Threads (0: all)");
+}
+
 void add_render_options(CLI::App& c, leapcast::app::RenderArgs& a) {
   c.add_option("--backend", a.backend, "Backend (software, exact, systemc, rtl)");
   c.add_option("--method", a.method, "pure, leap, paper or zbuffer (software only)");
   c.add_option("--size", a.size, "Image size WxH");
-  c.add_option("--threads", a.threads, "Threads (0: all)");
+  add_threads(c, a.threads);
   c.add_option("--stats", a.stats, "Write frame stats as JSON");
   c.add_option("--tf", a.tf, "Transfer function preset (overrides the scene)");
   c.add_option("--step", a.step_mm, "Sampling step in mm (overrides the scene)");
   c.add_option("--shading", a.shading, "none, diffuse or phong (overrides the scene)");
-  c.add_option("--param", a.params, "Backend parameter NAME=VALUE (repeatable)");
+  c.add_option("--param", a.params, kParamHelp);
 }
 
 }  // namespace
@@ -64,7 +72,7 @@ int main(int argc, char** argv) {
                  "and long enough for its lumen (radius >= 6 voxels): a refused size names the "
                  "smallest that fits");
   ph->add_option("--seed", phantom.seed, "Random seed");
-  ph->add_option("--threads", phantom.threads, "Threads (0: all)");
+  add_threads(*ph, phantom.threads);
   ph->add_flag("--prep", phantom.prep, "Also build the lumen fields now");
 
   std::string info_path;
@@ -72,6 +80,10 @@ int main(int argc, char** argv) {
   auto* info = app.add_subcommand("info", "Describe a volume file or DICOM folder");
   info->add_option("volume", info_path, "Volume file or DICOM folder")->required();
   info->add_option("--rescale", info_rescale, kRescaleHelp);
+
+  std::string params_backend;
+  auto* pa = app.add_subcommand("params", "List the backend parameters --param takes");
+  pa->add_option("backend", params_backend, "Backend (default: every one)");
 
   PrepArgs prep;
   auto* pr = app.add_subcommand("prep", "Segment the lumen, build Ds and write a starting scene");
@@ -83,7 +95,7 @@ int main(int argc, char** argv) {
   pr->add_option("--seed-voxel", prep.seed_voxel, "Lumen seed voxel x,y,z (default: automatic)")
       ->delimiter(',')
       ->expected(3);
-  pr->add_option("--threads", prep.threads, "Threads (0: all)");
+  add_threads(*pr, prep.threads);
   pr->add_flag("--force", prep.force, "Rebuild even if cached fields match");
   pr->add_flag(
       "--airway", prep.airway,
@@ -102,7 +114,7 @@ int main(int argc, char** argv) {
   auto* de =
       app.add_subcommand("demo", "Generate phantoms and render views inside them into a folder");
   de->add_option("-o,--out", demo.out_dir, "Output folder");
-  de->add_option("--threads", demo.threads, "Threads (0: all)");
+  add_threads(*de, demo.threads);
   de->add_flag("--small", demo.small, "Small phantoms (quick check)");
 
   BenchArgs bench;
@@ -151,7 +163,7 @@ int main(int argc, char** argv) {
   me->add_option("--png", mesh.png, "Surface-shaded image at the scene's camera");
   me->add_option("--size", mesh.size, "Image size WxH (overrides the scene)");
   me->add_option("--tf", mesh.tf, "Transfer function preset (overrides the scene)");
-  me->add_option("--threads", mesh.threads, "Threads (0: all)");
+  add_threads(*me, mesh.threads);
   me->add_flag("--quiet", mesh.quiet, "No progress output");
 
   AccuracyArgs accuracy;
@@ -160,7 +172,7 @@ int main(int argc, char** argv) {
   ac->add_option("--chest", accuracy.chest, "Chest CT (DICOM folder or volume file)");
   ac->add_option("--size", accuracy.size, "Image side");
   ac->add_option("--frames", accuracy.frames, "Timed frames per setting (median)");
-  ac->add_option("--threads", accuracy.threads, "Threads (0: all)");
+  add_threads(*ac, accuracy.threads);
   ac->add_option("--truth-step", accuracy.truth_step_mm, "Ground-truth step in mm");
   ac->add_option("--cycles-size", accuracy.cycles_size, "Model cycles on systemc at this side");
   ac->add_option("-o,--out", accuracy.out_dir, "Folder for accuracy.csv, accuracy.md, plots");
@@ -176,12 +188,12 @@ int main(int argc, char** argv) {
   fl->add_option("--frames", fly.frames, "Frames per direction");
   fl->add_option("--direction", fly.direction, "forward, backward or both");
   fl->add_option("--tf", fly.tf, "Transfer function preset (overrides the scene)");
-  fl->add_option("--threads", fly.threads, "Threads (0: all)");
+  add_threads(*fl, fly.threads);
   fl->add_option("--coverage-size", fly.coverage_size, "Coverage rays per side per frame (0: off)");
   fl->add_option("--clearance", fly.clearance_mm, "Centerline clearance from the wall, mm");
   fl->add_option("--min-region", fly.min_region_mm2, "Smallest missed region listed, mm^2");
   fl->add_flag("--quiet", fly.quiet, "No progress output");
-  fl->add_option("--param", fly.params, "Backend parameter NAME=VALUE (repeatable)");
+  fl->add_option("--param", fly.params, kParamHelp);
 
   ViewArgs view;
   auto* vw = app.add_subcommand("view", "Interactive navigation window (SDL2)");
@@ -192,7 +204,7 @@ int main(int argc, char** argv) {
   vw->add_option("--screenshot-at", view.screenshot_at, "Write a screenshot at this frame");
   vw->add_option("--screenshot", view.screenshot, "Screenshot path");
   vw->add_option("--max-frames", view.max_frames, "Quit after this many frames");
-  vw->add_option("--threads", view.threads, "Threads (0: all)");
+  add_threads(*vw, view.threads);
 
   HwSweepArgs hws;
   auto* hs = app.add_subcommand("hwsweep", "Accelerator design-space sweep as independent jobs");
@@ -218,7 +230,7 @@ int main(int argc, char** argv) {
   auto* hs_point = hs->add_subcommand("point", "Run one point and write its CSV row");
   add_frame_options(hs_point);
   hs_point->add_option("--id", hws.id, "Point number")->required();
-  hs_point->add_option("--threads", hws.threads, "Threads (0: all)");
+  add_threads(*hs_point, hws.threads);
   hs_point->add_option("assignments", hws.assignments, "Knobs NAME=VALUE");
   hs_point->add_option("-o,--out", hws.out, "Result CSV")->required();
   auto* hs_merge = hs->add_subcommand("merge", "Gather point CSVs into one CSV and a plot");
@@ -243,6 +255,7 @@ int main(int argc, char** argv) {
   const auto dispatch = [&]() -> int {
     if (*ph) return run_phantom(phantom);
     if (*info) return run_info(info_path, info_rescale);
+    if (*pa) return run_params(params_backend);
     if (*pr) return run_prep(prep);
     if (*re) return run_render(render);
     if (*me) return run_mesh(mesh);

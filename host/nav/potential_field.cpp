@@ -1,7 +1,6 @@
 #include "leapcast/nav/potential_field.hpp"
 
 #include <algorithm>
-#include <cmath>
 
 #include "leapcast/nav/geodesic.hpp"
 

@@ -20,7 +20,7 @@
 #include "leapcast/io/volume_io.hpp"
 #include "leapcast/prep/prep.hpp"
 
-#include "big_buffer.hpp"
+#include "leapcast/huge_pages.hpp"
 
 namespace leapcast::prep {
 
@@ -184,7 +184,7 @@ bool try_load(const Volume& v, uint64_t hash, const LumenOptions& o, const Cache
     why = paths.distance_field + ": its content checksum differs from the manifest's";
     return false;
   }
-  out.mask = detail::zeroed<uint8_t>(out.field.ds_mm.size());
+  out.mask = zeroed<uint8_t>(out.field.ds_mm.size());
   tbb::parallel_for(tbb::blocked_range<size_t>(0, out.mask.size(), 1 << 16),
                     [&](const tbb::blocked_range<size_t>& r) {
                       for (size_t i = r.begin(); i != r.end(); ++i)

@@ -21,7 +21,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
-#include "big_buffer.hpp"
+#include "leapcast/huge_pages.hpp"
 #include "phantom_detail.hpp"
 
 namespace leapcast::prep::detail {

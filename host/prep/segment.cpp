@@ -5,7 +5,7 @@
 
 #include "leapcast/prep/segment.hpp"
 
-#include "big_buffer.hpp"
+#include "leapcast/huge_pages.hpp"
 
 #include <algorithm>
 #include <limits>
@@ -249,7 +249,7 @@ LumenSegmentation segment_lumen(const Volume& volume, const LumenOptions& option
   }
 
   LumenSegmentation out;
-  out.mask = detail::zeroed<uint8_t>(volume.voxel_count());
+  out.mask = zeroed<uint8_t>(volume.voxel_count());
   const size_t rows = static_cast<size_t>(d.y) * static_cast<size_t>(d.z);
   const int max_hu = tbb::parallel_reduce(
       tbb::blocked_range<size_t>(0, rows, 64), static_cast<int>(Volume::kMinHu),

@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "leapcast/image.hpp"
 #include "leapcast/imageio/image_file.hpp"
 #include "leapcast/scene/strict_json.hpp"
 #include "leapcast/volume.hpp"
@@ -219,14 +220,18 @@ Scene scene_from_json(const json& j, const std::string& base_dir, const std::str
   if (j.contains("lighting")) {
     const json& l = j["lighting"];
     only_keys(c, l, "lighting", {"ambient", "diffuse", "specular", "shininess"});
-    if (l.contains("ambient"))
-      s.lighting.ambient = number_in(c, l["ambient"], "lighting.ambient", 0, 1);
-    if (l.contains("diffuse"))
-      s.lighting.diffuse = number_in(c, l["diffuse"], "lighting.diffuse", 0, 1);
-    if (l.contains("specular"))
-      s.lighting.specular = number_in(c, l["specular"], "lighting.specular", 0, 1);
+    if (l.contains("ambient")) s.lighting.ambient = number(c, l["ambient"], "lighting.ambient");
+    if (l.contains("diffuse")) s.lighting.diffuse = number(c, l["diffuse"], "lighting.diffuse");
+    if (l.contains("specular")) {
+      s.lighting.specular = number(c, l["specular"], "lighting.specular");
+    }
     if (l.contains("shininess")) {
-      s.lighting.shininess = number_in(c, l["shininess"], "lighting.shininess", 1, 256);
+      s.lighting.shininess = number(c, l["shininess"], "lighting.shininess");
+    }
+    try {
+      s.lighting.validate();
+    } catch (const InputError& e) {
+      throw InputError(what + ": " + e.what());
     }
   }
   if (j.contains("effects")) {
@@ -271,8 +276,9 @@ Scene scene_from_json(const json& j, const std::string& base_dir, const std::str
   if (j.contains("image")) {
     const json& im = j["image"];
     only_keys(c, im, "image", {"width", "height"});
-    if (im.contains("width")) s.width = integer_in(c, im["width"], "image.width", 1, 8192);
-    if (im.contains("height")) s.height = integer_in(c, im["height"], "image.height", 1, 8192);
+    if (im.contains("width")) s.width = integer_in(c, im["width"], "image.width", 1, kMaxImageSide);
+    if (im.contains("height"))
+      s.height = integer_in(c, im["height"], "image.height", 1, kMaxImageSide);
   }
   if (j.contains("backend")) s.backend = text(c, j["backend"], "backend");
   return s;

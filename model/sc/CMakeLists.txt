@@ -38,4 +38,4 @@ target_compile_definitions(leapcast_scmodel PUBLIC
 
 leapcast_add_test(scmodel_test NO_MAIN
   SOURCES test/scmodel_test.cpp test/test_main.cpp test/synthetic_scene.cpp
-  LIBS leapcast_scmodel)
+  LIBS leapcast_scmodel leapcast_dp_test_fixture)

@@ -8,8 +8,10 @@ endif()
 
 set(LEAPCAST_YOSYS_PREFIX "${CMAKE_BINARY_DIR}/_yosys" CACHE PATH
     "npm prefix that holds @yowasp/yosys (installed there by rtl/synth/setup.sh)")
-# The generated constants and every synthesizable file; leapcast_latency_check is simulation-only.
-set(synth_sources "${LEAPCAST_HW_SV_INCLUDE_DIR}/leapcast_hw_params.svh" ${LEAPCAST_SYNTH_SOURCES})
+# The generated constants, the assertion macros (read only outside SYNTHESIS, present so an
+# include always resolves) and every synthesizable file; leapcast_latency_check is simulation-only.
+set(synth_sources "${LEAPCAST_HW_SV_INCLUDE_DIR}/leapcast_hw_params.svh"
+    "${PROJECT_SOURCE_DIR}/rtl/leapcast_assert.svh" ${LEAPCAST_SYNTH_SOURCES})
 list(FILTER synth_sources EXCLUDE REGEX "leapcast_latency_check\\.sv$")
 list(JOIN synth_sources "," synth_sources_arg)
 set(results "${CMAKE_CURRENT_SOURCE_DIR}/results.json")

@@ -1,7 +1,8 @@
 # Runs verilator --lint-only -Wall with every module of SOURCES as the top in turn, so that each
 # file is linted on its own and inside its users. Fails on the first warning.
-# Usage: cmake -DVERILATOR=<verilator_bin> -DINCLUDE_DIR=<dir> -DSOURCES=<a.vlt;pkg.sv;...>
-#        -P lint.cmake   (INCLUDE_DIR holds the generated leapcast_hw_params.svh)
+# Usage: cmake -DVERILATOR=<verilator_bin> -DINCLUDE_DIRS=<dir;dir> -DSOURCES=<a.vlt;pkg.sv;...>
+#        -P lint.cmake   (INCLUDE_DIRS hold the generated leapcast_hw_params.svh and
+#        leapcast_assert.svh)
 set(tops "")
 foreach(src IN LISTS SOURCES)
   if(src MATCHES "\\.sv$")
@@ -12,12 +13,16 @@ foreach(src IN LISTS SOURCES)
     endif()
   endif()
 endforeach()
+set(include_flags "")
+foreach(dir IN LISTS INCLUDE_DIRS)
+  list(APPEND include_flags "-I${dir}")
+endforeach()
 list(LENGTH tops n)
 if(n EQUAL 0)
   message(FATAL_ERROR "rtl_lint: no modules found in ${SOURCES}")
 endif()
 foreach(top IN LISTS tops)
-  execute_process(COMMAND ${VERILATOR} --lint-only -Wall -I${INCLUDE_DIR} --top-module ${top}
+  execute_process(COMMAND ${VERILATOR} --lint-only -Wall ${include_flags} --top-module ${top}
                           ${SOURCES}
                   RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE out)
   if(NOT rc EQUAL 0)

@@ -44,7 +44,7 @@ struct Case {
 
 // The proven per-ray iteration bound for the support box of `volume` at `step_mm`: a ray's
 // positions inside the open box lie on a chord no longer than the box diagonal L, and a chord
-// holds at most floor(L / step) + 1 grid positions; every loop trip (leap or sample) consumes at
+// holds at most floor(L / step) + 1 grid positions; every iteration (leap or sample) consumes at
 // least one of them, and the paper's off-grid leaps advance by at least one step.
 uint64_t iteration_bound(const Volume& volume, double step_mm);
 

@@ -1,7 +1,7 @@
 #include "leapcast/hwdriver/hw_renderer.hpp"
 
 #include <chrono>
-#include <cstring>
+#include <limits>
 #include <map>
 #include <stdexcept>
 
@@ -37,16 +37,6 @@ uint64_t next_renderer_id() {
   return ++id;
 }
 
-int parse_int(const std::string& name, const std::string& value) {
-  try {
-    size_t used = 0;
-    const int v = std::stoi(value, &used);
-    if (used == value.size()) return v;
-  } catch (const std::exception&) {
-  }
-  throw InputError("hardware backend: option " + name + " needs an integer, got '" + value + "'");
-}
-
 // The frame's price from its counters (model/cost): energy by action in uJ, memory traffic in
 // bytes, bytes per sample and the bandwidth each memory needs at the modelled frame rate.
 void add_cost_counters(std::map<std::string, double>& c, uint64_t samples) {
@@ -74,12 +64,6 @@ void add_cost_counters(std::map<std::string, double>& c, uint64_t samples) {
   c["bank_bytes_per_sample"] = samples ? (t.voxel + t.distance) / double(samples) : 0.0;
 }
 
-std::string unit_latency_names() {
-  std::string s;
-  for (const hw::NamedValue& l : hw::kLatencies) s += (s.empty() ? "" : ", ") + std::string(l.name);
-  return s;
-}
-
 // The rtl backend's units are Verilated with the latencies of leapcast_hw.json: a run-time
 // latency would model a device other than the RTL.
 sc::SimConfig checked_for(sc::UnitImpl impl, sc::SimConfig c) {
@@ -96,82 +80,121 @@ sc::SimConfig checked_for(sc::UnitImpl impl, sc::SimConfig c) {
 
 }  // namespace
 
-sc::SimConfig sim_config_from(const RendererOptions& options, std::string* trace_path) {
-  sc::SimConfig c;
-  for (const auto& [name, value] : options.params) {
-    int* field = name == "pipelines"               ? &c.pipelines
-                 : name == "rays_in_flight"        ? &c.rays_in_flight
-                 : name == "voxel_mem_latency"     ? &c.voxel_mem_latency
-                 : name == "ds_mem_latency"        ? &c.ds_mem_latency
-                 : name == "lut_latency"           ? &c.lut_latency
-                 : name == "banks"                 ? &c.banks
-                 : name == "mem_ports"             ? &c.mem_ports
-                 : name == "quantum"               ? &c.quantum
-                 : name == "ray_tile"              ? &c.ray_tile
-                 : name == "ray_tile_rows"         ? &c.ray_tile_rows
-                 : name == "cache_bricks"          ? &c.cache_bricks
-                 : name == "cache_ways"            ? &c.cache_ways
-                 : name == "cache_brick_log2"      ? &c.brick_log2
-                 : name == "cache_latency"         ? &c.cache_latency
-                 : name == "dram_bytes_per_cycle"  ? &c.dram_bytes_per_cycle
-                 : name == "dram_banks"            ? &c.dram_banks
-                 : name == "dram_row_bytes"        ? &c.dram_row_bytes
-                 : name == "dram_row_hit_cycles"   ? &c.dram_row_hit_cycles
-                 : name == "dram_row_miss_cycles"  ? &c.dram_row_miss_cycles
-                 : name == "dram_brick_order"      ? &c.dram_brick_order
-                 : name == "cache_prefetch_bricks" ? &c.cache_prefetch_bricks
-                                                   : nullptr;
-    if (!field) field = c.unit_latency_knob(name);
-    if (field) {
-      *field = parse_int(name, value);
-    } else if (name == "clock_mhz") {
-      c.clock_mhz = parse_int(name, value);
-    } else if (name == "skip_unit" || name == "cell_reuse" || name == "gradient_block" ||
-               name == "cache_prefetch" || name == "ray_wave_sync") {
-      if (value != "on" && value != "off") {
-        throw InputError("hardware backend: " + name + " must be on or off, got '" + value + "'");
-      }
-      bool& flag = name == "skip_unit"        ? c.skip_unit
-                   : name == "cell_reuse"     ? c.cell_reuse
-                   : name == "cache_prefetch" ? c.cache_prefetch
-                   : name == "ray_wave_sync"  ? c.ray_wave_sync
-                                              : c.gradient_block;
-      flag = value == "on";
-    } else if (name == "memory") {
-      if (value != "banks" && value != "cache") {
-        throw InputError("hardware backend: memory must be banks or cache, got '" + value + "'");
-      }
-      c.memory = value == "cache" ? sc::SimConfig::Memory::kCache : sc::SimConfig::Memory::kBanks;
-    } else if (name == "trace") {
-      if (value.empty()) throw InputError("hardware backend: trace needs a file path");
-      if (trace_path) *trace_path = value;
-    } else if (name == "rtl_top") {
-      if (value != "units" && value != "frame") {
-        throw InputError("hardware backend: rtl_top must be units or frame, got '" + value + "'");
-      }
-    } else {
-      throw InputError(
-          "hardware backend: unknown option '" + name +
-          "' (valid: pipelines, rays_in_flight, voxel_mem_latency, ds_mem_latency, "
-          "lut_latency, banks, mem_ports, clock_mhz, quantum, skip_unit, cell_reuse, "
-          "gradient_block, memory, ray_tile, ray_tile_rows, ray_wave_sync, cache_bricks, "
-          "cache_ways, "
-          "cache_brick_log2, cache_latency, cache_prefetch, dram_bytes_per_cycle, dram_banks, "
-          "dram_row_bytes, dram_row_hit_cycles, dram_row_miss_cycles, dram_brick_order, "
-          "cache_prefetch_bricks, trace, rtl_top, and the "
-          "unit latencies " +
-          unit_latency_names() + ")");
-    }
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// The integer and on/off knobs of sc::SimConfig, one line each; SimConfig::validate() holds their
+// ranges. A new knob is one line here.
+struct IntKnob {
+  const char* name;
+  int sc::SimConfig::*field;
+  const char* doc;
+};
+constexpr IntKnob kIntKnobs[] = {
+    {"pipelines", &sc::SimConfig::pipelines, "ray pipelines"},
+    {"rays_in_flight", &sc::SimConfig::rays_in_flight, "rays each pipeline keeps in flight"},
+    {"voxel_mem_latency", &sc::SimConfig::voxel_mem_latency, "voxel bank read latency, cycles"},
+    {"ds_mem_latency", &sc::SimConfig::ds_mem_latency, "distance bank read latency, cycles"},
+    {"lut_latency", &sc::SimConfig::lut_latency, "LUT read latency, cycles"},
+    {"banks", &sc::SimConfig::banks, "physical memory banks"},
+    {"mem_ports", &sc::SimConfig::mem_ports, "reads per cycle per physical bank"},
+    {"quantum", &sc::SimConfig::quantum, "SystemC time quantum, cycles"},
+    {"ray_tile", &sc::SimConfig::ray_tile, "0: pixels interleaved over pipelines; N: N x N tiles"},
+    {"ray_tile_rows", &sc::SimConfig::ray_tile_rows, "ray_tile=N: tiles this high (0: N)"},
+    {"cache_bricks", &sc::SimConfig::cache_bricks, "memory=cache: bricks per pipeline cache"},
+    {"cache_ways", &sc::SimConfig::cache_ways, "memory=cache: associativity"},
+    {"cache_brick_log2", &sc::SimConfig::brick_log2, "memory=cache: log2 of the brick edge"},
+    {"cache_latency", &sc::SimConfig::cache_latency, "memory=cache: hit latency, cycles"},
+    {"dram_bytes_per_cycle", &sc::SimConfig::dram_bytes_per_cycle,
+     "memory=cache: backing-store bytes per cycle"},
+    {"dram_banks", &sc::SimConfig::dram_banks, "memory=cache: backing-store banks"},
+    {"dram_row_bytes", &sc::SimConfig::dram_row_bytes, "memory=cache: backing-store row bytes"},
+    {"dram_row_hit_cycles", &sc::SimConfig::dram_row_hit_cycles,
+     "memory=cache: row-hit latency, cycles"},
+    {"dram_row_miss_cycles", &sc::SimConfig::dram_row_miss_cycles,
+     "memory=cache: row-miss latency, cycles"},
+    {"dram_brick_order", &sc::SimConfig::dram_brick_order,
+     "memory=cache: brick order in the backing store, 0 linear, 1 Morton"},
+    {"cache_prefetch_bricks", &sc::SimConfig::cache_prefetch_bricks,
+     "memory=cache: bricks prefetched ahead"},
+};
+struct SwitchKnob {
+  const char* name;
+  bool sc::SimConfig::*field;
+  const char* doc;
+};
+constexpr SwitchKnob kSwitchKnobs[] = {
+    {"skip_unit", &sc::SimConfig::skip_unit,
+     "the device has a skip unit (without it, leap frames are rejected)"},
+    {"cell_reuse", &sc::SimConfig::cell_reuse, "reuse the last cell's voxels"},
+    {"gradient_block", &sc::SimConfig::gradient_block, "gradients from one block read"},
+    {"cache_prefetch", &sc::SimConfig::cache_prefetch, "memory=cache: prefetch the next brick"},
+    {"ray_wave_sync", &sc::SimConfig::ray_wave_sync, "rays of a tile start in waves"},
+};
+
+}  // namespace
+
+std::vector<ParamSpec> hw_params() {
+  const sc::SimConfig d;
+  std::vector<ParamSpec> specs;
+  for (const IntKnob& k : kIntKnobs)
+    specs.push_back(int_param(k.name, d.*k.field, -kInf, kInf, k.doc));
+  specs.push_back(int_param("clock_mhz", int(d.clock_mhz), -kInf, kInf, "device clock, MHz"));
+  for (const SwitchKnob& k : kSwitchKnobs) specs.push_back(switch_param(k.name, d.*k.field, k.doc));
+  ParamSpec memory = choice_param("memory", {"banks", "cache"},
+                                  "the voxel memory: banks, or a brick cache over DRAM");
+  memory.fallback = d.memory == sc::SimConfig::Memory::kCache ? "cache" : "banks";
+  specs.push_back(std::move(memory));
+  specs.push_back(text_param("trace", "",
+                             "a VCD path (only on the first hardware renderer of a process); "
+                             "with rtl_top=frame the frame top's FST"));
+  specs.push_back(choice_param("rtl_top", {"units", "frame"},
+                               "rtl only: the SystemC model with each datapath call on its "
+                               "Verilated unit, or the whole frame on leapcast_frame_top"));
+  for (const hw::NamedValue& l : hw::kLatencies) {
+    specs.push_back(int_param(l.name, l.value, -kInf, kInf, "unit latency, cycles"));
   }
+  return specs;
+}
+
+sc::SimConfig sim_config_from(const std::string& backend, const RendererOptions& options,
+                              std::string* trace_path) {
+  const ParamDict d(backend, hw_params(), options.params);
+  sc::SimConfig c;
+  for (const IntKnob& k : kIntKnobs) {
+    if (d.has(k.name)) c.*k.field = d.get_int(k.name);
+  }
+  if (d.has("clock_mhz")) c.clock_mhz = d.get_int("clock_mhz");
+  for (const SwitchKnob& k : kSwitchKnobs) {
+    if (d.has(k.name)) c.*k.field = d.get_switch(k.name);
+  }
+  if (d.has("memory")) {
+    c.memory = d.get_choice("memory") == "cache" ? sc::SimConfig::Memory::kCache
+                                                 : sc::SimConfig::Memory::kBanks;
+  }
+  if (d.has("trace")) {
+    const std::string t = d.get_text("trace");
+    if (t.empty()) d.fail("trace needs a file path");
+    if (trace_path) *trace_path = t;
+  }
+  if (d.has("rtl_top")) d.get_choice("rtl_top");  // applied by HwRenderer
+  for (const hw::NamedValue& l : hw::kLatencies) {
+    if (d.has(l.name)) *c.unit_latency_knob(l.name) = d.get_int(l.name);
+  }
+  d.report_unused();
   try {
     c.validate();
   } catch (const std::invalid_argument& e) {
-    throw InputError(std::string("hardware backend: ") + e.what());
+    d.fail(e.what());
   }
   return c;
 }
 
 namespace {
+std::string backend_name(sc::UnitImpl impl) {
+  return impl == sc::UnitImpl::kRtl ? "rtl" : "systemc";
+}
 bool frame_top_of(const RendererOptions& options) {
   for (const auto& [name, value] : options.params) {
     if (name == "rtl_top") return value == "frame";
@@ -179,26 +202,26 @@ bool frame_top_of(const RendererOptions& options) {
   return false;
 }
 // The SystemC model's VCD; with rtl_top=frame the trace is the frame top's FST instead.
-std::string trace_of(const RendererOptions& options) {
+std::string trace_of(const std::string& backend, const RendererOptions& options) {
   std::string t;
-  sim_config_from(options, &t);
+  sim_config_from(backend, options, &t);
   return frame_top_of(options) ? std::string() : t;
 }
 }  // namespace
 
 HwRenderer::HwRenderer(sc::UnitImpl impl, const RendererOptions& options)
     : impl_(impl),
-      sim_cfg_(checked_for(impl, sim_config_from(options, nullptr))),
-      device_(sim_cfg_, trace_of(options)),
+      sim_cfg_(checked_for(impl, sim_config_from(backend_name(impl), options, nullptr))),
+      device_(sim_cfg_, trace_of(backend_name(impl), options)),
       id_(next_renderer_id()),
-      images_(cfg_, impl_ == sc::UnitImpl::kRtl ? "rtl" : "systemc") {
+      images_(cfg_, backend_name(impl_)) {
   if (impl_ == sc::UnitImpl::kRtl) device_.select_units(impl_);  // fails early without RTL
   frame_top_ = frame_top_of(options);
   if (frame_top_) {
     if (impl_ != sc::UnitImpl::kRtl) {
       throw InputError("systemc: rtl_top applies to the rtl backend only");
     }
-    sim_config_from(options, &frame_trace_);
+    sim_config_from(name(), options, &frame_trace_);
 #ifdef LEAPCAST_HAVE_RTL_BRIDGE
     if (sim_cfg_.pipelines > rtl::kFrameTopMaxPipelines ||
         sim_cfg_.rays_in_flight > rtl::kFrameTopMaxSlots) {
@@ -223,7 +246,7 @@ HwRenderer::HwRenderer(sc::UnitImpl impl, const RendererOptions& options)
 }
 
 std::string HwRenderer::name() const {
-  return impl_ == sc::UnitImpl::kRtl ? "rtl" : "systemc";
+  return backend_name(impl_);
 }
 
 void HwRenderer::set_volume(std::shared_ptr<const Volume> volume) {
@@ -325,11 +348,7 @@ Frame HwRenderer::render(const Camera& camera, int width, int height) {
     return uint64_t(device_.read_reg(lo)) | uint64_t(device_.read_reg(lo + 4)) << 32;
   };
   FrameStats& st = frame.stats;
-  st.backend = name();
-  st.method = to_string(plan.mode);
-  st.leap_status = plan.status;
-  st.leap_note = plan.note;
-  st.leap_check_ms = plan.check_ms;
+  describe_plan(st, name(), plan);
   st.rays = device_.read_reg(r::CNT_RAYS);
   st.rays_hit = device_.read_reg(r::CNT_RAYS_HIT);
   st.terminated_early = device_.read_reg(r::CNT_TERMINATED);
@@ -428,9 +447,7 @@ Frame HwRenderer::render_frame_top(const program::FrameProgram& fp, const LeapPl
       std::chrono::duration<double>(std::chrono::steady_clock::now() - sim0).count();
 
   FrameStats& st = frame.stats;
-  st.backend = name();
-  st.method = to_string(plan.mode);
-  st.leap_status = plan.status;
+  describe_plan(st, name(), plan);
   st.rays = r.rays;
   st.rays_hit = r.rays_hit;
   st.terminated_early = r.terminated;
@@ -481,6 +498,10 @@ std::unique_ptr<Renderer> make_systemc_renderer(const RendererOptions& options) 
 
 std::unique_ptr<Renderer> make_rtl_renderer(const RendererOptions& options) {
   return std::make_unique<hwdriver::HwRenderer>(sc::UnitImpl::kRtl, options);
+}
+
+std::vector<ParamSpec> hw_backend_params() {
+  return hwdriver::hw_params();
 }
 
 }  // namespace leapcast

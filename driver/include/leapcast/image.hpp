@@ -8,6 +8,10 @@
 namespace leapcast {
 
 // 8-bit RGBA, row 0 at the top, premultiplied by coverage (the background is black, alpha 0).
+// The largest image side the float backend and the scene file take (the fixed-point backends
+// have the device's own limit, hw::kMaxImageDim).
+inline constexpr int kMaxImageSide = 8192;
+
 struct Image {
   int width = 0;
   int height = 0;

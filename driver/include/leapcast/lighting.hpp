@@ -12,6 +12,10 @@ struct Lighting {
   double diffuse = 0.75;
   double specular = 0.25;
   double shininess = 24.0;
+
+  // The one rule every backend and the scene file apply: ambient, diffuse and specular finite in
+  // [0, 1], shininess finite in [1, 256]. Throws InputError naming the field.
+  void validate() const;
 };
 
 enum class Shading { kNone, kDiffuse, kPhong };

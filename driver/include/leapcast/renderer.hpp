@@ -11,6 +11,7 @@
 #include "leapcast/fields.hpp"
 #include "leapcast/image.hpp"
 #include "leapcast/lighting.hpp"
+#include "leapcast/params.hpp"
 #include "leapcast/stats.hpp"
 #include "leapcast/transfer_function.hpp"
 #include "leapcast/volume.hpp"
@@ -23,10 +24,19 @@ struct Frame {
 };
 
 // Options a backend is created with. params carries backend-specific settings as text
-// ("pipelines" = "4", "mem_latency" = "20", ...); a backend rejects names it does not know.
+// ("pipelines" = "4", "lanes" = "2", ...), checked against the backend's declarations
+// (renderer_params(), leapcast/params.hpp); a backend rejects names it does not declare.
 struct RendererOptions {
   int threads = 0;  // 0: all hardware threads
   std::map<std::string, std::string> params;
+};
+
+// What a backend can do beyond the common API, asked with Renderer::supports() instead of testing
+// backend names.
+enum class Capability {
+  kZbufferMethod,  // LeapMode::kZbuffer, the paper's Marching Cubes comparator
+  kFixedPoint,     // renders model/datapath's fixed-point bits (the same image on each such one)
+  kDeviceModel,    // models the accelerator: cycle, stall and energy counters in FrameStats
 };
 
 // Implemented by each backend; called by host programs. State is set once and kept until it is
@@ -36,6 +46,7 @@ class Renderer {
  public:
   virtual ~Renderer() = default;
   virtual std::string name() const = 0;
+  virtual bool supports(Capability c) const = 0;
 
   // The volume to render. Required before render().
   virtual void set_volume(std::shared_ptr<const Volume> volume) = 0;
@@ -55,6 +66,8 @@ class Renderer {
 std::unique_ptr<Renderer> make_renderer(const std::string& name,
                                         const RendererOptions& options = {});
 std::vector<std::string> renderer_names();
+// The parameters backend `name` declares (throws InputError for an unknown backend).
+std::vector<ParamSpec> renderer_params(const std::string& name);
 
 // How a frame will leap, decided from the scene's effects, the field and the TF. Shared by all
 // backends so they agree on when leaping is valid and what they report.
@@ -87,5 +100,9 @@ struct LeapCache {
 // transparent_up_to()). `cache` may be null (then nothing is kept).
 LeapPlan plan_leap(const Effects& effects, const TransferFunction& tf, const Volume& volume,
                    const std::shared_ptr<const DistanceField>& field, LeapCache* cache);
+
+// Fills the FrameStats fields every leaping backend reports the same way: the backend's name,
+// the method rendered (plan.mode) and the plan's status, note and check time.
+void describe_plan(FrameStats& stats, const std::string& backend, const LeapPlan& plan);
 
 }  // namespace leapcast

@@ -59,6 +59,7 @@ FrameProgram compile_frame(const Volume& volume, const Camera& camera, int width
                            const dp::DatapathConfig& cfg) {
   cfg.validate();
   effects.validate();
+  lighting.validate();
   const CameraBasis basis = camera_basis(camera);
   if (width < 1 || height < 1 || width > hw::kMaxImageDim || height > hw::kMaxImageDim) {
     throw InputError("image size " + std::to_string(width) + "x" + std::to_string(height) +

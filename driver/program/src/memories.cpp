@@ -75,10 +75,7 @@ std::vector<uint64_t> compile_lut(const TransferFunction& tf, double step_mm,
 }
 
 std::array<uint32_t, (1u << hw::kSpecLutLog2) + 1> compile_spec_lut(const Lighting& lighting) {
-  if (!std::isfinite(lighting.shininess) || lighting.shininess < 0.0) {
-    throw InputError("lighting: shininess must be finite and >= 0, got " +
-                     std::to_string(lighting.shininess));
-  }
+  lighting.validate();
   return dp::make_spec_lut(lighting.shininess);
 }
 

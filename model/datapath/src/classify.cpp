@@ -1,7 +1,5 @@
 #include "leapcast/dp/classify.hpp"
 
-#include <algorithm>
-
 #include "leapcast/dp/fixed.hpp"
 
 namespace leapcast::dp {

@@ -6,6 +6,7 @@
 #include <random>
 #include <vector>
 
+#include "frame_fixture.hpp"
 #include "leapcast/dp/datapath.hpp"
 
 namespace leapcast::dp {
@@ -21,24 +22,12 @@ struct Scene {
 
   explicit Scene(int wall_z) {
     const int n = dims[0] * dims[1] * dims[2];
-    std::vector<uint16_t> v(n), d(n);
+    std::vector<uint16_t> v(n);
     auto idx = [&](int x, int y, int z) { return (z * dims[1] + y) * dims[0] + x; };
     for (int z = 0; z < dims[2]; ++z)
       for (int y = 0; y < dims[1]; ++y)
         for (int x = 0; x < dims[0]; ++x) v[idx(x, y, z)] = z >= wall_z || x == 11 ? 1500 : 0;
-    for (int z = 0; z < dims[2]; ++z)
-      for (int y = 0; y < dims[1]; ++y)
-        for (int x = 0; x < dims[0]; ++x) {
-          double best = 1e9;
-          if (v[idx(x, y, z)] != 0) best = 0;
-          for (int c = 0; c < n && best > 0; ++c) {
-            if (v[c] == 0) continue;
-            const int cx = c % dims[0], cy = (c / dims[0]) % dims[1], cz = c / (dims[0] * dims[1]);
-            best = std::min(best, std::sqrt(double((cx - x) * (cx - x) + (cy - y) * (cy - y) +
-                                                   (cz - z) * (cz - z))));
-          }
-          d[idx(x, y, z)] = uint16_t(std::min(65535.0, std::floor(best * 64.0)));
-        }
+    const std::vector<uint16_t> d = test::brute_force_ds(v, dims);
     vox = split_banks(v, dims);
     ds = split_banks(d, dims);
     lut.resize(4096);
@@ -70,17 +59,8 @@ FrameRegs frame(const Scene& s, std::array<double, 3> eye, std::array<double, 3>
   for (int a = 0; a < 3; ++a) {
     g.eye[a] = int32_t(std::lround(eye[a] * 65536));
     g.dir_base[a] = int32_t(std::lround(dir[a] / len * 0.9 * (1 << 30)));
-    g.step_idx[a] = uint32_t(std::lround(step * (1 << 24)));
-    g.grad_scale[a] = 65536;
   }
-  const double allowance = std::sqrt(3.0) * std::ldexp(1.0, -16) + std::ldexp(1.0, -10);
-  g.margin = uint32_t(std::ceil((1.5 * std::sqrt(3.0) + allowance) * 64));
-  g.inv_step =
-      uint32_t(std::floor(65536.0 / (step * (1 + std::ldexp(1.0, -20)) + std::ldexp(1.0, -22))));
-  g.ert_threshold = uint32_t(std::ceil(0.95 * 65536));
-  g.ka = 614;
-  g.kd = 3072;
-  g.ks = 1024;
+  test::set_step_registers(g, step);
   return g;
 }
 

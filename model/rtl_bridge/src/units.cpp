@@ -17,15 +17,15 @@
 #include "Vleapcast_trilinear.h"
 #include "Vleapcast_trilinear_leapcast_trilinear.h"
 #include "channel.hpp"
-#include "ports.hpp"
+#include "leapcast/vl/ports.hpp"
 
 namespace leapcast::rtl {
 
-using detail::get;
-using detail::get_el;
 using detail::ModelChannel;
-using detail::put_el;
-using detail::sign_extend;
+using vl::get;
+using vl::get_el;
+using vl::put_el;
+using vl::sign_extend;
 
 namespace {
 

@@ -1,5 +1,6 @@
 #include "leapcast/sc/accelerator.hpp"
 
+#include <algorithm>
 #include <cstring>
 #include <stdexcept>
 
@@ -11,7 +12,13 @@ namespace r = hw::reg;
 
 namespace {
 
-constexpr uint32_t kRegWords = 0x140 / 4;
+// The register file: every word up to the last register of the map (leapcast_hw.json).
+constexpr uint32_t register_words() {
+  uint32_t end = 0;
+  for (const auto& info : hw::kRegisters) end = std::max(end, info.offset + 4);
+  return end / 4;
+}
+constexpr uint32_t kRegWords = register_words();
 constexpr uint64_t kMaxMemory = uint64_t(1) << 34;  // 16 GiB of device address space
 constexpr uint64_t kLutBytes = (uint64_t(1) << hw::kLutEntriesLog2) * 8;
 constexpr uint64_t kSpecBytes = ((uint64_t(1) << hw::kSpecLutLog2) + 1) * 4;

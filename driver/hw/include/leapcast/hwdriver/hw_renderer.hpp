@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "leapcast/hwdriver/sc_device.hpp"
+#include "leapcast/params.hpp"
 #include "leapcast/program/device_images.hpp"
 #include "leapcast/program/frame_program.hpp"
 #include "leapcast/renderer.hpp"
@@ -17,20 +18,20 @@
 
 namespace leapcast::hwdriver {
 
-// RendererOptions::params: pipelines, rays_in_flight, voxel_mem_latency, ds_mem_latency,
-// lut_latency, banks, mem_ports, clock_mhz, quantum (integers), skip_unit, cell_reuse,
-// gradient_block (on/off), trace (a VCD path; only on the first hardware renderer of a process),
-// rtl_top (rtl only: `units`, the default, runs the SystemC model with each datapath call on its
-// Verilated unit; `frame` runs the whole frame on the Verilated leapcast_frame_top against a C++
-// memory model, and trace is then its FST of the RTL's own signals). Anything else is an
-// InputError.
-sc::SimConfig sim_config_from(const RendererOptions& options, std::string* trace_path);
+// The parameters of both hardware backends (docs/params.md lists them), and the SimConfig read
+// from them; errors name `backend`. trace_path receives "trace" when given.
+std::vector<ParamSpec> hw_params();
+sc::SimConfig sim_config_from(const std::string& backend, const RendererOptions& options,
+                              std::string* trace_path);
 
 class HwRenderer final : public Renderer {
  public:
   HwRenderer(sc::UnitImpl impl, const RendererOptions& options);
 
   std::string name() const override;
+  bool supports(Capability c) const override {
+    return c == Capability::kFixedPoint || c == Capability::kDeviceModel;
+  }
   void set_volume(std::shared_ptr<const Volume> volume) override;
   void set_distance_field(std::shared_ptr<const DistanceField> field) override;
   void set_transfer_function(const TransferFunction& tf) override;

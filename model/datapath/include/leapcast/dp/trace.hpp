@@ -30,7 +30,7 @@ struct DeviceMemory {
 
 struct RayResult {
   std::array<uint8_t, 4> rgba{0, 0, 0, 0};
-  uint32_t iterations = 0;  // loop trips: leaps + sample positions
+  uint32_t iterations = 0;  // leaps + sample positions
   uint32_t samples = 0;     // classified samples
   uint32_t shaded = 0;      // non-transparent samples
   uint32_t leaps = 0;

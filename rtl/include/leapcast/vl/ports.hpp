@@ -1,11 +1,12 @@
-// Field access on Verilated packed ports (CData/SData/IData/QData or VlWide<N>).
+// Field access on Verilated packed ports (CData/SData/IData/QData or VlWide<N>), shared by the
+// model's RTL bridge (model/rtl_bridge) and the unit test benches (rtl/tests/harness.hpp).
 #pragma once
 
 #include <algorithm>
 #include <cstdint>
 #include <type_traits>
 
-namespace leapcast::rtl::detail {
+namespace leapcast::vl {
 
 template <class P>
 void put(P& port, unsigned lsb, unsigned width, uint64_t v) {
@@ -60,4 +61,4 @@ inline int64_t sign_extend(uint64_t v, unsigned width) {
   return int64_t((v ^ m) - m);
 }
 
-}  // namespace leapcast::rtl::detail
+}  // namespace leapcast::vl
