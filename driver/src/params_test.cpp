@@ -14,8 +14,7 @@ std::vector<ParamSpec> specs() {
   return {int_param("lanes", 1, 1, 8, "rays in flight"),
           number_param("alpha", 1.0, 0.0, 1.0, "threshold", true),
           switch_param("fast", true, "go fast"),
-          choice_param("mode", {"a", "b", "on", "off"}, "which"),
-          text_param("path", "", "a file")};
+          choice_param("mode", {"a", "b", "on", "off"}, "which"), text_param("path", "", "a file")};
 }
 
 std::string error_of(const std::map<std::string, std::string>& values, const std::string& name) {
