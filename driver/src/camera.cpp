@@ -1,6 +1,8 @@
 #include "leapcast/camera.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <glm/geometric.hpp>
 
@@ -61,6 +63,32 @@ PixelRay pixel_ray(const CameraBasis& b, int px, int py, int width, int height) 
   // The same operations in the same order as the software backend's make_ray.
   const double sx = ux * b.tan_half_fov * aspect, sy = uy * b.tan_half_fov;
   return {b.position, glm::normalize(b.forward + sx * b.right + sy * b.up)};
+}
+
+StepRange steps_inside(const glm::dvec3& eye, const glm::dvec3& dir, double step,
+                       const glm::dvec3& lo, const glm::dvec3& hi) {
+  const auto inside = [&](const glm::dvec3& q) {
+    return q.x > lo.x && q.x < hi.x && q.y > lo.y && q.y < hi.y && q.z > lo.z && q.z < hi.z;
+  };
+  // The slab test gives the parameter interval; rounding can put its end samples on the box's
+  // faces, so those are tested one by one.
+  double tmin = 0.0, tmax = std::numeric_limits<double>::infinity();
+  for (int a = 0; a < 3; ++a) {
+    if (dir[a] == 0.0) {
+      if (!(eye[a] > lo[a] && eye[a] < hi[a])) return {};
+      continue;
+    }
+    double t1 = (lo[a] - eye[a]) / dir[a], t2 = (hi[a] - eye[a]) / dir[a];
+    if (t1 > t2) std::swap(t1, t2);
+    tmin = std::max(tmin, t1);
+    tmax = std::min(tmax, t2);
+  }
+  if (!(tmin <= tmax)) return {};
+  const auto pos = [&](int64_t i) { return eye + (double(i) * step) * dir; };
+  StepRange r{int64_t(std::ceil(tmin / step)), int64_t(std::floor(tmax / step))};
+  while (r.first <= r.last && !inside(pos(r.first))) ++r.first;
+  while (r.last >= r.first && !inside(pos(r.last))) --r.last;
+  return r;
 }
 
 }  // namespace leapcast

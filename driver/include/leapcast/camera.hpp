@@ -1,6 +1,7 @@
 // The camera of a frame: a pinhole (perspective) or a parallel (orthographic) projection.
 #pragma once
 
+#include <cstdint>
 #include <string>
 
 #include <glm/vec3.hpp>
@@ -50,5 +51,15 @@ struct PixelRay {
   glm::dvec3 origin, dir;
 };
 PixelRay pixel_ray(const CameraBasis& basis, int px, int py, int width, int height);
+
+// The sample indices of a ray stepped in index space: sample i lies at eye + i*step*dir (eye and
+// dir in voxel index units, step > 0). Returns the first and last i >= 0 whose sample lies
+// strictly inside the box (lo, hi), or first > last if none does. Both truth renderers (the
+// reference backend and host/accuracy's continuous truth) clip their rays with it.
+struct StepRange {
+  int64_t first = 0, last = -1;
+};
+StepRange steps_inside(const glm::dvec3& eye, const glm::dvec3& dir, double step,
+                       const glm::dvec3& lo, const glm::dvec3& hi);
 
 }  // namespace leapcast

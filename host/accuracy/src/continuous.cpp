@@ -42,30 +42,14 @@ Image render_continuous(const HuField& hu, const Volume& grid, const Camera& cam
     return std::clamp(hu(w), double(Volume::kMinHu), double(Volume::kMaxHu));
   };
   Image image(width, height);
-  const auto inside = [&](const glm::dvec3& q) {
-    return q.x > lo.x && q.x < hi.x && q.y > lo.y && q.y < hi.y && q.z > lo.z && q.z < hi.z;
-  };
   const auto trace = [&](int px, int py) {
     const PixelRay ray = pixel_ray(basis, px, py, width, height);
     const glm::dvec3 dw = ray.dir;
     const glm::dvec3 di = dw / sp;
     const glm::dvec3 eye = grid.index_of_world(ray.origin);
-    double tmin = 0.0, tmax = std::numeric_limits<double>::infinity();
-    for (int a = 0; a < 3; ++a) {
-      if (di[a] == 0.0) {
-        if (!(eye[a] > lo[a] && eye[a] < hi[a])) return;
-        continue;
-      }
-      double t1 = (lo[a] - eye[a]) / di[a], t2 = (hi[a] - eye[a]) / di[a];
-      if (t1 > t2) std::swap(t1, t2);
-      tmin = std::max(tmin, t1);
-      tmax = std::min(tmax, t2);
-    }
-    if (!(tmin <= tmax)) return;
-    const auto pos = [&](int64_t i) { return eye + (double(i) * step) * di; };
-    int64_t i0 = int64_t(std::ceil(tmin / step)), i1 = int64_t(std::floor(tmax / step));
-    while (i0 <= i1 && !inside(pos(i0))) ++i0;
-    while (i1 >= i0 && !inside(pos(i1))) --i1;
+    // The samples strictly inside the volume's interpolation box.
+    const StepRange steps = steps_inside(eye, di, step, lo, hi);
+    const int64_t i0 = steps.first, i1 = steps.last;
     double C[3] = {0, 0, 0}, A = 0.0;
     for (int64_t i = i0; i <= i1 && A < stop_at; ++i) {
       const glm::dvec3 w = ray.origin + (double(i) * step) * dw;
