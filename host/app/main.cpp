@@ -55,16 +55,29 @@ void add_render_options(CLI::App& c, leapcast::app::RenderArgs& a) {
   c.add_option("--param", a.params, kParamHelp);
 }
 
-}  // namespace
+// Every command's arguments and its subcommand, filled in by the add_* functions below.
+struct Commands {
+  leapcast::app::PhantomArgs phantom;
+  std::string info_path, info_rescale, params_backend;
+  leapcast::app::PrepArgs prep;
+  leapcast::app::RenderArgs render;
+  leapcast::app::DemoArgs demo;
+  leapcast::app::BenchArgs bench;
+  leapcast::app::MeshArgs mesh;
+  leapcast::app::AccuracyArgs accuracy;
+  leapcast::app::FlyArgs fly;
+  leapcast::app::ViewArgs view;
+  leapcast::app::HwSweepArgs hws;
+  CLI::App *ph = nullptr, *info = nullptr, *pa = nullptr, *pr = nullptr, *re = nullptr,
+           *de = nullptr, *be = nullptr, *me = nullptr, *ac = nullptr, *fl = nullptr, *vw = nullptr,
+           *hs = nullptr, *hs_plan = nullptr, *hs_point = nullptr;
+};
 
-int main(int argc, char** argv) {
-  using namespace leapcast::app;
-  CLI::App app{"leapcast: potential-field-assisted volume rendering for virtual endoscopy"};
-  app.require_subcommand(1);
-  app.set_version_flag("--version", "leapcast 0.1.0");
-
-  PhantomArgs phantom;
-  auto* ph = app.add_subcommand("phantom", "Generate a phantom volume with its sidecar and scene");
+// The commands that make or describe inputs: phantom, info, params, prep.
+void add_inspection_commands(CLI::App& app, Commands& c) {
+  auto& phantom = c.phantom;
+  auto* ph = c.ph =
+      app.add_subcommand("phantom", "Generate a phantom volume with its sidecar and scene");
   ph->add_option("kind", phantom.kind, "pipe or colon")->required();
   ph->add_option("-o,--out", phantom.out_dir, "Output folder")->required();
   ph->add_option("--size", phantom.size,
@@ -75,18 +88,19 @@ int main(int argc, char** argv) {
   add_threads(*ph, phantom.threads);
   ph->add_flag("--prep", phantom.prep, "Also build the lumen fields now");
 
-  std::string info_path;
-  std::string info_rescale;
-  auto* info = app.add_subcommand("info", "Describe a volume file or DICOM folder");
+  auto& info_path = c.info_path;
+  auto& info_rescale = c.info_rescale;
+  auto* info = c.info = app.add_subcommand("info", "Describe a volume file or DICOM folder");
   info->add_option("volume", info_path, "Volume file or DICOM folder")->required();
   info->add_option("--rescale", info_rescale, kRescaleHelp);
 
-  std::string params_backend;
-  auto* pa = app.add_subcommand("params", "List the backend parameters --param takes");
+  auto& params_backend = c.params_backend;
+  auto* pa = c.pa = app.add_subcommand("params", "List the backend parameters --param takes");
   pa->add_option("backend", params_backend, "Backend (default: every one)");
 
-  PrepArgs prep;
-  auto* pr = app.add_subcommand("prep", "Segment the lumen, build Ds and write a starting scene");
+  auto& prep = c.prep;
+  auto* pr = c.pr =
+      app.add_subcommand("prep", "Segment the lumen, build Ds and write a starting scene");
   pr->add_option("volume", prep.volume, "Volume file or DICOM folder")->required();
   pr->add_option("-o,--out", prep.out_dir,
                  "Folder for the fields and scene (default: beside the volume)");
@@ -100,9 +114,12 @@ int main(int argc, char** argv) {
   pr->add_flag(
       "--airway", prep.airway,
       "Chest CT: segment the airway (threshold -900 HU, the component leaving the top slice)");
+}
 
-  RenderArgs render;
-  auto* re = app.add_subcommand("render", "Render a scene to an image");
+// Render and demo.
+void add_render_commands(CLI::App& app, Commands& c) {
+  auto& render = c.render;
+  auto* re = c.re = app.add_subcommand("render", "Render a scene to an image");
   re->add_option("scene", render.scene, "Scene JSON")->required();
   re->add_option("-o,--out", render.out, "Image (.png, .exr, ...)")->required();
   add_render_options(*re, render);
@@ -110,15 +127,18 @@ int main(int argc, char** argv) {
   re->add_option("--frames", render.frames,
                  "Render the frame N times (the first includes one-off setup); stats list each ms");
 
-  DemoArgs demo;
-  auto* de =
+  auto& demo = c.demo;
+  auto* de = c.de =
       app.add_subcommand("demo", "Generate phantoms and render views inside them into a folder");
   de->add_option("-o,--out", demo.out_dir, "Output folder");
   add_threads(*de, demo.threads);
   de->add_flag("--small", demo.small, "Small phantoms (quick check)");
+}
 
-  BenchArgs bench;
-  auto* be = app.add_subcommand(
+// Bench and its variants (VolumePro, roofline, TF edits).
+void add_bench_command(CLI::App& app, Commands& c) {
+  auto& bench = c.bench;
+  auto* be = c.be = app.add_subcommand(
       "bench", "The paper's Tables 1-2: Pure, Z-buffer and New (leap) inside the phantoms");
   be->add_option("--phantoms", bench.phantoms, "Phantoms")->delimiter(',');
   be->add_option("--sizes", bench.sizes, "Image sizes (square)")->delimiter(',');
@@ -155,9 +175,13 @@ int main(int argc, char** argv) {
       ->delimiter(',');
   be->add_option("--param", bench.params,
                  "software parameter NAME=VALUE for every method (repeatable), e.g. packets=off");
+}
 
-  MeshArgs mesh;
-  auto* me = app.add_subcommand("mesh", "Marching Cubes surface of a scene at its TF threshold");
+// Mesh and accuracy.
+void add_study_commands(CLI::App& app, Commands& c) {
+  auto& mesh = c.mesh;
+  auto* me = c.me =
+      app.add_subcommand("mesh", "Marching Cubes surface of a scene at its TF threshold");
   me->add_option("scene", mesh.scene, "Scene JSON")->required();
   me->add_option("-o,--out", mesh.out, "Mesh (.ply)");
   me->add_option("--png", mesh.png, "Surface-shaded image at the scene's camera");
@@ -166,8 +190,9 @@ int main(int argc, char** argv) {
   add_threads(*me, mesh.threads);
   me->add_flag("--quiet", mesh.quiet, "No progress output");
 
-  AccuracyArgs accuracy;
-  auto* ac = app.add_subcommand("accuracy", "Sweep every accuracy knob against the ground truth");
+  auto& accuracy = c.accuracy;
+  auto* ac = c.ac =
+      app.add_subcommand("accuracy", "Sweep every accuracy knob against the ground truth");
   ac->add_option("--scenes", accuracy.scenes, "pipe, colon, chest")->delimiter(',');
   ac->add_option("--chest", accuracy.chest, "Chest CT (DICOM folder or volume file)");
   ac->add_option("--size", accuracy.size, "Image side");
@@ -184,9 +209,13 @@ int main(int argc, char** argv) {
                  "Quality study: phantom noise sigma in HU (default: the phantom's)");
   ac->add_option("--truth-gradient-h", accuracy.truth_gradient_h_mm,
                  "Quality study: the continuous truth's central-difference step in mm");
+}
 
-  FlyArgs fly;
-  auto* fl = app.add_subcommand("fly", "Planned fly-through along the centerline, both ways");
+// Fly and view.
+void add_navigation_commands(CLI::App& app, Commands& c) {
+  auto& fly = c.fly;
+  auto* fl = c.fl =
+      app.add_subcommand("fly", "Planned fly-through along the centerline, both ways");
   fl->add_option("scene", fly.scene, "Scene JSON")->required();
   fl->add_option("-o,--out", fly.out_dir, "Output folder")->required();
   fl->add_option("--backend", fly.backend, "Backend (software, exact, systemc, rtl)");
@@ -201,8 +230,8 @@ int main(int argc, char** argv) {
   fl->add_flag("--quiet", fly.quiet, "No progress output");
   fl->add_option("--param", fly.params, kParamHelp);
 
-  ViewArgs view;
-  auto* vw = app.add_subcommand("view", "Interactive navigation window (SDL2)");
+  auto& view = c.view;
+  auto* vw = c.vw = app.add_subcommand("view", "Interactive navigation window (SDL2)");
   vw->add_option("scene", view.scene, "Scene JSON")->required();
   vw->add_option("--backend", view.backend, "Backend to start with");
   vw->add_option("--size", view.size, "Window size WxH");
@@ -211,9 +240,13 @@ int main(int argc, char** argv) {
   vw->add_option("--screenshot", view.screenshot, "Screenshot path");
   vw->add_option("--max-frames", view.max_frames, "Quit after this many frames");
   add_threads(*vw, view.threads);
+}
 
-  HwSweepArgs hws;
-  auto* hs = app.add_subcommand("hwsweep", "Accelerator design-space sweep as independent jobs");
+// Hwsweep plan | point | merge.
+void add_hwsweep_command(CLI::App& app, Commands& c) {
+  auto& hws = c.hws;
+  auto* hs = c.hs =
+      app.add_subcommand("hwsweep", "Accelerator design-space sweep as independent jobs");
   hs->require_subcommand(1);
   const auto add_frame_options = [&](CLI::App* c) {
     c->add_option("--phantom", hws.phantom, "pipe or colon");
@@ -225,7 +258,7 @@ int main(int argc, char** argv) {
     c->add_option("--synth", hws.synth, "Synthesis results (logic area, Fmax); missing: unknown");
     c->add_flag("--quiet", hws.quiet, "No progress output");
   };
-  auto* hs_plan = hs->add_subcommand("plan", "Write one command line per grid point");
+  auto* hs_plan = c.hs_plan = hs->add_subcommand("plan", "Write one command line per grid point");
   add_frame_options(hs_plan);
   hs_plan->add_option("--grid", hws.grid, "Axis NAME=V1,V2,... (repeatable)")->required();
   hs_plan->add_option("--results", hws.results_dir, "Folder the points write into");
@@ -233,7 +266,7 @@ int main(int argc, char** argv) {
   hs_plan->add_flag("--prep", hws.prep_now, "Prepare the phantom now, not in the first job");
   hs_plan->add_flag("--missing", hws.missing, "Only points without a result file");
   hs_plan->add_option("-o,--out", hws.out, "Job list")->required();
-  auto* hs_point = hs->add_subcommand("point", "Run one point and write its CSV row");
+  auto* hs_point = c.hs_point = hs->add_subcommand("point", "Run one point and write its CSV row");
   add_frame_options(hs_point);
   hs_point->add_option("--id", hws.id, "Point number")->required();
   add_threads(*hs_point, hws.threads);
@@ -252,39 +285,56 @@ int main(int argc, char** argv) {
   hs_merge->add_option("--synth", hws.merge_synth,
                        "Price the rows' logic area and Fmax with these synthesis results");
   hs_merge->add_option("--expect", hws.expect, "Fail unless points 1..N are all there");
+}
 
+// Runs the command the parse chose.
+int dispatch(Commands& c) {
+  using namespace leapcast::app;
+  if (*c.ph) return run_phantom(c.phantom);
+  if (*c.info) return run_info(c.info_path, c.info_rescale);
+  if (*c.pa) return run_params(c.params_backend);
+  if (*c.pr) return run_prep(c.prep);
+  if (*c.re) return run_render(c.render);
+  if (*c.me) return run_mesh(c.mesh);
+  if (*c.de) return run_demo(c.demo);
+  if (*c.be) {
+    if (c.bench.tf_edits) return run_bench_tf_edits(c.bench);
+    if (c.bench.volumepro) return run_bench_volumepro(c.bench);
+    return c.bench.roofline ? run_bench_roofline(c.bench) : run_bench(c.bench);
+  }
+  if (*c.fl) return run_fly(c.fly);
+  if (*c.vw) return run_view(c.view);
+  if (*c.ac) return run_accuracy(c.accuracy);
+  if (*c.hs) {
+    c.hws.mode = *c.hs_plan ? "plan" : *c.hs_point ? "point" : "merge";
+    return run_hwsweep(c.hws);
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"leapcast: potential-field-assisted volume rendering for virtual endoscopy"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "leapcast 0.1.0");
+  Commands c;
+  add_inspection_commands(app, c);
+  add_render_commands(app, c);
+  add_bench_command(app, c);
+  add_study_commands(app, c);
+  add_navigation_commands(app, c);
+  add_hwsweep_command(app, c);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }
-  const auto dispatch = [&]() -> int {
-    if (*ph) return run_phantom(phantom);
-    if (*info) return run_info(info_path, info_rescale);
-    if (*pa) return run_params(params_backend);
-    if (*pr) return run_prep(prep);
-    if (*re) return run_render(render);
-    if (*me) return run_mesh(mesh);
-    if (*de) return run_demo(demo);
-    if (*be) {
-      if (bench.tf_edits) return run_bench_tf_edits(bench);
-      if (bench.volumepro) return run_bench_volumepro(bench);
-      return bench.roofline ? run_bench_roofline(bench) : run_bench(bench);
-    }
-    if (*fl) return run_fly(fly);
-    if (*vw) return run_view(view);
-    if (*ac) return run_accuracy(accuracy);
-    if (*hs) {
-      hws.mode = *hs_plan ? "plan" : *hs_point ? "point" : "merge";
-      return run_hwsweep(hws);
-    }
-    return 0;
-  };
   // A file-size limit (ulimit -f) then fails the write with EFBIG, which is reported and cleaned
   // up like a full disk, instead of killing the process with a temporary left behind.
   std::signal(SIGXFSZ, SIG_IGN);
   try {
-    const int rc = dispatch();
+    const int rc = dispatch(c);
     // What a command printed must have arrived too: `leapcast info x > /dev/full` is a failure.
     if (std::fflush(stdout) != 0 || std::ferror(stdout)) {
       std::fprintf(stderr, "leapcast: error: standard output: write failed: %s\n",
