@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <set>
 #include <sstream>
 
@@ -305,6 +306,60 @@ double Table::number(size_t row, const std::string& name) const {
   return v;
 }
 
+namespace {
+
+using AddColumn = std::function<void(const std::string& name, const std::string& value)>;
+
+// The configuration columns: an axis the point gives holds its value, one it leaves out the
+// value the backend used.
+void add_knob_columns(const AddColumn& add, const PointInfo& info, const FrameStats& f0) {
+  const auto axis = [&](const std::string& name, const std::string& effective) {
+    const auto it = info.point.find(name);
+    return it != info.point.end() ? it->second : effective;
+  };
+  const auto on_off = [&](const std::string& name) {
+    return axis(name, counter(f0, name) > 0 ? "on" : "off");
+  };
+  const auto knob = [&](const std::string& name) {
+    return axis(name, fixed(counter(f0, name), 0));
+  };
+
+  const double vox_lat = counter(f0, "voxel_mem_latency"), ds_lat = counter(f0, "ds_mem_latency");
+  const double pipes = counter(f0, "pipelines"), r = counter(f0, "rays_in_flight");
+  const double clock = counter(f0, "clock_mhz");
+  add("pipelines", axis("pipelines", fixed(pipes, 0)));
+  add("rays_in_flight", axis("rays_in_flight", fixed(r, 0)));
+  add("mem_latency",
+      axis("mem_latency",
+           vox_lat == ds_lat ? fixed(vox_lat, 0) : fixed(vox_lat, 0) + "/" + fixed(ds_lat, 0)));
+  add("skip_unit", on_off("skip_unit"));
+  add("banks", knob("banks"));
+  add("mem_ports", knob("mem_ports"));
+  add("clock_mhz", axis("clock_mhz", fixed(clock, 0)));
+  add("voxel_mem_latency", knob("voxel_mem_latency"));
+  add("ds_mem_latency", knob("ds_mem_latency"));
+  add("lut_latency", knob("lut_latency"));
+  add("cell_reuse", on_off("cell_reuse"));
+  add("gradient_block", on_off("gradient_block"));
+  add("memory", axis("memory", counter(f0, "memory.cache") > 0 ? "cache" : "banks"));
+  add("ray_tile", knob("ray_tile"));
+  // The frame's counters do not echo these knobs, so a column not swept holds the default.
+  add("ray_tile_rows", axis("ray_tile_rows", std::to_string(hw::kRayTileRows)));
+  add("ray_wave_sync", axis("ray_wave_sync", hw::kRayWaveSync ? "on" : "off"));
+  add("cache_bricks", knob("cache_bricks"));
+  add("cache_ways", axis("cache_ways", std::to_string(hw::kCacheWays)));
+  add("cache_prefetch", axis("cache_prefetch", "on"));
+  add("cache_prefetch_bricks",
+      axis("cache_prefetch_bricks", std::to_string(hw::kCachePrefetchBricks)));
+  add("dram_brick_order", axis("dram_brick_order", std::to_string(hw::kDramBrickOrder)));
+  add("ray_end_early", axis("ray_end_early", std::to_string(hw::kRayEndEarly)));
+  for (const hw::NamedValue& l : hw::kLatencies) {
+    add(l.name, axis(l.name, fixed(counter(f0, std::string("lat.") + l.name), 0)));
+  }
+}
+
+}  // namespace
+
 Table summarise(const PointInfo& info, const std::vector<FrameStats>& frames) {
   if (frames.empty()) throw InputError("hwsweep point: no frames rendered");
   double cycles = 0, busy_cycles = 0, conflicts = 0, slot_idle = 0, wall = 0, energy = 0;
@@ -371,17 +426,6 @@ Table summarise(const PointInfo& info, const std::vector<FrameStats>& frames) {
       util[st] = busy[st] / busy_cycles;
     }
   }
-  const auto axis = [&](const std::string& name, const std::string& effective) {
-    const auto it = info.point.find(name);
-    return it != info.point.end() ? it->second : effective;
-  };
-  const auto on_off = [&](const std::string& name) {
-    return axis(name, counter(f0, name) > 0 ? "on" : "off");
-  };
-  const auto knob = [&](const std::string& name) {
-    return axis(name, fixed(counter(f0, name), 0));
-  };
-
   Table t;
   std::vector<std::string> row;
   const auto add = [&](const std::string& name, const std::string& value) {
@@ -390,40 +434,11 @@ Table summarise(const PointInfo& info, const std::vector<FrameStats>& frames) {
   };
   std::string views;
   for (const std::string& v : info.views) views += (views.empty() ? "" : "+") + v;
-  const double vox_lat = counter(f0, "voxel_mem_latency"), ds_lat = counter(f0, "ds_mem_latency");
   add("id", std::to_string(info.id));
   add("phantom", info.phantom);
   add("size", std::to_string(info.size));
   add("views", views);
-  add("pipelines", axis("pipelines", fixed(pipes, 0)));
-  add("rays_in_flight", axis("rays_in_flight", fixed(r, 0)));
-  add("mem_latency",
-      axis("mem_latency",
-           vox_lat == ds_lat ? fixed(vox_lat, 0) : fixed(vox_lat, 0) + "/" + fixed(ds_lat, 0)));
-  add("skip_unit", on_off("skip_unit"));
-  add("banks", knob("banks"));
-  add("mem_ports", knob("mem_ports"));
-  add("clock_mhz", axis("clock_mhz", fixed(clock, 0)));
-  add("voxel_mem_latency", knob("voxel_mem_latency"));
-  add("ds_mem_latency", knob("ds_mem_latency"));
-  add("lut_latency", knob("lut_latency"));
-  add("cell_reuse", on_off("cell_reuse"));
-  add("gradient_block", on_off("gradient_block"));
-  add("memory", axis("memory", counter(f0, "memory.cache") > 0 ? "cache" : "banks"));
-  add("ray_tile", knob("ray_tile"));
-  // The frame's counters do not echo these knobs, so a column not swept holds the default.
-  add("ray_tile_rows", axis("ray_tile_rows", std::to_string(hw::kRayTileRows)));
-  add("ray_wave_sync", axis("ray_wave_sync", hw::kRayWaveSync ? "on" : "off"));
-  add("cache_bricks", knob("cache_bricks"));
-  add("cache_ways", axis("cache_ways", std::to_string(hw::kCacheWays)));
-  add("cache_prefetch", axis("cache_prefetch", "on"));
-  add("cache_prefetch_bricks",
-      axis("cache_prefetch_bricks", std::to_string(hw::kCachePrefetchBricks)));
-  add("dram_brick_order", axis("dram_brick_order", std::to_string(hw::kDramBrickOrder)));
-  add("ray_end_early", axis("ray_end_early", std::to_string(hw::kRayEndEarly)));
-  for (const hw::NamedValue& l : hw::kLatencies) {
-    add(l.name, axis(l.name, fixed(counter(f0, std::string("lat.") + l.name), 0)));
-  }
+  add_knob_columns(add, info, f0);
   add("method", f0.method);
   add("leap_status", f0.leap_status);
   add("frames", std::to_string(frames.size()));
@@ -450,7 +465,8 @@ Table summarise(const PointInfo& info, const std::vector<FrameStats>& frames) {
   const double energy_uj = energy / n;
   cost::MemoryConfig mc;
   for (int k = 0; k < 3; ++k) mc.dims[k] = info.dims[k];
-  mc.distance = on_off("skip_unit") == "on";
+  const auto skip = info.point.find("skip_unit");
+  mc.distance = skip != info.point.end() ? skip->second == "on" : counter(f0, "skip_unit") > 0;
   mc.pipelines = int(pipes);
   mc.rays_in_flight = int(r);
   mc.image_w = mc.image_h = info.size;
