@@ -224,12 +224,7 @@ Frame ReferenceRenderer::render(const Camera& camera, int width, int height) {
         } else {
           g = grid.cell_derivative(q) / sp;
         }
-        const double len = glm::length(g);
-        const double c = len > 0.0 ? std::min(std::fabs(glm::dot(g, dw)) / len, 1.0) : 1.0;
-        const double light = li.ambient + li.diffuse * c;
-        const double spec =
-            fx.shading == Shading::kPhong ? li.specular * std::pow(c, li.shininess) : 0.0;
-        for (double& ch : rgb) ch = std::min(ch * light + spec, 1.0);
+        shade_headlight(g, dw, li, fx.shading, rgb);
       }
       const double w = (1.0 - A) * alpha;
       for (int k = 0; k < 3; ++k) C[k] += w * rgb[k];

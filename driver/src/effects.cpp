@@ -1,10 +1,24 @@
+#include <algorithm>
 #include <cmath>
 #include <string>
+
+#include <glm/geometric.hpp>
 
 #include "leapcast/lighting.hpp"
 #include "leapcast/volume.hpp"
 
 namespace leapcast {
+
+void shade_headlight(const glm::dvec3& g, const glm::dvec3& dir, const Lighting& light,
+                     Shading shading, double rgb[3]) {
+  if (shading == Shading::kNone) return;
+  const double len = glm::length(g);
+  const double c = len > 0.0 ? std::min(std::fabs(glm::dot(g, dir)) / len, 1.0) : 1.0;
+  const double lit = light.ambient + light.diffuse * c;
+  const double spec =
+      shading == Shading::kPhong ? light.specular * std::pow(c, light.shininess) : 0.0;
+  for (int k = 0; k < 3; ++k) rgb[k] = std::min(rgb[k] * lit + spec, 1.0);
+}
 
 void Lighting::validate() const {
   const struct {

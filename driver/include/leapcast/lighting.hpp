@@ -3,6 +3,8 @@
 
 #include <string>
 
+#include <glm/vec3.hpp>
+
 namespace leapcast {
 
 // A headlight at the eye shining along each ray, as an endoscope lights. With the light at the
@@ -19,6 +21,13 @@ struct Lighting {
 };
 
 enum class Shading { kNone, kDiffuse, kPhong };
+// The headlight's shading of one sample in double precision, the rule the truth renderers
+// apply (docs/rendering-model.md): c = |g.dir| / |g| (1 where the gradient g is zero), then each
+// channel becomes min(channel * (ka + kd*c) + ks*c^shininess, 1); diffuse drops the ks term and
+// kNone leaves the colour as it is. g and dir only need a common frame; dir is a unit vector.
+void shade_headlight(const glm::dvec3& g, const glm::dvec3& dir, const Lighting& light,
+                     Shading shading, double rgb[3]);
+
 enum class Gradient {
   kCentral,  // central differences of the interpolated value at p +/- one voxel per axis
   kCell,     // analytic derivative of the trilinear cell (uses only the 8 corner voxels)

@@ -64,12 +64,7 @@ Image render_continuous(const HuField& hu, const Volume& grid, const Camera& cam
           e[a] = h;
           g[a] = (value(w + e) - value(w - e)) / (2.0 * h);
         }
-        const double len = glm::length(g);
-        const double c = len > 0.0 ? std::min(std::fabs(glm::dot(g, dw)) / len, 1.0) : 1.0;
-        const double light = li.ambient + li.diffuse * c;
-        const double spec =
-            fx.shading == Shading::kPhong ? li.specular * std::pow(c, li.shininess) : 0.0;
-        for (double& ch : rgb) ch = std::min(ch * light + spec, 1.0);
+        shade_headlight(g, dw, li, fx.shading, rgb);
       }
       const double wgt = (1.0 - A) * alpha;
       for (int k = 0; k < 3; ++k) C[k] += wgt * rgb[k];

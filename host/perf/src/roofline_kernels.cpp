@@ -12,28 +12,43 @@ HWY_BEFORE_NAMESPACE();
 namespace leapcast::perf::HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
+// The sums wrap: they only keep the loads live, and unsigned lanes make the wrap defined. The
+// lanes are added in scalar code because SumOfLanes on AVX-512 calls _mm512_reduce_add_epi64,
+// whose signed adds overflow (UBSan reports it) where ours may wrap.
+template <class D, class V>
+uint64_t LaneSum(D d, V v) {
+  HWY_ALIGN uint64_t lanes[hn::MaxLanes(d)];
+  hn::Store(v, d, lanes);
+  uint64_t s = 0;
+  for (size_t k = 0; k < hn::Lanes(d); ++k) s += lanes[k];
+  return s;
+}
+
 uint64_t StreamSum(const int64_t* data, size_t n) {
-  const hn::ScalableTag<int64_t> d;
+  const hn::ScalableTag<uint64_t> d;
   const size_t L = hn::Lanes(d);
+  const uint64_t* u = reinterpret_cast<const uint64_t*>(data);
   // Four accumulators so the adds do not serialise on one register.
   auto a0 = hn::Zero(d), a1 = hn::Zero(d), a2 = hn::Zero(d), a3 = hn::Zero(d);
   size_t i = 0;
   for (; i + 4 * L <= n; i += 4 * L) {
-    a0 = hn::Add(a0, hn::LoadU(d, data + i));
-    a1 = hn::Add(a1, hn::LoadU(d, data + i + L));
-    a2 = hn::Add(a2, hn::LoadU(d, data + i + 2 * L));
-    a3 = hn::Add(a3, hn::LoadU(d, data + i + 3 * L));
+    a0 = hn::Add(a0, hn::LoadU(d, u + i));
+    a1 = hn::Add(a1, hn::LoadU(d, u + i + L));
+    a2 = hn::Add(a2, hn::LoadU(d, u + i + 2 * L));
+    a3 = hn::Add(a3, hn::LoadU(d, u + i + 3 * L));
   }
-  uint64_t s = uint64_t(hn::GetLane(hn::SumOfLanes(d, hn::Add(hn::Add(a0, a1), hn::Add(a2, a3)))));
-  for (; i < n; ++i) s += uint64_t(data[i]);
+  uint64_t s = LaneSum(d, hn::Add(hn::Add(a0, a1), hn::Add(a2, a3)));
+  for (; i < n; ++i) s += u[i];
   return s;
 }
 
 uint64_t GatherSum(const int64_t* table, uint64_t mask, const int64_t* base, size_t base_n,
                    size_t count) {
-  const hn::ScalableTag<int64_t> d;
+  const hn::ScalableTag<uint64_t> d;
+  const hn::RebindToSigned<decltype(d)> di;  // gather indices are signed
   const size_t L = hn::Lanes(d);
-  const auto m = hn::Set(d, int64_t(mask));
+  const uint64_t* t = reinterpret_cast<const uint64_t*>(table);
+  const auto m = hn::Set(di, int64_t(mask));
   // Independent gathers in flight, as the walk has (its eight corner gathers do not depend on
   // each other).
   auto a0 = hn::Zero(d), a1 = hn::Zero(d), a2 = hn::Zero(d), a3 = hn::Zero(d);
@@ -41,19 +56,19 @@ uint64_t GatherSum(const int64_t* table, uint64_t mask, const int64_t* base, siz
   size_t done = 0;
   for (uint64_t pass = 0; done + 4 * L <= count; ++pass) {
     // A new salt per pass over the base indices keeps the addresses random over the whole table.
-    const auto salt = hn::Set(d, int64_t((pass * 0x9E3779B97F4A7C15ull) >> 7));
+    const auto salt = hn::Set(di, int64_t((pass * 0x9E3779B97F4A7C15ull) >> 7));
     for (size_t i = 0; i + 4 * L <= base_n && done + 4 * L <= count; i += 4 * L, done += 4 * L) {
-      const auto i0 = hn::And(hn::Xor(hn::LoadU(d, base + i), salt), m);
-      const auto i1 = hn::And(hn::Xor(hn::LoadU(d, base + i + L), salt), m);
-      const auto i2 = hn::And(hn::Xor(hn::LoadU(d, base + i + 2 * L), salt), m);
-      const auto i3 = hn::And(hn::Xor(hn::LoadU(d, base + i + 3 * L), salt), m);
-      a0 = hn::Add(a0, hn::GatherIndex(d, table, i0));
-      a1 = hn::Add(a1, hn::GatherIndex(d, table, i1));
-      a2 = hn::Add(a2, hn::GatherIndex(d, table, i2));
-      a3 = hn::Add(a3, hn::GatherIndex(d, table, i3));
+      const auto i0 = hn::And(hn::Xor(hn::LoadU(di, base + i), salt), m);
+      const auto i1 = hn::And(hn::Xor(hn::LoadU(di, base + i + L), salt), m);
+      const auto i2 = hn::And(hn::Xor(hn::LoadU(di, base + i + 2 * L), salt), m);
+      const auto i3 = hn::And(hn::Xor(hn::LoadU(di, base + i + 3 * L), salt), m);
+      a0 = hn::Add(a0, hn::GatherIndex(d, t, i0));
+      a1 = hn::Add(a1, hn::GatherIndex(d, t, i1));
+      a2 = hn::Add(a2, hn::GatherIndex(d, t, i2));
+      a3 = hn::Add(a3, hn::GatherIndex(d, t, i3));
     }
   }
-  return uint64_t(hn::GetLane(hn::SumOfLanes(d, hn::Add(hn::Add(a0, a1), hn::Add(a2, a3)))));
+  return LaneSum(d, hn::Add(hn::Add(a0, a1), hn::Add(a2, a3)));
 }
 
 float FmaChains(size_t iters, float mf, float cf) {
