@@ -146,7 +146,9 @@ std::string params_markdown(const std::vector<ParamSpec>& specs) {
 ParamDict::ParamDict(std::string backend, std::vector<ParamSpec> specs,
                      const std::map<std::string, std::string>& values)
     : backend_(std::move(backend)), specs_(std::move(specs)), values_(values) {
-  for (const auto& [name, value] : values_) {
+  for (const auto& given : values_) {
+    // A plain reference, not a structured binding: clang 14 (the fuzz build) cannot capture one.
+    const std::string& name = given.first;
     const bool known = std::any_of(specs_.begin(), specs_.end(),
                                    [&](const ParamSpec& s) { return s.name == name; });
     if (!known) {
