@@ -5,11 +5,24 @@
 
 #include "leapcast/io/memory_budget.hpp"
 #include "leapcast/io/volume_io.hpp"
+#include "leapcast/prep/cleanse.hpp"
 #include "leapcast/prep/phantom.hpp"
 #include "leapcast/prep/prefilter.hpp"
 #include "leapcast/prep/prep.hpp"
 
 namespace leapcast::app {
+
+namespace {
+
+// A name for the cleansed volume's prep cache: the file's cache stem with ".cleansed" added, so
+// prep::cache_paths puts its files beside the file's own.
+std::string cleansed_cache_name(const std::string& volume_path) {
+  std::string ds = prep::cache_paths(volume_path).distance_field;
+  ds.resize(ds.size() - std::string(".ds.nrrd").size());
+  return ds + ".cleansed.nrrd";
+}
+
+}  // namespace
 
 LoadedScene load_scene_data(const scene::Scene& s, Progress& progress, int threads) {
   LoadedScene out;
@@ -39,7 +52,16 @@ LoadedScene load_scene_data(const scene::Scene& s, Progress& progress, int threa
         prep::prefilter_volume(*out.volume, s.effects.prefilter_mm, threads));
     progress.finish("prefilter");
   }
-  if (!s.distance_field.empty()) {
+  if (s.cleanse.on) {
+    progress.update("cleanse", 0.0);
+    prep::CleanseOptions co;
+    co.fluid_hu = s.cleanse.fluid_hu;
+    co.tissue_hu = s.cleanse.tissue_hu;
+    out.volume = std::make_shared<Volume>(prep::cleanse_volume(*out.volume, co, &out.cleansed));
+    progress.finish("cleanse");
+  }
+  // A scene's explicit Ds describes the volume as read, not the cleansed one.
+  if (!s.distance_field.empty() && !s.cleanse.on) {
     auto f = std::make_shared<DistanceField>(io::read_distance_field(s.distance_field));
     if (f->dims != out.volume->dims) {
       throw InputError(s.distance_field + ": distance field is " + std::to_string(f->dims.x) + "x" +
@@ -59,10 +81,14 @@ LoadedScene load_scene_data(const scene::Scene& s, Progress& progress, int threa
   }
   const bool leaps = s.effects.leap != LeapMode::kPure && s.effects.leap != LeapMode::kZbuffer;
   if (!out.field && leaps) {
-    // The cache is keyed to the file's own voxels: a filtered volume is prepared afresh.
-    prep::PrepResult r = s.volume.phantom.empty() && !filtered
-                             ? prep::prepare_cached(s.volume.path, *out.volume, {}, "", stage)
-                             : prep::prepare(*out.volume, {}, stage);
+    // The cache is keyed to the file's own voxels: a filtered volume is prepared afresh, and a
+    // cleansed one has its own cache beside the file's (<stem>.cleansed.ds.nrrd and so on).
+    prep::PrepResult r =
+        s.volume.phantom.empty() && !filtered
+            ? prep::prepare_cached(
+                  s.cleanse.on ? cleansed_cache_name(s.volume.path) : s.volume.path, *out.volume,
+                  {}, "", stage)
+            : prep::prepare(*out.volume, {}, stage);
     progress.finish("prep");
     if (!r.cache_note.empty())
       std::fprintf(stderr, "leapcast: %s; rebuilt\n", r.cache_note.c_str());

@@ -5,6 +5,7 @@
 #include <memory>
 #include <string>
 
+#include "leapcast/prep/cleanse.hpp"
 #include "leapcast/renderer.hpp"
 #include "leapcast/scene/scene.hpp"
 #include "progress.hpp"
@@ -15,7 +16,8 @@ struct LoadedScene {
   scene::Scene scene;
   std::shared_ptr<const Volume> volume;
   std::shared_ptr<const DistanceField> field;
-  std::string field_source;  // "file", "cache", "computed" or "none"
+  std::string field_source;     // "file", "cache", "computed" or "none"
+  prep::CleanseStats cleansed;  // what cleansing changed, when the scene asks for it
 };
 
 // Loads the scene's volume (reading the file or generating the phantom) and its Ds: the scene's

@@ -217,6 +217,7 @@ struct ColonModel {
   double fold_period = 0.0, fold_half_width = 0.0, fold_first = 0.0;
   int fold_count = 0;
   double pool_from = 0.0, pool_to = 0.0, pool_level_y = 0.0;
+  int pool_hu = kFluidHu;  // air for the phantom without tagged fluid
   // Body: elliptic cylinder along z.
   double body_cx = 0.0, body_cy = 0.0, body_a = 0.0, body_b = 0.0, subcutaneous = 0.0;
   // Spine: cylinder along z.
@@ -472,7 +473,7 @@ double colon_value(const ColonModel& m, const glm::dvec3& p,
   if (lumen <= 0.0) return v;
   const double fluid = coverage(p.y - m.pool_level_y, m.ramp) * coverage(m.pool_from - s, m.ramp) *
                        coverage(s - m.pool_to, m.ramp);
-  return blend(v, blend(kAirHu, kFluidHu, fluid), lumen);
+  return blend(v, blend(kAirHu, m.pool_hu, fluid), lumen);
 }
 
 void paint(const ColonModel& m, Volume& vol) {
@@ -658,8 +659,9 @@ Phantom make_colon(const PhantomOptions& options, glm::ivec3 dims) {
     throw InputError("colon phantom: grid must be at least 48 voxels on every axis");
   }
   int misfit = -1;
-  const ColonModel m = build_model(options, dims, &misfit);
+  ColonModel m = build_model(options, dims, &misfit);
   if (misfit >= 0) throw InputError(too_small_message(options, dims, misfit));
+  if (!options.tagged_fluid) m.pool_hu = kAirHu;
   Phantom out;
   out.volume.dims = dims;
   out.volume.spacing_mm = m.sp;
@@ -726,7 +728,7 @@ Phantom make_colon(const PhantomOptions& options, glm::ivec3 dims) {
         {"half_width_mm", m.fold_half_width},
         {"depth_fraction_of_radius", kFoldDepth}}},
       {"fluid_pool",
-       {{"arc_mm", {m.pool_from, m.pool_to}}, {"level_y_mm", m.pool_level_y}, {"hu", kFluidHu}}},
+       {{"arc_mm", {m.pool_from, m.pool_to}}, {"level_y_mm", m.pool_level_y}, {"hu", m.pool_hu}}},
       {"body",
        {{"centre_xy_mm", {m.body_cx, m.body_cy}},
         {"semi_axes_mm", {m.body_a, m.body_b}},

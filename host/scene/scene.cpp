@@ -238,7 +238,7 @@ Scene scene_from_json(const json& j, const std::string& base_dir, const std::str
     const json& e = j["effects"];
     only_keys(c, e, "effects",
               {"shading", "gradient", "early_termination", "invalid_leap", "biopsy_reuse",
-               "prefilter_mm"});
+               "prefilter_mm", "cleanse"});
     try {
       if (e.contains("shading"))
         s.effects.shading = parse_shading(text(c, e["shading"], "effects.shading"));
@@ -254,6 +254,27 @@ Scene scene_from_json(const json& j, const std::string& base_dir, const std::str
     }
     if (e.contains("prefilter_mm")) {
       s.effects.prefilter_mm = number_in(c, e["prefilter_mm"], "effects.prefilter_mm", 0, 5);
+    }
+    if (e.contains("cleanse")) {
+      const json& cl = e["cleanse"];
+      if (cl.is_boolean()) {
+        s.cleanse.on = cl.get<bool>();
+      } else if (cl.is_object()) {
+        only_keys(c, cl, "effects.cleanse", {"fluid_hu", "tissue_hu"});
+        s.cleanse.on = true;
+        if (cl.contains("fluid_hu"))
+          s.cleanse.fluid_hu =
+              integer_in(c, cl["fluid_hu"], "effects.cleanse.fluid_hu", -1023, 3071);
+        if (cl.contains("tissue_hu")) {
+          s.cleanse.tissue_hu =
+              integer_in(c, cl["tissue_hu"], "effects.cleanse.tissue_hu", -699, 3070);
+        }
+        if (s.cleanse.fluid_hu <= s.cleanse.tissue_hu)
+          c.fail("effects.cleanse.fluid_hu",
+                 "must be above tissue_hu (" + std::to_string(s.cleanse.tissue_hu) + ")");
+      } else {
+        c.fail("effects.cleanse", "must be true, false or {\"fluid_hu\": .., \"tissue_hu\": ..}");
+      }
     }
     if (e.contains("invalid_leap")) {
       const std::string p = text(c, e["invalid_leap"], "effects.invalid_leap");
@@ -340,6 +361,10 @@ json scene_to_json(const Scene& s, const std::string& base_dir) {
                   {"biopsy_reuse", s.effects.biopsy_reuse}};
   // Written only when on, so scenes without it stay as they were.
   if (s.effects.prefilter_mm > 0.0) j["effects"]["prefilter_mm"] = s.effects.prefilter_mm;
+  if (s.cleanse.on) {
+    j["effects"]["cleanse"] = {{"fluid_hu", s.cleanse.fluid_hu},
+                               {"tissue_hu", s.cleanse.tissue_hu}};
+  }
   j["method"] = to_string(s.effects.leap);
   j["step_mm"] = s.effects.step_mm;
   j["image"] = {{"width", s.width}, {"height", s.height}};

@@ -65,6 +65,28 @@ TEST(Scene, ReconstructionEffects) {
   EXPECT_NE(error_of(j).find("effects.prefilter_mm"), std::string::npos);
 }
 
+TEST(Scene, CleansingIsOffUnlessAskedAndItsValuesAreChecked) {
+  json j = good();
+  EXPECT_FALSE(scene_from_json(j, "", "s.json").cleanse.on);
+  EXPECT_FALSE(scene_to_json(scene_from_json(j, "", "s.json"), "")["effects"].contains("cleanse"));
+  j["effects"]["cleanse"] = true;
+  Scene s = scene_from_json(j, "", "s.json");
+  EXPECT_TRUE(s.cleanse.on);
+  EXPECT_EQ(s.cleanse.fluid_hu, 200);
+  j["effects"]["cleanse"] = {{"fluid_hu", 300}, {"tissue_hu", 30}};
+  s = scene_from_json(j, "", "s.json");
+  const Scene back = scene_from_json(scene_to_json(s, ""), "", "s.json");
+  EXPECT_TRUE(back.cleanse.on);
+  EXPECT_EQ(back.cleanse.fluid_hu, 300);
+  EXPECT_EQ(back.cleanse.tissue_hu, 30);
+  j["effects"]["cleanse"] = {{"fluid_hu", 20}, {"tissue_hu", 30}};
+  EXPECT_NE(error_of(j).find("effects.cleanse.fluid_hu"), std::string::npos) << error_of(j);
+  j["effects"]["cleanse"] = {{"fluid", 300}};
+  EXPECT_NE(error_of(j).find("fluid"), std::string::npos) << error_of(j);
+  j["effects"]["cleanse"] = "yes";
+  EXPECT_NE(error_of(j).find("effects.cleanse"), std::string::npos) << error_of(j);
+}
+
 TEST(Scene, RoundTripsThroughJson) {
   json j = good();
   j["transfer_function"] = {{"name", "mine"}, {"points", {{-500, 1, 0, 0, 0}, {0, 1, 1, 1, 0.5}}}};

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>
 
+#include "leapcast/prep/cleanse.hpp"
 #include "leapcast/prep/phantom.hpp"
 #include "leapcast/prep/prep.hpp"
 #include "software_renderer.hpp"
@@ -20,14 +21,18 @@ struct PhantomScene {
   Camera suggested;
 };
 
-PhantomScene make_scene(const std::string& kind) {
+// "colon_cleansed": the colon with its pool cleansed, so poses reach into the former pool.
+PhantomScene make_scene(const std::string& name) {
+  const bool cleansed = name == "colon_cleansed";
+  const std::string kind = cleansed ? "colon" : name;
   prep::PhantomOptions o;
   o.kind = kind;
   o.seed = 3;
   o.dims = kind == "pipe" ? glm::ivec3{96, 96, 64} : glm::ivec3{128, 128, 112};
   prep::Phantom p = prep::make_phantom(o);
   PhantomScene s;
-  s.volume = std::make_shared<Volume>(std::move(p.volume));
+  s.volume =
+      std::make_shared<Volume>(cleansed ? prep::cleanse_volume(p.volume) : std::move(p.volume));
   prep::PrepResult r = prep::prepare(*s.volume);
   s.field = std::make_shared<DistanceField>(std::move(r.field));
   s.suggested = r.camera;
@@ -107,7 +112,8 @@ TEST_P(PhantomLossless, LeapEqualsPureFromRandomLumenPoses) {
   EXPECT_LT(leap_iterations, pure_iterations);
 }
 
-INSTANTIATE_TEST_SUITE_P(Phantoms, PhantomLossless, ::testing::Values("pipe", "colon"));
+INSTANTIATE_TEST_SUITE_P(Phantoms, PhantomLossless,
+                         ::testing::Values("pipe", "colon", "colon_cleansed"));
 
 }  // namespace
 }  // namespace leapcast

@@ -21,6 +21,9 @@ struct PhantomOptions {
   // spacing is always the kind's own; a smaller grid shrinks the geometry (see README.md).
   glm::ivec3 dims{0, 0, 0};
   double noise_sigma_hu = 15.0;
+  // false: the colon's pool is air, the phantom otherwise the same voxel for voxel (noise too), so
+  // it is what electronic cleansing (cleanse.hpp) should give. The pipe has no pool.
+  bool tagged_fluid = true;
   int threads = 0;  // 0: all hardware threads. The bytes produced never depend on it.
 };
 

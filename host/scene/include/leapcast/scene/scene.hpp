@@ -26,8 +26,17 @@ struct VolumeSource {
   std::optional<glm::dvec2> rescale;
 };
 
+// Electronic cleansing at load time (prep::cleanse_volume): tagged fluid becomes air before Ds is
+// built, so every backend renders the cleansed volume. Off by default.
+struct Cleansing {
+  bool on = false;
+  int fluid_hu = 200;  // tagged fluid is at or above this
+  int tissue_hu = 45;  // the wall under the fluid
+};
+
 struct Scene {
   VolumeSource volume;
+  Cleansing cleanse;           // "effects.cleanse" in the file
   std::string distance_field;  // optional explicit Ds file; empty: prep's cache beside the volume
   Camera camera;
   TransferFunction transfer_function = transfer_function_preset("wall");
