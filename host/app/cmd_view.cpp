@@ -148,9 +148,203 @@ const char* kHelp[] = {
     "P: screenshot   H: help   Esc: quit",
 };
 
+// The Z-buffer comparator is not on every backend, so it is last in the cycle and left out where
+// it is not supported.
+constexpr LeapMode kModes[] = {LeapMode::kPure, LeapMode::kLossless, LeapMode::kPaper,
+                               LeapMode::kZbuffer};
+
+// The camera body at the centerline's first point, looking along it.
+nav::BodyState start_of(const nav::Centerline& line) {
+  nav::BodyState start;
+  start.position = line.points_mm.front();
+  start.forward = glm::normalize(line.points_mm[std::min<size_t>(5, line.points_mm.size() - 1)] -
+                                 line.points_mm.front());
+  start.up = std::fabs(start.forward.y) < 0.9 ? glm::dvec3(0, 1, 0) : glm::dvec3(1, 0, 0);
+  return start;
+}
+
+// The SDL window with its renderer and streaming texture. SDL must be initialised first.
+class Window {
+ public:
+  Window(int w, int h) : w_(w) {
+    win_ = SDL_CreateWindow("leapcast view", SDL_WINDOWPOS_UNDEFINED, SDL_WINDOWPOS_UNDEFINED, w, h,
+                            0);
+    if (!win_) throw InputError(std::string("SDL window: ") + SDL_GetError());
+    sr_ = SDL_CreateRenderer(win_, -1, 0);
+    if (!sr_) sr_ = SDL_CreateRenderer(win_, -1, SDL_RENDERER_SOFTWARE);
+    if (!sr_) {
+      const std::string error = SDL_GetError();
+      SDL_DestroyWindow(win_);
+      throw InputError("SDL renderer: " + error);
+    }
+    tex_ = SDL_CreateTexture(sr_, SDL_PIXELFORMAT_ABGR8888, SDL_TEXTUREACCESS_STREAMING, w, h);
+  }
+  Window(const Window&) = delete;
+  Window& operator=(const Window&) = delete;
+  ~Window() {
+    SDL_DestroyTexture(tex_);
+    SDL_DestroyRenderer(sr_);
+    SDL_DestroyWindow(win_);
+  }
+  void show(const Image& im) {
+    SDL_UpdateTexture(tex_, nullptr, im.rgba.data(), w_ * 4);
+    SDL_RenderClear(sr_);
+    SDL_RenderCopy(sr_, tex_, nullptr, nullptr);
+    SDL_RenderPresent(sr_);
+  }
+
+ private:
+  int w_;
+  SDL_Window* win_ = nullptr;
+  SDL_Renderer* sr_ = nullptr;
+  SDL_Texture* tex_ = nullptr;
+};
+
+// What the user controls, and the renderer the keys reconfigure.
+struct ViewState {
+  ViewState(scene::Scene scene, const LoadedScene& l, RendererOptions o,
+            std::unique_ptr<Renderer> r)
+      : s(std::move(scene)), loaded(l), ro(std::move(o)), renderer(std::move(r)) {
+    mode_i = int(std::find(std::begin(kModes), std::end(kModes), s.effects.leap) - kModes);
+    if (mode_i >= mode_count()) mode_i = 1;
+    for (size_t i = 0; i < tfs.size(); ++i)
+      if (tfs[i] == s.transfer_function.name()) tf_i = i;
+    fx = s.effects;
+    fx.leap = kModes[mode_i];
+    fx.biopsy_reuse = true;  // TF switches at a standstill start rays at the last first hit
+    configure();
+  }
+
+  int mode_count() const { return renderer->supports(Capability::kZbufferMethod) ? 4 : 3; }
+  void configure() {
+    renderer->set_volume(loaded.volume);
+    renderer->set_distance_field(loaded.field);
+    renderer->set_transfer_function(s.transfer_function);
+    renderer->set_lighting(s.lighting);
+    renderer->set_effects(fx);
+  }
+  void next_mode() {
+    mode_i = (mode_i + 1) % mode_count();
+    fx.leap = kModes[mode_i];
+    renderer->set_effects(fx);
+    message = "Leap mode " + to_string(fx.leap);
+  }
+  void next_tf() {
+    tf_i = (tf_i + 1) % tfs.size();
+    s.transfer_function = transfer_function_preset(tfs[tf_i]);
+    renderer->set_transfer_function(s.transfer_function);
+    message = "TF " + tfs[tf_i];
+  }
+  // Tries the next backend that can be created in this build.
+  void next_backend() {
+    for (size_t step = 1; step <= backends.size(); ++step) {
+      const size_t cur =
+          size_t(std::find(backends.begin(), backends.end(), renderer->name()) - backends.begin());
+      const std::string next = backends[(cur + step) % backends.size()];
+      try {
+        renderer = make_renderer(next, ro);
+        if (mode_i >= mode_count()) {
+          mode_i = 1;
+          fx.leap = kModes[mode_i];
+        }
+        configure();
+        message = "Backend " + next;
+        break;
+      } catch (const std::exception&) {
+        continue;
+      }
+    }
+  }
+  void key_down(SDL_Keycode k, bool* screenshot) {
+    held.insert(k);
+    if (k == SDLK_ESCAPE) quit = true;
+    if (k == SDLK_h) help = !help;
+    if (k == SDLK_p) *screenshot = true;
+    if (k == SDLK_g) target = !target;
+    if (k == SDLK_PLUS || k == SDLK_EQUALS || k == SDLK_KP_PLUS) speed = std::min(8.0, speed * 1.5);
+    if (k == SDLK_MINUS || k == SDLK_KP_MINUS) speed = std::max(0.1, speed / 1.5);
+    if (k == SDLK_l) next_mode();
+    if (k == SDLK_t) next_tf();
+    if (k == SDLK_b) next_backend();
+    message_frames = 90;
+  }
+  // Drains SDL's event queue (live and scripted input alike).
+  void poll_events(bool* screenshot) {
+    SDL_Event e;
+    while (SDL_PollEvent(&e)) {
+      if (e.type == SDL_QUIT) quit = true;
+      if (e.type == SDL_KEYUP) held.erase(e.key.keysym.sym);
+      if (e.type == SDL_MOUSEBUTTONDOWN && e.button.button == SDL_BUTTON_LEFT) dragging = true;
+      if (e.type == SDL_MOUSEBUTTONUP && e.button.button == SDL_BUTTON_LEFT) {
+        dragging = false;
+        drag = glm::dvec2(0.0);
+      }
+      if (e.type == SDL_MOUSEMOTION && dragging) drag += glm::dvec2(e.motion.xrel, e.motion.yrel);
+      if (e.type == SDL_KEYDOWN) key_down(e.key.keysym.sym, screenshot);
+    }
+  }
+  // The steering the held keys and the mouse drag ask for, in the camera's frame.
+  glm::dvec3 steer(int w, int h) const {
+    const auto has = [&](SDL_Keycode k) { return held.count(k) > 0; };
+    glm::dvec3 out(0.0);
+    out.z += (has(SDLK_w) || has(SDLK_UP)) - (has(SDLK_s) || has(SDLK_DOWN));
+    out.x += (has(SDLK_d) || has(SDLK_RIGHT)) - (has(SDLK_a) || has(SDLK_LEFT));
+    out.y += has(SDLK_q) - has(SDLK_e);
+    if (dragging) out += glm::dvec3(drag.x, -drag.y, 0.0) / (0.25 * std::min(w, h));
+    return out;
+  }
+  // The status lines, the last key's message, and the help or its hint.
+  void draw_hud(Image& shown, const FrameStats& stats, double clearance) {
+    char line1[200], line2[200];
+    std::snprintf(line1, sizeof line1, "%s %s %s  %.1f ms  %.1f fps", stats.backend.c_str(),
+                  stats.method.c_str(), s.transfer_function.name().c_str(), stats.ms,
+                  stats.ms > 0 ? 1000.0 / stats.ms : 0.0);
+    std::snprintf(line2, sizeof line2,
+                  "leaps/ray %.1f  iterations/ray %.0f  clearance %.1f mm  speed %.1f%s",
+                  stats.mean_leaps_per_ray(), stats.mean_iterations_per_ray(), clearance, speed,
+                  target ? "  target pull" : "");
+    draw_text(shown, 8, 8, line1, 2);
+    draw_text(shown, 8, 28, line2, 2);
+    if (message_frames-- > 0 && !message.empty())
+      draw_text(shown, 8, shown.height - 24, message, 2, 0xffff60);
+    if (help) {
+      for (size_t i = 0; i < std::size(kHelp); ++i)
+        draw_text(shown, 24, 60 + int(i) * 20, kHelp[i], 2, 0x80ff80);
+    } else {
+      draw_text(shown, shown.width - text_width("H: help", 2) - 8, 8, "H: help", 2);
+    }
+  }
+
+  scene::Scene s;
+  const LoadedScene& loaded;
+  RendererOptions ro;
+  std::unique_ptr<Renderer> renderer;
+  const std::vector<std::string> backends = renderer_names();
+  const std::vector<std::string> tfs = transfer_function_preset_names();
+  int mode_i = 0;
+  size_t tf_i = 0;
+  Effects fx;
+  std::set<SDL_Keycode> held;
+  glm::dvec2 drag{0.0};
+  bool dragging = false, help = false, target = true, quit = false;
+  double speed = 1.0;
+  std::string message;
+  int message_frames = 0;
+};
+
+// The time step of one frame: the clock's for live runs, a fixed step for scripted runs (so CI is
+// reproducible) and after a stall.
+double frame_step(std::chrono::steady_clock::time_point* last, bool scripted) {
+  const auto now = std::chrono::steady_clock::now();
+  const double dt = std::chrono::duration<double>(now - *last).count();
+  *last = now;
+  return scripted || dt <= 0.0 || dt > 0.1 ? 1.0 / 30.0 : dt;
+}
+
 }  // namespace
 
 int run_view(const ViewArgs& a) {
+  // Set-up: the scene, its Ds, the centerline and the potential field the camera body moves in.
   scene::Scene s = scene::load_scene(a.scene);
   if (!a.backend.empty()) s.backend = a.backend;
   int w = 640, h = 480;
@@ -176,174 +370,48 @@ int run_view(const ViewArgs& a) {
   progress.update("potential field", 0.0);
   const nav::PotentialField field(loaded.field, origin, line.points_mm.back());
   progress.finish("potential field");
-
   nav::BodyParams bp;
   bp.clearance_mm = 1.5;
-  nav::BodyState start;
-  start.position = line.points_mm.front();
-  start.forward = glm::normalize(line.points_mm[std::min<size_t>(5, line.points_mm.size() - 1)] -
-                                 line.points_mm.front());
-  start.up = std::fabs(start.forward.y) < 0.9 ? glm::dvec3(0, 1, 0) : glm::dvec3(1, 0, 0);
-  nav::CameraBody body(field, bp, start);
+  nav::CameraBody body(field, bp, start_of(line));
 
   if (SDL_Init(SDL_INIT_VIDEO) != 0) throw InputError(std::string("SDL: ") + SDL_GetError());
   struct SdlQuit {
     ~SdlQuit() { SDL_Quit(); }
   } sdl_quit;
-  SDL_Window* win =
-      SDL_CreateWindow("leapcast view", SDL_WINDOWPOS_UNDEFINED, SDL_WINDOWPOS_UNDEFINED, w, h, 0);
-  if (!win) throw InputError(std::string("SDL window: ") + SDL_GetError());
-  SDL_Renderer* sr = SDL_CreateRenderer(win, -1, 0);
-  if (!sr) sr = SDL_CreateRenderer(win, -1, SDL_RENDERER_SOFTWARE);
-  if (!sr) throw InputError(std::string("SDL renderer: ") + SDL_GetError());
-  SDL_Texture* tex =
-      SDL_CreateTexture(sr, SDL_PIXELFORMAT_ABGR8888, SDL_TEXTUREACCESS_STREAMING, w, h);
-
-  const std::vector<std::string> backends = renderer_names();
-  const std::vector<std::string> tfs = transfer_function_preset_names();
-  // The Z-buffer comparator is not on every backend, so it is last in the cycle and left out
-  // where it is not supported.
-  const LeapMode modes[] = {LeapMode::kPure, LeapMode::kLossless, LeapMode::kPaper,
-                            LeapMode::kZbuffer};
-  const auto mode_count = [&] { return renderer->supports(Capability::kZbufferMethod) ? 4 : 3; };
-  int mode_i = int(std::find(std::begin(modes), std::end(modes), s.effects.leap) - modes);
-  if (mode_i >= mode_count()) mode_i = 1;
-  size_t tf_i = 0;
-  for (size_t i = 0; i < tfs.size(); ++i)
-    if (tfs[i] == s.transfer_function.name()) tf_i = i;
-  Effects fx = s.effects;
-  fx.leap = modes[mode_i];
-  fx.biopsy_reuse = true;  // TF switches at a standstill start rays at the last first hit
-  auto configure = [&] {
-    renderer->set_volume(loaded.volume);
-    renderer->set_distance_field(loaded.field);
-    renderer->set_transfer_function(s.transfer_function);
-    renderer->set_lighting(s.lighting);
-    renderer->set_effects(fx);
-  };
-  configure();
-
-  ScriptPlayer player(std::move(script), a.script);
-  std::set<SDL_Keycode> held;
-  glm::dvec2 drag(0.0);
-  bool dragging = false, help = false, target = true, quit = false;
-  double speed = 1.0;
-  std::string message;
-  int message_frames = 0, shots = 0;
-  auto last = std::chrono::steady_clock::now();
-  Image shown(w, h);
   FrameStats stats;
+  {
+    Window window(w, h);
+    ViewState st(s, loaded, ro, std::move(renderer));
+    ScriptPlayer player(std::move(script), a.script);
+    int shots = 0;
+    auto last = std::chrono::steady_clock::now();
+    Image shown(w, h);
+    // Per frame: input, the body's step, the frame with its HUD, the screenshot, the window.
+    for (int frame = 0; !st.quit && (a.max_frames < 0 || frame < a.max_frames); ++frame) {
+      player.tick(w, h);
+      if (player.quit()) break;
+      bool screenshot = frame == a.screenshot_at;
+      st.poll_events(&screenshot);
+      body.mutable_params().user_force = 60.0 * st.speed;
+      body.mutable_params().max_speed_mm_s = 40.0 * st.speed;
+      body.step(frame_step(&last, !a.script.empty()), st.steer(w, h), st.target);
 
-  for (int frame = 0; !quit && (a.max_frames < 0 || frame < a.max_frames); ++frame) {
-    player.tick(w, h);
-    if (player.quit()) break;
-    bool screenshot = frame == a.screenshot_at;
-    SDL_Event e;
-    while (SDL_PollEvent(&e)) {
-      if (e.type == SDL_QUIT) quit = true;
-      if (e.type == SDL_KEYUP) held.erase(e.key.keysym.sym);
-      if (e.type == SDL_MOUSEBUTTONDOWN && e.button.button == SDL_BUTTON_LEFT) dragging = true;
-      if (e.type == SDL_MOUSEBUTTONUP && e.button.button == SDL_BUTTON_LEFT) {
-        dragging = false;
-        drag = glm::dvec2(0.0);
+      const Frame f = st.renderer->render(body.camera(st.s.camera.fov_y_deg), w, h);
+      stats = f.stats;
+      shown = f.image;
+      for (uint8_t* p = shown.rgba.data(); p < shown.rgba.data() + shown.rgba.size(); p += 4)
+        p[3] = 255;
+      st.draw_hud(shown, stats, body.clearance());
+      if (screenshot) {
+        const std::string path =
+            !a.screenshot.empty() ? a.screenshot : "screenshot_" + std::to_string(shots) + ".png";
+        ++shots;
+        imageio::write_image(shown, path);
+        std::printf("screenshot %s (frame %d)\n", path.c_str(), frame);
       }
-      if (e.type == SDL_MOUSEMOTION && dragging) drag += glm::dvec2(e.motion.xrel, e.motion.yrel);
-      if (e.type != SDL_KEYDOWN) continue;
-      const SDL_Keycode k = e.key.keysym.sym;
-      held.insert(k);
-      if (k == SDLK_ESCAPE) quit = true;
-      if (k == SDLK_h) help = !help;
-      if (k == SDLK_p) screenshot = true;
-      if (k == SDLK_g) target = !target;
-      if (k == SDLK_PLUS || k == SDLK_EQUALS || k == SDLK_KP_PLUS)
-        speed = std::min(8.0, speed * 1.5);
-      if (k == SDLK_MINUS || k == SDLK_KP_MINUS) speed = std::max(0.1, speed / 1.5);
-      if (k == SDLK_l) {
-        mode_i = (mode_i + 1) % mode_count();
-        fx.leap = modes[mode_i];
-        renderer->set_effects(fx);
-        message = "Leap mode " + to_string(fx.leap);
-      }
-      if (k == SDLK_t) {
-        tf_i = (tf_i + 1) % tfs.size();
-        s.transfer_function = transfer_function_preset(tfs[tf_i]);
-        renderer->set_transfer_function(s.transfer_function);
-        message = "TF " + tfs[tf_i];
-      }
-      if (k == SDLK_b) {
-        // Try the next backend that can be created in this build.
-        for (size_t step = 1; step <= backends.size(); ++step) {
-          const size_t cur = size_t(std::find(backends.begin(), backends.end(), renderer->name()) -
-                                    backends.begin());
-          const std::string next = backends[(cur + step) % backends.size()];
-          try {
-            renderer = make_renderer(next, ro);
-            if (mode_i >= mode_count()) {
-              mode_i = 1;
-              fx.leap = modes[mode_i];
-            }
-            configure();
-            message = "Backend " + next;
-            break;
-          } catch (const std::exception&) {
-            continue;
-          }
-        }
-      }
-      message_frames = 90;
+      window.show(shown);
     }
-    const auto has = [&](SDL_Keycode k) { return held.count(k) > 0; };
-    glm::dvec3 steer(0.0);
-    steer.z += (has(SDLK_w) || has(SDLK_UP)) - (has(SDLK_s) || has(SDLK_DOWN));
-    steer.x += (has(SDLK_d) || has(SDLK_RIGHT)) - (has(SDLK_a) || has(SDLK_LEFT));
-    steer.y += has(SDLK_q) - has(SDLK_e);
-    if (dragging) steer += glm::dvec3(drag.x, -drag.y, 0.0) / (0.25 * std::min(w, h));
-    body.mutable_params().user_force = 60.0 * speed;
-    body.mutable_params().max_speed_mm_s = 40.0 * speed;
-    const auto now = std::chrono::steady_clock::now();
-    double dt = std::chrono::duration<double>(now - last).count();
-    last = now;
-    // Scripted runs use a fixed step so CI is reproducible; live runs follow the clock.
-    if (!a.script.empty() || dt <= 0.0 || dt > 0.1) dt = 1.0 / 30.0;
-    body.step(dt, steer, target);
-
-    const Frame f = renderer->render(body.camera(s.camera.fov_y_deg), w, h);
-    stats = f.stats;
-    shown = f.image;
-    for (uint8_t* p = shown.rgba.data(); p < shown.rgba.data() + shown.rgba.size(); p += 4)
-      p[3] = 255;
-    char line1[200], line2[200];
-    std::snprintf(line1, sizeof line1, "%s %s %s  %.1f ms  %.1f fps", stats.backend.c_str(),
-                  stats.method.c_str(), s.transfer_function.name().c_str(), stats.ms,
-                  stats.ms > 0 ? 1000.0 / stats.ms : 0.0);
-    std::snprintf(line2, sizeof line2,
-                  "leaps/ray %.1f  iterations/ray %.0f  clearance %.1f mm  speed %.1f%s",
-                  stats.mean_leaps_per_ray(), stats.mean_iterations_per_ray(), body.clearance(),
-                  speed, target ? "  target pull" : "");
-    draw_text(shown, 8, 8, line1, 2);
-    draw_text(shown, 8, 28, line2, 2);
-    if (message_frames-- > 0 && !message.empty()) draw_text(shown, 8, h - 24, message, 2, 0xffff60);
-    if (help) {
-      for (size_t i = 0; i < std::size(kHelp); ++i)
-        draw_text(shown, 24, 60 + int(i) * 20, kHelp[i], 2, 0x80ff80);
-    } else {
-      draw_text(shown, w - text_width("H: help", 2) - 8, 8, "H: help", 2);
-    }
-    if (screenshot) {
-      const std::string path =
-          !a.screenshot.empty() ? a.screenshot : "screenshot_" + std::to_string(shots) + ".png";
-      ++shots;
-      imageio::write_image(shown, path);
-      std::printf("screenshot %s (frame %d)\n", path.c_str(), frame);
-    }
-    SDL_UpdateTexture(tex, nullptr, shown.rgba.data(), w * 4);
-    SDL_RenderClear(sr);
-    SDL_RenderCopy(sr, tex, nullptr, nullptr);
-    SDL_RenderPresent(sr);
   }
-  SDL_DestroyTexture(tex);
-  SDL_DestroyRenderer(sr);
-  SDL_DestroyWindow(win);
   std::printf("view: last frame %.1f ms on %s\n", stats.ms, stats.backend.c_str());
   return 0;
 }

@@ -40,9 +40,8 @@ TransferFunction everywhere_visible_tf() {
                           "volumepro");
 }
 
-}  // namespace
-
-int run_bench_volumepro(const BenchArgs& a) {
+// The backend --volumepro runs on: systemc or rtl, and built.
+std::string volumepro_backend(const BenchArgs& a) {
   if (a.vp_volume < 16 || a.vp_volume > 1024) {
     throw InputError("--volume-size: must be in [16, 1024], got " + std::to_string(a.vp_volume));
   }
@@ -60,6 +59,10 @@ int run_bench_volumepro(const BenchArgs& a) {
     throw InputError("--backend: this build has no " + backend +
                      " backend (configure with LEAPCAST_WITH_HW)");
   }
+  return backend;
+}
+
+RendererOptions volumepro_options(const BenchArgs& a) {
   RendererOptions ro = renderer_options(0, a.params);
   ro.params.try_emplace("pipelines", std::to_string(kVpPipelines));
   ro.params.try_emplace("clock_mhz", "125");
@@ -74,7 +77,155 @@ int run_bench_volumepro(const BenchArgs& a) {
   // The loop test where the index advances: no position trip spent on ending a ray, so the
   // position stage is no longer the one stage that issues more than once per sample.
   ro.params.try_emplace("ray_end_early", "1");
-  auto renderer = make_renderer(backend, ro);  // bad --param values fail here
+  return ro;
+}
+
+// An orthographic camera looking along +z through the middle of the volume, its image as high as
+// the volume.
+Camera along_slices(const Volume& volume) {
+  const glm::dvec3 ext = glm::dvec3(volume.dims) * volume.spacing_mm;
+  const glm::dvec3 lo = volume.origin_mm - 0.5 * volume.spacing_mm;
+  Camera cam;
+  cam.projection = Projection::kOrthographic;
+  cam.position = {lo.x + 0.5 * ext.x, lo.y + 0.5 * ext.y, lo.z - 2.0};
+  cam.look_at = cam.position + glm::dvec3(0.0, 0.0, 1.0);
+  cam.up = {0.0, 1.0, 0.0};
+  cam.ortho_height_mm = ext.y;
+  return cam;
+}
+
+// The frame's figures, as VolumePro's are stated.
+struct VpFigures {
+  double wall_s = 0.0;
+  double cycles = 0.0, clock_mhz = 0.0, pipelines = 0.0, samples = 0.0, shaded = 0.0;
+  double rate = 0.0;       // samples per modelled second
+  double per_clock = 0.0;  // samples per pipeline per clock
+  double bytes_per_sample = 0.0, energy_uj = 0.0;
+  double fps_full = 0.0;  // frames per second of a full view, one ray per voxel column
+};
+
+VpFigures figures_of(const FrameStats& st, int vp_volume, double wall_s) {
+  VpFigures v;
+  v.wall_s = wall_s;
+  v.cycles = counter(st, "cycles");
+  v.clock_mhz = counter(st, "clock_mhz");
+  v.pipelines = counter(st, "pipelines");
+  v.samples = double(st.samples);
+  v.shaded = double(st.shaded);
+  const double seconds = v.cycles / (v.clock_mhz * 1e6);
+  v.rate = seconds > 0 ? v.samples / seconds : 0.0;
+  v.per_clock = v.cycles > 0 ? v.samples / (v.cycles * v.pipelines) : 0.0;
+  // Traffic and energy as the driver prices every frame (model/cost).
+  v.bytes_per_sample = counter(st, "bytes_per_sample");
+  v.energy_uj = counter(st, "energy.total_uj");
+  const double full_samples = std::pow(double(vp_volume), 3.0);  // a 256^2 view of 256^3
+  v.fps_full = v.rate / full_samples;
+  return v;
+}
+
+double energy_per_sample_pj(const VpFigures& v) {
+  return v.samples > 0 ? v.energy_uj * 1e6 / v.samples : 0.0;
+}
+
+// The memory=cache rows: bytes from the backing store, and where the frame's time goes: the share
+// of cycles the DRAM data bus moved data (its bandwidth limit is 1.0), the share of brick reads
+// that changed a row, and the share of cache accesses that waited for a fill.
+void backing_store_rows(std::ostringstream& md, const FrameStats& st, const VpFigures& v) {
+  char line[512];
+  const double dram = counter(st, "mem.dram_bytes");
+  if (dram <= 0) return;
+  std::snprintf(line, sizeof line,
+                "| bytes/sample from the backing store (memory=cache) | %.2f | | |\n",
+                v.samples > 0 ? dram / v.samples : 0.0);
+  md << line;
+  const double reads = counter(st, "mem.dram_row_hits") + counter(st, "mem.dram_row_misses");
+  const double accesses =
+      counter(st, "mem.cache_access_hits") + counter(st, "mem.cache_access_misses");
+  std::snprintf(line, sizeof line,
+                "| DRAM data bus busy / row misses per read / cache accesses that waited | "
+                "%.3f / %.3f / %.4f | | |\n",
+                v.cycles > 0 ? counter(st, "mem.dram_bus_cycles") / v.cycles : 0.0,
+                reads > 0 ? counter(st, "mem.dram_row_misses") / reads : 0.0,
+                accesses > 0 ? counter(st, "mem.cache_access_misses") / accesses : 0.0);
+  md << line;
+}
+
+std::string volumepro_markdown(const BenchArgs& a, const std::string& backend, const Volume& volume,
+                               const Effects& fx, const Frame& f, const VpFigures& v) {
+  std::ostringstream md;
+  char line[512];
+  md << "# leapcast under VolumePro 500's conditions\n\n";
+  std::snprintf(line, sizeof line,
+                "Run: %s backend, pipe phantom %dx%dx%d (%.1fx%.1fx%.1f mm voxels), orthographic "
+                "along z, %dx%d image, step %.2f mm (one sample per slice), Phong on every "
+                "sample (TF opacity > 0 at every value), central gradient, pure sampling (no "
+                "leaping), no early termination, %g pipelines at %g MHz; simulated in %.1f s.\n\n",
+                backend.c_str(), volume.dims.x, volume.dims.y, volume.dims.z, volume.spacing_mm.x,
+                volume.spacing_mm.y, volume.spacing_mm.z, a.vp_size, a.vp_size, fx.step_mm,
+                v.pipelines, v.clock_mhz, v.wall_s);
+  md << line;
+  md << "| figure | leapcast (modelled) | VolumePro 500 (published) | ratio |\n"
+        "|---|---|---|---|\n";
+  std::snprintf(line, sizeof line, "| samples/s | %.1f M | %.0f M | %.3f |\n", v.rate / 1e6,
+                kVpSamplesPerS / 1e6, v.rate / kVpSamplesPerS);
+  md << line;
+  std::snprintf(line, sizeof line, "| samples per pipeline per clock | %.3f | 1 | %.3f |\n",
+                v.per_clock, v.per_clock);
+  md << line;
+  // VolumePro's frame rate is for 256^3; another volume size gets no ratio.
+  char ratio[32] = "";
+  if (a.vp_volume == 256) std::snprintf(ratio, sizeof ratio, "%.3f", v.fps_full / kVpFps);
+  std::snprintf(
+      line, sizeof line,
+      "| %d^3 frames/s (%d^2 view, one ray per voxel column) | %.1f | %.0f (256^3) | %s |\n",
+      a.vp_volume, a.vp_volume, v.fps_full, kVpFps, ratio);
+  md << line;
+  std::snprintf(line, sizeof line,
+                "| bytes/sample (on-chip memory words read and written) | %.1f | | |\n",
+                v.bytes_per_sample);
+  md << line;
+  std::snprintf(line, sizeof line,
+                "| energy per sample (dynamic, 45 nm, docs/cost.md) | %.1f pJ | | |\n",
+                energy_per_sample_pj(v));
+  md << line;
+  backing_store_rows(md, f.stats, v);
+  std::snprintf(line, sizeof line,
+                "\nThis frame: %.0f cycles, %.0f samples (%.0f shaded), %.0f rays.\n", v.cycles,
+                v.samples, v.shaded, double(f.stats.rays));
+  md << line;
+  md << "\nVolumePro 500: H. Pfister, J. Hardenbergh, J. Knittel, H. Lauer, L. Seiler, \"The "
+        "VolumePro Real-Time Ray-Casting System\", SIGGRAPH 1999, pp. 251-260, "
+        "doi:10.1145/311535.311563 (abstract: more than 500 million interpolated, Phong "
+        "illuminated, composited samples per second, a 256^3 volume at 30 frames per second); "
+        "4 pipelines at 125 MHz as stated in leapcast issue 15.\n";
+  return md.str();
+}
+
+nlohmann::json volumepro_json(const BenchArgs& a, const std::string& backend, const Volume& volume,
+                              const Effects& fx, const Frame& f, const VpFigures& v) {
+  return {{"backend", backend},
+          {"volume", {volume.dims.x, volume.dims.y, volume.dims.z}},
+          {"image", {a.vp_size, a.vp_size}},
+          {"step_mm", fx.step_mm},
+          {"pipelines", v.pipelines},
+          {"clock_mhz", v.clock_mhz},
+          {"cycles", v.cycles},
+          {"samples", v.samples},
+          {"shaded", v.shaded},
+          {"samples_per_s", v.rate},
+          {"samples_per_pipeline_clock", v.per_clock},
+          {"bytes_per_sample", v.bytes_per_sample},
+          {"energy_per_sample_pj", energy_per_sample_pj(v)},
+          {"full_frame_fps", v.fps_full},
+          {"sim_wall_s", v.wall_s},
+          {"counters", f.stats.counters}};
+}
+
+}  // namespace
+
+int run_bench_volumepro(const BenchArgs& a) {
+  const std::string backend = volumepro_backend(a);
+  auto renderer = make_renderer(backend, volumepro_options(a));  // bad --param values fail here
   if (!a.out_dir.empty()) {
     std::error_code ec;
     std::filesystem::create_directories(a.out_dir, ec);
@@ -90,14 +241,7 @@ int run_bench_volumepro(const BenchArgs& a) {
   if (!a.quiet) std::fprintf(stderr, "volumepro: generating the %d^3 pipe phantom\n", a.vp_volume);
   prep::Phantom ph = prep::make_phantom(po);
   auto volume = std::make_shared<Volume>(std::move(ph.volume));
-  const glm::dvec3 ext = glm::dvec3(volume->dims) * volume->spacing_mm;
-  const glm::dvec3 lo = volume->origin_mm - 0.5 * volume->spacing_mm;
-  Camera cam;
-  cam.projection = Projection::kOrthographic;
-  cam.position = {lo.x + 0.5 * ext.x, lo.y + 0.5 * ext.y, lo.z - 2.0};
-  cam.look_at = cam.position + glm::dvec3(0.0, 0.0, 1.0);
-  cam.up = {0.0, 1.0, 0.0};
-  cam.ortho_height_mm = ext.y;
+  const Camera cam = along_slices(*volume);
   Effects fx;
   fx.shading = Shading::kPhong;
   fx.gradient = Gradient::kCentral;
@@ -117,110 +261,14 @@ int run_bench_volumepro(const BenchArgs& a) {
   const Frame f = renderer->render(cam, a.vp_size, a.vp_size);
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const VpFigures v = figures_of(f.stats, a.vp_volume, wall_s);
 
-  const double cycles = counter(f.stats, "cycles");
-  const double clock_mhz = counter(f.stats, "clock_mhz");
-  const double pipelines = counter(f.stats, "pipelines");
-  const double samples = double(f.stats.samples);
-  const double shaded = double(f.stats.shaded);
-
-  const double seconds = cycles / (clock_mhz * 1e6);
-  const double rate = seconds > 0 ? samples / seconds : 0.0;
-  const double per_clock = cycles > 0 ? samples / (cycles * pipelines) : 0.0;
-  // Traffic and energy as the driver prices every frame (model/cost).
-  const double bytes_per_sample = counter(f.stats, "bytes_per_sample");
-  const double energy_uj = counter(f.stats, "energy.total_uj");
-  const double full_samples = std::pow(double(a.vp_volume), 3.0);  // a 256^2 view of 256^3
-  const double fps_full = rate / full_samples;
-
-  std::ostringstream md;
-  char line[512];
-  md << "# leapcast under VolumePro 500's conditions\n\n";
-  std::snprintf(line, sizeof line,
-                "Run: %s backend, pipe phantom %dx%dx%d (%.1fx%.1fx%.1f mm voxels), orthographic "
-                "along z, %dx%d image, step %.2f mm (one sample per slice), Phong on every "
-                "sample (TF opacity > 0 at every value), central gradient, pure sampling (no "
-                "leaping), no early termination, %g pipelines at %g MHz; simulated in %.1f s.\n\n",
-                backend.c_str(), volume->dims.x, volume->dims.y, volume->dims.z,
-                volume->spacing_mm.x, volume->spacing_mm.y, volume->spacing_mm.z, a.vp_size,
-                a.vp_size, fx.step_mm, pipelines, clock_mhz, wall_s);
-  md << line;
-  md << "| figure | leapcast (modelled) | VolumePro 500 (published) | ratio |\n"
-        "|---|---|---|---|\n";
-  std::snprintf(line, sizeof line, "| samples/s | %.1f M | %.0f M | %.3f |\n", rate / 1e6,
-                kVpSamplesPerS / 1e6, rate / kVpSamplesPerS);
-  md << line;
-  std::snprintf(line, sizeof line, "| samples per pipeline per clock | %.3f | 1 | %.3f |\n",
-                per_clock, per_clock);
-  md << line;
-  // VolumePro's frame rate is for 256^3; another volume size gets no ratio.
-  char ratio[32] = "";
-  if (a.vp_volume == 256) std::snprintf(ratio, sizeof ratio, "%.3f", fps_full / kVpFps);
-  std::snprintf(
-      line, sizeof line,
-      "| %d^3 frames/s (%d^2 view, one ray per voxel column) | %.1f | %.0f (256^3) | %s |\n",
-      a.vp_volume, a.vp_volume, fps_full, kVpFps, ratio);
-  md << line;
-  std::snprintf(line, sizeof line,
-                "| bytes/sample (on-chip memory words read and written) | %.1f | | |\n",
-                bytes_per_sample);
-  md << line;
-  std::snprintf(line, sizeof line,
-                "| energy per sample (dynamic, 45 nm, docs/cost.md) | %.1f pJ | | |\n",
-                samples > 0 ? energy_uj * 1e6 / samples : 0.0);
-  md << line;
-  const double dram = counter(f.stats, "mem.dram_bytes");
-  if (dram > 0) {
-    std::snprintf(line, sizeof line,
-                  "| bytes/sample from the backing store (memory=cache) | %.2f | | |\n",
-                  samples > 0 ? dram / samples : 0.0);
-    md << line;
-    // Where a memory=cache frame's time goes: the share of cycles the DRAM data bus moved data
-    // (its bandwidth limit is 1.0), the share of brick reads that changed a row, and the share
-    // of cache accesses that waited for a fill.
-    const double reads =
-        counter(f.stats, "mem.dram_row_hits") + counter(f.stats, "mem.dram_row_misses");
-    const double accesses =
-        counter(f.stats, "mem.cache_access_hits") + counter(f.stats, "mem.cache_access_misses");
-    std::snprintf(line, sizeof line,
-                  "| DRAM data bus busy / row misses per read / cache accesses that waited | "
-                  "%.3f / %.3f / %.4f | | |\n",
-                  cycles > 0 ? counter(f.stats, "mem.dram_bus_cycles") / cycles : 0.0,
-                  reads > 0 ? counter(f.stats, "mem.dram_row_misses") / reads : 0.0,
-                  accesses > 0 ? counter(f.stats, "mem.cache_access_misses") / accesses : 0.0);
-    md << line;
-  }
-  std::snprintf(line, sizeof line,
-                "\nThis frame: %.0f cycles, %.0f samples (%.0f shaded), %.0f rays.\n", cycles,
-                samples, shaded, double(f.stats.rays));
-  md << line;
-  md << "\nVolumePro 500: H. Pfister, J. Hardenbergh, J. Knittel, H. Lauer, L. Seiler, \"The "
-        "VolumePro Real-Time Ray-Casting System\", SIGGRAPH 1999, pp. 251-260, "
-        "doi:10.1145/311535.311563 (abstract: more than 500 million interpolated, Phong "
-        "illuminated, composited samples per second, a 256^3 volume at 30 frames per second); "
-        "4 pipelines at 125 MHz as stated in leapcast issue 15.\n";
-  std::fputs(md.str().c_str(), stdout);
-
+  const std::string md = volumepro_markdown(a, backend, *volume, fx, f, v);
+  std::fputs(md.c_str(), stdout);
   if (!a.out_dir.empty()) {
     const std::string base = (std::filesystem::path(a.out_dir) / "volumepro").string();
-    io::write_file(base + ".md", md.str());
-    nlohmann::json j = {{"backend", backend},
-                        {"volume", {volume->dims.x, volume->dims.y, volume->dims.z}},
-                        {"image", {a.vp_size, a.vp_size}},
-                        {"step_mm", fx.step_mm},
-                        {"pipelines", pipelines},
-                        {"clock_mhz", clock_mhz},
-                        {"cycles", cycles},
-                        {"samples", samples},
-                        {"shaded", shaded},
-                        {"samples_per_s", rate},
-                        {"samples_per_pipeline_clock", per_clock},
-                        {"bytes_per_sample", bytes_per_sample},
-                        {"energy_per_sample_pj", samples > 0 ? energy_uj * 1e6 / samples : 0.0},
-                        {"full_frame_fps", fps_full},
-                        {"sim_wall_s", wall_s},
-                        {"counters", f.stats.counters}};
-    io::write_file(base + ".json", j.dump(2) + "\n");
+    io::write_file(base + ".md", md);
+    io::write_file(base + ".json", volumepro_json(a, backend, *volume, fx, f, v).dump(2) + "\n");
   }
   return 0;
 }

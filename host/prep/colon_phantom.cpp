@@ -257,10 +257,9 @@ struct ColonModel {
   }
 };
 
-// The model for dims. If the colon and its fat do not fit inside the grid, sets *misfit to the
-// first axis it crosses (0, 1, 2) and returns early; *misfit stays -1 when it fits.
-ColonModel build_model(const PhantomOptions& options, glm::ivec3 dims, int* misfit) {
-  *misfit = -1;
+// The grid's spacing, the noise and the scales of the body (g) and of the colon's cross-section
+// (gr) for dims.
+ColonModel scaled_model(const PhantomOptions& options, glm::ivec3 dims) {
   ColonModel m;
   m.sp = phantom_spacing_mm("colon");
   m.extent = glm::dvec3(dims - 1) * m.sp;
@@ -272,9 +271,12 @@ ColonModel build_model(const PhantomOptions& options, glm::ivec3 dims, int* misf
                   static_cast<double>(dims.z) / full.z});
   // The cross-section shrinks with the grid but never below a radius of 6 voxels.
   m.gr = std::max(m.g, 6.0 * std::max(m.sp.x, m.sp.y) / kMinDefaultRadiusMm);
-  GeometryRng rng(options.seed);
+  return m;
+}
 
-  // Centre line: spline through the control points, then low-frequency wiggles.
+// The centre line as a dense polyline: a spline through the control points, then low-frequency
+// wiggles of seed-dependent phase.
+std::vector<glm::dvec3> wiggled_spline(const ColonModel& m, GeometryRng& rng) {
   std::vector<glm::dvec3> ctrl;
   for (const auto& c : kControl) ctrl.push_back(glm::dvec3{c[0], c[1], c[2]} * m.extent);
   std::vector<glm::dvec3> dense;
@@ -300,24 +302,31 @@ ColonModel build_model(const PhantomOptions& options, glm::ivec3 dims, int* misf
       dense[i][a] += wiggle * env * std::sin(2.0 * std::numbers::pi * freq[a] * t + phase[a]);
     }
   }
+  return dense;
+}
+
+// The fine centre line (~1 mm vertices, the ground truth) and the coarse segments the voxel loop
+// searches, both from the dense polyline.
+void set_centre_line(ColonModel& m, const std::vector<glm::dvec3>& dense) {
   m.line = make_centre_line(resample(dense, 1.0));
   const double length = m.line.length();
-  {
-    const std::vector<glm::dvec3> coarse = resample(dense, std::max(1.0, 3.0 * m.gr));
-    double arc = 0.0;
-    for (size_t i = 0; i + 1 < coarse.size(); ++i) {
-      const glm::dvec3 d = coarse[i + 1] - coarse[i];
-      const double len = glm::length(d);
-      m.segments.push_back({coarse[i], d / len, len, arc});
-      arc += len;
-    }
-    // The coarse polyline is a hair shorter than the fine one; scale its arc to the same length
-    // so that radius and fold positions agree between them.
-    const double scale = length / arc;
-    for (Segment& s : m.segments) s.arc *= scale;
+  const std::vector<glm::dvec3> coarse = resample(dense, std::max(1.0, 3.0 * m.gr));
+  double arc = 0.0;
+  for (size_t i = 0; i + 1 < coarse.size(); ++i) {
+    const glm::dvec3 d = coarse[i + 1] - coarse[i];
+    const double len = glm::length(d);
+    m.segments.push_back({coarse[i], d / len, len, arc});
+    arc += len;
   }
+  // The coarse polyline is a hair shorter than the fine one; scale its arc to the same length so
+  // that radius and fold positions agree between them.
+  const double scale = length / arc;
+  for (Segment& s : m.segments) s.arc *= scale;
+}
 
-  // Radius and fold tables.
+// Wall and fat thicknesses, the folds, and the radius without and with folds along the arc.
+void tabulate_radius(ColonModel& m, GeometryRng& rng) {
+  const double length = m.line.length();
   m.wall = std::max(kWallMm * m.gr, 2.0 * m.sp.x);
   m.pericolic = std::max(kPericolicFatMm * m.gr, 2.0 * m.sp.x);
   m.fold_period = kFoldPeriodMm * m.gr;
@@ -344,14 +353,12 @@ ColonModel build_model(const PhantomOptions& options, glm::ivec3 dims, int* misf
     m.radius_min = std::min(m.radius_min, r);
   }
   m.influence = m.radius_max + m.wall + m.pericolic + m.ramp;
-  const auto fold_mid = [&](double s) {
-    const double k = std::clamp(std::floor((s - m.fold_first) / m.fold_period), 0.0,
-                                static_cast<double>(m.fold_count - 2));
-    return m.fold_first + (k + 0.5) * m.fold_period;
-  };
+}
 
-  // Fluid pool: between the folds nearest the pool's ends, filled to kPoolDepth of the radius
-  // above the lowest point of the lumen there.
+// Fluid pool: between the folds nearest the pool's ends, filled to kPoolDepth of the radius above
+// the lowest point of the lumen there.
+void place_pool(ColonModel& m) {
+  const double length = m.line.length();
   const auto fold_centre = [&](double s) {
     const double k = std::clamp(std::round((s - m.fold_first) / m.fold_period), 0.0,
                                 static_cast<double>(m.fold_count - 1));
@@ -368,8 +375,16 @@ ColonModel build_model(const PhantomOptions& options, glm::ivec3 dims, int* misf
     }
   }
   m.pool_level_y = lowest + kPoolDepth * lowest_r;
+}
 
-  // Polyps: midway between folds, at a seed-dependent angle around the wall.
+// Polyps: midway between folds, at a seed-dependent angle around the wall.
+void place_polyps(ColonModel& m, GeometryRng& rng) {
+  const double length = m.line.length();
+  const auto fold_mid = [&](double s) {
+    const double k = std::clamp(std::floor((s - m.fold_first) / m.fold_period), 0.0,
+                                static_cast<double>(m.fold_count - 2));
+    return m.fold_first + (k + 0.5) * m.fold_period;
+  };
   for (size_t i = 0; i < kPolypAt.size(); ++i) {
     const double s = fold_mid((kPolypAt[i] + rng.uniform(-0.01, 0.01)) * length);
     const double rp = std::max(kPolypRadiusMm[i] * m.gr, 2.0 * m.sp.x);
@@ -379,8 +394,10 @@ ColonModel build_model(const PhantomOptions& options, glm::ivec3 dims, int* misf
         std::cos(angle) * m.line.normal[vi] + std::sin(angle) * m.line.binormal[vi];
     m.polyps.push_back({m.line.point(s) + (m.radius(s) - kPolypInset * rp) * radial, rp, kPolypHu});
   }
+}
 
-  // Body, subcutaneous fat and spine.
+// Body, subcutaneous fat and spine.
+void place_body_and_spine(ColonModel& m) {
   m.body_cx = 0.5 * m.extent.x;
   m.body_cy = 0.5 * m.extent.y;
   m.body_a = 0.46 * m.extent.x;
@@ -392,8 +409,10 @@ ColonModel build_model(const PhantomOptions& options, glm::ivec3 dims, int* misf
   m.spine_shell = std::max(kSpineShellMm * m.g, 1.5 * m.sp.x);
   m.vertebra = std::max(kVertebraMm * m.g, 8.0 * m.sp.z);
   m.disc = std::max(kDiscMm * m.g, 2.0 * m.sp.z);
+}
 
-  // Small-bowel gas: spheres in soft tissue, well clear of the colon, the spine and each other.
+// Small-bowel gas: spheres in soft tissue, well clear of the colon, the spine and each other.
+void place_pockets(ColonModel& m, GeometryRng& rng) {
   for (int tries = 0; tries < 4000 && static_cast<int>(m.pockets.size()) < kPockets; ++tries) {
     const double r = std::max(rng.uniform(4.0, 9.0) * m.g, 3.0 * m.sp.x);
     const glm::dvec3 c{rng.uniform(0.2, 0.8) * m.extent.x, rng.uniform(0.3, 0.75) * m.extent.y,
@@ -408,19 +427,34 @@ ColonModel build_model(const PhantomOptions& options, glm::ivec3 dims, int* misf
     for (const auto& [pc, pr] : m.pockets) apart = apart && glm::length(c - pc) > pr + clearance;
     if (apart) m.pockets.emplace_back(c, r);
   }
+}
 
-  // The colon and its fat must lie inside the volume and inside the body.
+// The first axis (0, 1, 2) on which the colon and its fat leave the volume, or -1 when they fit.
+int misfit_axis(const ColonModel& m) {
   for (const glm::dvec3& p : m.line.pts) {
     double arc = 0.0;
     m.line_distance(p, &arc);
     const double reach = m.radius(arc) + m.wall + m.pericolic;
     for (int a = 0; a < 3; ++a) {
-      if (p[a] - reach < 0.0 || p[a] + reach > m.extent[a]) {
-        *misfit = a;
-        return m;
-      }
+      if (p[a] - reach < 0.0 || p[a] + reach > m.extent[a]) return a;
     }
   }
+  return -1;
+}
+
+// The model for dims. If the colon and its fat do not fit inside the grid, sets *misfit to the
+// first axis it crosses (0, 1, 2); *misfit is -1 when it fits. The steps draw from one random
+// sequence in this order, so the order is part of the phantom's bytes.
+ColonModel build_model(const PhantomOptions& options, glm::ivec3 dims, int* misfit) {
+  ColonModel m = scaled_model(options, dims);
+  GeometryRng rng(options.seed);
+  set_centre_line(m, wiggled_spline(m, rng));
+  tabulate_radius(m, rng);
+  place_pool(m);
+  place_polyps(m, rng);
+  place_body_and_spine(m);
+  place_pockets(m, rng);
+  *misfit = misfit_axis(m);
   return m;
 }
 
