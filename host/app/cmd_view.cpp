@@ -6,10 +6,13 @@
 #include <cstdio>
 #include <deque>
 #include <fstream>
+#include <functional>
 #include <iterator>
 #include <memory>
+#include <optional>
 #include <set>
 #include <sstream>
+#include <utility>
 
 #include "commands.hpp"
 #include "hud_font.hpp"
@@ -17,15 +20,19 @@
 #include "leapcast/nav/camera_body.hpp"
 #include "leapcast/nav/centerline.hpp"
 #include "nav_session.hpp"
+#include "reading_panels.hpp"
 
 namespace leapcast::app {
 namespace {
 
-// One scripted line: "key NAME FRAMES" holds a key, "press NAME" taps it, "drag DX DY FRAMES"
-// drags the mouse by (DX, DY) pixels over FRAMES frames, "wait FRAMES", "quit". '#' comments.
+// One scripted line: "key NAME FRAMES" holds a key, "press NAME" taps it, "drag DX DY FRAMES
+// [X Y]" drags the mouse by (DX, DY) pixels over FRAMES frames from (X, Y) (default: the 3-D
+// view's centre), "click X Y" clicks there, "shot PATH" writes a screenshot of that frame,
+// "wait FRAMES", "quit". '#' comments.
 struct ScriptStep {
   std::string op, key;
   int dx = 0, dy = 0, frames = 1;
+  int x = -1, y = -1;
 };
 
 std::deque<ScriptStep> load_script(const std::string& path) {
@@ -45,8 +52,13 @@ std::deque<ScriptStep> load_script(const std::string& path) {
       ok = bool(ls >> s.key >> s.frames);
     else if (s.op == "press")
       ok = bool(ls >> s.key);
-    else if (s.op == "drag")
+    else if (s.op == "drag") {
       ok = bool(ls >> s.dx >> s.dy >> s.frames);
+      if (ok && ls >> s.x) ok = bool(ls >> s.y);
+    } else if (s.op == "click")
+      ok = bool(ls >> s.x >> s.y);
+    else if (s.op == "shot")
+      ok = bool(ls >> s.key);
     else if (s.op == "wait")
       ok = bool(ls >> s.frames);
     else if (s.op != "quit")
@@ -95,6 +107,8 @@ class ScriptPlayer {
   ScriptPlayer(std::deque<ScriptStep> s, std::string where)
       : steps_(std::move(s)), where_(std::move(where)) {}
   bool quit() const { return quit_; }
+  // The path of a "shot" step taken this tick, once.
+  std::string take_shot() { return std::exchange(shot_, std::string()); }
   void tick(int w, int h) {
     if (remaining_ > 0) {
       if (cur_.op == "drag") {
@@ -119,10 +133,15 @@ class ScriptPlayer {
       push_key(key_of(cur_.key, where_), true);
       remaining_ = cur_.frames;
     } else if (cur_.op == "drag") {
-      mx_ = w / 2;
-      my_ = h / 2;
+      mx_ = cur_.x >= 0 ? cur_.x : w / 2;
+      my_ = cur_.y >= 0 ? cur_.y : h / 2;
       push_mouse(SDL_MOUSEBUTTONDOWN, mx_, my_, 0, 0);
       remaining_ = cur_.frames;
+    } else if (cur_.op == "click") {
+      push_mouse(SDL_MOUSEBUTTONDOWN, cur_.x, cur_.y, 0, 0);
+      push_mouse(SDL_MOUSEBUTTONUP, cur_.x, cur_.y, 0, 0);
+    } else if (cur_.op == "shot") {
+      shot_ = cur_.key;
     } else {
       remaining_ = cur_.frames;
     }
@@ -134,6 +153,7 @@ class ScriptPlayer {
   ScriptStep cur_;
   int remaining_ = 0, mx_ = 0, my_ = 0;
   bool quit_ = false;
+  std::string shot_;
 };
 
 const char* kHelp[] = {
@@ -145,7 +165,34 @@ const char* kHelp[] = {
     "G: target pull on/off",
     "B: backend   L: leap mode",
     "T: TF preset (wall, biopsy, ...)",
+    "[ ]: TF threshold   ; ': TF width",
+    "Drag in the TF panel: threshold, width",
+    "Click a slice: move the camera there",
+    "C: cleansing on/off",
     "P: screenshot   H: help   Esc: quit",
+};
+
+// Where the parts of the window are: the 3-D view, and in the reading layout the TF panel under
+// it and the three slices beside it.
+struct Layout {
+  Layout(int w, int h, bool reading) {
+    view = {0, 0, w, h};
+    if (!reading) {
+      width = w;
+      height = h;
+      return;
+    }
+    tf = {0, h, w, kTfPanelHeight};
+    height = h + kTfPanelHeight;
+    const int ph = height / 3;
+    for (int k = 0; k < 3; ++k) slices[k] = {w, k * ph, ph, k == 2 ? height - 2 * ph : ph};
+    width = w + ph;
+  }
+  static constexpr int kTfPanelHeight = 96;
+  static constexpr SliceAxis kAxes[3] = {SliceAxis::kAxial, SliceAxis::kCoronal,
+                                         SliceAxis::kSagittal};
+  Rect view, tf, slices[3];
+  int width = 0, height = 0;
 };
 
 // The Z-buffer comparator is not on every backend, so it is last in the cycle and left out where
@@ -202,13 +249,22 @@ class Window {
 
 // What the user controls, and the renderer the keys reconfigure.
 struct ViewState {
-  ViewState(scene::Scene scene, const LoadedScene& l, RendererOptions o,
-            std::unique_ptr<Renderer> r)
-      : s(std::move(scene)), loaded(l), ro(std::move(o)), renderer(std::move(r)) {
+  // `load` gives the scene's data with cleansing on or off (loading it the first time asked).
+  ViewState(scene::Scene scene, std::function<const LoadedScene&(bool)> load, RendererOptions o,
+            std::unique_ptr<Renderer> r, Layout l)
+      : s(std::move(scene)),
+        load_scene(std::move(load)),
+        cleansed(s.cleanse.on),
+        loaded(&load_scene(cleansed)),
+        ro(std::move(o)),
+        renderer(std::move(r)),
+        layout(l),
+        hist(hu_histogram(*loaded->volume)) {
     mode_i = int(std::find(std::begin(kModes), std::end(kModes), s.effects.leap) - kModes);
     if (mode_i >= mode_count()) mode_i = 1;
     for (size_t i = 0; i < tfs.size(); ++i)
       if (tfs[i] == s.transfer_function.name()) tf_i = i;
+    set_base_tf(s.transfer_function);
     fx = s.effects;
     fx.leap = kModes[mode_i];
     fx.biopsy_reuse = true;  // TF switches at a standstill start rays at the last first hit
@@ -217,8 +273,8 @@ struct ViewState {
 
   int mode_count() const { return renderer->supports(Capability::kZbufferMethod) ? 4 : 3; }
   void configure() {
-    renderer->set_volume(loaded.volume);
-    renderer->set_distance_field(loaded.field);
+    renderer->set_volume(loaded->volume);
+    renderer->set_distance_field(loaded->field);
     renderer->set_transfer_function(s.transfer_function);
     renderer->set_lighting(s.lighting);
     renderer->set_effects(fx);
@@ -232,8 +288,51 @@ struct ViewState {
   void next_tf() {
     tf_i = (tf_i + 1) % tfs.size();
     s.transfer_function = transfer_function_preset(tfs[tf_i]);
+    set_base_tf(s.transfer_function);
     renderer->set_transfer_function(s.transfer_function);
+    tf_changed = true;
     message = "TF " + tfs[tf_i];
+  }
+  // The TF the editor's ramp is applied to; a TF without a ramp (air-opaque) is not editable.
+  void set_base_tf(const TransferFunction& tf) {
+    base_tf = tf;
+    try {
+      ramp = ramp_of(tf);
+      editable = true;
+    } catch (const InputError&) {
+      editable = false;
+    }
+  }
+  // Moves the ramp's threshold and width by these many HU.
+  void edit_ramp(double d_threshold, double d_width) {
+    if (!editable) {
+      message = "TF " + base_tf.name() + " has no opacity ramp to edit";
+      return;
+    }
+    ramp.threshold_hu = std::clamp(ramp.threshold_hu + d_threshold, -1000.0, 2000.0);
+    ramp.width_hu = std::clamp(ramp.width_hu + d_width, 1.0, 1000.0);
+    s.transfer_function = with_ramp(base_tf, ramp);
+    renderer->set_transfer_function(s.transfer_function);
+    tf_changed = true;
+    char m[120];
+    std::snprintf(m, sizeof m, "TF threshold %.0f HU, width %.0f HU", ramp.threshold_hu,
+                  ramp.width_hu);
+    message = m;
+  }
+  // Cleansing on or off: the other volume and its Ds (loaded the first time), same camera.
+  void toggle_cleansing() {
+    cleansed = !cleansed;
+    loaded = &load_scene(cleansed);
+    configure();
+    message = cleansed ? "Cleansing on: tagged fluid shown as air" : "Cleansing off: as scanned";
+  }
+  // After the frame that followed a TF change: what that change cost.
+  void note_frame(const FrameStats& st) {
+    if (!tf_changed) return;
+    tf_changed = false;
+    edit_frame_ms = st.ms;
+    const auto cd = st.counters.find("cell_distance_ms");
+    edit_rebuild_ms = cd != st.counters.end() ? cd->second : -1.0;
   }
   // Tries the next backend that can be created in this build.
   void next_backend() {
@@ -266,20 +365,54 @@ struct ViewState {
     if (k == SDLK_l) next_mode();
     if (k == SDLK_t) next_tf();
     if (k == SDLK_b) next_backend();
+    if (k == SDLK_LEFTBRACKET) edit_ramp(-10.0, 0.0);
+    if (k == SDLK_RIGHTBRACKET) edit_ramp(10.0, 0.0);
+    if (k == SDLK_SEMICOLON) edit_ramp(0.0, -10.0);
+    if (k == SDLK_QUOTE) edit_ramp(0.0, 10.0);
+    if (k == SDLK_c) toggle_cleansing();
     message_frames = 90;
   }
-  // Drains SDL's event queue (live and scripted input alike).
-  void poll_events(bool* screenshot) {
+  // A press starts a drag of what it lands on: the TF panel, a slice (a click), or the view.
+  void mouse_down(int x, int y) {
+    if (layout.tf.contains(x, y)) {
+      grab = Grab::kTf;
+      return;
+    }
+    for (int k = 0; k < 3; ++k) {
+      if (layout.slices[k].contains(x, y)) {
+        grab = Grab::kSlice;
+        slice_k = k;
+        return;
+      }
+    }
+    grab = Grab::kSteer;
+  }
+  void mouse_up(int x, int y, const Camera& cam) {
+    if (grab == Grab::kSlice && layout.slices[slice_k].contains(x, y)) {
+      move_to =
+          slice_point(layout.slices[slice_k], *loaded->volume, Layout::kAxes[slice_k], cam, x, y);
+      want_move = true;
+    }
+    grab = Grab::kNone;
+    drag = glm::dvec2(0.0);
+  }
+  // Drains SDL's event queue (live and scripted input alike). A drag in the TF panel moves the
+  // threshold by the HU under the pointer's move and widens the ramp as it goes up.
+  void poll_events(bool* screenshot, const Camera& cam) {
     SDL_Event e;
     while (SDL_PollEvent(&e)) {
       if (e.type == SDL_QUIT) quit = true;
       if (e.type == SDL_KEYUP) held.erase(e.key.keysym.sym);
-      if (e.type == SDL_MOUSEBUTTONDOWN && e.button.button == SDL_BUTTON_LEFT) dragging = true;
-      if (e.type == SDL_MOUSEBUTTONUP && e.button.button == SDL_BUTTON_LEFT) {
-        dragging = false;
-        drag = glm::dvec2(0.0);
+      if (e.type == SDL_MOUSEBUTTONDOWN && e.button.button == SDL_BUTTON_LEFT)
+        mouse_down(e.button.x, e.button.y);
+      if (e.type == SDL_MOUSEBUTTONUP && e.button.button == SDL_BUTTON_LEFT)
+        mouse_up(e.button.x, e.button.y, cam);
+      if (e.type == SDL_MOUSEMOTION && grab == Grab::kSteer)
+        drag += glm::dvec2(e.motion.xrel, e.motion.yrel);
+      if (e.type == SDL_MOUSEMOTION && grab == Grab::kTf) {
+        edit_ramp(e.motion.xrel * tf_panel_hu_per_px(layout.tf, hist), -4.0 * e.motion.yrel);
+        message_frames = 90;
       }
-      if (e.type == SDL_MOUSEMOTION && dragging) drag += glm::dvec2(e.motion.xrel, e.motion.yrel);
       if (e.type == SDL_KEYDOWN) key_down(e.key.keysym.sym, screenshot);
     }
   }
@@ -290,7 +423,7 @@ struct ViewState {
     out.z += (has(SDLK_w) || has(SDLK_UP)) - (has(SDLK_s) || has(SDLK_DOWN));
     out.x += (has(SDLK_d) || has(SDLK_RIGHT)) - (has(SDLK_a) || has(SDLK_LEFT));
     out.y += has(SDLK_q) - has(SDLK_e);
-    if (dragging) out += glm::dvec3(drag.x, -drag.y, 0.0) / (0.25 * std::min(w, h));
+    if (grab == Grab::kSteer) out += glm::dvec3(drag.x, -drag.y, 0.0) / (0.25 * std::min(w, h));
     return out;
   }
   // The status lines, the last key's message, and the help or its hint.
@@ -305,6 +438,16 @@ struct ViewState {
                   target ? "  target pull" : "");
     draw_text(shown, 8, 8, line1, 2);
     draw_text(shown, 8, 28, line2, 2);
+    if (edit_frame_ms >= 0.0) {
+      char line3[200];
+      if (edit_rebuild_ms >= 0.0) {
+        std::snprintf(line3, sizeof line3, "last TF change: frame %.0f ms, cell distance %.0f ms",
+                      edit_frame_ms, edit_rebuild_ms);
+      } else {
+        std::snprintf(line3, sizeof line3, "last TF change: frame %.0f ms", edit_frame_ms);
+      }
+      draw_text(shown, 8, 48, line3, 2);
+    }
     if (message_frames-- > 0 && !message.empty())
       draw_text(shown, 8, shown.height - 24, message, 2, 0xffff60);
     if (help) {
@@ -315,10 +458,31 @@ struct ViewState {
     }
   }
 
+  // The panels of the reading layout, drawn on the canvas beside and under the frame.
+  void draw_panels(Image& canvas, const Camera& cam) const {
+    if (layout.tf.w > 0) draw_tf_panel(canvas, layout.tf, hist, s.transfer_function);
+    for (int k = 0; k < 3; ++k) {
+      if (layout.slices[k].w > 0)
+        draw_slice(canvas, layout.slices[k], *loaded->volume, Layout::kAxes[k], cam);
+    }
+  }
+
+  enum class Grab { kNone, kSteer, kTf, kSlice };
   scene::Scene s;
-  const LoadedScene& loaded;
+  std::function<const LoadedScene&(bool)> load_scene;
+  bool cleansed = false;
+  const LoadedScene* loaded;
   RendererOptions ro;
   std::unique_ptr<Renderer> renderer;
+  Layout layout;
+  HuHistogram hist;
+  TransferFunction base_tf;
+  TfRamp ramp;
+  bool editable = false, tf_changed = false, want_move = false;
+  double edit_frame_ms = -1.0, edit_rebuild_ms = -1.0;
+  glm::dvec3 move_to{0.0};
+  Grab grab = Grab::kNone;
+  int slice_k = 0;
   const std::vector<std::string> backends = renderer_names();
   const std::vector<std::string> tfs = transfer_function_preset_names();
   int mode_i = 0;
@@ -326,7 +490,7 @@ struct ViewState {
   Effects fx;
   std::set<SDL_Keycode> held;
   glm::dvec2 drag{0.0};
-  bool dragging = false, help = false, target = true, quit = false;
+  bool help = false, target = true, quit = false;
   double speed = 1.0;
   std::string message;
   int message_frames = 0;
@@ -353,6 +517,9 @@ int run_view(const ViewArgs& a) {
     w = wh[0];
     h = wh[1];
   }
+  if (a.layout != "reading" && a.layout != "plain")
+    throw InputError("--layout: unknown layout '" + a.layout + "' (valid: reading, plain)");
+  const Layout layout(w, h, a.layout == "reading");
   std::deque<ScriptStep> script;
   if (!a.script.empty()) script = load_script(a.script);
   RendererOptions ro;
@@ -360,7 +527,18 @@ int run_view(const ViewArgs& a) {
   auto renderer = make_renderer(s.backend, ro);
 
   Progress progress;
-  const LoadedScene loaded = load_nav_scene(s, progress, a.threads);
+  // The scene's data as asked, and with cleansing the other way when the C key first wants it.
+  std::optional<LoadedScene> scenes[2];
+  scenes[s.cleanse.on] = load_nav_scene(s, progress, a.threads);
+  const auto load = [&](bool cleansed) -> const LoadedScene& {
+    if (!scenes[cleansed]) {
+      scene::Scene other = s;
+      other.cleanse.on = cleansed;
+      scenes[cleansed] = load_nav_scene(other, progress, a.threads);
+    }
+    return *scenes[cleansed];
+  };
+  const LoadedScene& loaded = *scenes[s.cleanse.on];
   const glm::dvec3 origin = loaded.volume->origin_mm;
   nav::CenterlineOptions co;
   co.min_clearance_mm = 1.5;
@@ -380,36 +558,60 @@ int run_view(const ViewArgs& a) {
   } sdl_quit;
   FrameStats stats;
   {
-    Window window(w, h);
-    ViewState st(s, loaded, ro, std::move(renderer));
+    Window window(layout.width, layout.height);
+    ViewState st(s, load, ro, std::move(renderer), layout);
     ScriptPlayer player(std::move(script), a.script);
     int shots = 0;
     auto last = std::chrono::steady_clock::now();
-    Image shown(w, h);
-    // Per frame: input, the body's step, the frame with its HUD, the screenshot, the window.
+    Image canvas(layout.width, layout.height);
+    // Per frame: input, the body's step (or the move a slice click asked for), the frame with
+    // its HUD and panels, the screenshot, the window.
     for (int frame = 0; !st.quit && (a.max_frames < 0 || frame < a.max_frames); ++frame) {
       player.tick(w, h);
       if (player.quit()) break;
       bool screenshot = frame == a.screenshot_at;
-      st.poll_events(&screenshot);
+      std::string shot_path = player.take_shot();
+      st.poll_events(&screenshot, body.camera(st.s.camera.fov_y_deg));
+      if (st.want_move) {
+        // Only to a point the collision-free camera may occupy: clear of the wall by more than
+        // its clearance, in the camera body's own Ds.
+        st.want_move = false;
+        glm::dvec3 p;
+        if (nearest_clear_point(*loaded.field, origin, st.move_to, bp.clearance_mm + 0.5, 30.0,
+                                &p)) {
+          body.mutable_state().position = p;
+          body.mutable_state().velocity = glm::dvec3(0.0);
+          body.mutable_state().omega = glm::dvec3(0.0);
+          st.message = "Camera moved to the slice click";
+        } else {
+          st.message = "No room for the camera within 30 mm of that click";
+        }
+        st.message_frames = 90;
+      }
       body.mutable_params().user_force = 60.0 * st.speed;
       body.mutable_params().max_speed_mm_s = 40.0 * st.speed;
       body.step(frame_step(&last, !a.script.empty()), st.steer(w, h), st.target);
 
-      const Frame f = st.renderer->render(body.camera(st.s.camera.fov_y_deg), w, h);
+      const Camera cam = body.camera(st.s.camera.fov_y_deg);
+      Frame f = st.renderer->render(cam, w, h);
       stats = f.stats;
-      shown = f.image;
-      for (uint8_t* p = shown.rgba.data(); p < shown.rgba.data() + shown.rgba.size(); p += 4)
+      st.note_frame(stats);
+      for (uint8_t* p = f.image.rgba.data(); p < f.image.rgba.data() + f.image.rgba.size(); p += 4)
         p[3] = 255;
-      st.draw_hud(shown, stats, body.clearance());
-      if (screenshot) {
-        const std::string path =
-            !a.screenshot.empty() ? a.screenshot : "screenshot_" + std::to_string(shots) + ".png";
+      st.draw_hud(f.image, stats, body.clearance());
+      for (int y = 0; y < h; ++y)
+        std::copy_n(f.image.pixel(0, y), size_t(w) * 4, canvas.pixel(0, y));
+      st.draw_panels(canvas, cam);
+      if (screenshot || !shot_path.empty()) {
+        const std::string path = !shot_path.empty() ? shot_path
+                                 : !a.screenshot.empty()
+                                     ? a.screenshot
+                                     : "screenshot_" + std::to_string(shots) + ".png";
         ++shots;
-        imageio::write_image(shown, path);
+        imageio::write_image(canvas, path);
         std::printf("screenshot %s (frame %d)\n", path.c_str(), frame);
       }
-      window.show(shown);
+      window.show(canvas);
     }
   }
   std::printf("view: last frame %.1f ms on %s\n", stats.ms, stats.backend.c_str());

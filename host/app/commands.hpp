@@ -144,6 +144,7 @@ struct ViewArgs {
   int screenshot_at = -1;
   int max_frames = -1;
   int threads = 0;
+  std::string layout = "reading";  // "reading": TF panel and slices beside the view; "plain"
 };
 int run_view(const ViewArgs& a);
 

@@ -239,6 +239,8 @@ void add_navigation_commands(CLI::App& app, Commands& c) {
   vw->add_option("--screenshot-at", view.screenshot_at, "Write a screenshot at this frame");
   vw->add_option("--screenshot", view.screenshot, "Screenshot path");
   vw->add_option("--max-frames", view.max_frames, "Quit after this many frames");
+  vw->add_option("--layout", view.layout,
+                 "reading (TF editor and slices beside the view, the default) or plain");
   add_threads(*vw, view.threads);
 }
 

@@ -162,13 +162,18 @@ void draw_tf_panel(Image& canvas, Rect r, const HuHistogram& hist, const Transfe
     px = x;
     py = y;
   }
-  const TfRamp ramp = ramp_of(tf);
-  const int tx = r.x + int((ramp.threshold_hu - hist.lo_hu) / tf_panel_hu_per_px(r, hist));
-  line(canvas, r, tx, top, tx, bottom, 0x40e0ff);
+  // A TF without a transparent prefix (air-opaque) has no ramp to mark or edit.
   char label[160];
-  std::snprintf(label, sizeof label,
-                "TF %s: threshold %.0f HU, width %.0f HU   ([ ] move, ; ' width, drag)",
-                tf.name().c_str(), ramp.threshold_hu, ramp.width_hu);
+  try {
+    const TfRamp ramp = ramp_of(tf);
+    const int tx = r.x + int((ramp.threshold_hu - hist.lo_hu) / tf_panel_hu_per_px(r, hist));
+    line(canvas, r, tx, top, tx, bottom, 0x40e0ff);
+    std::snprintf(label, sizeof label,
+                  "TF %s: threshold %.0f HU, width %.0f HU   ([ ] move, ; ' width, drag)",
+                  tf.name().c_str(), ramp.threshold_hu, ramp.width_hu);
+  } catch (const InputError&) {
+    std::snprintf(label, sizeof label, "TF %s: no opacity ramp to edit", tf.name().c_str());
+  }
   draw_text(canvas, r.x + 4, r.y + 1, label, 1, 0xd0d0d0);
 }
 
