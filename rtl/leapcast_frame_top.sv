@@ -34,6 +34,7 @@ module leapcast_frame_top #(
   input  logic [2:0]                    brick_log2_i,
   input  logic [8:0]                    ray_tile_i,    // 0: pixels interleaved; N: N x N tiles
   input  logic                          ray_end_early_i,  // the loop test in the write-backs
+  input  logic [6:0]                    cache_miss_slots_i,  // memory=cache: miss slots, 0..64
 
   // Frame registers.
   input  logic [15:0]                   img_w_i,
@@ -142,6 +143,7 @@ module leapcast_frame_top #(
       .pipe_i          (8'(p)),
       .pipes_i, .slots_i, .banks_i, .cell_reuse_i, .gradient_block_i,
       .cache_i, .prefetch_i, .ways_i, .sets_i, .brick_log2_i, .ray_tile_i, .ray_end_early_i,
+      .cache_miss_slots_i,
       .img_w_i, .img_h_i, .shading_i, .grad_cell_i, .leap_i, .ert_i, .dims_i, .eye_i,
       .dir_base_i, .dir_du_i, .dir_dv_i, .step_idx_i, .grad_scale_i, .margin_i, .inv_step_i,
       .ert_threshold_i, .ka_i, .kd_i, .ks_i,

@@ -38,6 +38,9 @@ module leapcast_ray_sched #(
   // ray_end_early: the loop test runs in the write-back of the operation that moved the index,
   // so a finished ray goes to its pixel write without a last trip through the position stage.
   input  logic                ray_end_early_i,
+  // memory=cache: miss slots (0..64). A lookup that misses issues anyway when a slot is free: the
+  // ray parks there until its last fill, which hands it on without a second lookup turn.
+  input  logic [6:0]          cache_miss_slots_i,
 
   // Frame registers.
   input  logic [15:0]         img_w_i,
@@ -280,6 +283,8 @@ module leapcast_ray_sched #(
   logic              filled_q[Slots];  // memory=cache: the fill it waited for has arrived
   logic              fwait_q [Slots];  // memory=cache: out of the queue, waiting for a fill
   logic [31:0]       need_q  [Slots];  // the request number of that fill
+  logic              park_q  [Slots];  // memory=cache: in a miss slot, its fill not yet arrived
+  logic              hold_q  [Slots];  // parked, its voxel data back, waiting for that fill
   logic [31:0]       next_pix_q;
   logic [50:0]       cur_q;            // ray_tile_i > 0: the cursor of the next pixel
   logic [31:0]       nxt_pix;          // the pixel the next ray takes
@@ -850,8 +855,18 @@ module leapcast_ray_sched #(
   end
 
   // The brick cache's answer to the voxel stage's head (instance below the memory stages).
-  logic        c_lookup, c_hit, c_miss;
+  logic        c_lookup, c_hit, c_miss, c_park;
   logic [31:0] c_need, c_done;
+  // The fill of request need_q arrives this cycle: a parked ray leaves its miss slot.
+  logic        arrive [Slots];
+  logic [6:0]  n_parked;  // miss slots taken this cycle, less those whose fill arrives now
+  always_comb begin
+    n_parked = '0;
+    for (int k = 0; k < int'(Slots); k++) begin
+      arrive[k] = fill_i && c_done == need_q[k];
+      if (park_q[k] && !arrive[k]) n_parked = n_parked + 7'd1;
+    end
+  end
 
   // ---------------------------------------------------------------------------------------------
   // Selection: per stage the waiting slot with the smallest (ready cycle, index).
@@ -872,7 +887,12 @@ module leapcast_ray_sched #(
     if (ds_v) begin op_eff[ds_t] = ds_next; wait_eff[ds_t] = 1'b1; arr_eff[ds_t] = now_i; end
     if (kd_v) begin op_eff[kd_t] = kd_next; wait_eff[kd_t] = 1'b1; arr_eff[kd_t] = now_i; end
     if (ad_v) begin op_eff[ad_t] = ad_next; wait_eff[ad_t] = 1'b1; arr_eff[ad_t] = now_i; end
-    if (vx_v) begin op_eff[vx_t] = vx_next; wait_eff[vx_t] = 1'b1; arr_eff[vx_t] = now_i; end
+    if (vx_v) begin
+      op_eff[vx_t] = vx_next;
+      // A parked ray's data are back before its fill: it waits for the fill (hold_d below).
+      wait_eff[vx_t] = !(park_q[vx_t] && !arrive[vx_t]);
+      arr_eff[vx_t] = now_i;
+    end
     if (tr_v) begin op_eff[tr_t] = tr_next; wait_eff[tr_t] = 1'b1; arr_eff[tr_t] = now_i; end
     if (cl_v) begin op_eff[cl_t] = cl_next; wait_eff[cl_t] = 1'b1; arr_eff[cl_t] = now_i; end
     if (gr_v) begin op_eff[gr_t] = gr_next; wait_eff[gr_t] = 1'b1; arr_eff[gr_t] = now_i; end
@@ -888,7 +908,7 @@ module leapcast_ray_sched #(
     // A fill forwards its brick to the rays that waited for it: they rejoin the voxel stage's
     // queue in the cycle it arrives, as a write-back would.
     for (int k = 0; k < int'(Slots); k++) begin
-      if (fwait_q[k] && fill_i && c_done == need_q[k]) begin
+      if ((fwait_q[k] || hold_q[k]) && arrive[k]) begin
         wait_eff[k] = 1'b1;
         arr_eff[k] = now_i;
       end
@@ -919,6 +939,8 @@ module leapcast_ray_sched #(
   logic        filled_d[Slots];
   logic        fwait_d [Slots];
   logic [31:0] need_d  [Slots];
+  logic        park_d  [Slots];
+  logic        hold_d  [Slots];
   // The frame's first pixels: slot k takes the pipeline's k-th; the cursor after them.
   logic [31:0] start_pix [Slots];
   logic        start_ok  [Slots];
@@ -953,15 +975,28 @@ module leapcast_ray_sched #(
     filled_d = filled_q;
     fwait_d = fwait_q;
     need_d = need_q;
+    park_d = park_q;
+    hold_d = hold_q;
     for (int st = 0; st < STAGES; st++) begin
       if (iss[st]) wait_d[sel[st]] = 1'b0;
     end
     for (int k = 0; k < int'(Slots); k++) begin
-      if (fwait_q[k] && fill_i && c_done == need_q[k]) fwait_d[k] = 1'b0;
+      if (fwait_q[k] && arrive[k]) fwait_d[k] = 1'b0;
+      if (arrive[k]) begin
+        park_d[k] = 1'b0;
+        hold_d[k] = 1'b0;
+      end
+    end
+    if (vx_v && park_q[vx_t] && !arrive[vx_t]) hold_d[vx_t] = 1'b1;
+    // A miss with a miss slot free issues (the port's access reads the resident bricks) and
+    // parks the ray until the fill it needs.
+    if (c_park) begin
+      park_d[sel[ST_VOX_MEM]] = 1'b1;
+      need_d[sel[ST_VOX_MEM]] = c_need;
     end
     // A miss takes the ray out of the queue until its last brick arrives; the lookup was this
     // cycle's use of the cache port, and the ray's next try needs none.
-    if (c_miss) begin
+    if (c_miss && !c_park) begin
       wait_d[sel[ST_VOX_MEM]] = 1'b0;
       fwait_d[sel[ST_VOX_MEM]] = 1'b1;
       filled_d[sel[ST_VOX_MEM]] = 1'b1;
@@ -974,6 +1009,8 @@ module leapcast_ray_sched #(
         op_d[k] = OP_SETUP;
         filled_d[k] = 1'b0;
         fwait_d[k] = 1'b0;
+        park_d[k] = 1'b0;
+        hold_d[k] = 1'b0;
         wait_d[k] = k < int'(slots_i) && start_ok[k];
         arr_d[k] = '0;
         pix_d[k] = start_pix[k];
@@ -1038,7 +1075,7 @@ module leapcast_ray_sched #(
 
   always_comb begin
     iss = cand;
-    iss[ST_VOX_MEM] = cache_i ? cand[ST_VOX_MEM] && (filled_q[sel[ST_VOX_MEM]] || c_hit)
+    iss[ST_VOX_MEM] = cache_i ? cand[ST_VOX_MEM] && (filled_q[sel[ST_VOX_MEM]] || c_hit || c_park)
                               : cand[ST_VOX_MEM] && vleft == '0;
     iss[ST_DS_MEM] = cand[ST_DS_MEM] && dleft == '0;
   end
@@ -1089,6 +1126,7 @@ module leapcast_ray_sched #(
   end
   assign c_lookup = cache_i && cand[ST_VOX_MEM] && !filled_q[sel[ST_VOX_MEM]];
   assign c_miss = c_lookup && !c_hit;
+  assign c_park = c_miss && n_parked < cache_miss_slots_i;
   leapcast_brick_cache u_cache (
     .clk_i, .rst_ni,
     .start_i,
@@ -1172,6 +1210,8 @@ module leapcast_ray_sched #(
     filled_q <= filled_d;
     fwait_q <= fwait_d;
     need_q <= need_d;
+    park_q <= park_d;
+    hold_q <= hold_d;
     if (start_i) begin
       next_pix_q <= 32'(pipe_i) + 32'(slots_i) * 32'(pipes_i);
       cur_q <= start_cur;

@@ -74,6 +74,8 @@ int run_bench_volumepro(const BenchArgs& a) {
   // The loop test where the index advances: no position trip spent on ending a ray, so the
   // position stage is no longer the one stage that issues more than once per sample.
   ro.params.try_emplace("ray_end_early", "1");
+  // Misses park in miss slots, so a miss costs the voxel stage one turn, not two.
+  ro.params.try_emplace("cache_miss_slots", "32");
   auto renderer = make_renderer(backend, ro);  // bad --param values fail here
   if (!a.out_dir.empty()) {
     std::error_code ec;

@@ -288,6 +288,11 @@ TEST(HwSweep, TheCacheAndDramKnobsAreAxes) {
   EXPECT_EQ(params.at("cache_prefetch_bricks"), "2");
   EXPECT_NE(error_of([] { parse_grid({"dram_brick_order=2"}); }).find("Morton"), std::string::npos);
   EXPECT_NE(error_of([] { parse_grid({"ray_wave_sync=1"}); }).find("on or off"), std::string::npos);
+  EXPECT_EQ(
+      backend_params(expand(parse_grid({"cache_miss_slots=0,8"})).back()).at("cache_miss_slots"),
+      "8");
+  EXPECT_NE(error_of([] { parse_grid({"cache_miss_slots=65"}); }).find("[0, 64]"),
+            std::string::npos);
   // A swept knob's column holds the point's value; one not swept, the default the backend used.
   PointInfo info;
   info.id = 1;

@@ -57,9 +57,8 @@ rtl::FrameTopConfig dev(int pipelines, int rays = 64) {
   return c;
 }
 
-// memory=cache at the JSON's cache and DRAM defaults (unused in the full-frame build, which has
-// no cache scene).
-[[maybe_unused]] rtl::FrameTopConfig cache_dev(int pipelines, bool prefetch, int rays = 64) {
+// memory=cache at the JSON's cache and DRAM defaults.
+rtl::FrameTopConfig cache_dev(int pipelines, bool prefetch, int rays = 64) {
   rtl::FrameTopConfig c = dev(pipelines, rays);
   c.cache = true;
   c.cache_prefetch = prefetch;
@@ -85,6 +84,7 @@ sc::SimConfig sim_config(const rtl::FrameTopConfig& d) {
   s.brick_log2 = d.brick_log2;
   s.cache_latency = d.cache_latency;
   s.cache_prefetch = d.cache_prefetch;
+  s.cache_miss_slots = d.cache_miss_slots;
   s.dram_bytes_per_cycle = d.dram_bytes_per_cycle;
   s.dram_banks = d.dram_banks;
   s.dram_row_bytes = d.dram_row_bytes;
@@ -185,6 +185,14 @@ void compare(const Scene& s, const std::string& fst = {}) {
     EXPECT_EQ(r.dram_row_misses, sc_cnt.dram_row_misses);
     EXPECT_GT(r.cache_brick_misses, 0u);
     EXPECT_GT(r.cache_brick_hits, 0u);
+    if (s.dev.cache_miss_slots > 0) {
+      // The scene must exercise the miss slots (the model counts them; the RTL's cycles follow).
+      std::printf("rtlframe %s: systemc misses parked %llu, second turns %llu\n",
+                  ::testing::UnitTest::GetInstance()->current_test_info()->name(),
+                  (unsigned long long)sc_cnt.cache_miss_parks,
+                  (unsigned long long)sc_cnt.cache_replays);
+      EXPECT_GT(sc_cnt.cache_miss_parks, 0u);
+    }
   }
   EXPECT_EQ(rtl_fb, sc_fb);
   ASSERT_EQ(ref.image.rgba.size(), bytes);
@@ -357,6 +365,33 @@ TEST(RtlFrame, EndEarlyCachePurePhongTiles) {
   compare({"pipe", fx(Shading::kPhong, LeapMode::kPure), "wall", 24, d, {}});
 }
 
+// cache_miss_slots: a miss parks its ray and the voxel port serves the next one; the fill hands
+// the parked ray on (after its data came back, or before: a brick already in flight can arrive
+// within the hit latency). Few slots: the misses that find them taken take a second turn.
+TEST(RtlFrame, MissSlotsCachePurePhongTiles) {
+  rtl::FrameTopConfig d = cache_dev(4, true);
+  d.ray_tile = 8;
+  d.ray_end_early = true;
+  d.cache_miss_slots = 4;
+  compare({"pipe", fx(Shading::kPhong, LeapMode::kPure), "wall", 24, d, {}});
+}
+
+TEST(RtlFrame, MissSlotsCacheNoPrefetchOneSlot) {
+  rtl::FrameTopConfig d = cache_dev(2, false);
+  d.cache_miss_slots = 1;
+  compare({"pipe", fx(Shading::kPhong, LeapMode::kLossless), "wall", 24, d, {}});
+}
+
+TEST(RtlFrame, MissSlotsCacheColonPaperSmallCache) {
+  rtl::FrameTopConfig d = cache_dev(3, true, 32);
+  d.cache_bricks = 64;
+  d.cache_ways = 4;
+  d.dram_bytes_per_cycle = 8;
+  d.cache_latency = 3;
+  d.cache_miss_slots = 2;
+  compare({"colon", fx(Shading::kDiffuse, LeapMode::kPaper, Gradient::kCell), "wall", 20, d, {}});
+}
+
 #else
 
 // The timing measurement: a whole 128 x 128 frame at the default device (4 pipelines, 64 rays
@@ -367,6 +402,15 @@ TEST(RtlFrameFull, Colon128LosslessPhong) {
 
 TEST(RtlFrameFull, Pipe128PurePhong) {
   compare({"pipe", fx(Shading::kPhong, LeapMode::kPure), "wall", 128, dev(4), {}});
+}
+
+// The brick cache with miss slots on a frame long enough for tile after tile to miss together.
+TEST(RtlFrameFull, Pipe64CacheMissSlots) {
+  rtl::FrameTopConfig d = cache_dev(4, true);
+  d.ray_tile = 8;
+  d.ray_end_early = true;
+  d.cache_miss_slots = 32;
+  compare({"pipe", fx(Shading::kPhong, LeapMode::kPure), "wall", 64, d, {}});
 }
 
 #endif

@@ -120,6 +120,8 @@ constexpr IntKnob kIntKnobs[] = {
      "memory=cache: bricks prefetched ahead"},
     {"ray_end_early", &sc::SimConfig::ray_end_early,
      "1: a ray's end test also runs where its index moves, saving the ray-ending trip"},
+    {"cache_miss_slots", &sc::SimConfig::cache_miss_slots,
+     "memory=cache: miss slots, so a miss does not take a second lookup turn"},
 };
 struct SwitchKnob {
   const char* name;
@@ -393,6 +395,7 @@ Frame HwRenderer::render(const Camera& camera, int width, int height) {
   st.counters["ray_tile"] = sim_cfg_.ray_tile;
   st.counters["cache_bricks"] = sim_cfg_.cache_bricks;
   st.counters["cache_brick_log2"] = sim_cfg_.brick_log2;
+  st.counters["cache_miss_slots"] = sim_cfg_.cache_miss_slots;
   for (size_t i = 0; i < hw::kLatencies.size(); ++i) {
     st.counters[std::string("lat.") + hw::kLatencies[i].name] = sim_cfg_.unit_cycles[i];
   }
@@ -432,6 +435,7 @@ Frame HwRenderer::render_frame_top(const program::FrameProgram& fp, const LeapPl
   c.gradient_block = sim_cfg_.gradient_block;
   c.ray_tile = sim_cfg_.ray_tile;
   c.ray_end_early = sim_cfg_.ray_end_early != 0;
+  c.cache_miss_slots = sim_cfg_.cache_miss_slots;
   c.cache = sim_cfg_.memory == sc::SimConfig::Memory::kCache;
   c.cache_bricks = sim_cfg_.cache_bricks;
   c.cache_ways = sim_cfg_.cache_ways;

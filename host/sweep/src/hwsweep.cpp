@@ -31,10 +31,11 @@ bool is_switch(const std::string& axis) {
 }
 
 // Integer axes for which 0 is a value of its own: the plain pixel order (ray_tile), square tiles
-// (ray_tile_rows), linear brick addresses (dram_brick_order) and no prefetch distance.
+// (ray_tile_rows), linear brick addresses (dram_brick_order), no prefetch distance and no miss
+// slots (cache_miss_slots).
 bool zero_allowed(const std::string& axis) {
   return axis == "ray_tile" || axis == "ray_tile_rows" || axis == "dram_brick_order" ||
-         axis == "cache_prefetch_bricks" || axis == "ray_end_early";
+         axis == "cache_prefetch_bricks" || axis == "ray_end_early" || axis == "cache_miss_slots";
 }
 
 // The shared memory ports: one per memory, serving every pipeline.
@@ -70,6 +71,9 @@ std::string check_value(const std::string& axis, const std::string& raw, const s
   const std::string v = std::to_string(std::stoi(raw));
   if (axis == "banks" && v != "1" && v != "2" && v != "4" && v != "8") {
     throw InputError(where + ": banks must be 1, 2, 4 or 8, got '" + raw + "'");
+  }
+  if (axis == "cache_miss_slots" && std::stoi(v) > 64) {
+    throw InputError(where + ": cache_miss_slots must be in [0, 64], got '" + raw + "'");
   }
   if (axis == "ray_end_early" && v != "1") {
     throw InputError(where + ": ray_end_early must be 0 or 1, got '" + raw + "'");
@@ -167,7 +171,8 @@ const std::vector<std::string>& axis_names() {
                                   "cache_prefetch",
                                   "cache_prefetch_bricks",
                                   "dram_brick_order",
-                                  "ray_end_early"};
+                                  "ray_end_early",
+                                  "cache_miss_slots"};
     for (const hw::NamedValue& l : hw::kLatencies) n.emplace_back(l.name);
     return n;
   }();
@@ -353,6 +358,7 @@ void add_knob_columns(const AddColumn& add, const PointInfo& info, const FrameSt
       axis("cache_prefetch_bricks", std::to_string(hw::kCachePrefetchBricks)));
   add("dram_brick_order", axis("dram_brick_order", std::to_string(hw::kDramBrickOrder)));
   add("ray_end_early", axis("ray_end_early", std::to_string(hw::kRayEndEarly)));
+  add("cache_miss_slots", knob("cache_miss_slots"));
   for (const hw::NamedValue& l : hw::kLatencies) {
     add(l.name, axis(l.name, fixed(counter(f0, std::string("lat.") + l.name), 0)));
   }
@@ -473,6 +479,7 @@ Table summarise(const PointInfo& info, const std::vector<FrameStats>& frames) {
   if (cache) {
     const double edge = double(1 << int(counter(f0, "cache_brick_log2")));
     mc.cache_bytes = counter(f0, "cache_bricks") * edge * edge * edge * 2.0;  // 16-bit words
+    mc.cache_miss_slots = int(counter(f0, "cache_miss_slots"));
   }
   const cost::MemoryArea mem = cost::memory_area(mc);
   add("memory_mm2", fixed(mem.on_chip_mm2, 4));

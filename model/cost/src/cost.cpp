@@ -103,6 +103,10 @@ MemoryArea memory_area(const MemoryConfig& m) {
     const double cache = double(m.pipelines) * m.cache_bytes;
     a.items.push_back({"voxel_cache", cache, sram_mm2(cache), true});
   }
+  if (m.cache_miss_slots > 0) {
+    const double b = double(m.pipelines) * m.cache_miss_slots * hw::memory_cost::kMissSlotBytes;
+    a.items.push_back({"cache_miss_slots", b, sram_mm2(b), true});
+  }
   for (const MemoryItem& i : a.items) {
     if (i.on_chip) {
       a.on_chip_mm2 += i.sram_mm2;

@@ -136,6 +136,9 @@ FrameTopResult run_frame_top(const dp::FrameRegs& regs, const dp::DeviceMemory& 
     if (cfg.cache_latency < 1) {
       throw std::invalid_argument("rtl frame top: cache_latency must be at least 1 cycle");
     }
+    if (cfg.cache_miss_slots < 0 || cfg.cache_miss_slots > kFrameTopMaxSlots) {
+      throw std::invalid_argument("rtl frame top: cache_miss_slots must be in [0, 64]");
+    }
     if (cfg.dram_bytes_per_cycle < 1 || cfg.dram_banks < 1 || cfg.dram_row_bytes < 1 ||
         cfg.dram_row_hit_cycles < 1 || cfg.dram_row_miss_cycles < cfg.dram_row_hit_cycles) {
       throw std::invalid_argument(
@@ -177,6 +180,7 @@ FrameTopResult run_frame_top(const dp::FrameRegs& regs, const dp::DeviceMemory& 
   top->fill_i = 0;
   top->ray_tile_i = uint16_t(cfg.ray_tile);
   top->ray_end_early_i = cfg.ray_end_early;
+  top->cache_miss_slots_i = uint8_t(cfg.cache_miss_slots);
   top->img_w_i = regs.img_w;
   top->img_h_i = regs.img_h;
   top->shading_i = uint8_t(regs.flags.shading);

@@ -92,6 +92,8 @@ std::vector<std::pair<std::string, uint64_t>> counter_list(const FrameCounters& 
   v.emplace_back("mem.dram_bank_wait_cycles", c.dram_bank_wait_cycles);
   v.emplace_back("mem.dram_bus_wait_cycles", c.dram_bus_wait_cycles);
   v.emplace_back("mem.dram_bus_cycles", c.dram_bus_cycles);
+  v.emplace_back("mem.cache_miss_parks", c.cache_miss_parks);
+  v.emplace_back("mem.cache_replays", c.cache_replays);
   return v;
 }
 

@@ -314,9 +314,11 @@ void Pipeline::issue(uint64_t now) {
     const uint16_t slot = st->front();
     Ray& r = rays_[slot];
     bool issued = true;
+    uint64_t data_at = now;  // a parked miss: its operation completes after its last fill
     if (st->stage == Stage::kVoxMem && cache_) {
       ++st->cnt->busy;
-      if (!cache_fetch(r, slot, now)) {
+      data_at = cache_fetch(r, slot, now);
+      if (data_at == kLeftStage) {
         // The ray leaves the queue until its fill arrives; the port was this cycle's lookup.
         st->pop();
         --queued_;
@@ -363,7 +365,7 @@ void Pipeline::issue(uint64_t now) {
       const int lat = latency_[int(st->stage)];
       execute(r, now);
       if (r.active) {
-        schedule(slot, now + uint64_t(lat));
+        schedule(slot, std::max(now + uint64_t(lat), data_at));
       } else if (setup_.sim.ray_wave_sync) {
         // The slot waits for the rest of its wave; the last ray out starts the next wave in
         // every slot at once, so a wave's rays cross brick layers together.
@@ -393,10 +395,18 @@ void Pipeline::start_wave(uint64_t at) {
   parked_.clear();
 }
 
-bool Pipeline::cache_fetch(Ray& r, uint16_t slot, uint64_t now) {
+bool Pipeline::take_miss_slot(uint64_t now, uint64_t until) {
+  std::erase_if(miss_slot_until_, [now](uint64_t u) { return u <= now; });
+  if (miss_slot_until_.size() >= size_t(setup_.sim.cache_miss_slots)) return false;
+  miss_slot_until_.push_back(until);
+  return true;
+}
+
+uint64_t Pipeline::cache_fetch(Ray& r, uint16_t slot, uint64_t now) {
   if (r.filled) {
     r.filled = false;
-    return true;
+    ++cnt_.cache_replays;
+    return now;
   }
   // The cell, or with the fused gradient the 4x4x4 box around it that holds its six neighbours.
   const int grow = fused_gradient_ ? 1 : 0;
@@ -420,10 +430,16 @@ bool Pipeline::cache_fetch(Ray& r, uint16_t slot, uint64_t now) {
       cache_->prefetch(lo, hi, now, dram_, cnt_);
     }
   }
-  if (ready <= now) return true;
+  if (ready <= now) return now;
+  // A miss slot takes the bricks the box lacks from the fills as they arrive (the resident ones
+  // are read now), so the port is free for the next ray and this one needs no second turn.
+  if (take_miss_slot(now, ready)) {
+    ++cnt_.cache_miss_parks;
+    return ready;
+  }
   r.filled = true;
   schedule(slot, ready);
-  return false;
+  return kLeftStage;
 }
 
 void Pipeline::next_iteration(Ray& r) {
@@ -437,23 +453,62 @@ Pipeline::Op Pipeline::loop_op(const Ray& r) const {
   return setup_.sim.ray_end_early != 0 && r.idx > r.end ? Op::kPixel : Op::kPosition;
 }
 
+namespace {
+// The words of cell `a` from `banks`, counting each read in `counter`.
+std::array<uint16_t, 8> read_cell(const std::array<std::span<const uint16_t>, 8>& banks,
+                                  const dp::AddressOut& a, uint64_t& counter) {
+  std::array<uint16_t, 8> data{};
+  for (int b = 0; b < 8; ++b) {
+    if (a.bank_valid[b]) {
+      data[b] = banks[b][a.bank_addr[b]];
+      ++counter;
+    }
+  }
+  return data;
+}
+}  // namespace
+
 void Pipeline::execute(Ray& r, uint64_t /*now*/) {
+  switch (r.op) {
+    case Op::kSetup:
+    case Op::kPosition:
+    case Op::kSkipAddress:
+    case Op::kDsRead:
+    case Op::kDsAddress:
+    case Op::kDsFetch:
+    case Op::kDsInterp:
+    case Op::kSkipDecide:
+      execute_loop(r);
+      break;
+    case Op::kAddress:
+    case Op::kVoxFetch:
+    case Op::kInterp:
+    case Op::kClassify:
+      execute_sample(r);
+      break;
+    case Op::kGradAddress:
+    case Op::kGradFetch:
+    case Op::kGradInterp:
+    case Op::kGradient:
+      execute_gradient(r);
+      break;
+    case Op::kShadeCos:
+    case Op::kSpecRead:
+    case Op::kShade:
+    case Op::kComposite:
+      execute_shade(r);
+      break;
+    case Op::kPixel:
+      finish_ray(r);
+      break;
+  }
+}
+
+// Set-up, the loop trip and the skip unit's operations (lossless and paper leaps).
+void Pipeline::execute_loop(Ray& r) {
   const dp::FrameRegs& regs = setup_.regs;
   const dp::DeviceMemory& mem = setup_.mem;
-  const dp::FrameFlags& f = regs.flags;
-  const int vf = hw::kValueFracBits;
-  auto read_cell = [](const std::array<std::span<const uint16_t>, 8>& banks,
-                      const dp::AddressOut& a, uint64_t& counter) {
-    std::array<uint16_t, 8> data{};
-    for (int b = 0; b < 8; ++b) {
-      if (a.bank_valid[b]) {
-        data[b] = banks[b][a.bank_addr[b]];
-        ++counter;
-      }
-    }
-    return data;
-  };
-
+  const dp::FrameFlags& f = setup_.regs.flags;
   switch (r.op) {
     case Op::kSetup: {
       r.state = u_.ray_setup(dp::ray_setup_in(regs, r.px, r.py));
@@ -533,6 +588,18 @@ void Pipeline::execute(Ray& r, uint64_t /*now*/) {
       }
       break;
     }
+    default:
+      break;
+  }
+}
+
+// A sample: its address, cell fetch (with the fused gradient's neighbours), value and class.
+void Pipeline::execute_sample(Ray& r) {
+  const dp::FrameRegs& regs = setup_.regs;
+  const dp::DeviceMemory& mem = setup_.mem;
+  const dp::FrameFlags& f = setup_.regs.flags;
+  const int vf = hw::kValueFracBits;
+  switch (r.op) {
     case Op::kAddress:
       ++r.res.samples;
       r.addr = u_.sample_address({r.pos, regs.dims});
@@ -611,6 +678,18 @@ void Pipeline::execute(Ray& r, uint64_t /*now*/) {
       }
       break;
     }
+    default:
+      break;
+  }
+}
+
+// A shaded sample's gradient: the six neighbours of the central difference, or the cell's.
+void Pipeline::execute_gradient(Ray& r) {
+  const dp::FrameRegs& regs = setup_.regs;
+  const dp::DeviceMemory& mem = setup_.mem;
+  const dp::FrameFlags& f = setup_.regs.flags;
+  const int vf = hw::kValueFracBits;
+  switch (r.op) {
     // Six neighbours, each address -> fetch -> interp; with gradient_block the six addresses
     // come first, then one fetch of the 24 voxels around the cell, then the six interpolations.
     case Op::kGradAddress: {
@@ -675,6 +754,17 @@ void Pipeline::execute(Ray& r, uint64_t /*now*/) {
       ++cnt_.unit_calls;
       r.op = Op::kShadeCos;
       break;
+    default:
+      break;
+  }
+}
+
+// Shading and compositing.
+void Pipeline::execute_shade(Ray& r) {
+  const dp::FrameRegs& regs = setup_.regs;
+  const dp::DeviceMemory& mem = setup_.mem;
+  const dp::FrameFlags& f = setup_.regs.flags;
+  switch (r.op) {
     case Op::kShadeCos:
       r.cos = u_.shade_cosine({r.g, regs.grad_scale, r.state.light});
       ++cnt_.unit_calls;
@@ -715,31 +805,36 @@ void Pipeline::execute(Ray& r, uint64_t /*now*/) {
       }
       break;
     }
-    case Op::kPixel: {
-      r.res.rgba = u_.pixel_of(r.acc);
-      ++cnt_.unit_calls;
-      const size_t at = (size_t(r.py) * regs.img_w + r.px) * 4;
-      std::copy(r.res.rgba.begin(), r.res.rgba.end(), setup_.framebuffer + at);
-      ++cnt_.fb_writes;
-      ++cnt_.rays;
-      ++cnt_.pipe_rays[index_];
-      cnt_.iterations += r.res.iterations;
-      cnt_.samples += r.res.samples;
-      cnt_.shaded += r.res.shaded;
-      cnt_.leaps += r.res.leaps;
-      if (r.res.terminated) ++cnt_.terminated;
-      if (r.res.hit) {
-        ++cnt_.rays_hit;
-        // CNT_HIT_STEPS counts sample indices on the grid and Q.8 steps in paper mode.
-        cnt_.hit_steps +=
-            f.leap == dp::LeapMode::kPaper ? r.res.first_hit_t : (r.res.first_hit_t >> kTFrac);
-      }
-      ++rays_done_;
-      --active_;
-      r.active = false;
+    default:
       break;
-    }
   }
+}
+
+// The Pixel operation: the ray's pixel, and its counts into the frame's.
+void Pipeline::finish_ray(Ray& r) {
+  const dp::FrameRegs& regs = setup_.regs;
+  const dp::FrameFlags& f = setup_.regs.flags;
+  r.res.rgba = u_.pixel_of(r.acc);
+  ++cnt_.unit_calls;
+  const size_t at = (size_t(r.py) * regs.img_w + r.px) * 4;
+  std::copy(r.res.rgba.begin(), r.res.rgba.end(), setup_.framebuffer + at);
+  ++cnt_.fb_writes;
+  ++cnt_.rays;
+  ++cnt_.pipe_rays[index_];
+  cnt_.iterations += r.res.iterations;
+  cnt_.samples += r.res.samples;
+  cnt_.shaded += r.res.shaded;
+  cnt_.leaps += r.res.leaps;
+  if (r.res.terminated) ++cnt_.terminated;
+  if (r.res.hit) {
+    ++cnt_.rays_hit;
+    // CNT_HIT_STEPS counts sample indices on the grid and Q.8 steps in paper mode.
+    cnt_.hit_steps +=
+        f.leap == dp::LeapMode::kPaper ? r.res.first_hit_t : (r.res.first_hit_t >> kTFrac);
+  }
+  ++rays_done_;
+  --active_;
+  r.active = false;
 }
 
 }  // namespace leapcast::sc

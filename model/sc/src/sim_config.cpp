@@ -53,6 +53,7 @@ void SimConfig::validate() const {
   check(ray_end_early == 0 || ray_end_early == 1, "ray_end_early must be 0 (off) or 1 (on)");
   check(cache_prefetch_bricks >= 1 && cache_prefetch_bricks <= 16,
         "cache_prefetch_bricks must be in [1, 16]");
+  check(cache_miss_slots >= 0 && cache_miss_slots <= 64, "cache_miss_slots must be in [0, 64]");
 }
 
 int* SimConfig::unit_latency_knob(std::string_view name) {

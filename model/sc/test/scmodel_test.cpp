@@ -245,6 +245,53 @@ TEST(ScModel, RayEndEarlySavesThePositionTripThatEndsARay) {
   sim().device().configure(SimConfig{});
 }
 
+// cache_miss_slots: a lookup that misses parks its ray in a miss slot instead of leaving the
+// voxel stage for a second turn after its fill. The frame computes the same thing; the voxel
+// stage spends a turn only on each access (busy = ops + second turns). A step of one voxel
+// makes nearly every sample an access, so the voxel stage is the busy one and the frame is
+// shorter with the slots (3 446, 3 372 and 3 296 cycles for 0, 2 and 64 slots).
+TEST(ScModel, CacheMissSlotsSpareTheVoxelStageTheSecondTurn) {
+  const SyntheticScene& s = loaded().scene;
+  const dp::FrameRegs g =
+      synthetic_frame(s, {5.3, 6.1, -2.0}, 24, 24, 1.0,
+                      {ShadeMode::kPhong, GradMode::kCentral, LeapMode::kPure, false});
+  const Reference ref = reference_frame(s, g);
+  const int slots[] = {0, 2, 64};
+  FrameCounters cnt[3];
+  for (int i = 0; i < 3; ++i) {
+    SimConfig c;
+    c.memory = SimConfig::Memory::kCache;
+    c.ray_tile = 4;
+    c.cache_prefetch = false;  // more misses
+    c.ray_end_early = 1;
+    c.cache_miss_slots = slots[i];
+    sim().device().configure(c);
+    const FrameOut out = run_frame(sim(), loaded().map, g);
+    ASSERT_EQ(out.status & r::STATUS_ERROR_MASK, 0u) << sim().device().last_error();
+    EXPECT_EQ(out.rgba, ref.rgba) << slots[i];
+    EXPECT_EQ(out.counters.samples, ref.samples) << slots[i];
+    EXPECT_EQ(out.counters.shaded, ref.shaded) << slots[i];
+    cnt[i] = out.counters;
+    const StageCounters& vox = cnt[i].stage[int(Stage::kVoxMem)];
+    EXPECT_EQ(vox.busy, vox.ops + cnt[i].cache_replays) << slots[i];
+    EXPECT_EQ(cnt[i].cache_miss_parks + cnt[i].cache_replays, cnt[i].cache_access_misses)
+        << slots[i];
+    EXPECT_EQ(vox.ops, cnt[0].stage[int(Stage::kVoxMem)].ops) << slots[i];
+    EXPECT_EQ(cnt[i].iterations, cnt[0].iterations) << slots[i];
+  }
+  EXPECT_GT(cnt[0].cache_access_misses, 0u);
+  EXPECT_EQ(cnt[0].cache_miss_parks, 0u);
+  // Two slots: some misses park, some find both taken and take their second turn.
+  EXPECT_GT(cnt[1].cache_miss_parks, 0u);
+  EXPECT_GT(cnt[1].cache_replays, 0u);
+  EXPECT_LT(cnt[1].cache_replays, cnt[0].cache_replays);
+  // As many slots as rays: no miss ever takes a second turn.
+  EXPECT_EQ(cnt[2].cache_replays, 0u);
+  EXPECT_LE(cnt[1].cycles, cnt[0].cycles);
+  EXPECT_LE(cnt[2].cycles, cnt[1].cycles);
+  sim().device().configure(SimConfig{});
+}
+
 // The model times each stage with the LATENCY localparams the Verilated units were built with
 // (both come from the latencies section of leapcast_hw.json; this checks the RTL really has them).
 TEST(ScModel, StageLatenciesAreTheRtlUnitLatencies) {

@@ -42,6 +42,7 @@ struct FrameTopConfig {
   int brick_log2 = hw::kCacheBrickLog2;
   int cache_latency = hw::kCacheLatency;
   bool cache_prefetch = true;
+  int cache_miss_slots = 0;  // sc::SimConfig::cache_miss_slots, 0..64
   int dram_bytes_per_cycle = hw::kDramBytesPerCycle;
   int dram_banks = hw::kDramBanks;
   int dram_row_bytes = hw::kDramRowBytes;

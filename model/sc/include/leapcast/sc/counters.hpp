@@ -67,6 +67,9 @@ struct FrameCounters {
   // bank, waiting for the in-order data bus, and moving data.
   uint64_t cache_evictions = 0, cache_refetches = 0, cache_inflight_waits = 0;
   uint64_t cache_wait_cycles = 0;
+  // cache_miss_slots: misses parked in a miss slot (no second turn), and the voxel-stage turns
+  // spent on a second try after a fill (misses that found every slot taken, or no slots).
+  uint64_t cache_miss_parks = 0, cache_replays = 0;
   uint64_t dram_bank_wait_cycles = 0, dram_bus_wait_cycles = 0, dram_bus_cycles = 0;
   std::array<StageCounters, kStageCount> stage{};  // summed over pipelines
   std::array<uint64_t, kMaxPipelines> pipe_rays{};

@@ -73,13 +73,24 @@ class Pipeline {
   bool start_ray(Ray& r);
   // The next pixel of this pipeline in ray order (SimConfig::ray_tile); false when none is left.
   bool next_pixel(uint16_t& px, uint16_t& py);
-  // memory=cache: serves `r`'s voxel fetch from the cache if its bricks are resident; false
-  // when it must wait for a fill (then it is rescheduled for the fill's arrival).
-  bool cache_fetch(Ray& r, uint16_t slot, uint64_t now);
+  // memory=cache: `r`'s voxel fetch in cycle `now`. Returns the cycle its data are there: `now`
+  // when its bricks are resident (or its fill has arrived), the last fill's arrival when it
+  // parks in a miss slot (cache_miss_slots), or kLeftStage when it must leave the stage and take
+  // a second turn after its fill (then it is rescheduled for the fill's arrival).
+  uint64_t cache_fetch(Ray& r, uint16_t slot, uint64_t now);
+  static constexpr uint64_t kLeftStage = ~uint64_t(0);
+  // Takes a miss slot until cycle `until` if one is free in cycle `now`.
+  bool take_miss_slot(uint64_t now, uint64_t until);
   // ray_wave_sync: starts the next ray in every parked slot, ready in cycle `at`.
   void start_wave(uint64_t at);
-  // Runs the datapath of `r`'s current operation and picks its next one.
+  // Runs the datapath of `r`'s current operation and picks its next one: one function per
+  // group of operations.
   void execute(Ray& r, uint64_t now);
+  void execute_loop(Ray& r);
+  void execute_sample(Ray& r);
+  void execute_gradient(Ray& r);
+  void execute_shade(Ray& r);
+  void finish_ray(Ray& r);
   void next_iteration(Ray& r);
   // The operation after the index moved: the loop trip, or with ray_end_early the pixel write
   // of a ray past its end.
@@ -103,6 +114,9 @@ class Pipeline {
   std::vector<Ray> rays_;
   std::vector<uint64_t> slot_free_since_;
   std::vector<uint16_t> parked_;  // ray_wave_sync: slots whose ray finished, waiting for the wave
+  // memory=cache: the fill arrival cycles of the rays in miss slots (a slot is free again in the
+  // cycle its fill arrives).
+  std::vector<uint64_t> miss_slot_until_;
   using Pending = std::pair<uint64_t, uint16_t>;
   std::priority_queue<Pending, std::vector<Pending>, std::greater<>> pending_;
   uint64_t next_pixel_ = 0;

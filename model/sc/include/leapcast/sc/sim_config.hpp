@@ -68,6 +68,10 @@ struct SimConfig {
   // axis, without waiting for them.
   bool cache_prefetch = true;
   int cache_prefetch_bricks = hw::kCachePrefetchBricks;  // bricks ahead (1: the next one)
+  // memory=cache: a lookup that misses parks its ray in one of these slots, so the voxel stage's
+  // port serves the next ray at once and the fill hands the ray on without a second lookup turn
+  // (0: the ray takes a second turn after its fill, as when every slot is taken).
+  int cache_miss_slots = hw::kCacheMissSlots;
   int dram_bytes_per_cycle = hw::kDramBytesPerCycle;
   int dram_banks = hw::kDramBanks;
   int dram_row_bytes = hw::kDramRowBytes;
