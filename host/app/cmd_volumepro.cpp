@@ -77,6 +77,8 @@ RendererOptions volumepro_options(const BenchArgs& a) {
   // The loop test where the index advances: no position trip spent on ending a ray, so the
   // position stage is no longer the one stage that issues more than once per sample.
   ro.params.try_emplace("ray_end_early", "1");
+  // Misses park in miss slots, so a miss costs the voxel stage one turn, not two.
+  ro.params.try_emplace("cache_miss_slots", "32");
   return ro;
 }
 
