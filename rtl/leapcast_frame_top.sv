@@ -9,7 +9,7 @@
 // one: the figure the SystemC model reports as the frame's cycles.
 module leapcast_frame_top #(
   parameter int unsigned MaxPipes = 4,
-  parameter int unsigned Slots = 64
+  parameter int unsigned Slots = leapcast_hw_pkg::RTL_RAY_SLOTS
 ) (
   input  logic                          clk_i,
   input  logic                          rst_ni,
@@ -32,7 +32,8 @@ module leapcast_frame_top #(
   input  logic [6:0]                    ways_i,
   input  logic [15:0]                   sets_i,
   input  logic [2:0]                    brick_log2_i,
-  input  logic [8:0]                    ray_tile_i,    // 0: pixels interleaved; N: N x N tiles
+  input  logic [8:0]                    ray_tile_i,    // 0: pixels interleaved; N: N wide tiles
+  input  logic [8:0]                    ray_tile_rows_i,  // their height (0: N)
   input  logic                          ray_end_early_i,  // the loop test in the write-backs
 
   // Frame registers.
@@ -47,6 +48,8 @@ module leapcast_frame_top #(
   input  logic [3*32-1:0]               dir_base_i,
   input  logic [3*32-1:0]               dir_du_i,
   input  logic [3*32-1:0]               dir_dv_i,
+  input  logic [3*32-1:0]               org_du_i,
+  input  logic [3*32-1:0]               org_dv_i,
   input  logic [3*32-1:0]               step_idx_i,
   input  logic [3*32-1:0]               grad_scale_i,
   input  logic [31:0]                   margin_i,
@@ -141,9 +144,11 @@ module leapcast_frame_top #(
       .now_i           (now_q),
       .pipe_i          (8'(p)),
       .pipes_i, .slots_i, .banks_i, .cell_reuse_i, .gradient_block_i,
-      .cache_i, .prefetch_i, .ways_i, .sets_i, .brick_log2_i, .ray_tile_i, .ray_end_early_i,
+      .cache_i, .prefetch_i, .ways_i, .sets_i, .brick_log2_i, .ray_tile_i, .ray_tile_rows_i,
+      .ray_end_early_i,
       .img_w_i, .img_h_i, .shading_i, .grad_cell_i, .leap_i, .ert_i, .dims_i, .eye_i,
-      .dir_base_i, .dir_du_i, .dir_dv_i, .step_idx_i, .grad_scale_i, .margin_i, .inv_step_i,
+      .dir_base_i, .dir_du_i, .dir_dv_i, .org_du_i, .org_dv_i, .step_idx_i, .grad_scale_i,
+      .margin_i, .inv_step_i,
       .ert_threshold_i, .ka_i, .kd_i, .ks_i,
       .vox_need_o      (vox_need[p*40 +: 40]),
       .vox_grant_i     (vox_grant[p*40 +: 40]),

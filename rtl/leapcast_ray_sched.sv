@@ -34,7 +34,8 @@ module leapcast_ray_sched #(
   input  logic [6:0]          ways_i,
   input  logic [15:0]         sets_i,
   input  logic [2:0]          brick_log2_i,
-  input  logic [8:0]          ray_tile_i,      // 0: pixels interleaved; N: N x N tiles
+  input  logic [8:0]          ray_tile_i,      // 0: pixels interleaved; N: N wide tiles
+  input  logic [8:0]          ray_tile_rows_i, // their height (0: N, square tiles)
   // ray_end_early: the loop test runs in the write-back of the operation that moved the index,
   // so a finished ray goes to its pixel write without a last trip through the position stage.
   input  logic                ray_end_early_i,
@@ -51,6 +52,8 @@ module leapcast_ray_sched #(
   input  logic [3*32-1:0]     dir_base_i,
   input  logic [3*32-1:0]     dir_du_i,
   input  logic [3*32-1:0]     dir_dv_i,
+  input  logic [3*32-1:0]     org_du_i,
+  input  logic [3*32-1:0]     org_dv_i,
   input  logic [3*32-1:0]     step_idx_i,
   input  logic [3*32-1:0]     grad_scale_i,
   input  logic [31:0]         margin_i,
@@ -138,6 +141,9 @@ module leapcast_ray_sched #(
       ST_SHADE_COS = 10, ST_SPEC = 11, ST_SHADE = 12, ST_COMPOSITE = 13, ST_PIXEL = 14;
   localparam int STAGES = 15;
   localparam int SW = $clog2(Slots);  // slot index bits
+  if (SW > 8) begin : g_too_many_slots
+    $error("the memory ports' slot tags are 8 bits: at most 256 slots");
+  end
   localparam int TF = leapcast_hw_pkg::PAPER_T_FRAC_BITS;
   localparam int VF = leapcast_hw_pkg::VALUE_FRAC_BITS;
   localparam int ONE = 1 << leapcast_hw_pkg::POS_FRAC_BITS;
@@ -195,22 +201,22 @@ module leapcast_ray_sched #(
   endfunction
 
   // Tiled ray order (model/sc Pipeline::next_pixel): a cursor {more, tile index, column, row}
-  // walks this pipeline's tiles (pipe_i, pipe_i + pipes_i, ...) in row order within each, past
-  // the parts of the edge tiles that lie outside the image.
+  // walks this pipeline's tiles (pipe_i, pipe_i + pipes_i, ...) of t x th pixels in row order
+  // within each, past the parts of the edge tiles that lie outside the image.
   function automatic logic [50:0] tile_next(logic [49:0] c, logic [15:0] w, logic [15:0] h,
-                                            logic [8:0] t, logic [7:0] pipes);
+                                            logic [8:0] t, logic [8:0] th, logic [7:0] pipes);
     logic [31:0] tix, tiles_x, tiles, x0, y0;
     logic [8:0] ix, iy;
     tix = c[49:18];
     ix = c[17:9];
     iy = c[8:0];
     tiles_x = (32'(w) + 32'(t) - 32'd1) / 32'(t);
-    tiles = tiles_x * ((32'(h) + 32'(t) - 32'd1) / 32'(t));
+    tiles = tiles_x * ((32'(h) + 32'(th) - 32'd1) / 32'(th));
     x0 = (tix % tiles_x) * 32'(t);
-    y0 = (tix / tiles_x) * 32'(t);
+    y0 = (tix / tiles_x) * 32'(th);
     if (32'(ix) + 32'd1 < 32'(t) && x0 + 32'(ix) + 32'd1 < 32'(w)) begin
       ix = ix + 9'd1;
-    end else if (32'(iy) + 32'd1 < 32'(t) && y0 + 32'(iy) + 32'd1 < 32'(h)) begin
+    end else if (32'(iy) + 32'd1 < 32'(th) && y0 + 32'(iy) + 32'd1 < 32'(h)) begin
       ix = '0;
       iy = iy + 9'd1;
     end else begin
@@ -220,10 +226,11 @@ module leapcast_ray_sched #(
     end
     tile_next = {tix < tiles, tix, ix, iy};
   endfunction
-  function automatic logic [31:0] tile_pix(logic [49:0] c, logic [15:0] w, logic [8:0] t);
+  function automatic logic [31:0] tile_pix(logic [49:0] c, logic [15:0] w, logic [8:0] t,
+                                           logic [8:0] th);
     logic [31:0] tiles_x;
     tiles_x = (32'(w) + 32'(t) - 32'd1) / 32'(t);
-    tile_pix = ((c[49:18] / tiles_x) * 32'(t) + 32'(c[8:0])) * 32'(w) +
+    tile_pix = ((c[49:18] / tiles_x) * 32'(th) + 32'(c[8:0])) * 32'(w) +
                (c[49:18] % tiles_x) * 32'(t) + 32'(c[17:9]);
   endfunction
 
@@ -312,7 +319,8 @@ module leapcast_ray_sched #(
     .clk_i, .rst_ni,
     .valid_i    (iss[ST_SETUP]),
     .pix_i      (pix_fw),
-    .img_w_i, .img_h_i, .dims_i, .eye_i, .dir_base_i, .dir_du_i, .dir_dv_i, .step_idx_i,
+    .img_w_i, .img_h_i, .dims_i, .eye_i, .dir_base_i, .dir_du_i, .dir_dv_i, .org_du_i,
+    .org_dv_i, .step_idx_i,
     .valid_o    (su_v),
     .ray_valid_o(su_ray_valid),
     .origin_o   (su_org),
@@ -923,27 +931,32 @@ module leapcast_ray_sched #(
   logic [31:0] start_pix [Slots];
   logic        start_ok  [Slots];
   logic [50:0] start_cur;
-  logic [8:0]  tile_t;  // the tile edge, 1 when pixels interleave (no division by zero)
+  // The tile's width and height, 1 when pixels interleave (no division by zero).
+  logic [8:0]  tile_t, tile_h;
   assign tile_t = ray_tile_i == '0 ? 9'd1 : ray_tile_i;
+  assign tile_h = ray_tile_i == '0 ? 9'd1 : ray_tile_rows_i == '0 ? ray_tile_i : ray_tile_rows_i;
   always_comb begin
     logic [31:0] tiles;
     logic [50:0] cur;
     tiles = ((32'(img_w_i) + 32'(tile_t) - 32'd1) / 32'(tile_t)) *
-            ((32'(img_h_i) + 32'(tile_t) - 32'd1) / 32'(tile_t));
+            ((32'(img_h_i) + 32'(tile_h) - 32'd1) / 32'(tile_h));
     cur = {32'(pipe_i) < tiles, 32'(pipe_i), 9'd0, 9'd0};
     for (int k = 0; k < int'(Slots); k++) begin
       if (ray_tile_i == '0) begin
         start_pix[k] = 32'(pipe_i) + 32'(k) * 32'(pipes_i);
         start_ok[k] = start_pix[k] < pix_count;
       end else begin
-        start_pix[k] = tile_pix(cur[49:0], img_w_i, tile_t);
+        start_pix[k] = tile_pix(cur[49:0], img_w_i, tile_t, tile_h);
         start_ok[k] = cur[50];
-        if (k < int'(slots_i)) cur = tile_next(cur[49:0], img_w_i, img_h_i, tile_t, pipes_i);
+        if (k < int'(slots_i)) begin
+          cur = tile_next(cur[49:0], img_w_i, img_h_i, tile_t, tile_h, pipes_i);
+        end
       end
     end
     start_cur = cur;
   end
-  assign nxt_pix = ray_tile_i != '0 ? tile_pix(cur_q[49:0], img_w_i, tile_t) : next_pix_q;
+  assign nxt_pix = ray_tile_i != '0 ? tile_pix(cur_q[49:0], img_w_i, tile_t, tile_h)
+                                    : next_pix_q;
 
   always_comb begin
     op_d = op_eff;
@@ -1300,7 +1313,7 @@ module leapcast_ray_sched #(
       // The slot takes the pipeline's next pixel.
       if (px_v && new_ray) begin
         next_pix_q <= next_pix_q + 32'(pipes_i);
-        cur_q <= tile_next(cur_q[49:0], img_w_i, img_h_i, tile_t, pipes_i);
+        cur_q <= tile_next(cur_q[49:0], img_w_i, img_h_i, tile_t, tile_h, pipes_i);
       end
     end
   end

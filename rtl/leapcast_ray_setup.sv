@@ -1,14 +1,16 @@
 // Ray set-up unit (dp::ray_setup): pixel index -> ray state, fully pipelined (a new pixel every
 // cycle) and built only from bit-serial dividers and square root, so that it synthesizes:
 //   split    (3)  py = pix / W: leapcast_sat_div, 12 quotient bits, 4 a stage; px = pix - py W (1)
-//   direction(1)  D = dir_base + (2px+1-W) dir_du + (H-2py-1) dir_dv, clamped to +-2^30
+//   direction(1)  D = dir_base + (2px+1-W) dir_du + (H-2py-1) dir_dv, clamped to +-2^30, and
+//                 the origin eye 2^8 + (2px+1-W) org_du + (H-2py-1) org_dv beside it (the
+//                 orthographic camera's; a perspective frame has org_du = org_dv = 0)
 //   norm     (1)  |D|^2, and the dividends |D_a| step_a and |D_a| 2^16
 //   isqrt    (8)  N = floor(sqrt(|D|^2)): leapcast_isqrt, 31 root bits, 4 a stage
 //   inc     (11)  inc_a = round(|D_a| step_a / N): leapcast_sat_div, 32 quotient bits, 3 a stage;
 //                 light_a = round(|D_a| 2^16 / N) beside it (16 bits, 1 a stage, then 2 flops)
-//   clip     (7)  the bounds' numerators (1); the exact floor/ceil divisions by |inc_a| (6: 24
-//                 quotient bits, saturated at 2^24, 4 a stage): only [0, 2^24) matters, since the
-//                 range is clipped to sample_index_bits anyway
+//   clip     (7)  the bounds' numerators from the origin (1); the exact floor/ceil divisions
+//                 by |inc_a| (6: 24 quotient bits, saturated at 2^24, 4 a stage): only [0, 2^24)
+//                 matters, since the range is clipped to sample_index_bits anyway
 //   range    (1)  first = max, last = min over the axes; the ray is valid if first <= last
 // = 33 cycles, ray_setup_cycles of leapcast_hw.json (a deeper config value pads with a delay line).
 // The frame inputs are read at the stage that needs them: they are stable for a frame. i_begin_o
@@ -26,6 +28,8 @@ module leapcast_ray_setup (
   input  logic [3*32-1:0]      dir_base_i,  // Q1.30
   input  logic [3*32-1:0]      dir_du_i,
   input  logic [3*32-1:0]      dir_dv_i,
+  input  logic [3*32-1:0]      org_du_i,    // Q7.24, origin step per half pixel
+  input  logic [3*32-1:0]      org_dv_i,
   input  logic [3*32-1:0]      step_idx_i,  // Q8.24, unsigned
 
   output logic                 valid_o,
@@ -56,14 +60,18 @@ module leapcast_ray_setup (
   localparam int POS_FRAC = leapcast_hw_pkg::POS_FRAC_BITS;
   localparam int EYE_SHIFT = INC_FRAC - leapcast_hw_pkg::EYE_FRAC_BITS;
   localparam int DIM_BITS = leapcast_hw_pkg::DIM_BITS;
-  // Bounds of x = origin + i inc (Q.24) inside (-1, n_a): x >= LO and x <= hi_a. |x0| < 2^39
-  // (a 32-bit eye) and hi_a < 2^(DIM_BITS+24), so the numerators fit NUM_BITS signed.
+  // The origin: |eye 2^8| <= 2^39 and |m org| < 2^(PIX_BITS+31) for |m| < 2^PIX_BITS, so the
+  // sum of the three stays below 2^(PIX_BITS+33): ORG_BITS signed.
+  localparam int ORG_BITS = PIX_BITS + 34;
+  // Bounds of x = origin + i inc (Q.24) inside (-1, n_a): x >= LO and x <= hi_a. |x0| <
+  // 2^(ORG_BITS-1), hi_a < 2^(DIM_BITS+24) <= 2^(ORG_BITS-1) and den < 2^32 <= 2^(ORG_BITS-1),
+  // so the numerators fit ORG_BITS + 2 signed.
   localparam longint LO = (longint'(1) - (longint'(1) << POS_FRAC)) *
                           (longint'(1) << (INC_FRAC - POS_FRAC));
   // The program compiler keeps |D_a| <= 2^30; the clamp keeps any register values in range.
   localparam longint D_MAX = longint'(1) << 30;
   localparam longint D_MIN = longint'(0) - D_MAX;
-  localparam int NUM_BITS = 42;
+  localparam int NUM_BITS = ORG_BITS + 2;
   localparam logic [IDX_BITS:0] INDEX_LIMIT = (IDX_BITS + 1)'((longint'(1) << IDX_BITS) - 1);
 
   // ---- split: py = pix / W, then px = pix - py W --------------------------------------------
@@ -94,7 +102,8 @@ module leapcast_ray_setup (
   end
 
   // ---- direction --------------------------------------------------------------------------
-  logic [3*32-1:0] d2;
+  logic [3*32-1:0]       d2;
+  logic [3*ORG_BITS-1:0] o2;
   always_comb begin
     logic signed [PIX_BITS+2:0] mx, my;
     logic signed [PIX_BITS+35:0] da;
@@ -107,16 +116,24 @@ module leapcast_ray_setup (
       if (da < (PIX_BITS + 36)'(D_MIN)) da = (PIX_BITS + 36)'(D_MIN);
       if (da > (PIX_BITS + 36)'(D_MAX)) da = (PIX_BITS + 36)'(D_MAX);
       d2[32*a +: 32] = da[31:0];
+      o2[ORG_BITS*a +: ORG_BITS] =
+          (ORG_BITS'($signed(eye_i[32*a +: 32])) <<< EYE_SHIFT) +
+          ORG_BITS'(mx) * ORG_BITS'($signed(org_du_i[32*a +: 32])) +
+          ORG_BITS'(my) * ORG_BITS'($signed(org_dv_i[32*a +: 32]));
     end
   end
-  logic            p2_v;
-  logic [3*32-1:0] p2_d;
+  logic                  p2_v;
+  logic [3*32-1:0]       p2_d;
+  logic [3*ORG_BITS-1:0] p2_org;
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) p2_v <= 1'b0;
     else         p2_v <= p1_v;
   end
   always_ff @(posedge clk_i) begin
-    if (p1_v) p2_d <= d2;
+    if (p1_v) begin
+      p2_d <= d2;
+      p2_org <= o2;
+    end
   end
 
   // ---- norm and dividends -----------------------------------------------------------------
@@ -141,6 +158,7 @@ module leapcast_ray_setup (
   logic [2:0]             p3_neg;
   logic [3*63-1:0]        p3_pinc;
   logic [3*47-1:0]        p3_plight;
+  logic [3*ORG_BITS-1:0]  p3_org;
   always_ff @(posedge clk_i or negedge rst_ni) begin
     if (!rst_ni) p3_v <= 1'b0;
     else         p3_v <= p2_v;
@@ -151,6 +169,7 @@ module leapcast_ray_setup (
       p3_neg <= neg3;
       p3_pinc <= pinc3;
       p3_plight <= plight3;
+      p3_org <= p2_org;
     end
   end
 
@@ -160,15 +179,16 @@ module leapcast_ray_setup (
   logic [2:0]      rt_neg;
   logic [3*63-1:0] rt_pinc;
   logic [3*47-1:0] rt_plight;
-  leapcast_isqrt #(.Width(ISQRT_WIDTH), .UserWidth(3 + 3 * 63 + 3 * 47),
+  logic [3*ORG_BITS-1:0] rt_org;
+  leapcast_isqrt #(.Width(ISQRT_WIDTH), .UserWidth(3 + 3 * 63 + 3 * 47 + 3 * ORG_BITS),
                    .BitsPerStage(ISQRT_STEP)) u_isqrt (
     .clk_i, .rst_ni,
     .valid_i   (p3_v),
     .radicand_i(p3_n2),
-    .user_i    ({p3_neg, p3_pinc, p3_plight}),
+    .user_i    ({p3_neg, p3_pinc, p3_plight, p3_org}),
     .valid_o   (rt_v),
     .root_o    (rt_n),
-    .user_o    ({rt_neg, rt_pinc, rt_plight})
+    .user_o    ({rt_neg, rt_pinc, rt_plight, rt_org})
   );
 
   // ---- inc and light: round(m / N) = floor((m + floor(N / 2)) / N) --------------------------
@@ -177,20 +197,21 @@ module leapcast_ray_setup (
   logic            iv_v [3];
   logic [32:0]     iv_q [3];
   logic [1:0]      iv_user [3];  // {N == 0, D_a < 0}
+  logic [ORG_BITS-1:0] iv_org [3];
   logic            lv_v [3];
   logic [16:0]     lv_q [3];
   logic            lv_neg [3];
   for (genvar a = 0; a < 3; a++) begin : g_inc
-    leapcast_sat_div #(.NumBits(63), .DenBits(NB), .QuotBits(32), .UserWidth(2),
+    leapcast_sat_div #(.NumBits(63), .DenBits(NB), .QuotBits(32), .UserWidth(2 + ORG_BITS),
                        .BitsPerStage(INC_STEP)) u_inc (
       .clk_i, .rst_ni,
       .valid_i(rt_v),
       .num_i  (rt_pinc[63*a +: 63] + (63'(rt_n) >> 1)),
       .den_i  (rt_n),
-      .user_i ({rt_n == '0, rt_neg[a]}),
+      .user_i ({rt_n == '0, rt_neg[a], rt_org[ORG_BITS*a +: ORG_BITS]}),
       .valid_o(iv_v[a]),
       .quot_o (iv_q[a]),
-      .user_o (iv_user[a])
+      .user_o ({iv_user[a], iv_org[a]})
     );
     leapcast_sat_div #(.NumBits(47), .DenBits(NB), .QuotBits(16), .UserWidth(1)) u_light (
       .clk_i, .rst_ni,
@@ -224,7 +245,7 @@ module leapcast_ray_setup (
       c1_inc[32*a +: 32] = inc;
       den = inc[31] ? 32'd0 - inc : inc;
       c1_den[32*a +: 32] = den;
-      x0 = NUM_BITS'($signed(eye_i[32*a +: 32])) <<< EYE_SHIFT;
+      x0 = NUM_BITS'($signed(iv_org[a]));
       hi = $signed(NUM_BITS'({dims_i[32*a +: DIM_BITS], INC_FRAC'(0)})) - NUM_BITS'(1);
       nf = inc[31] ? x0 - hi : NUM_BITS'(LO) - x0;
       nl = inc[31] ? x0 - NUM_BITS'(LO) : hi - x0;
@@ -239,6 +260,7 @@ module leapcast_ray_setup (
   logic                  c1_v;
   logic                  c1_nz;  // N != 0
   logic [3*32-1:0]       c1q_inc, c1q_den;
+  logic [3*ORG_BITS-1:0] c1q_org;
   logic [3*NUM_BITS-1:0] c1q_numf, c1q_numl;
   logic [2:0]            c1q_zero, c1q_inside, c1q_fact, c1q_lneg;
   always_ff @(posedge clk_i or negedge rst_ni) begin
@@ -249,6 +271,7 @@ module leapcast_ray_setup (
     if (iv_v[0]) begin
       c1_nz <= !iv_user[0][1];
       c1q_inc <= c1_inc;
+      c1q_org <= {iv_org[2], iv_org[1], iv_org[0]};
       c1q_den <= c1_den;
       c1q_numf <= c1_numf;
       c1q_numl <= c1_numl;
@@ -260,12 +283,15 @@ module leapcast_ray_setup (
   end
 
   // ---- clip divisions -----------------------------------------------------------------------
-  localparam int CU = 32 + 4;  // user of the first-bound divider: inc and the axis flags
+  // User of the first-bound divider: inc and the axis flags; the last-bound divider carries the
+  // origin.
+  localparam int CU = 32 + 4;
   logic              cf_v [3];
   logic [IDX_BITS:0] cf_q [3], cl_q [3];
   logic [CU-1:0]     cf_user [3];
   logic              cl_v [3];
   logic              cl_nz [3];
+  logic [ORG_BITS-1:0] cl_org [3];
   for (genvar a = 0; a < 3; a++) begin : g_clip
     leapcast_sat_div #(.NumBits(NUM_BITS), .DenBits(32), .QuotBits(IDX_BITS), .UserWidth(CU),
                        .BitsPerStage(CLIP_STEP)) u_first (
@@ -278,16 +304,16 @@ module leapcast_ray_setup (
       .quot_o (cf_q[a]),
       .user_o (cf_user[a])
     );
-    leapcast_sat_div #(.NumBits(NUM_BITS), .DenBits(32), .QuotBits(IDX_BITS), .UserWidth(1),
-                       .BitsPerStage(CLIP_STEP)) u_last (
+    leapcast_sat_div #(.NumBits(NUM_BITS), .DenBits(32), .QuotBits(IDX_BITS),
+                       .UserWidth(1 + ORG_BITS), .BitsPerStage(CLIP_STEP)) u_last (
       .clk_i, .rst_ni,
       .valid_i(c1_v),
       .num_i  (c1q_numl[NUM_BITS*a +: NUM_BITS]),
       .den_i  (c1q_den[32*a +: 32]),
-      .user_i (c1_nz),
+      .user_i ({c1_nz, c1q_org[ORG_BITS*a +: ORG_BITS]}),
       .valid_o(cl_v[a]),
       .quot_o (cl_q[a]),
-      .user_o (cl_nz[a])
+      .user_o ({cl_nz[a], cl_org[a]})
     );
   end
   logic unused_clip;
@@ -330,7 +356,7 @@ module leapcast_ray_setup (
     rg_light = '0;
     if (cl_nz[0]) begin
       for (int a = 0; a < 3; a++) begin
-        rg_origin[64*a +: 64] = 64'($signed(eye_i[32*a +: 32])) <<< EYE_SHIFT;
+        rg_origin[64*a +: 64] = 64'($signed(cl_org[a]));
         rg_inc[32*a +: 32] = cf_user[a][CU-1 -: 32];
         l = 32'(lt_q[17*a +: 17]);
         rg_light[32*a +: 32] = lt_neg[a] ? 32'd0 - l : l;

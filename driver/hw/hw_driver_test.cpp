@@ -177,11 +177,8 @@ TEST(HwDriver, RtlFrameTopRendersTheSystemcFrame) {
   too_wide.params = {{"rtl_top", "frame"}, {"pipelines", "8"}};
   EXPECT_THROW(make_renderer("rtl", too_wide), InputError);
   // Cache knobs the frame top does not mirror are refused, not ignored.
-  for (const auto& [name, value] :
-       std::vector<std::pair<std::string, std::string>>{{"ray_tile_rows", "8"},
-                                                        {"ray_wave_sync", "on"},
-                                                        {"dram_brick_order", "1"},
-                                                        {"cache_prefetch_bricks", "3"}}) {
+  for (const auto& [name, value] : std::vector<std::pair<std::string, std::string>>{
+           {"ray_wave_sync", "on"}, {"cache_prefetch_bricks", "3"}}) {
     SCOPED_TRACE(name);
     RendererOptions unmirrored;
     unmirrored.params = {{"rtl_top", "frame"}, {"memory", "cache"}, {name, value}};

@@ -36,7 +36,20 @@ dp::RaySetupIn random_frame(Rng& rng) {
     in.dir_base[a] = dir(int64_t(1) << 30);
     in.dir_du[a] = dir(int64_t(1) << 20);
     in.dir_dv[a] = dir(int64_t(1) << 20);
+    // Origin steps (Q7.24 per half pixel): up to a few voxels, sometimes any 32-bit word, whose
+    // products with the pixel offsets need the unit's widest origin.
+    in.org_du[a] = dir(int64_t(4) << 24);
+    in.org_dv[a] = dir(int64_t(4) << 24);
     in.step_idx[a] = uint32_t(rng.chance(8) ? rng.edgy(31) : rng.range(1, int64_t(4) << 24));
+  }
+  // A third of the frames orthographic (parallel rays, the origin moves), a third perspective
+  // (every ray from the eye), the rest both at once, which ray_setup() defines as well.
+  if (rng.chance(3)) {
+    in.dir_du = {0, 0, 0};
+    in.dir_dv = {0, 0, 0};
+  } else if (rng.chance(2)) {
+    in.org_du = {0, 0, 0};
+    in.org_dv = {0, 0, 0};
   }
   return in;
 }
@@ -70,6 +83,8 @@ TEST(RtlRaySetup, MatchesDatapath) {
         put_el(m.dir_base_i, a, 32, uint32_t(in.dir_base[a]));
         put_el(m.dir_du_i, a, 32, uint32_t(in.dir_du[a]));
         put_el(m.dir_dv_i, a, 32, uint32_t(in.dir_dv[a]));
+        put_el(m.org_du_i, a, 32, uint32_t(in.org_du[a]));
+        put_el(m.org_dv_i, a, 32, uint32_t(in.org_dv[a]));
         put_el(m.step_idx_i, a, 32, in.step_idx[a]);
       }
     };

@@ -29,8 +29,61 @@ namespace {
 
 using testing::Prepared;
 
+// "vpN": the N^3 pipe phantom of `leapcast bench --volumepro` (0.5 x 0.5 x 1 mm voxels, rays
+// along z, one sample per slice); otherwise the shared prepared phantoms.
 const Prepared& phantom(const std::string& kind) {
-  return testing::prepared_phantom(kind);
+  if (kind.rfind("vp", 0) != 0) return testing::prepared_phantom(kind);
+  static std::map<std::string, Prepared> cache;
+  auto it = cache.find(kind);
+  if (it != cache.end()) return it->second;
+  prep::PhantomOptions o;
+  o.kind = "pipe";
+  const int n = std::stoi(kind.substr(2));
+  o.dims = {n, n, n};
+  o.threads = 2;
+  prep::Phantom ph = prep::make_phantom(o);
+  const prep::PrepResult pr = prep::prepare(ph.volume);
+  Prepared out;
+  out.volume = std::make_shared<Volume>(std::move(ph.volume));
+  out.field = std::make_shared<DistanceField>(pr.field);
+  out.camera = pr.camera;
+  return cache.emplace(kind, std::move(out)).first->second;
+}
+
+// The orthographic camera of `leapcast bench --volumepro`: parallel rays along +z from 2 mm in
+// front of the volume, the image covering its x-y face.
+[[maybe_unused]] void volumepro_camera(Camera& c, const Prepared& p) {
+  const glm::dvec3 ext = glm::dvec3(p.volume->dims) * p.volume->spacing_mm;
+  const glm::dvec3 lo = p.volume->origin_mm - 0.5 * p.volume->spacing_mm;
+  c.projection = Projection::kOrthographic;
+  c.position = {lo.x + 0.5 * ext.x, lo.y + 0.5 * ext.y, lo.z - 2.0};
+  c.look_at = c.position + glm::dvec3(0.0, 0.0, 1.0);
+  c.up = {0.0, 1.0, 0.0};
+  c.ortho_height_mm = ext.y;
+}
+
+// The VolumePro design of `leapcast bench --volumepro` (4 pipelines, the brick cache, 16 x 8 ray
+// tiles, 128 rays in flight, Morton bricks, ray_end_early) and its effects: every sample Phong
+// shaded with the central gradient, no leaping, no early termination, one sample per slice.
+[[maybe_unused]] rtl::FrameTopConfig volumepro_dev() {
+  rtl::FrameTopConfig c;
+  c.pipelines = 4;
+  c.rays_in_flight = 128;
+  c.cache = true;
+  c.ray_tile = 16;
+  c.ray_tile_rows = 8;
+  c.dram_brick_order = 1;
+  c.ray_end_early = true;
+  return c;
+}
+[[maybe_unused]] Effects volumepro_fx(const Prepared& p) {
+  Effects e;
+  e.shading = Shading::kPhong;
+  e.gradient = Gradient::kCentral;
+  e.leap = LeapMode::kPure;
+  e.early_termination = 1.0;
+  e.step_mm = p.volume->spacing_mm.z;
+  return e;
 }
 
 struct Scene {
@@ -78,6 +131,7 @@ sc::SimConfig sim_config(const rtl::FrameTopConfig& d) {
   s.cell_reuse = d.cell_reuse;
   s.gradient_block = d.gradient_block;
   s.ray_tile = d.ray_tile;
+  s.ray_tile_rows = d.ray_tile_rows;
   s.ray_end_early = d.ray_end_early ? 1 : 0;
   s.memory = d.cache ? sc::SimConfig::Memory::kCache : sc::SimConfig::Memory::kBanks;
   s.cache_bricks = d.cache_bricks;
@@ -90,6 +144,7 @@ sc::SimConfig sim_config(const rtl::FrameTopConfig& d) {
   s.dram_row_bytes = d.dram_row_bytes;
   s.dram_row_hit_cycles = d.dram_row_hit_cycles;
   s.dram_row_miss_cycles = d.dram_row_miss_cycles;
+  s.dram_brick_order = d.dram_brick_order;
   return s;
 }
 
@@ -150,11 +205,12 @@ void compare(const Scene& s, const std::string& fst = {}) {
   std::printf(
       "rtlframe %s: systemc %llu cycles, rtl %llu cycles (%+.3f %%), samples %llu, "
       "shaded %llu, leaps %llu; rtl simulated %llu cycles in %.2f s wall, %.2f s CPU "
-      "(%.3f M cycles per CPU second)\n",
+      "(%.3f M cycles per CPU second); rtl %.4f samples per pipeline per clock\n",
       ::testing::UnitTest::GetInstance()->current_test_info()->name(),
       (unsigned long long)sc_cnt.cycles, (unsigned long long)r.cycles, diff,
       (unsigned long long)r.samples, (unsigned long long)r.shaded, (unsigned long long)r.leaps,
-      (unsigned long long)r.simulated_cycles, secs, cpu, double(r.simulated_cycles) / cpu * 1e-6);
+      (unsigned long long)r.simulated_cycles, secs, cpu, double(r.simulated_cycles) / cpu * 1e-6,
+      double(r.samples) / (double(r.cycles) * s.dev.pipelines));
 
   EXPECT_EQ(r.cycles, sc_cnt.cycles);
   EXPECT_EQ(r.rays, sc_cnt.rays);
@@ -357,6 +413,46 @@ TEST(RtlFrame, EndEarlyCachePurePhongTiles) {
   compare({"pipe", fx(Shading::kPhong, LeapMode::kPure), "wall", 24, d, {}});
 }
 
+// The orthographic camera: the origin moves across the image (leapcast_ray_setup's origin steps).
+TEST(RtlFrame, OrthoColonLosslessPhong) {
+  compare({"colon", fx(Shading::kPhong, LeapMode::kLossless), "wall", 32, dev(4),
+           [](Camera& c, const Prepared&) {
+             c.projection = Projection::kOrthographic;
+             c.ortho_height_mm = 30.0;
+           }});
+}
+
+TEST(RtlFrame, OrthoPipeFromOutsidePurePhongTranslucent) {
+  Effects e = fx(Shading::kPhong, LeapMode::kPure);
+  e.early_termination = 1.0;
+  compare({"pipe", e, "biopsy", 24, dev(2, 32), [](Camera& c, const Prepared& p) {
+             const glm::dvec3 ext = glm::dvec3(p.volume->dims) * p.volume->spacing_mm;
+             const glm::dvec3 centre = p.volume->origin_mm + ext * 0.5;
+             c.position = {centre.x, centre.y, p.volume->origin_mm.z - 5.0};
+             c.look_at = centre;
+             c.up = {0.0, 1.0, 0.0};
+             c.projection = Projection::kOrthographic;
+             c.ortho_height_mm = 1.2 * ext.y;
+           }});
+}
+
+TEST(RtlFrame, OrthoCacheColonPaperDiffuseCellTiles) {
+  rtl::FrameTopConfig d = cache_dev(3, true, 32);
+  d.ray_tile = 6;
+  d.ray_tile_rows = 3;
+  compare({"colon", fx(Shading::kDiffuse, LeapMode::kPaper, Gradient::kCell), "wall", 26, d,
+           [](Camera& c, const Prepared&) {
+             c.projection = Projection::kOrthographic;
+             c.ortho_height_mm = 40.0;
+           }});
+}
+
+// The VolumePro design on the RTL (every VolumePro knob; the 64^3 frame is in rtlframe).
+TEST(RtlFrame, VolumePro32) {
+  const Prepared& p = phantom("vp32");
+  compare({"vp32", volumepro_fx(p), "air-opaque", 32, volumepro_dev(), volumepro_camera});
+}
+
 #else
 
 // The timing measurement: a whole 128 x 128 frame at the default device (4 pipelines, 64 rays
@@ -367,6 +463,12 @@ TEST(RtlFrameFull, Colon128LosslessPhong) {
 
 TEST(RtlFrameFull, Pipe128PurePhong) {
   compare({"pipe", fx(Shading::kPhong, LeapMode::kPure), "wall", 128, dev(4), {}});
+}
+
+// The VolumePro design (leapcast bench --volumepro) on a 64^3 volume, 64^2 image.
+TEST(RtlFrameFull, VolumePro64) {
+  const Prepared& p = phantom("vp64");
+  compare({"vp64", volumepro_fx(p), "air-opaque", 64, volumepro_dev(), volumepro_camera});
 }
 
 #endif

@@ -233,13 +233,11 @@ HwRenderer::HwRenderer(sc::UnitImpl impl, const RendererOptions& options)
     }
     if (!sim_cfg_.skip_unit) throw InputError("rtl: rtl_top=frame always has a skip unit");
     // The frame top's cache and scheduler mirror these knobs at their JSON defaults only.
-    if (sim_cfg_.ray_tile_rows != hw::kRayTileRows ||
-        sim_cfg_.ray_wave_sync != (hw::kRayWaveSync != 0) ||
-        sim_cfg_.dram_brick_order != hw::kDramBrickOrder ||
+    if (sim_cfg_.ray_wave_sync != (hw::kRayWaveSync != 0) ||
         sim_cfg_.cache_prefetch_bricks != hw::kCachePrefetchBricks) {
       throw InputError(
-          "rtl: rtl_top=frame takes ray_tile_rows, ray_wave_sync, dram_brick_order and "
-          "cache_prefetch_bricks only at their JSON defaults; use the systemc backend for others");
+          "rtl: rtl_top=frame takes ray_wave_sync and cache_prefetch_bricks only at their JSON "
+          "defaults; use the systemc backend for others");
     }
 #else
     throw InputError("rtl: rtl_top=frame needs a build with the Verilated RTL");
@@ -412,11 +410,6 @@ Frame HwRenderer::render_frame_top(const program::FrameProgram& fp, const LeapPl
   Frame frame;
   frame.image = Image(width, height);
 #ifdef LEAPCAST_HAVE_RTL_BRIDGE
-  // leapcast_ray_setup has no origin steps yet: every ray starts at the eye.
-  const auto zero = [](const dp::Vec3i32& v) { return v[0] == 0 && v[1] == 0 && v[2] == 0; };
-  if (!zero(fp.regs.org_du) || !zero(fp.regs.org_dv)) {
-    throw InputError("rtl: rtl_top=frame renders perspective cameras only");
-  }
   const bool leap = plan.mode != LeapMode::kPure;
   const dp::DeviceMemory mem = program::device_memory(
       images_.voxels(), leap ? &images_.ds() : nullptr, images_.lut(), images_.spec());
@@ -431,6 +424,7 @@ Frame HwRenderer::render_frame_top(const program::FrameProgram& fp, const LeapPl
   c.cell_reuse = sim_cfg_.cell_reuse;
   c.gradient_block = sim_cfg_.gradient_block;
   c.ray_tile = sim_cfg_.ray_tile;
+  c.ray_tile_rows = sim_cfg_.ray_tile_rows;
   c.ray_end_early = sim_cfg_.ray_end_early != 0;
   c.cache = sim_cfg_.memory == sc::SimConfig::Memory::kCache;
   c.cache_bricks = sim_cfg_.cache_bricks;
@@ -443,6 +437,7 @@ Frame HwRenderer::render_frame_top(const program::FrameProgram& fp, const LeapPl
   c.dram_row_bytes = sim_cfg_.dram_row_bytes;
   c.dram_row_hit_cycles = sim_cfg_.dram_row_hit_cycles;
   c.dram_row_miss_cycles = sim_cfg_.dram_row_miss_cycles;
+  c.dram_brick_order = sim_cfg_.dram_brick_order;
   const auto sim0 = std::chrono::steady_clock::now();
   const rtl::FrameTopResult r =
       rtl::run_frame_top(fp.regs, mem, c, frame.image.rgba.data(), frame_trace_);

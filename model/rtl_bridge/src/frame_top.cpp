@@ -107,8 +107,11 @@ FrameTopResult run_frame_top(const dp::FrameRegs& regs, const dp::DeviceMemory& 
   if (cfg.voxel_mem_latency < 1 || cfg.ds_mem_latency < 1 || cfg.lut_latency < 1) {
     throw std::invalid_argument("rtl frame top: memory latencies must be at least 1 cycle");
   }
-  if (cfg.ray_tile < 0 || cfg.ray_tile > 256) {
-    throw std::invalid_argument("rtl frame top: ray_tile must be in [0, 256] pixels");
+  if (cfg.ray_tile < 0 || cfg.ray_tile > 256 || cfg.ray_tile_rows < 0 || cfg.ray_tile_rows > 256) {
+    throw std::invalid_argument("rtl frame top: ray_tile and ray_tile_rows must be in [0, 256]");
+  }
+  if (cfg.dram_brick_order != 0 && cfg.dram_brick_order != 1) {
+    throw std::invalid_argument("rtl frame top: dram_brick_order must be 0 or 1");
   }
   // The DRAM behind the caches: the SystemC model's timing, with the same knobs.
   sc::SimConfig dram_cfg;
@@ -117,6 +120,8 @@ FrameTopResult run_frame_top(const dp::FrameRegs& regs, const dp::DeviceMemory& 
   dram_cfg.dram_row_bytes = cfg.dram_row_bytes;
   dram_cfg.dram_row_hit_cycles = cfg.dram_row_hit_cycles;
   dram_cfg.dram_row_miss_cycles = cfg.dram_row_miss_cycles;
+  dram_cfg.dram_brick_order = cfg.dram_brick_order;
+  dram_cfg.brick_log2 = cfg.brick_log2;
   const int sets = cfg.cache ? cfg.cache_bricks / std::max(1, cfg.cache_ways) : 1;
   if (cfg.cache) {
     if (cfg.cache_ways < 1 || cfg.cache_ways > kFrameTopMaxCacheWays) {
@@ -176,6 +181,7 @@ FrameTopResult run_frame_top(const dp::FrameRegs& regs, const dp::DeviceMemory& 
   top->brick_log2_i = uint8_t(cfg.cache ? cfg.brick_log2 : 2);
   top->fill_i = 0;
   top->ray_tile_i = uint16_t(cfg.ray_tile);
+  top->ray_tile_rows_i = uint16_t(cfg.ray_tile_rows);
   top->ray_end_early_i = cfg.ray_end_early;
   top->img_w_i = regs.img_w;
   top->img_h_i = regs.img_h;
@@ -188,6 +194,8 @@ FrameTopResult run_frame_top(const dp::FrameRegs& regs, const dp::DeviceMemory& 
   put_vec3(top->dir_base_i, regs.dir_base);
   put_vec3(top->dir_du_i, regs.dir_du);
   put_vec3(top->dir_dv_i, regs.dir_dv);
+  put_vec3(top->org_du_i, regs.org_du);
+  put_vec3(top->org_dv_i, regs.org_dv);
   put_vec3(top->step_idx_i, regs.step_idx);
   put_vec3(top->grad_scale_i, regs.grad_scale);
   top->margin_i = regs.margin;
@@ -223,6 +231,10 @@ FrameTopResult run_frame_top(const dp::FrameRegs& regs, const dp::DeviceMemory& 
   // memory=cache: each pipeline's outstanding fills, the cycle each arrives, in request order.
   std::array<std::deque<uint64_t>, kP> fills;
   const uint32_t brick_bytes = 2u << (3 * cfg.brick_log2);
+  dp::Vec3i32 bricks{};
+  for (int a = 0; a < 3; ++a) {
+    bricks[size_t(a)] = (regs.dims[size_t(a)] + (1 << cfg.brick_log2) - 1) >> cfg.brick_log2;
+  }
   for (int p = 0; p < kP; ++p) {
     vox[size_t(p)].latency = cfg.cache ? cfg.cache_latency : cfg.voxel_mem_latency;
     ds[size_t(p)].latency = cfg.ds_mem_latency;
@@ -283,7 +295,12 @@ FrameTopResult run_frame_top(const dp::FrameRegs& regs, const dp::DeviceMemory& 
         const int p = (rot + k) % cfg.pipelines;
         for (int j = 0; j < 16; ++j) {
           if (!get(top->dram_req_o, 16 * p + j, 1)) continue;
-          const uint64_t a = get(top->dram_addr_o, 512 * p + 32 * j, 32);
+          // The cache numbers bricks x fastest; where a brick lives in DRAM is the backing
+          // store's layout (dram_brick_order), as in the SystemC model.
+          const int64_t id = int64_t(get(top->dram_addr_o, 512 * p + 32 * j, 32) / brick_bytes);
+          const uint64_t a = sc::dram_brick_address(dram_cfg, bricks, int(id % bricks[0]),
+                                                    int(id / bricks[0] % bricks[1]),
+                                                    int(id / (int64_t(bricks[0]) * bricks[1])));
           const uint64_t ready = dram.read(a, brick_bytes, now, dram_cnt);
           auto& f = fills[size_t(p)];
           if (ready <= now || (!f.empty() && ready <= f.back())) {

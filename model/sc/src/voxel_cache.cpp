@@ -47,15 +47,15 @@ uint64_t spread3(uint64_t v) {
 }
 }  // namespace
 
-uint64_t VoxelCache::brick_address(int x, int y, int z) const {
-  const uint64_t brick_bytes = 2u << (3 * sim_.brick_log2);
-  if (sim_.dram_brick_order == 1) {
+uint64_t dram_brick_address(const SimConfig& sim, const dp::Vec3i32& bricks, int x, int y, int z) {
+  const uint64_t brick_bytes = 2u << (3 * sim.brick_log2);
+  if (sim.dram_brick_order == 1) {
     // Morton: x, y, z bits interleaved from bit 0, so a DRAM row holds a compact 3-D block of
     // bricks and the next blocks along any axis map to other banks.
     return (spread3(uint64_t(x)) | spread3(uint64_t(y)) << 1 | spread3(uint64_t(z)) << 2) *
            brick_bytes;
   }
-  return uint64_t((int64_t(z) * bricks_[1] + y) * bricks_[0] + x) * brick_bytes;
+  return uint64_t((int64_t(z) * bricks[1] + y) * bricks[0] + x) * brick_bytes;
 }
 
 template <typename F>
@@ -88,7 +88,8 @@ void VoxelCache::for_bricks(dp::Vec3i32 lo, dp::Vec3i32 hi, uint64_t now, Dram& 
           line = victim;
           if (line->tag >= 0) ++cnt.cache_evictions;
           line->tag = id;
-          line->ready = dram.read(brick_address(x, y, z), brick_bytes, now, cnt);
+          line->ready =
+              dram.read(dram_brick_address(sim_, bricks_, x, y, z), brick_bytes, now, cnt);
           // A brick fetched before and evicted since: a capacity or conflict miss, not a
           // compulsory one.
           if (fetched_[size_t(id)]) ++cnt.cache_refetches;

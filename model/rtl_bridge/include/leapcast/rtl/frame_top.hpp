@@ -17,7 +17,7 @@ namespace leapcast::rtl {
 
 // The size the frame top is built with; the knobs below choose up to these at run time.
 inline constexpr int kFrameTopMaxPipelines = 4;
-inline constexpr int kFrameTopMaxSlots = 64;
+inline constexpr int kFrameTopMaxSlots = hw::kRtlRaySlots;
 // The brick cache is built with the JSON's ways and sets (leapcast_brick_cache's defaults).
 inline constexpr int kFrameTopMaxCacheWays = hw::kCacheWays;
 inline constexpr int kFrameTopMaxCacheSets = hw::kCacheBricks / hw::kCacheWays;
@@ -33,7 +33,8 @@ struct FrameTopConfig {
   int lut_latency = 1;
   bool cell_reuse = true;
   bool gradient_block = true;
-  int ray_tile = 0;            // 0: pixels interleaved over the pipelines; N: N x N tiles (<= 256)
+  int ray_tile = 0;            // 0: pixels interleaved over the pipelines; N: N wide tiles (<= 256)
+  int ray_tile_rows = 0;       // their height (<= 256; 0: N, square tiles)
   bool ray_end_early = false;  // the loop test in the write-backs (sc::SimConfig::ray_end_early)
   // memory=cache (sc::SimConfig::Memory::kCache) and its knobs.
   bool cache = false;
@@ -47,6 +48,7 @@ struct FrameTopConfig {
   int dram_row_bytes = hw::kDramRowBytes;
   int dram_row_hit_cycles = hw::kDramRowHitCycles;
   int dram_row_miss_cycles = hw::kDramRowMissCycles;
+  int dram_brick_order = hw::kDramBrickOrder;  // 0 linear, 1 Morton (sc::dram_brick_address)
 };
 
 struct FrameTopResult {

@@ -41,6 +41,10 @@ class Dram {
   std::vector<uint64_t> bank_free_;
 };
 
+// The byte address of brick (x, y, z) in the backing store of a volume with `bricks` bricks per
+// axis (SimConfig::dram_brick_order, brick_log2).
+uint64_t dram_brick_address(const SimConfig& sim, const dp::Vec3i32& bricks, int x, int y, int z);
+
 class VoxelCache {
  public:
   VoxelCache(const SimConfig& sim, const dp::Vec3i32& dims);
@@ -55,8 +59,6 @@ class VoxelCache {
   template <typename F>
   void for_bricks(dp::Vec3i32 lo, dp::Vec3i32 hi, uint64_t now, Dram& dram, FrameCounters& cnt,
                   F&& f);
-  // The byte address of brick (x, y, z) in the backing store (SimConfig::dram_brick_order).
-  uint64_t brick_address(int x, int y, int z) const;
   struct Line {
     int64_t tag = -1;  // brick index
     uint64_t ready = 0;
