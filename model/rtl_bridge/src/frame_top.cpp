@@ -84,306 +84,351 @@ struct Port {
   }
 };
 
+// Knobs outside what the Verilated top is built for: std::invalid_argument.
+void check_config(const FrameTopConfig& cfg) {
+  auto fail = [](const std::string& what) {
+    throw std::invalid_argument("rtl frame top: " + what);
+  };
+  if (cfg.pipelines < 1 || cfg.pipelines > kP) {
+    fail("pipelines must be in [1, " + std::to_string(kP) + "]");
+  }
+  if (cfg.rays_in_flight < 1 || cfg.rays_in_flight > kFrameTopMaxSlots) {
+    fail("rays_in_flight must be in [1, " + std::to_string(kFrameTopMaxSlots) + "]");
+  }
+  if (!(cfg.banks == 1 || cfg.banks == 2 || cfg.banks == 4 || cfg.banks == 8)) {
+    fail("banks must be 1, 2, 4 or 8");
+  }
+  // A gradient block needs up to 24 reads of one physical bank (3 per logical bank).
+  if (cfg.mem_ports < 1 || cfg.mem_ports > 64) fail("mem_ports must be in [1, 64]");
+  if (cfg.voxel_mem_latency < 1 || cfg.ds_mem_latency < 1 || cfg.lut_latency < 1) {
+    fail("memory latencies must be at least 1 cycle");
+  }
+  if (cfg.ray_tile < 0 || cfg.ray_tile > 256 || cfg.ray_tile_rows < 0 || cfg.ray_tile_rows > 256) {
+    fail("ray_tile and ray_tile_rows must be in [0, 256]");
+  }
+  if (cfg.dram_brick_order != 0 && cfg.dram_brick_order != 1) {
+    fail("dram_brick_order must be 0 or 1");
+  }
+  if (!cfg.cache) return;
+  if (cfg.cache_ways < 1 || cfg.cache_ways > kFrameTopMaxCacheWays) {
+    fail("cache_ways must be in [1, " + std::to_string(kFrameTopMaxCacheWays) + "]");
+  }
+  const int sets = cfg.cache_bricks / cfg.cache_ways;
+  if (cfg.cache_bricks % cfg.cache_ways != 0 || sets < 1 || sets > kFrameTopMaxCacheSets ||
+      (sets & (sets - 1)) != 0) {
+    fail("cache_bricks / cache_ways must be a power of two of at most " +
+         std::to_string(kFrameTopMaxCacheSets) + " sets");
+  }
+  // A box of 4 voxels per axis (the fused gradient's) spans at most 2 bricks of 4 or more.
+  if (cfg.brick_log2 < 2 || cfg.brick_log2 > 4) fail("cache_brick_log2 must be in [2, 4]");
+  if (cfg.cache_latency < 1) fail("cache_latency must be at least 1 cycle");
+  if (cfg.dram_bytes_per_cycle < 1 || cfg.dram_banks < 1 || cfg.dram_row_bytes < 1 ||
+      cfg.dram_row_hit_cycles < 1 || cfg.dram_row_miss_cycles < cfg.dram_row_hit_cycles) {
+    fail("DRAM knobs must be positive, dram_row_miss_cycles >= dram_row_hit_cycles");
+  }
+}
+
+// The DRAM behind the caches: the SystemC model's timing, with the same knobs.
+sc::SimConfig dram_config(const FrameTopConfig& cfg) {
+  sc::SimConfig d;
+  d.dram_bytes_per_cycle = cfg.dram_bytes_per_cycle;
+  d.dram_banks = cfg.dram_banks;
+  d.dram_row_bytes = cfg.dram_row_bytes;
+  d.dram_row_hit_cycles = cfg.dram_row_hit_cycles;
+  d.dram_row_miss_cycles = cfg.dram_row_miss_cycles;
+  d.dram_brick_order = cfg.dram_brick_order;
+  d.brick_log2 = cfg.brick_log2;
+  return d;
+}
+
+// Device knobs and frame registers, stable for the whole frame.
+void drive_inputs(Vleapcast_frame_top& top, const dp::FrameRegs& regs, const FrameTopConfig& cfg) {
+  top.pipes_i = uint8_t(cfg.pipelines);
+  top.slots_i = uint8_t(cfg.rays_in_flight);
+  top.banks_i = uint8_t(cfg.banks);
+  top.ports_i = uint8_t(cfg.mem_ports);
+  top.cell_reuse_i = cfg.cell_reuse;
+  top.gradient_block_i = cfg.gradient_block;
+  top.cache_i = cfg.cache;
+  top.prefetch_i = cfg.cache_prefetch;
+  top.ways_i = uint8_t(cfg.cache ? cfg.cache_ways : 1);
+  top.sets_i = uint16_t(cfg.cache ? cfg.cache_bricks / cfg.cache_ways : 1);
+  top.brick_log2_i = uint8_t(cfg.cache ? cfg.brick_log2 : 2);
+  top.fill_i = 0;
+  top.ray_tile_i = uint16_t(cfg.ray_tile);
+  top.ray_tile_rows_i = uint16_t(cfg.ray_tile_rows);
+  top.ray_end_early_i = cfg.ray_end_early;
+  top.img_w_i = regs.img_w;
+  top.img_h_i = regs.img_h;
+  top.shading_i = uint8_t(regs.flags.shading);
+  top.grad_cell_i = regs.flags.gradient == dp::GradMode::kCell;
+  top.leap_i = uint8_t(regs.flags.leap);
+  top.ert_i = regs.flags.ert;
+  put_vec3(top.dims_i, regs.dims);
+  put_vec3(top.eye_i, regs.eye);
+  put_vec3(top.dir_base_i, regs.dir_base);
+  put_vec3(top.dir_du_i, regs.dir_du);
+  put_vec3(top.dir_dv_i, regs.dir_dv);
+  put_vec3(top.org_du_i, regs.org_du);
+  put_vec3(top.org_dv_i, regs.org_dv);
+  put_vec3(top.step_idx_i, regs.step_idx);
+  put_vec3(top.grad_scale_i, regs.grad_scale);
+  top.margin_i = regs.margin;
+  top.inv_step_i = regs.inv_step;
+  top.ert_threshold_i = regs.ert_threshold;
+  top.ka_i = uint16_t(regs.ka);
+  top.kd_i = uint16_t(regs.kd);
+  top.ks_i = uint16_t(regs.ks);
+  top.start_i = 0;
+  top.vox_rsp_i = 0;
+  top.ds_rsp_i = 0;
+  top.lut_rsp_i = 0;
+  top.spec_rsp_i = 0;
+}
+
+// The Verilated top and the C++ memories behind its ports, stepped one clock cycle at a time.
+class FrameHarness {
+ public:
+  FrameHarness(const dp::FrameRegs& regs, const dp::DeviceMemory& mem, const FrameTopConfig& cfg,
+               uint8_t* framebuffer, const std::string& fst_path)
+      : cfg_(cfg),
+        mem_(mem),
+        framebuffer_(framebuffer),
+        pixels_(uint64_t(regs.img_w) * regs.img_h),
+        dram_cfg_(dram_config(cfg)),
+        dram_(dram_cfg_),
+        brick_bytes_(2u << (3 * cfg.brick_log2)) {
+    ctx_->traceEverOn(!fst_path.empty());
+    top_ = std::make_unique<Vleapcast_frame_top>(ctx_.get(), "frame");
+    if (!fst_path.empty()) {
+      fst_ = std::make_unique<VerilatedFstC>();
+      top_->trace(fst_.get(), 99);
+      fst_->open(fst_path.c_str());
+    }
+    for (int a = 0; a < 3; ++a) {
+      bricks_[size_t(a)] = (regs.dims[size_t(a)] + (1 << cfg.brick_log2) - 1) >> cfg.brick_log2;
+    }
+    for (int p = 0; p < kP; ++p) {
+      vox_[size_t(p)].latency = cfg.cache ? cfg.cache_latency : cfg.voxel_mem_latency;
+      ds_[size_t(p)].latency = cfg.ds_mem_latency;
+      lut_[size_t(p)].latency = cfg.lut_latency;
+      spec_[size_t(p)].latency = cfg.lut_latency;
+    }
+    drive_inputs(*top_, regs, cfg);
+  }
+
+  // Reset, START for one cycle, then the frame's cycles until the top is no longer busy.
+  FrameTopResult run() {
+    Vleapcast_frame_top& top = *top_;
+    top.clk_i = 0;
+    top.rst_ni = 0;
+    eval();
+    top.rst_ni = 1;
+    eval();
+    top.start_i = 1;
+    top.clk_i = 1;
+    eval();
+    top.clk_i = 0;
+    top.start_i = 0;
+    // Generous: a frame never needs more than this many cycles per sample position.
+    const uint64_t limit = uint64_t(1) << 40;
+    uint64_t now = 0;
+    for (; now < limit; ++now) {
+      answer(now);
+      top.clk_i = 0;
+      eval();
+      if (!top.busy_o) break;
+      if (cfg_.cache) read_dram(now);
+      take_requests(now);
+      top.clk_i = 1;
+      eval();
+    }
+    if (now >= limit) throw std::runtime_error("rtl frame top: the frame did not finish");
+    FrameTopResult r = result();
+    r.simulated_cycles = now + 1;
+    top.final();
+    if (fst_) fst_->close();
+    return r;
+  }
+
+ private:
+  using Cells = std::array<uint16_t, 56>;
+  using Cell = std::array<uint16_t, 8>;
+
+  void eval() {
+    top_->eval();
+    if (fst_) fst_->dump(tick_);
+    ++tick_;
+  }
+
+  // The answers due in this cycle, and the caches' fills.
+  void answer(uint64_t now) {
+    Vleapcast_frame_top& top = *top_;
+    for (int p = 0; p < kP; ++p) {
+      const auto* v = vox_[size_t(p)].due(now);
+      put(top.vox_rsp_i, p, 1, v != nullptr);
+      if (v) {
+        put(top.vox_rsp_tag_i, 8 * p, 8, v->tag);
+        for (int k = 0; k < 56; ++k) put(top.vox_rsp_data_i, 896 * p + 16 * k, 16, v->data[k]);
+      }
+      auto& f = fills_[size_t(p)];
+      const bool fill = !f.empty() && f.front() == now;
+      put(top.fill_i, p, 1, fill);
+      if (fill) f.pop_front();
+      const auto* d = ds_[size_t(p)].due(now);
+      put(top.ds_rsp_i, p, 1, d != nullptr);
+      if (d) {
+        put(top.ds_rsp_tag_i, 8 * p, 8, d->tag);
+        for (int k = 0; k < 8; ++k) put(top.ds_rsp_data_i, 128 * p + 16 * k, 16, d->data[k]);
+      }
+      const auto* l = lut_[size_t(p)].due(now);
+      put(top.lut_rsp_i, p, 1, l != nullptr);
+      if (l) {
+        put(top.lut_rsp_tag_i, 8 * p, 8, l->tag);
+        put(top.lut_rsp_data_i, 64 * p, 32, uint32_t(l->data));
+        put(top.lut_rsp_data_i, 64 * p + 32, 32, uint32_t(l->data >> 32));
+      }
+      const auto* s = spec_[size_t(p)].due(now);
+      put(top.spec_rsp_i, p, 1, s != nullptr);
+      if (s) {
+        put(top.spec_rsp_tag_i, 8 * p, 8, s->tag);
+        put(top.spec_rsp_data_i, 64 * p, 32, s->data[0]);
+        put(top.spec_rsp_data_i, 64 * p + 32, 32, s->data[1]);
+      }
+      vox_[size_t(p)].pop(now);
+      ds_[size_t(p)].pop(now);
+      lut_[size_t(p)].pop(now);
+      spec_[size_t(p)].pop(now);
+    }
+  }
+
+  // The caches' DRAM reads, in the order the SystemC model's pipelines issue in this cycle.
+  void read_dram(uint64_t now) {
+    const int rot = int(top_->rot_o);
+    for (int k = 0; k < cfg_.pipelines; ++k) {
+      const int p = (rot + k) % cfg_.pipelines;
+      for (int j = 0; j < 16; ++j) {
+        if (!get(top_->dram_req_o, 16 * p + j, 1)) continue;
+        // The cache numbers bricks x fastest; where a brick lives in DRAM is the backing
+        // store's layout (dram_brick_order), as in the SystemC model.
+        const int64_t id = int64_t(get(top_->dram_addr_o, 512 * p + 32 * j, 32) / brick_bytes_);
+        const uint64_t a = sc::dram_brick_address(dram_cfg_, bricks_, int(id % bricks_[0]),
+                                                  int(id / bricks_[0] % bricks_[1]),
+                                                  int(id / (int64_t(bricks_[0]) * bricks_[1])));
+        const uint64_t ready = dram_.read(a, brick_bytes_, now, dram_cnt_);
+        auto& f = fills_[size_t(p)];
+        if (ready <= now || (!f.empty() && ready <= f.back())) {
+          throw std::runtime_error("rtl frame top: DRAM fills out of order");
+        }
+        f.push_back(ready);
+      }
+    }
+  }
+
+  // This cycle's requests and frame-buffer writes.
+  void take_requests(uint64_t now) {
+    Vleapcast_frame_top& top = *top_;
+    for (int p = 0; p < kP; ++p) {
+      if (get(top.vox_req_o, p, 1)) {
+        Cells c{};
+        for (int n = 0; n < 7; ++n) {
+          for (int b = 0; b < 8; ++b) {
+            const int k = 8 * n + b;
+            if (!get(top.vox_req_valid_o, 56 * p + k, 1)) continue;
+            const uint64_t a = get(top.vox_req_addr_o, 1792 * p + 32 * k, 32);
+            c[size_t(k)] = mem_.voxel_banks[size_t(b)][a];
+          }
+        }
+        auto& port = vox_[size_t(p)];
+        port.q.push_back(
+            {now + uint64_t(port.latency), uint32_t(get(top.vox_req_tag_o, 8 * p, 8)), c});
+      }
+      if (get(top.ds_req_o, p, 1)) {
+        Cell c{};
+        for (int b = 0; b < 8; ++b) {
+          if (!get(top.ds_req_valid_o, 8 * p + b, 1)) continue;
+          c[size_t(b)] = mem_.ds_banks[size_t(b)][get(top.ds_req_addr_o, 256 * p + 32 * b, 32)];
+        }
+        auto& port = ds_[size_t(p)];
+        port.q.push_back(
+            {now + uint64_t(port.latency), uint32_t(get(top.ds_req_tag_o, 8 * p, 8)), c});
+      }
+      if (get(top.lut_req_o, p, 1)) {
+        auto& port = lut_[size_t(p)];
+        port.q.push_back({now + uint64_t(port.latency), uint32_t(get(top.lut_req_tag_o, 8 * p, 8)),
+                          mem_.lut[get(top.lut_req_addr_o, 12 * p, 12)]});
+      }
+      if (get(top.spec_req_o, p, 1)) {
+        auto& port = spec_[size_t(p)];
+        const std::array<uint32_t, 2> w = {
+            mem_.spec_lut[get(top.spec_req_addr_o, 22 * p, 11)],
+            mem_.spec_lut[get(top.spec_req_addr_o, 22 * p + 11, 11)]};
+        port.q.push_back(
+            {now + uint64_t(port.latency), uint32_t(get(top.spec_req_tag_o, 8 * p, 8)), w});
+      }
+      if (get(top.fb_we_o, p, 1)) {
+        const uint64_t at = get(top.fb_addr_o, 32 * p, 32);
+        if (at >= pixels_) {
+          throw std::runtime_error("rtl frame top: frame-buffer write out of range");
+        }
+        const uint32_t rgba = uint32_t(get(top.fb_data_o, 32 * p, 32));
+        for (int c = 0; c < 4; ++c) framebuffer_[at * 4 + size_t(c)] = uint8_t(rgba >> (8 * c));
+      }
+    }
+  }
+
+  FrameTopResult result() const {
+    const Vleapcast_frame_top& top = *top_;
+    FrameTopResult r;
+    r.cycles = top.cycles_o;
+    r.iterations = top.cnt_iterations_o;
+    r.samples = top.cnt_samples_o;
+    r.shaded = top.cnt_shaded_o;
+    r.leaps = top.cnt_leaps_o;
+    r.hit_steps = top.cnt_hit_steps_o;
+    r.rays = top.cnt_rays_o;
+    r.rays_hit = top.cnt_rays_hit_o;
+    r.terminated = top.cnt_terminated_o;
+    r.cache_brick_hits = top.cnt_brick_hits_o;
+    r.cache_brick_misses = top.cnt_brick_misses_o;
+    r.cache_access_hits = top.cnt_access_hits_o;
+    r.cache_access_misses = top.cnt_access_misses_o;
+    r.cache_prefetches = top.cnt_prefetches_o;
+    r.dram_bytes = dram_cnt_.dram_bytes;
+    r.dram_row_hits = dram_cnt_.dram_row_hits;
+    r.dram_row_misses = dram_cnt_.dram_row_misses;
+    return r;
+  }
+
+  const FrameTopConfig& cfg_;
+  const dp::DeviceMemory& mem_;
+  uint8_t* framebuffer_;
+  const uint64_t pixels_;
+  const sc::SimConfig dram_cfg_;  // before dram_, which keeps a reference to it
+  sc::Dram dram_;
+  sc::FrameCounters dram_cnt_;
+  const uint32_t brick_bytes_;
+  dp::Vec3i32 bricks_{};  // bricks per axis
+  std::unique_ptr<VerilatedContext> ctx_ = std::make_unique<VerilatedContext>();
+  std::unique_ptr<Vleapcast_frame_top> top_;
+  std::unique_ptr<VerilatedFstC> fst_;
+  uint64_t tick_ = 0;
+  std::array<Port<Cells>, kP> vox_;
+  std::array<Port<Cell>, kP> ds_;
+  std::array<Port<uint64_t>, kP> lut_;
+  std::array<Port<std::array<uint32_t, 2>>, kP> spec_;
+  // memory=cache: each pipeline's outstanding fills, the cycle each arrives, in request order.
+  std::array<std::deque<uint64_t>, kP> fills_;
+};
+
 }  // namespace
 
 FrameTopResult run_frame_top(const dp::FrameRegs& regs, const dp::DeviceMemory& mem,
                              const FrameTopConfig& cfg, uint8_t* framebuffer,
                              const std::string& fst_path) {
-  if (cfg.pipelines < 1 || cfg.pipelines > kP) {
-    throw std::invalid_argument("rtl frame top: pipelines must be in [1, " + std::to_string(kP) +
-                                "]");
-  }
-  if (cfg.rays_in_flight < 1 || cfg.rays_in_flight > kFrameTopMaxSlots) {
-    throw std::invalid_argument("rtl frame top: rays_in_flight must be in [1, " +
-                                std::to_string(kFrameTopMaxSlots) + "]");
-  }
-  if (!(cfg.banks == 1 || cfg.banks == 2 || cfg.banks == 4 || cfg.banks == 8)) {
-    throw std::invalid_argument("rtl frame top: banks must be 1, 2, 4 or 8");
-  }
-  if (cfg.mem_ports < 1 || cfg.mem_ports > 64) {
-    throw std::invalid_argument("rtl frame top: mem_ports must be in [1, 64]");
-  }
-  // A gradient block needs up to 24 reads of one physical bank (3 per logical bank).
-  if (cfg.voxel_mem_latency < 1 || cfg.ds_mem_latency < 1 || cfg.lut_latency < 1) {
-    throw std::invalid_argument("rtl frame top: memory latencies must be at least 1 cycle");
-  }
-  if (cfg.ray_tile < 0 || cfg.ray_tile > 256 || cfg.ray_tile_rows < 0 || cfg.ray_tile_rows > 256) {
-    throw std::invalid_argument("rtl frame top: ray_tile and ray_tile_rows must be in [0, 256]");
-  }
-  if (cfg.dram_brick_order != 0 && cfg.dram_brick_order != 1) {
-    throw std::invalid_argument("rtl frame top: dram_brick_order must be 0 or 1");
-  }
-  // The DRAM behind the caches: the SystemC model's timing, with the same knobs.
-  sc::SimConfig dram_cfg;
-  dram_cfg.dram_bytes_per_cycle = cfg.dram_bytes_per_cycle;
-  dram_cfg.dram_banks = cfg.dram_banks;
-  dram_cfg.dram_row_bytes = cfg.dram_row_bytes;
-  dram_cfg.dram_row_hit_cycles = cfg.dram_row_hit_cycles;
-  dram_cfg.dram_row_miss_cycles = cfg.dram_row_miss_cycles;
-  dram_cfg.dram_brick_order = cfg.dram_brick_order;
-  dram_cfg.brick_log2 = cfg.brick_log2;
-  const int sets = cfg.cache ? cfg.cache_bricks / std::max(1, cfg.cache_ways) : 1;
-  if (cfg.cache) {
-    if (cfg.cache_ways < 1 || cfg.cache_ways > kFrameTopMaxCacheWays) {
-      throw std::invalid_argument("rtl frame top: cache_ways must be in [1, " +
-                                  std::to_string(kFrameTopMaxCacheWays) + "]");
-    }
-    if (cfg.cache_bricks % cfg.cache_ways != 0 || sets < 1 || sets > kFrameTopMaxCacheSets ||
-        (sets & (sets - 1)) != 0) {
-      throw std::invalid_argument(
-          "rtl frame top: cache_bricks / cache_ways must be a power of two of at most " +
-          std::to_string(kFrameTopMaxCacheSets) + " sets");
-    }
-    // A box of 4 voxels per axis (the fused gradient's) spans at most 2 bricks of 4 or more.
-    if (cfg.brick_log2 < 2 || cfg.brick_log2 > 4) {
-      throw std::invalid_argument("rtl frame top: cache_brick_log2 must be in [2, 4]");
-    }
-    if (cfg.cache_latency < 1) {
-      throw std::invalid_argument("rtl frame top: cache_latency must be at least 1 cycle");
-    }
-    if (cfg.dram_bytes_per_cycle < 1 || cfg.dram_banks < 1 || cfg.dram_row_bytes < 1 ||
-        cfg.dram_row_hit_cycles < 1 || cfg.dram_row_miss_cycles < cfg.dram_row_hit_cycles) {
-      throw std::invalid_argument(
-          "rtl frame top: DRAM knobs must be positive, dram_row_miss_cycles >= "
-          "dram_row_hit_cycles");
-    }
-  }
-  sc::Dram dram(dram_cfg);
-  sc::FrameCounters dram_cnt;
-
-  auto ctx = std::make_unique<VerilatedContext>();
-  ctx->traceEverOn(!fst_path.empty());
-  auto top = std::make_unique<Vleapcast_frame_top>(ctx.get(), "frame");
-  std::unique_ptr<VerilatedFstC> fst;
-  if (!fst_path.empty()) {
-    fst = std::make_unique<VerilatedFstC>();
-    top->trace(fst.get(), 99);
-    fst->open(fst_path.c_str());
-  }
-  uint64_t tick = 0;
-  auto eval = [&] {
-    top->eval();
-    if (fst) fst->dump(tick);
-    ++tick;
-  };
-
-  // Device knobs and frame registers.
-  top->pipes_i = uint8_t(cfg.pipelines);
-  top->slots_i = uint8_t(cfg.rays_in_flight);
-  top->banks_i = uint8_t(cfg.banks);
-  top->ports_i = uint8_t(cfg.mem_ports);
-  top->cell_reuse_i = cfg.cell_reuse;
-  top->gradient_block_i = cfg.gradient_block;
-  top->cache_i = cfg.cache;
-  top->prefetch_i = cfg.cache_prefetch;
-  top->ways_i = uint8_t(cfg.cache ? cfg.cache_ways : 1);
-  top->sets_i = uint16_t(sets);
-  top->brick_log2_i = uint8_t(cfg.cache ? cfg.brick_log2 : 2);
-  top->fill_i = 0;
-  top->ray_tile_i = uint16_t(cfg.ray_tile);
-  top->ray_tile_rows_i = uint16_t(cfg.ray_tile_rows);
-  top->ray_end_early_i = cfg.ray_end_early;
-  top->img_w_i = regs.img_w;
-  top->img_h_i = regs.img_h;
-  top->shading_i = uint8_t(regs.flags.shading);
-  top->grad_cell_i = regs.flags.gradient == dp::GradMode::kCell;
-  top->leap_i = uint8_t(regs.flags.leap);
-  top->ert_i = regs.flags.ert;
-  put_vec3(top->dims_i, regs.dims);
-  put_vec3(top->eye_i, regs.eye);
-  put_vec3(top->dir_base_i, regs.dir_base);
-  put_vec3(top->dir_du_i, regs.dir_du);
-  put_vec3(top->dir_dv_i, regs.dir_dv);
-  put_vec3(top->org_du_i, regs.org_du);
-  put_vec3(top->org_dv_i, regs.org_dv);
-  put_vec3(top->step_idx_i, regs.step_idx);
-  put_vec3(top->grad_scale_i, regs.grad_scale);
-  top->margin_i = regs.margin;
-  top->inv_step_i = regs.inv_step;
-  top->ert_threshold_i = regs.ert_threshold;
-  top->ka_i = uint16_t(regs.ka);
-  top->kd_i = uint16_t(regs.kd);
-  top->ks_i = uint16_t(regs.ks);
-  top->start_i = 0;
-  top->vox_rsp_i = 0;
-  top->ds_rsp_i = 0;
-  top->lut_rsp_i = 0;
-  top->spec_rsp_i = 0;
-
-  top->clk_i = 0;
-  top->rst_ni = 0;
-  eval();
-  top->rst_ni = 1;
-  eval();
-  // START: one cycle.
-  top->start_i = 1;
-  top->clk_i = 1;
-  eval();
-  top->clk_i = 0;
-  top->start_i = 0;
-
-  using Cells = std::array<uint16_t, 56>;
-  using Cell = std::array<uint16_t, 8>;
-  std::array<Port<Cells>, kP> vox;
-  std::array<Port<Cell>, kP> ds;
-  std::array<Port<uint64_t>, kP> lut;
-  std::array<Port<std::array<uint32_t, 2>>, kP> spec;
-  // memory=cache: each pipeline's outstanding fills, the cycle each arrives, in request order.
-  std::array<std::deque<uint64_t>, kP> fills;
-  const uint32_t brick_bytes = 2u << (3 * cfg.brick_log2);
-  dp::Vec3i32 bricks{};
-  for (int a = 0; a < 3; ++a) {
-    bricks[size_t(a)] = (regs.dims[size_t(a)] + (1 << cfg.brick_log2) - 1) >> cfg.brick_log2;
-  }
-  for (int p = 0; p < kP; ++p) {
-    vox[size_t(p)].latency = cfg.cache ? cfg.cache_latency : cfg.voxel_mem_latency;
-    ds[size_t(p)].latency = cfg.ds_mem_latency;
-    lut[size_t(p)].latency = cfg.lut_latency;
-    spec[size_t(p)].latency = cfg.lut_latency;
-  }
-  const uint64_t pixels = uint64_t(regs.img_w) * regs.img_h;
-  // Generous: a frame never needs more than this many cycles per sample position.
-  const uint64_t limit = uint64_t(1) << 40;
-
-  uint64_t now = 0;
-  for (; now < limit; ++now) {
-    // Answers due in this cycle.
-    for (int p = 0; p < kP; ++p) {
-      const auto* v = vox[size_t(p)].due(now);
-      put(top->vox_rsp_i, p, 1, v != nullptr);
-      if (v) {
-        put(top->vox_rsp_tag_i, 8 * p, 8, v->tag);
-        for (int k = 0; k < 56; ++k) put(top->vox_rsp_data_i, 896 * p + 16 * k, 16, v->data[k]);
-      }
-      auto& f = fills[size_t(p)];
-      const bool fill = !f.empty() && f.front() == now;
-      put(top->fill_i, p, 1, fill);
-      if (fill) f.pop_front();
-      const auto* d = ds[size_t(p)].due(now);
-      put(top->ds_rsp_i, p, 1, d != nullptr);
-      if (d) {
-        put(top->ds_rsp_tag_i, 8 * p, 8, d->tag);
-        for (int k = 0; k < 8; ++k) put(top->ds_rsp_data_i, 128 * p + 16 * k, 16, d->data[k]);
-      }
-      const auto* l = lut[size_t(p)].due(now);
-      put(top->lut_rsp_i, p, 1, l != nullptr);
-      if (l) {
-        put(top->lut_rsp_tag_i, 8 * p, 8, l->tag);
-        put(top->lut_rsp_data_i, 64 * p, 32, uint32_t(l->data));
-        put(top->lut_rsp_data_i, 64 * p + 32, 32, uint32_t(l->data >> 32));
-      }
-      const auto* s = spec[size_t(p)].due(now);
-      put(top->spec_rsp_i, p, 1, s != nullptr);
-      if (s) {
-        put(top->spec_rsp_tag_i, 8 * p, 8, s->tag);
-        put(top->spec_rsp_data_i, 64 * p, 32, s->data[0]);
-        put(top->spec_rsp_data_i, 64 * p + 32, 32, s->data[1]);
-      }
-      vox[size_t(p)].pop(now);
-      ds[size_t(p)].pop(now);
-      lut[size_t(p)].pop(now);
-      spec[size_t(p)].pop(now);
-    }
-    top->clk_i = 0;
-    eval();
-    if (!top->busy_o) break;
-
-    // The caches' DRAM reads, in the order the SystemC model's pipelines issue in this cycle.
-    if (cfg.cache) {
-      const int rot = int(top->rot_o);
-      for (int k = 0; k < cfg.pipelines; ++k) {
-        const int p = (rot + k) % cfg.pipelines;
-        for (int j = 0; j < 16; ++j) {
-          if (!get(top->dram_req_o, 16 * p + j, 1)) continue;
-          // The cache numbers bricks x fastest; where a brick lives in DRAM is the backing
-          // store's layout (dram_brick_order), as in the SystemC model.
-          const int64_t id = int64_t(get(top->dram_addr_o, 512 * p + 32 * j, 32) / brick_bytes);
-          const uint64_t a = sc::dram_brick_address(dram_cfg, bricks, int(id % bricks[0]),
-                                                    int(id / bricks[0] % bricks[1]),
-                                                    int(id / (int64_t(bricks[0]) * bricks[1])));
-          const uint64_t ready = dram.read(a, brick_bytes, now, dram_cnt);
-          auto& f = fills[size_t(p)];
-          if (ready <= now || (!f.empty() && ready <= f.back())) {
-            throw std::runtime_error("rtl frame top: DRAM fills out of order");
-          }
-          f.push_back(ready);
-        }
-      }
-    }
-    // This cycle's requests and frame-buffer writes.
-    for (int p = 0; p < kP; ++p) {
-      if (get(top->vox_req_o, p, 1)) {
-        Cells c{};
-        for (int n = 0; n < 7; ++n) {
-          for (int b = 0; b < 8; ++b) {
-            const int k = 8 * n + b;
-            if (!get(top->vox_req_valid_o, 56 * p + k, 1)) continue;
-            const uint64_t a = get(top->vox_req_addr_o, 1792 * p + 32 * k, 32);
-            c[size_t(k)] = mem.voxel_banks[size_t(b)][a];
-          }
-        }
-        auto& port = vox[size_t(p)];
-        port.q.push_back(
-            {now + uint64_t(port.latency), uint32_t(get(top->vox_req_tag_o, 8 * p, 8)), c});
-      }
-      if (get(top->ds_req_o, p, 1)) {
-        Cell c{};
-        for (int b = 0; b < 8; ++b) {
-          if (!get(top->ds_req_valid_o, 8 * p + b, 1)) continue;
-          c[size_t(b)] = mem.ds_banks[size_t(b)][get(top->ds_req_addr_o, 256 * p + 32 * b, 32)];
-        }
-        auto& port = ds[size_t(p)];
-        port.q.push_back(
-            {now + uint64_t(port.latency), uint32_t(get(top->ds_req_tag_o, 8 * p, 8)), c});
-      }
-      if (get(top->lut_req_o, p, 1)) {
-        auto& port = lut[size_t(p)];
-        port.q.push_back({now + uint64_t(port.latency), uint32_t(get(top->lut_req_tag_o, 8 * p, 8)),
-                          mem.lut[get(top->lut_req_addr_o, 12 * p, 12)]});
-      }
-      if (get(top->spec_req_o, p, 1)) {
-        auto& port = spec[size_t(p)];
-        const std::array<uint32_t, 2> w = {
-            mem.spec_lut[get(top->spec_req_addr_o, 22 * p, 11)],
-            mem.spec_lut[get(top->spec_req_addr_o, 22 * p + 11, 11)]};
-        port.q.push_back(
-            {now + uint64_t(port.latency), uint32_t(get(top->spec_req_tag_o, 8 * p, 8)), w});
-      }
-      if (get(top->fb_we_o, p, 1)) {
-        const uint64_t at = get(top->fb_addr_o, 32 * p, 32);
-        if (at >= pixels)
-          throw std::runtime_error("rtl frame top: frame-buffer write out of range");
-        const uint32_t rgba = uint32_t(get(top->fb_data_o, 32 * p, 32));
-        for (int c = 0; c < 4; ++c) framebuffer[at * 4 + size_t(c)] = uint8_t(rgba >> (8 * c));
-      }
-    }
-    top->clk_i = 1;
-    eval();
-  }
-  if (now >= limit) throw std::runtime_error("rtl frame top: the frame did not finish");
-
-  FrameTopResult r;
-  r.cycles = top->cycles_o;
-  r.iterations = top->cnt_iterations_o;
-  r.samples = top->cnt_samples_o;
-  r.shaded = top->cnt_shaded_o;
-  r.leaps = top->cnt_leaps_o;
-  r.hit_steps = top->cnt_hit_steps_o;
-  r.rays = top->cnt_rays_o;
-  r.rays_hit = top->cnt_rays_hit_o;
-  r.terminated = top->cnt_terminated_o;
-  r.cache_brick_hits = top->cnt_brick_hits_o;
-  r.cache_brick_misses = top->cnt_brick_misses_o;
-  r.cache_access_hits = top->cnt_access_hits_o;
-  r.cache_access_misses = top->cnt_access_misses_o;
-  r.cache_prefetches = top->cnt_prefetches_o;
-  r.dram_bytes = dram_cnt.dram_bytes;
-  r.dram_row_hits = dram_cnt.dram_row_hits;
-  r.dram_row_misses = dram_cnt.dram_row_misses;
-  r.simulated_cycles = now + 1;
-  top->final();
-  if (fst) fst->close();
-  return r;
+  check_config(cfg);
+  FrameHarness h(regs, mem, cfg, framebuffer, fst_path);
+  return h.run();
 }
 
 }  // namespace leapcast::rtl
