@@ -184,6 +184,15 @@ TEST(HwDriver, RtlFrameTopRendersTheSystemcFrame) {
     unmirrored.params = {{"rtl_top", "frame"}, {"memory", "cache"}, {name, value}};
     EXPECT_THROW(make_renderer("rtl", unmirrored), InputError);
   }
+  // The VolumePro design's knobs are mirrored; one slot more than the build has is not.
+  RendererOptions volumepro;
+  volumepro.params = {{"rtl_top", "frame"},   {"memory", "cache"},       {"ray_tile", "16"},
+                      {"ray_tile_rows", "8"}, {"rays_in_flight", "128"}, {"dram_brick_order", "1"}};
+  EXPECT_NO_THROW(make_renderer("rtl", volumepro));
+  RendererOptions too_many_slots;
+  too_many_slots.params = {{"rtl_top", "frame"},
+                           {"rays_in_flight", std::to_string(hw::kRtlRaySlots + 1)}};
+  EXPECT_THROW(make_renderer("rtl", too_many_slots), InputError);
 
   const exact::PipeScene s = exact::make_pipe_scene(32, 40, 1.0, 1.0, 11.0);
   const std::string fst =
