@@ -75,6 +75,12 @@ std::string ParamSpec::valid() const {
   return "text";
 }
 
+std::optional<bool> parse_switch(const std::string& text) {
+  if (text == "on" || text == "1" || text == "true") return true;
+  if (text == "off" || text == "0" || text == "false") return false;
+  return std::nullopt;
+}
+
 namespace {
 
 ParamSpec declared(std::string name, ParamType type, std::string fallback, std::string doc) {
@@ -209,9 +215,8 @@ double ParamDict::get_number(const std::string& name) const {
 
 bool ParamDict::get_switch(const std::string& name) const {
   const std::string v = raw(name, ParamType::kSwitch);
-  if (v == "on" || v == "1" || v == "true") return true;
-  if (v == "off" || v == "0" || v == "false") return false;
-  fail(name + " must be on or off (or 1/0, true/false), got '" + v + "'");
+  if (const std::optional<bool> on = parse_switch(v)) return *on;
+  fail(name + " must be " + kSwitchSpellings + ", got '" + v + "'");
 }
 
 std::string ParamDict::get_choice(const std::string& name) const {
@@ -221,8 +226,9 @@ std::string ParamDict::get_choice(const std::string& name) const {
   const auto offers = [&](const char* c) {
     return std::find(s.choices.begin(), s.choices.end(), c) != s.choices.end();
   };
-  if (offers("on") && (v == "1" || v == "true")) v = "on";
-  if (offers("off") && (v == "0" || v == "false")) v = "off";
+  if (const std::optional<bool> on = parse_switch(v); on && offers(*on ? "on" : "off")) {
+    v = *on ? "on" : "off";
+  }
   if (std::find(s.choices.begin(), s.choices.end(), v) == s.choices.end()) {
     fail(name + " must be " + s.valid() + ", got '" + v + "'");
   }

@@ -53,6 +53,12 @@ TEST(ParamDict, SwitchesTakeTheSameSpellingsEverywhere) {
   // A choice with on and off takes the switch spellings for them.
   EXPECT_EQ(ParamDict("demo", specs(), {{"mode", "1"}}).get_choice("mode"), "on");
   EXPECT_EQ(ParamDict("demo", specs(), {{"mode", "false"}}).get_choice("mode"), "off");
+  // The rule itself, for callers outside a dictionary (the sweep's switch axes): exact words only.
+  EXPECT_EQ(parse_switch("true"), true);
+  EXPECT_EQ(parse_switch("0"), false);
+  for (const char* bad : {"", "On", "yes", " on", "01", "2"}) {
+    EXPECT_EQ(parse_switch(bad), std::nullopt) << bad;
+  }
 }
 
 TEST(ParamDict, OneErrorFormatNamingBackendParameterAndValidValues) {

@@ -106,6 +106,31 @@ TEST(HwSweep, PlanWritesOneQuotedLinePerPoint) {
   EXPECT_EQ(shell_quote("a;b"), "'a;b'");
 }
 
+// A switch axis takes what a backend's switch parameter takes (params.hpp's one rule), and the
+// point, its command line and so its CSV carry the canonical on/off.
+TEST(HwSweep, SwitchAxesTakeTheBackendsSpellings) {
+  for (const char* axis :
+       {"skip_unit", "cell_reuse", "gradient_block", "ray_wave_sync", "cache_prefetch"}) {
+    const std::string name = axis;
+    const Grid g = parse_grid({name + "=1,false"});
+    ASSERT_EQ(g.size(), 1u);
+    EXPECT_EQ(g[0].values, (std::vector<std::string>{"on", "off"})) << name;
+    EXPECT_EQ(parse_point({name + "=true"}).at(name), "on");
+    EXPECT_EQ(parse_point({name + "=0"}).at(name), "off");
+    EXPECT_EQ(backend_params(parse_point({name + "=1"})).at(name), "on");
+    EXPECT_EQ(error_of([&] { parse_grid({name + "=on,1"}); }),
+              "--grid '" + name + "=on,1': value on given twice");
+    EXPECT_EQ(
+        error_of([&] { parse_point({name + "=yes"}); }),
+        "point '" + name + "=yes': " + name + " must be on or off (or 1/0, true/false), got 'yes'");
+  }
+  PlanSettings s;
+  s.program = "leapcast";
+  s.results_dir = "/r";
+  EXPECT_EQ(plan_lines(parse_grid({"skip_unit=true"}), s)[0],
+            "leapcast hwsweep point --id 1 skip_unit=on -o /r/point-00001.csv");
+}
+
 FrameStats frame(double cycles, double pipes) {
   FrameStats f;
   f.backend = "systemc";
@@ -247,7 +272,7 @@ TEST(HwSweep, EveryKnobIsAnAxis) {
               parse_point({"mem_latency=10", "ds_mem_latency=20"});
             }).find("give one of them"),
             std::string::npos);
-  EXPECT_NE(error_of([] { parse_grid({"cell_reuse=1"}); }).find("on or off"), std::string::npos);
+  EXPECT_NE(error_of([] { parse_grid({"cell_reuse=yes"}); }).find("on or off"), std::string::npos);
 }
 
 TEST(HwSweep, TheMemorySystemAndTheRayOrderAreAxes) {
@@ -287,7 +312,7 @@ TEST(HwSweep, TheCacheAndDramKnobsAreAxes) {
   EXPECT_EQ(params.at("cache_prefetch"), "off");
   EXPECT_EQ(params.at("cache_prefetch_bricks"), "2");
   EXPECT_NE(error_of([] { parse_grid({"dram_brick_order=2"}); }).find("Morton"), std::string::npos);
-  EXPECT_NE(error_of([] { parse_grid({"ray_wave_sync=1"}); }).find("on or off"), std::string::npos);
+  EXPECT_NE(error_of([] { parse_grid({"ray_wave_sync=2"}); }).find("on or off"), std::string::npos);
   // A swept knob's column holds the point's value; one not swept, the default the backend used.
   PointInfo info;
   info.id = 1;

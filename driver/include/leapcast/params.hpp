@@ -7,6 +7,7 @@
 
 #include <limits>
 #include <map>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -34,6 +35,13 @@ struct ParamSpec {
   // What a valid value looks like: "an integer in [1, 8]", "on or off", "tiles or interleaved".
   std::string valid() const;
 };
+
+// The one rule for switch spellings: on, 1 and true are on; off, 0 and false are off; anything
+// else is nullopt. Switch parameters and choices that offer on and off read their values through
+// it, and so do the design-space sweep's switch axes.
+std::optional<bool> parse_switch(const std::string& text);
+// What a switch takes, as the errors say it.
+inline constexpr const char* kSwitchSpellings = "on or off (or 1/0, true/false)";
 
 // Declaration helpers, so a backend's table reads as one line per parameter.
 ParamSpec int_param(std::string name, int fallback, double lo, double hi, std::string doc);

@@ -6,11 +6,13 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <optional>
 #include <set>
 #include <sstream>
 
 #include "leapcast/cost/cost.hpp"
 #include "leapcast/hw/config.hpp"
+#include "leapcast/params.hpp"
 #include "leapcast/volume.hpp"
 
 namespace leapcast::hwsweep {
@@ -52,10 +54,14 @@ bool is_positive_int(const std::string& s) {
 // The canonical form of one axis value, or an InputError naming `where`.
 std::string check_value(const std::string& axis, const std::string& raw, const std::string& where) {
   if (is_switch(axis)) {
-    if (raw != "on" && raw != "off") {
-      throw InputError(where + ": " + axis + " must be on or off, got '" + raw + "'");
+    // The backends' rule (params.hpp), so a grid takes what --param takes; the point's command
+    // line and CSV carry the canonical on/off.
+    const std::optional<bool> on = parse_switch(raw);
+    if (!on) {
+      throw InputError(where + ": " + axis + " must be " + kSwitchSpellings + ", got '" + raw +
+                       "'");
     }
-    return raw;
+    return *on ? "on" : "off";
   }
   if (axis == "memory") {
     if (raw != "banks" && raw != "cache") {

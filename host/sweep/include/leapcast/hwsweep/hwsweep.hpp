@@ -28,8 +28,9 @@ using Grid = std::vector<Axis>;  // in axis_names() order, only the axes given
 
 // Parses "--grid" specs such as "pipelines=1,2,4,8" (one axis each). Throws InputError naming the
 // spec for an unknown axis, a repeated axis, an empty or repeated value, or a value that is not
-// a positive integer (on/off for skip_unit, cell_reuse and gradient_block; 1, 2, 4 or 8 for
-// banks; banks or cache for memory; ray_tile may also be 0), and for mem_latency together with
+// a positive integer (a switch for skip_unit, cell_reuse, gradient_block, cache_prefetch and
+// ray_wave_sync, in any spelling parse_switch() takes, kept as on or off; 1, 2, 4 or 8 for banks;
+// banks or cache for memory; ray_tile may also be 0), and for mem_latency together with
 // voxel_mem_latency or ds_mem_latency.
 Grid parse_grid(const std::vector<std::string>& specs);
 
