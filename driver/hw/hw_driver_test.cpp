@@ -27,7 +27,7 @@ Camera inside_pipe(const exact::PipeScene& s) {
 }
 
 TEST(HwDriver, DeviceContractOverTheSimulation) {
-  ScDevice dev(sc::SimConfig{}, "");
+  ScDevice dev("systemc", sc::SimConfig{}, "");
   EXPECT_EQ(dev.read_reg(r::ID), r::ID_RESET);
   EXPECT_THROW(dev.write_reg(r::STATUS, 1), DeviceError);
   std::vector<std::byte> out(1000), back(1000);
@@ -43,6 +43,35 @@ TEST(HwDriver, DeviceContractOverTheSimulation) {
   EXPECT_EQ(dev.read_reg(r::STATUS) & (r::STATUS_BUSY_MASK | r::STATUS_DONE_MASK), 0u);
   EXPECT_EQ(dev.read_reg(r::IRQ_STATUS) & r::IRQ_STATUS_FRAME_DONE_MASK, 0u);
   EXPECT_EQ(dev.read_reg(r::CNT_RAYS), 0u);
+}
+
+// The message of the InputError `f` throws, or "" if it throws none.
+template <class F>
+std::string input_error_of(F&& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// The device's configuration errors read like the backend parameters' ("<backend>: ..."), with
+// the name of the renderer that asked.
+TEST(HwDriver, DeviceErrorsNameTheBackend) {
+  ScDevice dev("rtl", sc::SimConfig{}, "");
+  sc::SimConfig bad;
+  bad.pipelines = 0;
+  EXPECT_EQ(input_error_of([&] { dev.configure(bad); }),
+            "rtl: pipelines must be in [1, " + std::to_string(sc::kMaxPipelines) + "]");
+  const std::string late_trace =
+      "systemc: trace 'late.vcd' must be requested by the first hardware renderer of the "
+      "process (the simulation is elaborated once)";
+  EXPECT_EQ(input_error_of([] { ScDevice("systemc", sc::SimConfig{}, "late.vcd"); }), late_trace);
+  RendererOptions traced;
+  traced.params["trace"] = "late.vcd";
+  EXPECT_EQ(input_error_of([&] { make_renderer("systemc", traced); }), late_trace);
+  EXPECT_FALSE(std::filesystem::exists("late.vcd"));
 }
 
 TEST(HwDriver, OptionsAreCheckedByName) {

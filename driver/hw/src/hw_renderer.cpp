@@ -214,7 +214,7 @@ std::string trace_of(const std::string& backend, const RendererOptions& options)
 HwRenderer::HwRenderer(sc::UnitImpl impl, const RendererOptions& options)
     : impl_(impl),
       sim_cfg_(checked_for(impl, sim_config_from(backend_name(impl), options, nullptr))),
-      device_(sim_cfg_, trace_of(backend_name(impl), options)),
+      device_(backend_name(impl), sim_cfg_, trace_of(backend_name(impl), options)),
       id_(next_renderer_id()),
       images_(cfg_, backend_name(impl_)) {
   if (impl_ == sc::UnitImpl::kRtl) device_.select_units(impl_);  // fails early without RTL

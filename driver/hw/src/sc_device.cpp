@@ -2,6 +2,7 @@
 
 #include <memory>
 #include <stdexcept>
+#include <utility>
 
 #include <systemc>
 
@@ -48,21 +49,26 @@ auto bus(F&& f) {
 
 }  // namespace
 
-ScDevice::ScDevice(const sc::SimConfig& cfg, const std::string& trace_path) {
+ScDevice::ScDevice(std::string backend, const sc::SimConfig& cfg, const std::string& trace_path)
+    : backend_(std::move(backend)) {
   Platform& p = platform();
   if (!p.sim) {
     try {
       cfg.validate();
     } catch (const std::invalid_argument& e) {
-      throw InputError(std::string("hardware backend: ") + e.what());
+      fail(e.what());
     }
     p.sim = std::make_unique<sc::SimTop>(cfg, trace_path);
     p.trace_path = trace_path;
   } else if (!trace_path.empty() && trace_path != p.trace_path) {
-    throw InputError("hardware backend: trace '" + trace_path +
-                     "' must be requested by the first hardware renderer of the process (the "
-                     "simulation is elaborated once)");
+    fail("trace '" + trace_path +
+         "' must be requested by the first hardware renderer of the process (the simulation is "
+         "elaborated once)");
   }
+}
+
+void ScDevice::fail(const std::string& message) const {
+  throw InputError(backend_ + ": " + message);
 }
 
 void ScDevice::write_reg(uint32_t offset, uint32_t value) {
@@ -102,7 +108,7 @@ void ScDevice::configure(const sc::SimConfig& cfg) {
   try {
     sim().device().configure(c);
   } catch (const std::invalid_argument& e) {
-    throw InputError(std::string("hardware backend: ") + e.what());
+    fail(e.what());
   }
 }
 
@@ -114,7 +120,7 @@ void ScDevice::select_units(sc::UnitImpl impl) {
   }
   if (!p.rtl) {
     if (!sc::rtl_units_available()) {
-      throw InputError("backend rtl: this build has no Verilated datapath units");
+      fail("this build has no Verilated datapath units");
     }
     p.rtl = sc::make_rtl_units();
   }

@@ -19,7 +19,9 @@ class ScDevice final : public Device {
   // Elaborates the simulation on first use with `cfg` (its clock_mhz fixes the simulated clock
   // period) and a VCD trace when `trace_path` is set. Later handles reuse it; asking a later
   // handle for a different trace throws InputError (the trace file is fixed at elaboration).
-  ScDevice(const sc::SimConfig& cfg, const std::string& trace_path);
+  // `backend` ("systemc" or "rtl") names the handle's renderer in its configuration errors, in
+  // the backend parameters' format "<backend>: <message>" (params.hpp).
+  ScDevice(std::string backend, const sc::SimConfig& cfg, const std::string& trace_path);
 
   void write_reg(uint32_t offset, uint32_t value) override;
   uint32_t read_reg(uint32_t offset) override;
@@ -39,6 +41,11 @@ class ScDevice final : public Device {
 
   uint64_t dma_bytes() const;
   uint64_t delta_cycles() const;
+
+ private:
+  [[noreturn]] void fail(const std::string& message) const;
+
+  std::string backend_;
 };
 
 }  // namespace leapcast::hwdriver
