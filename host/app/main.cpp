@@ -43,13 +43,24 @@ void add_threads(CLI::App& c, int& threads) {
   c.add_option("--threads", threads, "Threads (0: all)");
 }
 
+// The other options that several commands share, each declared and worded once.
+void add_scene(CLI::App& c, std::string& scene) {
+  c.add_option("scene", scene, "Scene JSON")->required();
+}
+void add_tf(CLI::App& c, std::string& tf) {
+  c.add_option("--tf", tf, "Transfer function preset (overrides the scene)");
+}
+void add_quiet(CLI::App& c, bool& quiet) {
+  c.add_flag("--quiet", quiet, "No progress output");
+}
+
 void add_render_options(CLI::App& c, leapcast::app::RenderArgs& a) {
   c.add_option("--backend", a.backend, "Backend (software, exact, systemc, rtl)");
   c.add_option("--method", a.method, "pure, leap, paper or zbuffer (software only)");
   c.add_option("--size", a.size, "Image size WxH");
   add_threads(c, a.threads);
   c.add_option("--stats", a.stats, "Write frame stats as JSON");
-  c.add_option("--tf", a.tf, "Transfer function preset (overrides the scene)");
+  add_tf(c, a.tf);
   c.add_option("--step", a.step_mm, "Sampling step in mm (overrides the scene)");
   c.add_option("--shading", a.shading, "none, diffuse or phong (overrides the scene)");
   c.add_option("--param", a.params, kParamHelp);
@@ -120,7 +131,7 @@ void add_inspection_commands(CLI::App& app, Commands& c) {
 void add_render_commands(CLI::App& app, Commands& c) {
   auto& render = c.render;
   auto* re = c.re = app.add_subcommand("render", "Render a scene to an image");
-  re->add_option("scene", render.scene, "Scene JSON")->required();
+  add_scene(*re, render.scene);
   re->add_option("-o,--out", render.out, "Image (.png, .exr, ...)")->required();
   add_render_options(*re, render);
   re->add_option("--rescale", render.rescale, kRescaleHelp);
@@ -147,7 +158,7 @@ void add_bench_command(CLI::App& app, Commands& c) {
   be->add_option("--backend", bench.backend, "Backend");
   be->add_option("-o,--out", bench.out_dir, "Folder for bench.csv and bench.md");
   be->add_flag("--small", bench.small, "Half-size phantoms");
-  be->add_flag("--quiet", bench.quiet, "No progress output");
+  add_quiet(*be, bench.quiet);
   auto* vp = be->add_flag(
       "--volumepro", bench.volumepro,
       "VolumePro 500's conditions on the accelerator model instead (docs/architecture.md)");
@@ -182,13 +193,13 @@ void add_study_commands(CLI::App& app, Commands& c) {
   auto& mesh = c.mesh;
   auto* me = c.me =
       app.add_subcommand("mesh", "Marching Cubes surface of a scene at its TF threshold");
-  me->add_option("scene", mesh.scene, "Scene JSON")->required();
+  add_scene(*me, mesh.scene);
   me->add_option("-o,--out", mesh.out, "Mesh (.ply)");
   me->add_option("--png", mesh.png, "Surface-shaded image at the scene's camera");
   me->add_option("--size", mesh.size, "Image size WxH (overrides the scene)");
-  me->add_option("--tf", mesh.tf, "Transfer function preset (overrides the scene)");
+  add_tf(*me, mesh.tf);
   add_threads(*me, mesh.threads);
-  me->add_flag("--quiet", mesh.quiet, "No progress output");
+  add_quiet(*me, mesh.quiet);
 
   auto& accuracy = c.accuracy;
   auto* ac = c.ac =
@@ -202,7 +213,7 @@ void add_study_commands(CLI::App& app, Commands& c) {
   ac->add_option("--cycles-size", accuracy.cycles_size, "Model cycles on systemc at this side");
   ac->add_option("-o,--out", accuracy.out_dir, "Folder for accuracy.csv, accuracy.md, plots");
   ac->add_flag("--quick", accuracy.quick, "Only the step and leap knobs");
-  ac->add_flag("--quiet", accuracy.quiet, "No progress output");
+  add_quiet(*ac, accuracy.quiet);
   ac->add_flag("--quality", accuracy.quality,
                "Reconstruction options in the demo views against the continuous truth");
   ac->add_option("--noise", accuracy.noise_sigma_hu,
@@ -216,23 +227,23 @@ void add_navigation_commands(CLI::App& app, Commands& c) {
   auto& fly = c.fly;
   auto* fl = c.fl =
       app.add_subcommand("fly", "Planned fly-through along the centerline, both ways");
-  fl->add_option("scene", fly.scene, "Scene JSON")->required();
+  add_scene(*fl, fly.scene);
   fl->add_option("-o,--out", fly.out_dir, "Output folder")->required();
   fl->add_option("--backend", fly.backend, "Backend (software, exact, systemc, rtl)");
   fl->add_option("--size", fly.size, "Image size WxH");
   fl->add_option("--frames", fly.frames, "Frames per direction");
   fl->add_option("--direction", fly.direction, "forward, backward or both");
-  fl->add_option("--tf", fly.tf, "Transfer function preset (overrides the scene)");
+  add_tf(*fl, fly.tf);
   add_threads(*fl, fly.threads);
   fl->add_option("--coverage-size", fly.coverage_size, "Coverage rays per side per frame (0: off)");
   fl->add_option("--clearance", fly.clearance_mm, "Centerline clearance from the wall, mm");
   fl->add_option("--min-region", fly.min_region_mm2, "Smallest missed region listed, mm^2");
-  fl->add_flag("--quiet", fly.quiet, "No progress output");
+  add_quiet(*fl, fly.quiet);
   fl->add_option("--param", fly.params, kParamHelp);
 
   auto& view = c.view;
   auto* vw = c.vw = app.add_subcommand("view", "Interactive navigation window (SDL2)");
-  vw->add_option("scene", view.scene, "Scene JSON")->required();
+  add_scene(*vw, view.scene);
   vw->add_option("--backend", view.backend, "Backend to start with");
   vw->add_option("--size", view.size, "Window size WxH");
   vw->add_option("--script", view.script, "Scripted input, one command per line (see docs)");
@@ -256,7 +267,7 @@ void add_hwsweep_command(CLI::App& app, Commands& c) {
     c->add_option("--prep-dir", hws.prep_dir, "Folder of the shared prepared phantom");
     c->add_option("--backend", hws.backend, "systemc or rtl");
     c->add_option("--synth", hws.synth, "Synthesis results (logic area, Fmax); missing: unknown");
-    c->add_flag("--quiet", hws.quiet, "No progress output");
+    add_quiet(*c, hws.quiet);
   };
   auto* hs_plan = c.hs_plan = hs->add_subcommand("plan", "Write one command line per grid point");
   add_frame_options(hs_plan);
