@@ -77,6 +77,180 @@ std::string file_stem(const std::string& s) {
   return squeezed;
 }
 
+// One view of the quality study: the volume before any prefilter, its continuous field where it
+// is a phantom, the camera and the prep options for its Ds.
+struct QualityView {
+  std::string view;
+  Volume raw;
+  accuracy::HuField continuous;
+  Camera camera;
+  prep::PrepOptions po;
+};
+
+QualityView quality_view(const std::string& name, const AccuracyArgs& a) {
+  QualityView q;
+  q.view = name;
+  if (name == "chest") {
+    if (!fs::exists(a.chest)) throw InputError("accuracy: no chest CT at '" + a.chest + "'");
+    q.raw = io::read_volume(a.chest);
+    q.po.lumen = prep::airway_options();
+    q.view = "trachea";
+  } else {
+    prep::PhantomOptions ph;
+    ph.kind = name;
+    const glm::ivec3 d = prep::default_phantom_dims(name);
+    ph.dims = {d.x / 2, d.y / 2, d.z / 2};
+    ph.threads = a.threads;
+    if (a.noise_sigma_hu >= 0.0) ph.noise_sigma_hu = a.noise_sigma_hu;
+    prep::Phantom phantom = prep::make_phantom(ph);
+    const std::vector<NamedView> views = phantom_views(name, phantom);
+    const NamedView& nv = name == "pipe" ? views.front() : views.at(1);
+    q.view = nv.name;
+    q.camera = nv.camera;
+    q.raw = std::move(phantom.volume);
+    q.continuous = std::move(phantom.hu_at);
+  }
+  return q;
+}
+
+using PreparedVolumes =
+    std::map<double,
+             std::pair<std::shared_ptr<const Volume>, std::shared_ptr<const DistanceField>>>;
+
+// One prepared volume per prefilter: Ds is built from the volume the backend renders. The chest
+// takes the camera its unfiltered prep suggests.
+PreparedVolumes prepare_per_prefilter(QualityView& q, const std::vector<QualityOption>& opts,
+                                      bool chest, int threads) {
+  PreparedVolumes prepared;
+  for (const QualityOption& o : opts) {
+    if (prepared.count(o.prefilter_mm)) continue;
+    Volume v = prep::prefilter_volume(q.raw, o.prefilter_mm, threads);
+    const prep::PrepResult pr = prep::prepare(v, q.po);
+    if (chest && o.prefilter_mm == 0.0) q.camera = pr.camera;
+    prepared[o.prefilter_mm] = {std::make_shared<const Volume>(std::move(v)),
+                                std::make_shared<const DistanceField>(pr.field)};
+  }
+  return prepared;
+}
+
+// The continuous truth at the default effects, and its row: today's truth (trilinear, double
+// precision, the same step and early termination) against it, the reconstruction error no
+// setting of today's renderer removes.
+Image continuous_truth(const QualityView& q, const PreparedVolumes& prepared, const AccuracyArgs& a,
+                       Progress& progress, std::ostringstream& md) {
+  const Effects base;
+  const auto out_path = [&](const std::string& name) {
+    return (fs::path(a.out_dir) / name).string();
+  };
+  progress.update(q.view + ": continuous truth", 0.0);
+  accuracy::ContinuousOptions co;
+  co.step_mm = a.truth_step_mm;
+  co.gradient_h_mm = a.truth_gradient_h_mm;
+  co.early_termination = base.early_termination;
+  co.threads = a.threads;
+  const Image truth =
+      accuracy::render_continuous(q.continuous, q.raw, q.camera, transfer_function_preset("wall"),
+                                  Lighting{}, base, a.size, a.size, co);
+  progress.finish(q.view + ": continuous truth");
+  if (!a.out_dir.empty()) imageio::write_image(truth, out_path(q.view + "_truth.png"));
+  RendererOptions ro;
+  ro.threads = a.threads;
+  ro.params["step_mm"] = std::to_string(a.truth_step_mm);
+  ro.params["early_termination"] = std::to_string(base.early_termination);
+  auto ref = make_renderer("reference", ro);
+  ref->set_volume(prepared.at(0.0).first);
+  ref->set_transfer_function(transfer_function_preset("wall"));
+  ref->set_effects(base);
+  const Frame tri = ref->render(q.camera, a.size, a.size);
+  char line[256];
+  std::snprintf(line, sizeof line, "| %s | trilinear truth | %.2f | | %.4f | %.2f | | | |\n",
+                q.view.c_str(), psnr_rgb(truth, tri.image), accuracy::ssim(truth, tri.image),
+                accuracy::ring_rms(truth, tri.image));
+  md << line;
+  if (!a.out_dir.empty()) imageio::write_image(tri.image, out_path(q.view + "_trilinear.png"));
+  return truth;
+}
+
+// Every option's lossless leap frame on the software backend, checked against its pure frame,
+// then timed with frames alternating between the options so that load changes hit them alike.
+struct TimedOptions {
+  std::vector<Frame> frames;
+  std::vector<std::vector<double>> ms;
+  std::vector<bool> same;  // leap == pure
+};
+
+TimedOptions time_options(const QualityView& q, const PreparedVolumes& prepared,
+                          const std::vector<QualityOption>& opts, const AccuracyArgs& a,
+                          Progress& progress) {
+  const Effects base;
+  TimedOptions t{std::vector<Frame>(opts.size()), std::vector<std::vector<double>>(opts.size()),
+                 std::vector<bool>(opts.size())};
+  std::vector<std::unique_ptr<Renderer>> rs;
+  for (size_t i = 0; i < opts.size(); ++i) {
+    RendererOptions ro;
+    ro.threads = a.threads;
+    auto r = make_renderer("software", ro);
+    const auto& [vol, field] = prepared.at(opts[i].prefilter_mm);
+    r->set_volume(vol);
+    r->set_distance_field(field);
+    r->set_transfer_function(transfer_function_preset("wall"));
+    r->set_lighting(Lighting{});
+    Effects e = base;
+    e.gradient = opts[i].gradient;
+    e.prefilter_mm = opts[i].prefilter_mm;
+    e.leap = LeapMode::kPure;
+    r->set_effects(e);
+    const Frame pure = r->render(q.camera, a.size, a.size);
+    e.leap = LeapMode::kLossless;
+    r->set_effects(e);
+    t.frames[i] = r->render(q.camera, a.size, a.size);  // untimed: builds the memory images
+    t.same[i] = pure.image.rgba == t.frames[i].image.rgba;
+    rs.push_back(std::move(r));
+  }
+  for (int k = 0; k < a.frames; ++k) {
+    progress.update(q.view + ": timing", double(k) / a.frames);
+    for (size_t i = 0; i < rs.size(); ++i) {
+      t.frames[i] = rs[i]->render(q.camera, a.size, a.size);
+      t.ms[i].push_back(t.frames[i].stats.ms);
+    }
+  }
+  progress.finish(q.view + ": timing");
+  return t;
+}
+
+// A row per option (against the continuous truth where there is one, and against today's time),
+// with its image and error map.
+void option_rows(const QualityView& q, const std::vector<QualityOption>& opts,
+                 const TimedOptions& t, const Image& truth, const AccuracyArgs& a,
+                 std::ostringstream& md) {
+  const bool continuous = bool(q.continuous);
+  const double base_ms = median(t.ms[0]);
+  const double base_db = continuous ? psnr_rgb(truth, t.frames[0].image) : 0.0;
+  for (size_t i = 0; i < opts.size(); ++i) {
+    const double ms = median(t.ms[i]);
+    const Image& im = t.frames[i].image;
+    char line[512];
+    if (continuous) {
+      const double db = psnr_rgb(truth, im);
+      std::snprintf(line, sizeof line,
+                    "| %s | %s | %.2f | %+.2f | %.4f | %.2f | %.1f | %.2f | %s |\n", q.view.c_str(),
+                    opts[i].name.c_str(), db, db - base_db, accuracy::ssim(truth, im),
+                    accuracy::ring_rms(truth, im), ms, ms / base_ms, t.same[i] ? "yes" : "NO");
+    } else {
+      std::snprintf(line, sizeof line, "| %s | %s | - | - | - | - | %.1f | %.2f | %s |\n",
+                    q.view.c_str(), opts[i].name.c_str(), ms, ms / base_ms,
+                    t.same[i] ? "yes" : "NO");
+    }
+    md << line;
+    if (!a.out_dir.empty()) {
+      const std::string stem =
+          (fs::path(a.out_dir) / (q.view + "_" + file_stem(opts[i].name))).string();
+      imageio::write_image(im, stem + ".png");
+      if (continuous) imageio::write_image(accuracy::error_map(truth, im), stem + "_error.png");
+    }
+  }
+}
+
 // The demo's pipe and colon_b views (half-size phantoms, as `leapcast demo --small`) and the
 // chest CT's suggested airway view; every reconstruction option at the default effects, timed
 // against today's rendering within one run, and measured against the continuous truth.
@@ -88,149 +262,22 @@ int run_quality(const AccuracyArgs& a) {
         "x today | leap == pure |\n|---|---|---|---|---|---|---|---|---|\n";
   io::OutputSet outputs;
   if (!a.out_dir.empty()) outputs.folder(a.out_dir);
-  const auto out_path = [&](const std::string& name) {
-    return (fs::path(a.out_dir) / name).string();
-  };
   for (const std::string& name : a.scenes) {
     if (name != "pipe" && name != "colon" && name != "chest") {
       throw InputError("accuracy: unknown scene '" + name + "' (valid: pipe, colon, chest)");
     }
     progress.update("scene " + name, 0.0);
-    Volume raw;
-    accuracy::HuField continuous;
-    Camera camera;
-    prep::PrepOptions po;
-    std::string view = name;
-    if (name == "chest") {
-      if (!fs::exists(a.chest)) throw InputError("accuracy: no chest CT at '" + a.chest + "'");
-      raw = io::read_volume(a.chest);
-      po.lumen = prep::airway_options();
-      view = "trachea";
-    } else {
-      prep::PhantomOptions ph;
-      ph.kind = name;
-      const glm::ivec3 d = prep::default_phantom_dims(name);
-      ph.dims = {d.x / 2, d.y / 2, d.z / 2};
-      ph.threads = a.threads;
-      if (a.noise_sigma_hu >= 0.0) ph.noise_sigma_hu = a.noise_sigma_hu;
-      prep::Phantom phantom = prep::make_phantom(ph);
-      const std::vector<NamedView> views = phantom_views(name, phantom);
-      const NamedView& nv = name == "pipe" ? views.front() : views.at(1);
-      view = nv.name;
-      camera = nv.camera;
-      raw = std::move(phantom.volume);
-      continuous = std::move(phantom.hu_at);
-    }
-    // One prepared volume per prefilter: Ds is built from the volume the backend renders.
-    std::map<double, std::pair<std::shared_ptr<const Volume>, std::shared_ptr<const DistanceField>>>
-        prepared;
-    for (const QualityOption& q : opts) {
-      if (prepared.count(q.prefilter_mm)) continue;
-      Volume v = prep::prefilter_volume(raw, q.prefilter_mm, a.threads);
-      const prep::PrepResult pr = prep::prepare(v, po);
-      if (name == "chest" && q.prefilter_mm == 0.0) camera = pr.camera;
-      prepared[q.prefilter_mm] = {std::make_shared<const Volume>(std::move(v)),
-                                  std::make_shared<const DistanceField>(pr.field)};
-    }
+    QualityView q = quality_view(name, a);
+    const PreparedVolumes prepared = prepare_per_prefilter(q, opts, name == "chest", a.threads);
     progress.finish("scene " + name);
-    const Effects base;
     Image truth;
-    if (continuous) {
-      progress.update(view + ": continuous truth", 0.0);
-      accuracy::ContinuousOptions co;
-      co.step_mm = a.truth_step_mm;
-      co.gradient_h_mm = a.truth_gradient_h_mm;
-      co.early_termination = base.early_termination;
-      co.threads = a.threads;
-      truth = accuracy::render_continuous(continuous, raw, camera, transfer_function_preset("wall"),
-                                          Lighting{}, base, a.size, a.size, co);
-      progress.finish(view + ": continuous truth");
-      if (!a.out_dir.empty()) imageio::write_image(truth, out_path(view + "_truth.png"));
-      // Today's truth (trilinear, double precision, the same step and early termination) against
-      // the continuous one: the reconstruction error no setting of today's renderer removes.
-      RendererOptions ro;
-      ro.threads = a.threads;
-      ro.params["step_mm"] = std::to_string(a.truth_step_mm);
-      ro.params["early_termination"] = std::to_string(base.early_termination);
-      auto ref = make_renderer("reference", ro);
-      ref->set_volume(prepared.at(0.0).first);
-      ref->set_transfer_function(transfer_function_preset("wall"));
-      ref->set_effects(base);
-      const Frame tri = ref->render(camera, a.size, a.size);
-      char line[256];
-      std::snprintf(line, sizeof line, "| %s | trilinear truth | %.2f | | %.4f | %.2f | | | |\n",
-                    view.c_str(), psnr_rgb(truth, tri.image), accuracy::ssim(truth, tri.image),
-                    accuracy::ring_rms(truth, tri.image));
-      md << line;
-      if (!a.out_dir.empty()) imageio::write_image(tri.image, out_path(view + "_trilinear.png"));
-    }
-    std::vector<std::unique_ptr<Renderer>> rs;
-    std::vector<Frame> frames(opts.size());
-    std::vector<std::vector<double>> ms(opts.size());
-    std::vector<bool> same(opts.size());
-    for (size_t i = 0; i < opts.size(); ++i) {
-      RendererOptions ro;
-      ro.threads = a.threads;
-      auto r = make_renderer("software", ro);
-      const auto& [vol, field] = prepared.at(opts[i].prefilter_mm);
-      r->set_volume(vol);
-      r->set_distance_field(field);
-      r->set_transfer_function(transfer_function_preset("wall"));
-      r->set_lighting(Lighting{});
-      Effects e = base;
-      e.gradient = opts[i].gradient;
-      e.prefilter_mm = opts[i].prefilter_mm;
-      e.leap = LeapMode::kPure;
-      r->set_effects(e);
-      const Frame pure = r->render(camera, a.size, a.size);
-      e.leap = LeapMode::kLossless;
-      r->set_effects(e);
-      frames[i] = r->render(camera, a.size, a.size);  // untimed: builds the memory images
-      same[i] = pure.image.rgba == frames[i].image.rgba;
-      rs.push_back(std::move(r));
-    }
-    // Timed frames alternate between the options so that load changes hit them alike.
-    for (int k = 0; k < a.frames; ++k) {
-      progress.update(view + ": timing", double(k) / a.frames);
-      for (size_t i = 0; i < rs.size(); ++i) {
-        frames[i] = rs[i]->render(camera, a.size, a.size);
-        ms[i].push_back(frames[i].stats.ms);
-      }
-    }
-    progress.finish(view + ": timing");
-    const auto median = [](std::vector<double> v) {
-      std::sort(v.begin(), v.end());
-      const size_t n = v.size();
-      return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-    };
-    const double base_ms = median(ms[0]);
-    const double base_db = continuous ? psnr_rgb(truth, frames[0].image) : 0.0;
-    for (size_t i = 0; i < opts.size(); ++i) {
-      const double t = median(ms[i]);
-      char line[512];
-      if (continuous) {
-        const double db = psnr_rgb(truth, frames[i].image);
-        std::snprintf(
-            line, sizeof line, "| %s | %s | %.2f | %+.2f | %.4f | %.2f | %.1f | %.2f | %s |\n",
-            view.c_str(), opts[i].name.c_str(), db, db - base_db,
-            accuracy::ssim(truth, frames[i].image), accuracy::ring_rms(truth, frames[i].image), t,
-            t / base_ms, same[i] ? "yes" : "NO");
-      } else {
-        std::snprintf(line, sizeof line, "| %s | %s | - | - | - | - | %.1f | %.2f | %s |\n",
-                      view.c_str(), opts[i].name.c_str(), t, t / base_ms, same[i] ? "yes" : "NO");
-      }
-      md << line;
-      if (!a.out_dir.empty()) {
-        const std::string stem = view + "_" + file_stem(opts[i].name);
-        imageio::write_image(frames[i].image, out_path(stem + ".png"));
-        if (continuous) {
-          imageio::write_image(accuracy::error_map(truth, frames[i].image),
-                               out_path(stem + "_error.png"));
-        }
-      }
-    }
+    if (q.continuous) truth = continuous_truth(q, prepared, a, progress, md);
+    const TimedOptions t = time_options(q, prepared, opts, a, progress);
+    option_rows(q, opts, t, truth, a, md);
   }
-  if (!a.out_dir.empty()) imageio::write_text_file(out_path("quality.md"), md.str());
+  if (!a.out_dir.empty()) {
+    imageio::write_text_file((fs::path(a.out_dir) / "quality.md").string(), md.str());
+  }
   outputs.keep();
   std::printf("%s", md.str().c_str());
   return 0;

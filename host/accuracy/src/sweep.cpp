@@ -74,6 +74,195 @@ void mark_front(std::vector<Row>& rows, size_t first, bool matched) {
   }
 }
 
+// One scene's references, each rendered once on first use: the trilinear truths by early-
+// termination threshold (1 is the ground truth), the continuous truths, and the modelled cycles
+// by effects.
+class SceneStudy {
+ public:
+  SceneStudy(const StudyScene& s, const StudyOptions& o, const StudyProgress& progress)
+      : s_(s), o_(o), progress_(progress) {}
+
+  const Frame& truth(double ert) {
+    const double key = ert_key(ert);
+    auto it = truths_.find(key);
+    if (it != truths_.end()) return it->second;
+    if (progress_) progress_(s_.name + ": ground truth, early termination " + fmt(key, "%g"));
+    RendererOptions ro;
+    ro.threads = o_.threads;
+    ro.params["step_mm"] = fmt(o_.truth_step_mm, "%.17g");
+    if (key < 1.0) ro.params["early_termination"] = fmt(key, "%.17g");
+    // Its step and leap mode are ignored; shading and gradient are the defaults.
+    Frame f = make(s_, "reference", ro, Effects{})->render(s_.camera, o_.size, o_.size);
+    return truths_.emplace(key, std::move(f)).first->second;
+  }
+  const std::map<double, Frame>& truths() const { return truths_; }
+
+  const Image& continuous_truth(double ert) {
+    const double key = ert_key(ert);
+    auto it = continuous_.find(key);
+    if (it != continuous_.end()) return it->second;
+    if (progress_) progress_(s_.name + ": continuous truth, early termination " + fmt(key, "%g"));
+    ContinuousOptions co;
+    co.step_mm = o_.continuous_step_mm;
+    co.early_termination = key;
+    co.threads = o_.threads;
+    Image im =
+        render_continuous(s_.continuous, *s_.volume, s_.camera, transfer_function_preset(s_.tf),
+                          Lighting{}, Effects{}, o_.size, o_.size, co);
+    return continuous_.emplace(key, std::move(im)).first->second;
+  }
+  // The row's errors against the continuous truth, where the scene has one.
+  void measure_continuous(Row& row, const Image& im, double ert) {
+    if (!s_.continuous) return;
+    const Image& ct = continuous_truth(ert);
+    row.psnr_cont_db = psnr_rgb(ct, im);
+    row.ssim_cont = ssim(ct, im);
+    row.ring_cont = ring_rms(ct, im);
+  }
+
+  // Cycles depend on the effects, not on the datapath widths (the RTL has fixed widths).
+  double cycles_of(const Effects& fx) {
+    const std::string key = effects_key(fx);
+    auto it = cycles_.find(key);
+    if (it == cycles_.end()) {
+      if (progress_) progress_(s_.name + ": systemc cycles, " + key);
+      auto hw = make(s_, "systemc", {}, fx);
+      const Frame hf = hw->render(s_.camera, o_.cycles_size, o_.cycles_size);
+      const double scale = double(o_.size) * o_.size / (double(o_.cycles_size) * o_.cycles_size);
+      it = cycles_.emplace(key, hf.stats.counters.at("cycles") * scale).first;
+    }
+    return it->second;
+  }
+
+ private:
+  const StudyScene& s_;
+  const StudyOptions& o_;
+  const StudyProgress& progress_;
+  std::map<double, Frame> truths_;
+  std::map<double, Image> continuous_;
+  std::map<std::string, double> cycles_;
+};
+
+void check_study_options(const StudyOptions& o) {
+  if (o.size < 1 || o.size > 4096) throw InputError("accuracy: size must be in [1, 4096]");
+  if (o.frames < 1 || o.frames > 100) throw InputError("accuracy: frames must be in [1, 100]");
+  if (o.cycles_size < 0 || o.cycles_size > 4096) {
+    throw InputError("accuracy: cycles size must be in [0, 4096]");
+  }
+  if (o.interleave < 1) throw InputError("accuracy: interleave must be at least 1");
+}
+
+// Settings [c0, c1) rendered side by side: one untimed frame each, then `frames` timed frames
+// alternating between them so that load changes hit them alike. Returns each one's last frame
+// and its frame times.
+void render_group(const StudyScene& s, const std::vector<Setting>& settings, size_t c0, size_t c1,
+                  const StudyOptions& o, const StudyProgress& progress, std::vector<Frame>* frames,
+                  std::vector<std::vector<double>>* ms) {
+  std::vector<std::unique_ptr<Renderer>> rs;
+  frames->assign(c1 - c0, Frame{});
+  ms->assign(c1 - c0, {});
+  for (size_t i = c0; i < c1; ++i) {
+    const Setting& st = settings[i];
+    if (progress) progress(s.name + ": " + st.backend + " " + st.knob + "=" + st.value);
+    RendererOptions opt = st.options;
+    opt.threads = o.threads;
+    rs.push_back(make(s, st.backend, opt, st.effects));
+    // Untimed: the first frame builds the backend's memory images.
+    (*frames)[i - c0] = rs.back()->render(s.camera, o.size, o.size);
+  }
+  for (int k = 0; k < o.frames; ++k) {
+    for (size_t j = 0; j < rs.size(); ++j) {
+      (*frames)[j] = rs[j]->render(s.camera, o.size, o.size);
+      (*ms)[j].push_back((*frames)[j].stats.ms);
+    }
+  }
+}
+
+// One setting's row: its errors against the truths, its median time and its counts.
+// `float_images` holds the software backend's images by effects, for the exact rows'
+// fixed-point-only error.
+Row setting_row(SceneStudy& study, const StudyScene& s, const Setting& st, const Frame& f,
+                const std::vector<double>& ms, const StudyOptions& o, bool model_cycles,
+                std::map<std::string, Image>& float_images) {
+  const Frame& full = study.truth(1.0);
+  Row row;
+  row.scene = s.name;
+  row.knob = st.knob;
+  row.value = st.value;
+  row.backend = st.backend;
+  row.early_termination = ert_key(st.effects.early_termination);
+  const ImageError e = compare(full.image, f.image);
+  row.psnr_db = e.psnr_db;
+  row.max_abs = e.max_abs;
+  row.pct_over_1lsb = e.pct_over_1lsb;
+  if (o.matched_truth) {
+    const ImageError m = compare(study.truth(st.effects.early_termination).image, f.image);
+    row.psnr_matched_db = m.psnr_db;
+    row.max_abs_matched = m.max_abs;
+    row.pct_matched = m.pct_over_1lsb;
+    const Image& mt = study.truth(st.effects.early_termination).image;
+    row.ssim_matched = ssim(mt, f.image);
+    row.ring_matched = ring_rms(mt, f.image);
+  }
+  study.measure_continuous(row, f.image, st.effects.early_termination);
+  row.ms = median(ms);
+  row.iterations_per_ray = f.stats.mean_iterations_per_ray();
+  row.samples_per_ray = f.stats.rays ? double(f.stats.samples) / double(f.stats.rays) : 0.0;
+  if (model_cycles) row.cycles = study.cycles_of(st.effects);
+  if (st.backend == "software" && st.options.params.empty()) {
+    float_images.emplace(effects_key(st.effects), f.image);
+  } else if (st.backend == "exact") {
+    auto fl = float_images.find(effects_key(st.effects));
+    if (fl != float_images.end()) {
+      const ImageError d = compare(fl->second, f.image);
+      row.psnr_vs_float_db = d.psnr_db;
+      row.max_abs_vs_float = d.max_abs;
+    }
+  }
+  return row;
+}
+
+// The trilinear truth itself against the continuous one: the reconstruction error that no
+// setting of today's renderer can go below.
+Row trilinear_truth_row(SceneStudy& study, const StudyScene& s) {
+  const Frame& full = study.truth(1.0);
+  Row row;
+  row.scene = s.name;
+  row.knob = "truth";
+  row.value = "trilinear";
+  row.backend = "reference";
+  row.psnr_db = std::numeric_limits<double>::infinity();
+  row.ms = full.stats.ms;
+  study.measure_continuous(row, full.image, 1.0);
+  return row;
+}
+
+// Each matched truth (early termination below 1) against the ground truth.
+void add_truth_ert_rows(SceneStudy& study, const StudyScene& s, std::vector<Row>& rows) {
+  const Frame& full = study.truth(1.0);
+  for (const auto& [ert, f] : study.truths()) {
+    if (ert >= 1.0) continue;
+    Row row;
+    row.scene = s.name;
+    row.knob = "truth_ert";
+    row.value = fmt(ert, "%g");
+    row.backend = "reference";
+    row.early_termination = ert;
+    const ImageError e = compare(full.image, f.image);
+    row.psnr_db = e.psnr_db;
+    row.max_abs = e.max_abs;
+    row.pct_over_1lsb = e.pct_over_1lsb;
+    row.psnr_matched_db = std::numeric_limits<double>::infinity();
+    row.max_abs_matched = 0;
+    row.pct_matched = 0.0;
+    study.measure_continuous(row, f.image, ert);
+    row.ms = f.stats.ms;
+    row.iterations_per_ray = f.stats.mean_iterations_per_ray();
+    row.samples_per_ray = f.stats.rays ? double(f.stats.samples) / double(f.stats.rays) : 0.0;
+    rows.push_back(row);
+  }
+}
+
 }  // namespace
 
 std::vector<std::string> knob_names() {
@@ -153,167 +342,28 @@ std::vector<Setting> default_settings() {
 std::vector<Row> run_study(const std::vector<StudyScene>& scenes,
                            const std::vector<Setting>& settings, const StudyOptions& o,
                            const StudyProgress& progress) {
-  if (o.size < 1 || o.size > 4096) throw InputError("accuracy: size must be in [1, 4096]");
-  if (o.frames < 1 || o.frames > 100) throw InputError("accuracy: frames must be in [1, 100]");
-  if (o.cycles_size < 0 || o.cycles_size > 4096) {
-    throw InputError("accuracy: cycles size must be in [0, 4096]");
-  }
-  if (o.interleave < 1) throw InputError("accuracy: interleave must be at least 1");
+  check_study_options(o);
   const bool model_cycles = o.cycles_size > 0 && has_backend("systemc");
   std::vector<Row> rows;
+  // Per scene: the ground truth first, then the settings in groups of --interleave, then the
+  // truths' own rows, then the Pareto fronts.
   for (const StudyScene& s : scenes) {
-    // Truths by early-termination threshold; 1 is the ground truth.
-    std::map<double, Frame> truths;
-    const auto truth = [&](double ert) -> const Frame& {
-      const double key = ert_key(ert);
-      auto it = truths.find(key);
-      if (it != truths.end()) return it->second;
-      if (progress) progress(s.name + ": ground truth, early termination " + fmt(key, "%g"));
-      RendererOptions ro;
-      ro.threads = o.threads;
-      ro.params["step_mm"] = fmt(o.truth_step_mm, "%.17g");
-      if (key < 1.0) ro.params["early_termination"] = fmt(key, "%.17g");
-      // Its step and leap mode are ignored; shading and gradient are the defaults.
-      Frame f = make(s, "reference", ro, Effects{})->render(s.camera, o.size, o.size);
-      return truths.emplace(key, std::move(f)).first->second;
-    };
-    const Frame& full = truth(1.0);
-    std::map<double, Image> continuous;
-    const auto continuous_truth = [&](double ert) -> const Image& {
-      const double key = ert_key(ert);
-      auto it = continuous.find(key);
-      if (it != continuous.end()) return it->second;
-      if (progress) progress(s.name + ": continuous truth, early termination " + fmt(key, "%g"));
-      ContinuousOptions co;
-      co.step_mm = o.continuous_step_mm;
-      co.early_termination = key;
-      co.threads = o.threads;
-      Image im =
-          render_continuous(s.continuous, *s.volume, s.camera, transfer_function_preset(s.tf),
-                            Lighting{}, Effects{}, o.size, o.size, co);
-      return continuous.emplace(key, std::move(im)).first->second;
-    };
-    const auto measure_continuous = [&](Row& row, const Image& im, double ert) {
-      if (!s.continuous) return;
-      const Image& ct = continuous_truth(ert);
-      row.psnr_cont_db = psnr_rgb(ct, im);
-      row.ssim_cont = ssim(ct, im);
-      row.ring_cont = ring_rms(ct, im);
-    };
-    std::map<std::string, double> cycles_cache;
-    const auto cycles_of = [&](const Effects& fx) {
-      // Cycles depend on the effects, not on the datapath widths (the RTL has fixed widths).
-      const std::string key = effects_key(fx);
-      auto it = cycles_cache.find(key);
-      if (it == cycles_cache.end()) {
-        if (progress) progress(s.name + ": systemc cycles, " + key);
-        auto hw = make(s, "systemc", {}, fx);
-        const Frame hf = hw->render(s.camera, o.cycles_size, o.cycles_size);
-        const double scale = double(o.size) * o.size / (double(o.cycles_size) * o.cycles_size);
-        it = cycles_cache.emplace(key, hf.stats.counters.at("cycles") * scale).first;
-      }
-      return it->second;
-    };
-    // Float images by effects, for the exact rows' fixed-point-only error.
+    SceneStudy study(s, o, progress);
+    study.truth(1.0);
     std::map<std::string, Image> float_images;
     const size_t first = rows.size();
     for (size_t c0 = 0; c0 < settings.size(); c0 += size_t(o.interleave)) {
       const size_t c1 = std::min(settings.size(), c0 + size_t(o.interleave));
-      std::vector<std::unique_ptr<Renderer>> rs;
-      std::vector<Frame> frames(c1 - c0);
-      std::vector<std::vector<double>> ms(c1 - c0);
+      std::vector<Frame> frames;
+      std::vector<std::vector<double>> ms;
+      render_group(s, settings, c0, c1, o, progress, &frames, &ms);
       for (size_t i = c0; i < c1; ++i) {
-        const Setting& st = settings[i];
-        if (progress) progress(s.name + ": " + st.backend + " " + st.knob + "=" + st.value);
-        RendererOptions opt = st.options;
-        opt.threads = o.threads;
-        rs.push_back(make(s, st.backend, opt, st.effects));
-        // Untimed: the first frame builds the backend's memory images.
-        frames[i - c0] = rs.back()->render(s.camera, o.size, o.size);
-      }
-      // Timed frames alternate between the settings so that load changes hit them alike.
-      for (int k = 0; k < o.frames; ++k) {
-        for (size_t j = 0; j < rs.size(); ++j) {
-          frames[j] = rs[j]->render(s.camera, o.size, o.size);
-          ms[j].push_back(frames[j].stats.ms);
-        }
-      }
-      for (size_t i = c0; i < c1; ++i) {
-        const Setting& st = settings[i];
-        const Frame& f = frames[i - c0];
-        Row row;
-        row.scene = s.name;
-        row.knob = st.knob;
-        row.value = st.value;
-        row.backend = st.backend;
-        row.early_termination = ert_key(st.effects.early_termination);
-        const ImageError e = compare(full.image, f.image);
-        row.psnr_db = e.psnr_db;
-        row.max_abs = e.max_abs;
-        row.pct_over_1lsb = e.pct_over_1lsb;
-        if (o.matched_truth) {
-          const ImageError m = compare(truth(st.effects.early_termination).image, f.image);
-          row.psnr_matched_db = m.psnr_db;
-          row.max_abs_matched = m.max_abs;
-          row.pct_matched = m.pct_over_1lsb;
-          const Image& mt = truth(st.effects.early_termination).image;
-          row.ssim_matched = ssim(mt, f.image);
-          row.ring_matched = ring_rms(mt, f.image);
-        }
-        measure_continuous(row, f.image, st.effects.early_termination);
-        row.ms = median(ms[i - c0]);
-        row.iterations_per_ray = f.stats.mean_iterations_per_ray();
-        row.samples_per_ray = f.stats.rays ? double(f.stats.samples) / double(f.stats.rays) : 0.0;
-        if (model_cycles) row.cycles = cycles_of(st.effects);
-        if (st.backend == "software" && st.options.params.empty()) {
-          float_images.emplace(effects_key(st.effects), f.image);
-        } else if (st.backend == "exact") {
-          auto fl = float_images.find(effects_key(st.effects));
-          if (fl != float_images.end()) {
-            const ImageError d = compare(fl->second, f.image);
-            row.psnr_vs_float_db = d.psnr_db;
-            row.max_abs_vs_float = d.max_abs;
-          }
-        }
-        rows.push_back(row);
+        rows.push_back(setting_row(study, s, settings[i], frames[i - c0], ms[i - c0], o,
+                                   model_cycles, float_images));
       }
     }
-    if (s.continuous) {
-      // The trilinear truth itself against the continuous one: the reconstruction error that no
-      // setting of today's renderer can go below.
-      Row row;
-      row.scene = s.name;
-      row.knob = "truth";
-      row.value = "trilinear";
-      row.backend = "reference";
-      row.psnr_db = std::numeric_limits<double>::infinity();
-      row.ms = full.stats.ms;
-      measure_continuous(row, full.image, 1.0);
-      rows.push_back(row);
-    }
-    if (o.matched_truth) {
-      for (const auto& [ert, f] : truths) {
-        if (ert >= 1.0) continue;
-        Row row;
-        row.scene = s.name;
-        row.knob = "truth_ert";
-        row.value = fmt(ert, "%g");
-        row.backend = "reference";
-        row.early_termination = ert;
-        const ImageError e = compare(full.image, f.image);
-        row.psnr_db = e.psnr_db;
-        row.max_abs = e.max_abs;
-        row.pct_over_1lsb = e.pct_over_1lsb;
-        row.psnr_matched_db = std::numeric_limits<double>::infinity();
-        row.max_abs_matched = 0;
-        row.pct_matched = 0.0;
-        measure_continuous(row, f.image, ert);
-        row.ms = f.stats.ms;
-        row.iterations_per_ray = f.stats.mean_iterations_per_ray();
-        row.samples_per_ray = f.stats.rays ? double(f.stats.samples) / double(f.stats.rays) : 0.0;
-        rows.push_back(row);
-      }
-    }
+    if (s.continuous) rows.push_back(trilinear_truth_row(study, s));
+    if (o.matched_truth) add_truth_ert_rows(study, s, rows);
     mark_front(rows, first, false);
     if (o.matched_truth) mark_front(rows, first, true);
   }
