@@ -74,6 +74,14 @@ void mark_front(std::vector<Row>& rows, size_t first, bool matched) {
   }
 }
 
+// The value cached under `key`, built by `build()` on first use.
+template <class Key, class Value, class Build>
+const Value& cached(std::map<Key, Value>& cache, const Key& key, Build&& build) {
+  auto it = cache.find(key);
+  if (it == cache.end()) it = cache.emplace(key, build()).first;
+  return it->second;
+}
+
 // One scene's references, each rendered once on first use: the trilinear truths by early-
 // termination threshold (1 is the ground truth), the continuous truths, and the modelled cycles
 // by effects.
@@ -84,32 +92,30 @@ class SceneStudy {
 
   const Frame& truth(double ert) {
     const double key = ert_key(ert);
-    auto it = truths_.find(key);
-    if (it != truths_.end()) return it->second;
-    if (progress_) progress_(s_.name + ": ground truth, early termination " + fmt(key, "%g"));
-    RendererOptions ro;
-    ro.threads = o_.threads;
-    ro.params["step_mm"] = fmt(o_.truth_step_mm, "%.17g");
-    if (key < 1.0) ro.params["early_termination"] = fmt(key, "%.17g");
-    // Its step and leap mode are ignored; shading and gradient are the defaults.
-    Frame f = make(s_, "reference", ro, Effects{})->render(s_.camera, o_.size, o_.size);
-    return truths_.emplace(key, std::move(f)).first->second;
+    return cached(truths_, key, [&] {
+      say("ground truth", key);
+      RendererOptions ro;
+      ro.threads = o_.threads;
+      ro.params["step_mm"] = fmt(o_.truth_step_mm, "%.17g");
+      if (key < 1.0) ro.params["early_termination"] = fmt(key, "%.17g");
+      // Its step and leap mode are ignored; shading and gradient are the defaults.
+      return make(s_, "reference", ro, Effects{})->render(s_.camera, o_.size, o_.size);
+    });
   }
   const std::map<double, Frame>& truths() const { return truths_; }
 
   const Image& continuous_truth(double ert) {
     const double key = ert_key(ert);
-    auto it = continuous_.find(key);
-    if (it != continuous_.end()) return it->second;
-    if (progress_) progress_(s_.name + ": continuous truth, early termination " + fmt(key, "%g"));
-    ContinuousOptions co;
-    co.step_mm = o_.continuous_step_mm;
-    co.early_termination = key;
-    co.threads = o_.threads;
-    Image im =
-        render_continuous(s_.continuous, *s_.volume, s_.camera, transfer_function_preset(s_.tf),
-                          Lighting{}, Effects{}, o_.size, o_.size, co);
-    return continuous_.emplace(key, std::move(im)).first->second;
+    return cached(continuous_, key, [&] {
+      say("continuous truth", key);
+      ContinuousOptions co;
+      co.step_mm = o_.continuous_step_mm;
+      co.early_termination = key;
+      co.threads = o_.threads;
+      return render_continuous(s_.continuous, *s_.volume, s_.camera,
+                               transfer_function_preset(s_.tf), Lighting{}, Effects{}, o_.size,
+                               o_.size, co);
+    });
   }
   // The row's errors against the continuous truth, where the scene has one.
   void measure_continuous(Row& row, const Image& im, double ert) {
@@ -123,18 +129,20 @@ class SceneStudy {
   // Cycles depend on the effects, not on the datapath widths (the RTL has fixed widths).
   double cycles_of(const Effects& fx) {
     const std::string key = effects_key(fx);
-    auto it = cycles_.find(key);
-    if (it == cycles_.end()) {
+    return cached(cycles_, key, [&] {
       if (progress_) progress_(s_.name + ": systemc cycles, " + key);
       auto hw = make(s_, "systemc", {}, fx);
       const Frame hf = hw->render(s_.camera, o_.cycles_size, o_.cycles_size);
       const double scale = double(o_.size) * o_.size / (double(o_.cycles_size) * o_.cycles_size);
-      it = cycles_.emplace(key, hf.stats.counters.at("cycles") * scale).first;
-    }
-    return it->second;
+      return hf.stats.counters.at("cycles") * scale;
+    });
   }
 
  private:
+  void say(const char* truth, double ert) const {
+    if (progress_) progress_(s_.name + ": " + truth + ", early termination " + fmt(ert, "%g"));
+  }
+
   const StudyScene& s_;
   const StudyOptions& o_;
   const StudyProgress& progress_;
