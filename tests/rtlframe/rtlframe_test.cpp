@@ -425,7 +425,7 @@ TEST(RtlFrame, OrthoColonLosslessPhong) {
 TEST(RtlFrame, OrthoPipeFromOutsidePurePhongTranslucent) {
   Effects e = fx(Shading::kPhong, LeapMode::kPure);
   e.early_termination = 1.0;
-  compare({"pipe", e, "biopsy", 24, dev(2, 32), [](Camera& c, const Prepared& p) {
+  compare({"pipe", e, "biopsy", 16, dev(2, 32), [](Camera& c, const Prepared& p) {
              const glm::dvec3 ext = glm::dvec3(p.volume->dims) * p.volume->spacing_mm;
              const glm::dvec3 centre = p.volume->origin_mm + ext * 0.5;
              c.position = {centre.x, centre.y, p.volume->origin_mm.z - 5.0};
