@@ -1,5 +1,5 @@
 // Field access on Verilated packed ports (CData/SData/IData/QData or VlWide<N>), shared by the
-// model's RTL bridge (model/rtl_bridge) and the unit test benches (rtl/tests/harness.hpp).
+// model's RTL bridge (model/rtl_bridge) and the unit test benches (rtl/test/harness.hpp).
 #pragma once
 
 #include <algorithm>
