@@ -9,15 +9,15 @@
 #include "leap_packet.hpp"
 
 // Per target, after foreach_target (it re-includes this file once per instruction set).
-#include "leap_trip-inl.h"
+#include "walk_step-inl.h"
 
 HWY_BEFORE_NAMESPACE();
 namespace leapcast::software::HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
-// Mirrors RayWalker<..., kLossless, ...>::step in ray_kernel.hpp (the trip itself is LeapTrip in
-// leap_trip-inl.h); keep the two in step. Integer comparisons are written as > or < because this
-// Highway (1.0) has no integer >= or <=.
+// The leap trips of the lossless walk, with its leap decision (LeapTrip, walk_step-inl.h), up to
+// each ray's first sample. Integer comparisons are written as > or < because this Highway (1.0)
+// has no integer >= or <=.
 void LeapPacketTrips(const FrameConstants& f, const LeapRays& p) {
   const hn::ScalableTag<float> df;
   const hn::RebindToSigned<decltype(df)> di;

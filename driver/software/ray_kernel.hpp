@@ -1,4 +1,6 @@
-// The inner ray loop of the software backend, specialised at compile time on the effect set.
+// What every ray kernel of the software backend shares: the frame constants, rays and their counts,
+// and the one-ray memory reads (trilinear4, the cell gradient, the paper's interpolated Ds). The
+// walk itself is walk_step-inl.h.
 #pragma once
 
 #include <algorithm>
@@ -174,117 +176,24 @@ template <bool kCornerMax = false>
 #endif
 }
 
-// The ray's running state. Counters live here, not in RayStats, so that they stay in registers:
-// increments through a reference the compiler cannot prove unaliased cost a store per sample.
-struct Accum {
-  float r = 0, g = 0, b = 0, a = 0;
-  int first_dense = -1;
-  bool hit = false;
-  bool terminated = false;
-  float hit_t = 0.0f;
-  uint32_t samples = 0, shaded = 0, leaps = 0, ds_leaps = 0;
-  uint64_t skipped = 0;
-};
-
-// Classifies, shades and composites one sample at q (t mm from the eye, index i). Returns true
-// when the ray terminates. Forced inline (with trilinear4): GCC kept both as calls, and the call
-// spilled the ray's state around every sample.
-// kPlain: plain ray casting, as the paper's Pure: every sample is interpolated and classified
-// through the TF, with no per-cell occupancy test first. The corner maximum it still needs (to
-// clamp the interpolated value exactly as the occupancy path does, so the images agree bit for
-// bit) comes from the 8 corners it has just read.
-template <Shading S, Gradient G, bool kErt, bool kPlain = false>
-[[gnu::always_inline]] inline bool sample(const FrameConstants& f, const Ray& ray, const float q[3],
-                                          float t, int i, Accum& acc) {
-  const int bx = int(q[0]), by = int(q[1]), bz = int(q[2]);  // q > 0: truncation is floor
-  const ptrdiff_t sy = f.grid.sy, sz = f.grid.sz;
-  const ptrdiff_t base = f.grid.at(bx, by, bz);
-  ++acc.samples;
-  const float fx = q[0] - float(bx), fy = q[1] - float(by), fz = q[2] - float(bz);
+// The cell gradient (Gradient::kCell) at (fx, fy, fz) in the cell whose lowest corner's record
+// is `base`: the corner values' differences along each axis, interpolated across the other two,
+// scaled to HU/mm. One ray only: it reads the corners apart from the record lanes.
+inline void cell_gradient(const FrameConstants& f, ptrdiff_t base, float fx, float fy, float fz,
+                          float* gx, float* gy, float* gz) {
   const VoxelRecord* c = f.vox + base;
-  float lanes[4];
-  int vmax;
-  if constexpr (kPlain) {
-    vmax = trilinear4<true>(c, sy, sz, fx, fy, fz, lanes);
-    if (vmax > f.transparent_max && acc.first_dense < 0) acc.first_dense = i;
-  } else {
-    // All 8 corners in the TF's transparent prefix: the interpolated value is too, and its alpha
-    // is exactly 0. Deciding this from the integers (not the rounded float value) is what keeps
-    // pure and lossless leap in agreement on every sample a leap may skip.
-    vmax = f.cell_max[base];
-    if (vmax <= f.transparent_max) return false;
-    if (acc.first_dense < 0) acc.first_dense = i;
-    trilinear4(c, sy, sz, fx, fy, fz, lanes);
-  }
-  const float s = std::clamp(lanes[0], 0.0f, float(vmax));
-  const int si = int(s);
-  const float sf = s - float(si);
-  const LutEntry& la = f.lut[si];
-  const LutEntry& lb = f.lut[si + 1];
-  const float alpha = lerp(la.a, lb.a, sf);
-  if (!(alpha > 0.0f)) return false;
-  ++acc.shaded;
-  if (!acc.hit) {
-    acc.hit = true;
-    acc.hit_t = t;
-  }
-  float r = lerp(la.r, lb.r, sf), g = lerp(la.g, lb.g, sf), b = lerp(la.b, lb.b, sf);
-  if constexpr (S != Shading::kNone) {
-    float gx, gy, gz;
-    if constexpr (G == Gradient::kCentral) {
-      gx = lanes[1] * f.grad_scale[0];
-      gy = lanes[2] * f.grad_scale[1];
-      gz = lanes[3] * f.grad_scale[2];
-    } else {
-      const int v000 = c[0].v, v100 = c[1].v, v010 = c[sy].v, v110 = c[sy + 1].v;
-      const int v001 = c[sz].v, v101 = c[sz + 1].v, v011 = c[sz + sy].v, v111 = c[sz + sy + 1].v;
-      const float dx00 = float(v100 - v000), dx10 = float(v110 - v010);
-      const float dx01 = float(v101 - v001), dx11 = float(v111 - v011);
-      gx = lerp(lerp(dx00, dx10, fy), lerp(dx01, dx11, fy), fz) * f.grad_scale[0];
-      const float dy0 = float(v010 - v000), dy1 = float(v110 - v100);
-      const float dy2 = float(v011 - v001), dy3 = float(v111 - v101);
-      gy = lerp(lerp(dy0, dy1, fx), lerp(dy2, dy3, fx), fz) * f.grad_scale[1];
-      const float c0 =
-          lerp(lerp(float(v000), float(v100), fx), lerp(float(v010), float(v110), fx), fy);
-      const float c1 =
-          lerp(lerp(float(v001), float(v101), fx), lerp(float(v011), float(v111), fx), fy);
-      gz = (c1 - c0) * f.grad_scale[2];
-    }
-    const float g2 = gx * gx + gy * gy + gz * gz;
-    float cosine = 1.0f;  // a flat neighbourhood is lit as if it faced the light
-    if (g2 > 0.0f) {
-      cosine = std::min(std::fabs(gx * ray.dw[0] + gy * ray.dw[1] + gz * ray.dw[2]) / std::sqrt(g2),
-                        1.0f);
-    }
-    const float light = f.ka + f.kd * cosine;
-    r *= light;
-    g *= light;
-    b *= light;
-    if constexpr (S == Shading::kPhong) {
-      // ks * c^shininess from a fine table: pow per sample would cost more than the rest of it.
-      const float x = cosine * float(kSpecularTable);
-      const int j = std::min(int(x), kSpecularTable - 1);
-      const float spec = lerp(f.specular[j], f.specular[j + 1], x - float(j));
-      r += spec;
-      g += spec;
-      b += spec;
-    }
-    r = std::min(r, 1.0f);
-    g = std::min(g, 1.0f);
-    b = std::min(b, 1.0f);
-  }
-  const float w = (1.0f - acc.a) * alpha;
-  acc.r += w * r;
-  acc.g += w * g;
-  acc.b += w * b;
-  acc.a += w;
-  if constexpr (kErt) {
-    if (acc.a >= f.ert) {
-      acc.terminated = true;
-      return true;
-    }
-  }
-  return false;
+  const ptrdiff_t sy = f.grid.sy, sz = f.grid.sz;
+  const int v000 = c[0].v, v100 = c[1].v, v010 = c[sy].v, v110 = c[sy + 1].v;
+  const int v001 = c[sz].v, v101 = c[sz + 1].v, v011 = c[sz + sy].v, v111 = c[sz + sy + 1].v;
+  const float dx00 = float(v100 - v000), dx10 = float(v110 - v010);
+  const float dx01 = float(v101 - v001), dx11 = float(v111 - v011);
+  *gx = lerp(lerp(dx00, dx10, fy), lerp(dx01, dx11, fy), fz) * f.grad_scale[0];
+  const float dy0 = float(v010 - v000), dy1 = float(v110 - v100);
+  const float dy2 = float(v011 - v001), dy3 = float(v111 - v101);
+  *gy = lerp(lerp(dy0, dy1, fx), lerp(dy2, dy3, fx), fz) * f.grad_scale[1];
+  const float c0 = lerp(lerp(float(v000), float(v100), fx), lerp(float(v010), float(v110), fx), fy);
+  const float c1 = lerp(lerp(float(v001), float(v101), fx), lerp(float(v011), float(v111), fx), fy);
+  *gz = (c1 - c0) * f.grad_scale[2];
 }
 
 // Trilinear Ds (mm) around q, for the paper's aggressive leap.
@@ -306,160 +215,6 @@ inline void inv_axis_advance(const FrameConstants& f, const Ray& r, float out[3]
   for (int a = 0; a < 3; ++a) out[a] = 1.0f / (f.step * std::max(std::fabs(r.d[a]), 1e-20f));
 }
 
-// Lossless leap length, in steps, allowed from position q in cell b whose cell distance is c, with
-// base = (c - 1) - cell_slack: along each axis the ray may travel to the far face of its own cell
-// (room, exact: q and the face are within a factor 2 of each other) plus c - 1 more cells, all of
-// them transparent. Returns the smallest over the axes; a sample may skip the next k - 1 samples
-// when this is >= k - 1.
-inline float cell_leap(const float d[3], const float q[3], const int b[3], float base,
-                       const float inv[3]) {
-  float x[3];
-  for (int a = 0; a < 3; ++a) {
-    const float room = d[a] > 0.0f ? float(b[a] + 1) - q[a] : q[a] - float(b[a]);
-    x[a] = (room + base) * inv[a];
-  }
-  return std::min(std::min(x[0], x[1]), x[2]);
-}
-
 }  // namespace detail
-
-// One ray in flight: its loop state and one iteration at a time, so that a thread can keep
-// several rays going at once and overlap their memory latencies (each leap depends on the Ds it
-// has just read, so a single ray is one long chain of dependent loads).
-template <Shading S, Gradient G, LeapMode M, bool kErt, bool kPlain = false>
-class RayWalker {
-  static_assert(!kPlain || M == LeapMode::kPure, "plain sampling is a pure-mode variant");
-
- public:
-  void start(const FrameConstants& f, const Ray& ray) {
-    ray_ = ray;
-    acc_ = detail::Accum{};
-    iterations_ = 0;
-    i_ = ray.i0;
-    t_ = float(ray.i0) * f.step;
-    t_end_ = ray.i0 <= ray.i1 ? float(ray.i1) * f.step : -1.0f;
-    if constexpr (M == LeapMode::kLossless) detail::inv_axis_advance(f, ray, inv_adv_);
-  }
-
-  const Ray& ray() const { return ray_; }
-  int next_index() const { return i_; }
-  const float* inv_axis_advance() const { return inv_adv_; }
-  // Continues a started ray at index i, after trips taken elsewhere (leap_packet) that added
-  // these counts; the walker then behaves as if it had taken them itself.
-  void resume(int i, uint32_t iterations, uint32_t leaps, uint32_t ds_leaps, uint32_t samples,
-              uint64_t skipped) {
-    i_ = i;
-    iterations_ += iterations;
-    acc_.leaps += leaps;
-    acc_.ds_leaps += ds_leaps;
-    acc_.samples += samples;
-    acc_.skipped += skipped;
-  }
-
-  // One iteration; false once the ray is done (the call that finds it done is not counted).
-  // Forced inline: as a call, every trip loaded and stored the walker's state through `this`.
-  [[gnu::always_inline]] inline bool step(const FrameConstants& f) {
-    float q[3];
-    if constexpr (M == LeapMode::kPaper) {
-      if (t_ > t_end_) return false;
-      ++iterations_;
-      detail::position(ray_, t_, q);
-      const float ds = detail::interpolated_ds(f, q);
-      if (ds >= f.step) {
-        t_ += ds;
-        ++acc_.leaps;
-        return true;
-      }
-      if (detail::sample<S, G, kErt>(f, ray_, q, t_, i_, acc_)) return finish();
-      t_ += f.step;
-      ++i_;  // nominal index, only for first_dense bookkeeping
-      return true;
-    } else {
-      if (i_ > ray_.i1) return false;
-      ++iterations_;
-      const float t = float(i_) * f.step;
-      detail::position(ray_, t, q);
-      if constexpr (M == LeapMode::kLossless) {
-        // Near the wall, the cell distance c of q's cell: every cell within c - 1 cells of it along
-        // each axis is transparent, so samples i .. i + k - 1 are when none leaves that box
-        // (detail::cell_leap). c >= 1 means q's own cell is transparent.
-        const int b[3] = {int(q[0]), int(q[1]), int(q[2])};
-        const ptrdiff_t cell = f.grid.at(b[0], b[1], b[2]);
-        // A trip that does not leap samples this cell: start its cell_max and record loads now,
-        // so that their misses overlap the cell distance's instead of following it.
-        __builtin_prefetch(f.cell_max + cell);
-        __builtin_prefetch(f.vox + cell);
-        const int c = f.cell_dist[cell];
-        const float x = detail::cell_leap(ray_.d, q, b, float(c - 1) - f.cell_slack, inv_adv_);
-        int k = x >= 1.0f ? int(x) + 1 : 0;
-        if (c == kCellDistanceCap) [[unlikely]] {
-          // Deep in empty space the cell distance saturates and Ds may reach further. The voxel
-          // nearest p_i; q > 0, so truncating q + 0.5 rounds. Integer from here on: Ds is stored
-          // in 1/kDsUnitsPerStep steps, rounded down, and the margin rounded up, so
-          // k * step <= Ds - margin holds exactly.
-          const int rx = int(q[0] + 0.5f), ry = int(q[1] + 0.5f), rz = int(q[2] + 0.5f);
-          const int room = int(f.ds[f.grid.at(rx, ry, rz)]) - f.margin_units;
-          if (room >= kDsUnitsPerStep && (room >> kDsUnitsPerStepLog2) > k) {
-            k = room >> kDsUnitsPerStepLog2;
-            ++acc_.ds_leaps;
-          }
-        }
-        if (k >= 2) {
-          acc_.skipped += uint64_t(std::min(k, ray_.i1 + 1 - i_));
-          i_ += k;
-          ++acc_.leaps;
-          return true;
-        }
-        if (c >= 1) {
-          // The cell is transparent: what sample() would decide from cell_max, without the load.
-          ++acc_.samples;
-          ++i_;
-          return true;
-        }
-      }
-      if (detail::sample<S, G, kErt, kPlain>(f, ray_, q, t, i_, acc_)) return finish();
-      ++i_;
-      return true;
-    }
-  }
-
-  // Adds this ray's counters to st and returns its pixel.
-  RayResult result(const FrameConstants& f, RayStats& st) const {
-    st.add_ray(iterations_, acc_.samples, acc_.shaded, acc_.leaps, acc_.ds_leaps, acc_.skipped,
-               acc_.terminated, acc_.hit, acc_.hit_t, f.step);
-    RayResult out;
-    out.rgba[0] = acc_.r;
-    out.rgba[1] = acc_.g;
-    out.rgba[2] = acc_.b;
-    out.rgba[3] = acc_.a;
-    out.iterations = iterations_;
-    out.first_dense = acc_.first_dense;
-    return out;
-  }
-
- private:
-  bool finish() {
-    i_ = ray_.i1 + 1;
-    t_end_ = -1.0f;
-    return false;
-  }
-
-  Ray ray_;
-  detail::Accum acc_;
-  uint32_t iterations_ = 0;
-  int i_ = 0;
-  float t_ = 0.0f, t_end_ = -1.0f;
-  float inv_adv_[3] = {0, 0, 0};
-};
-
-// Casts one ray over its sample indices [i0, i1] with the given method.
-template <Shading S, Gradient G, LeapMode M, bool kErt>
-inline RayResult cast_ray(const FrameConstants& f, const Ray& ray, RayStats& st) {
-  RayWalker<S, G, M, kErt> w;
-  w.start(f, ray);
-  while (w.step(f)) {
-  }
-  return w.result(f, st);
-}
 
 }  // namespace leapcast::software

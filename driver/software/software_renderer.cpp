@@ -16,6 +16,12 @@
 #include "leap_packet.hpp"
 #include "packet_walk.hpp"
 
+// The scalar walker, for this build's static Highway target only: it runs on plain scalars
+// (walk_step-inl.h), so there is nothing to dispatch.
+#include <hwy/highway.h>
+
+#include "ray_walker-inl.h"
+
 namespace leapcast::software {
 
 namespace {
@@ -264,7 +270,7 @@ void walk_task(const FrameJob& job, const PixelSet& ps, RayStats& st) {
 
 template <Shading S, Gradient G, LeapMode M, bool kErt, bool kPlain>
 void render_task(const FrameJob& job, const PixelSet& ps, RayStats& st) {
-  using Walker = RayWalker<S, G, M, kErt, kPlain>;
+  using Walker = HWY_NAMESPACE::RayWalker<S, G, M, kErt, kPlain>;
   int next_x = ps.x0, next_y = ps.y0;
   // Starts the next pixel of the set on lane w; false when the set is exhausted.
   const auto launch = [&](Walker& w, int* px, int* py) {
@@ -320,8 +326,8 @@ void render_task(const FrameJob& job, const PixelSet& ps, RayStats& st) {
         }
         leap_packet(job.f, p);
         for (int k = 0; k < n; ++k) {
-          w[k].resume(p.i[k], uint32_t(p.iterations[k]), uint32_t(p.leaps[k]),
-                      uint32_t(p.ds_leaps[k]), uint32_t(p.samples[k]), uint64_t(p.skipped[k]));
+          w[k].resume(p.i[k], uint32_t(p.leaps[k]), uint32_t(p.ds_leaps[k]), uint32_t(p.samples[k]),
+                      uint64_t(p.skipped[k]));
           while (w[k].step(job.f)) {
           }
           write_pixel(job, px[k], py[k], w[k].result(job.f, st), st);

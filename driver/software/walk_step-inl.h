@@ -1,0 +1,572 @@
+// The lossless walk's one trip (sample, classify, shade, composite, leap decision), written once
+// over a lane type: Highway vectors (one ray per lane, packet_walk.cpp and leap_packet.cpp) or
+// OneRay, plain scalars (the scalar walker, ray_walker-inl.h). Compiled once per Highway target,
+// hence the per-target include guard instead of #pragma once.
+//
+// Why plain scalars and not Highway's one-lane vectors for the scalar walker: the static target
+// of this build (x86-64-v2) is Highway's SSSE3, where a one-lane select is three instructions and
+// every float-to-int conversion carries an overflow fix-up; a scalar ray pays for those on every
+// trip. The step is the same text either way; only OneRay's operators differ.
+#if defined(LEAPCAST_SOFTWARE_WALK_STEP_INL_H_) == defined(HWY_TARGET_TOGGLE)
+#ifdef LEAPCAST_SOFTWARE_WALK_STEP_INL_H_
+#undef LEAPCAST_SOFTWARE_WALK_STEP_INL_H_
+#else
+#define LEAPCAST_SOFTWARE_WALK_STEP_INL_H_
+#endif
+
+#include <hwy/highway.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+
+#include "ray_kernel.hpp"
+
+HWY_BEFORE_NAMESPACE();
+namespace leapcast::software::HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+// One ray as a lane type: the descriptors, and the Highway operations the step uses, on plain
+// float, int32_t and bool. A mask is a bool, so "any lane" tests are the scalar walker's branches.
+struct OneRay {};
+struct OneRayI {};
+template <class D>
+struct LaneTypes {
+  using DF = D;
+  using DI = hn::RebindToSigned<D>;
+  using VF = hn::Vec<DF>;
+  using VI = hn::Vec<DI>;
+  using MF = hn::Mask<DF>;
+  using MI = hn::Mask<DI>;
+  static constexpr bool kOneRay = false;
+};
+template <>
+struct LaneTypes<OneRay> {
+  using DF = OneRay;
+  using DI = OneRayI;
+  using VF = float;
+  using VI = int32_t;
+  using MF = bool;
+  using MI = bool;
+  static constexpr bool kOneRay = true;
+};
+
+HWY_INLINE float Set(OneRay, float v) {
+  return v;
+}
+HWY_INLINE int32_t Set(OneRayI, int32_t v) {
+  return v;
+}
+HWY_INLINE float Zero(OneRay) {
+  return 0.0f;
+}
+HWY_INLINE int32_t Zero(OneRayI) {
+  return 0;
+}
+HWY_INLINE float Add(float a, float b) {
+  return a + b;
+}
+HWY_INLINE int32_t Add(int32_t a, int32_t b) {
+  return a + b;
+}
+HWY_INLINE float Sub(float a, float b) {
+  return a - b;
+}
+HWY_INLINE int32_t Sub(int32_t a, int32_t b) {
+  return a - b;
+}
+HWY_INLINE float Mul(float a, float b) {
+  return a * b;
+}
+HWY_INLINE int32_t Mul(int32_t a, int32_t b) {
+  return a * b;
+}
+HWY_INLINE float Div(float a, float b) {
+  return a / b;
+}
+HWY_INLINE float Min(float a, float b) {
+  return std::min(a, b);
+}
+HWY_INLINE int32_t Min(int32_t a, int32_t b) {
+  return std::min(a, b);
+}
+HWY_INLINE float Max(float a, float b) {
+  return std::max(a, b);
+}
+HWY_INLINE int32_t Max(int32_t a, int32_t b) {
+  return std::max(a, b);
+}
+HWY_INLINE float Abs(float a) {
+  return std::fabs(a);
+}
+HWY_INLINE float Sqrt(float a) {
+  return std::sqrt(a);
+}
+HWY_INLINE int32_t And(int32_t a, int32_t b) {
+  return a & b;
+}
+HWY_INLINE bool And(bool a, bool b) {
+  return a && b;
+}
+HWY_INLINE bool Or(bool a, bool b) {
+  return a || b;
+}
+HWY_INLINE bool AndNot(bool not_a, bool b) {
+  return !not_a && b;
+}
+HWY_INLINE bool Not(bool a) {
+  return !a;
+}
+HWY_INLINE bool Lt(int32_t a, int32_t b) {
+  return a < b;
+}
+HWY_INLINE bool Gt(int32_t a, int32_t b) {
+  return a > b;
+}
+HWY_INLINE bool Eq(int32_t a, int32_t b) {
+  return a == b;
+}
+HWY_INLINE bool Gt(float a, float b) {
+  return a > b;
+}
+HWY_INLINE bool Ge(float a, float b) {
+  return a >= b;
+}
+HWY_INLINE float IfThenElse(bool m, float a, float b) {
+  return m ? a : b;
+}
+HWY_INLINE int32_t IfThenElse(bool m, int32_t a, int32_t b) {
+  return m ? a : b;
+}
+HWY_INLINE float IfThenElseZero(bool m, float a) {
+  return m ? a : 0.0f;
+}
+HWY_INLINE int32_t IfThenElseZero(bool m, int32_t a) {
+  return m ? a : 0;
+}
+HWY_INLINE float IfThenZeroElse(bool m, float a) {
+  return m ? 0.0f : a;
+}
+HWY_INLINE int32_t IfThenZeroElse(bool m, int32_t a) {
+  return m ? 0 : a;
+}
+template <class D>
+HWY_INLINE bool RebindMask(D, bool m) {
+  return m;
+}
+HWY_INLINE bool AllFalse(OneRayI, bool m) {
+  return !m;
+}
+HWY_INLINE float ConvertTo(OneRay, int32_t v) {
+  return float(v);
+}
+HWY_INLINE int32_t ConvertTo(OneRayI, float v) {
+  return int32_t(v);
+}
+template <int kBits>
+HWY_INLINE int32_t ShiftLeft(int32_t v) {
+  return int32_t(uint32_t(v) << kBits);
+}
+template <int kBits>
+HWY_INLINE int32_t ShiftRight(int32_t v) {
+  return v >> kBits;
+}
+HWY_INLINE int32_t ShiftRightSame(int32_t v, int bits) {
+  return v >> bits;
+}
+HWY_INLINE float BitCast(OneRay, int32_t v) {
+  float f;
+  std::memcpy(&f, &v, sizeof f);
+  return f;
+}
+
+// The 64-bit words at `at` (word indices, or byte offsets if `bytes`), split into their low and
+// high 32-bit halves, lane for lane. Two 64-bit gathers, not one of 32-bit lanes: on the machine
+// this was tuned on (AMD Zen 4) one 8 x 64-bit gather takes about 2.5 ns and one 16 x 32-bit
+// gather about 7 ns.
+template <class DI>
+HWY_INLINE void Gather64(DI di, const int64_t* base, hn::Vec<DI> at, bool bytes, hn::Vec<DI>* lo,
+                         hn::Vec<DI>* hi) {
+  const hn::Repartition<int64_t, DI> d64;
+  const hn::Half<DI> dh;
+  const auto a = hn::PromoteTo(d64, hn::LowerHalf(dh, at));
+  const auto b = hn::PromoteTo(d64, hn::UpperHalf(dh, at));
+  const auto wa =
+      hn::BitCast(di, bytes ? hn::GatherOffset(d64, base, a) : hn::GatherIndex(d64, base, a));
+  const auto wb =
+      hn::BitCast(di, bytes ? hn::GatherOffset(d64, base, b) : hn::GatherIndex(d64, base, b));
+  *lo = hn::ConcatEven(di, wb, wa);
+  if (hi) *hi = hn::ConcatOdd(di, wb, wa);
+}
+HWY_INLINE void Gather64(OneRayI, const int64_t* base, int32_t at, bool bytes, int32_t* lo,
+                         int32_t* hi) {
+  int64_t w;
+  std::memcpy(
+      &w,
+      bytes ? reinterpret_cast<const char*>(base) + at : reinterpret_cast<const char*>(base + at),
+      sizeof w);
+  *lo = int32_t(uint64_t(w));
+  if (hi) *hi = int32_t(uint64_t(w) >> 32);
+}
+// The 32-bit words at byte offsets `at`.
+template <class DI>
+HWY_INLINE hn::Vec<DI> Gather32(DI di, const int32_t* base, hn::Vec<DI> at) {
+  return hn::GatherOffset(di, base, at);
+}
+HWY_INLINE int32_t Gather32(OneRayI, const int32_t* base, int32_t at) {
+  int32_t w;
+  std::memcpy(&w, reinterpret_cast<const char*>(base) + at, sizeof w);
+  return w;
+}
+
+// GridAddress::at, lane for lane (coordinates >= 0).
+template <class DI, class VI>
+HWY_INLINE VI GridAt(DI di, const GridAddress& g, VI x, VI y, VI z) {
+  const VI mask = Set(di, g.mask);
+  const VI brick = Add(Add(Mul(ShiftRightSame(z, g.shift), Set(di, g.bricks_xy)),
+                           Mul(ShiftRightSame(y, g.shift), Set(di, g.bricks_x))),
+                       ShiftRightSame(x, g.shift));
+  const VI local =
+      Add(Add(Mul(And(z, mask), Set(di, g.sz)), Mul(And(y, mask), Set(di, g.sy))), And(x, mask));
+  return Add(Mul(brick, Set(di, g.brick_size)), local);
+}
+
+// The leap decision at positions q in cells b, whose storage index (GridAt) is `cell` (lanes in
+// `live`; every other lane's `cell` must still be a valid index, such as 0): the cell distance c
+// and the leap length k in steps (k >= 2 leaps; below that the trip takes one sample). Along
+// each axis the ray may travel to the far face of its own cell (room, exact: q and the face are
+// within a factor 2 of each other) plus c - 1 more cells, all of them transparent; where c
+// saturates, Ds at the voxel nearest the sample may reach further. `up` marks the axes the ray
+// travels up, `inv` is detail::inv_axis_advance. Counts the Ds leaps into *ds_leaps.
+template <class DF>
+struct LeapTrip {
+  using T = LaneTypes<DF>;
+  using VF = typename T::VF;
+  using VI = typename T::VI;
+  using MI = typename T::MI;
+  using MF = typename T::MF;
+
+  VI c, k;
+
+  HWY_INLINE LeapTrip(DF df, const FrameConstants& f, MI live, const VF q[3], const VI b[3],
+                      VI cell, const MF up[3], const VF inv[3], VI* ds_leaps) {
+    const typename T::DI di;
+    const VI one = Set(di, 1);
+    // The byte grid is read a 64-bit word at a byte offset and masked: every padded grid has 8
+    // elements of slack past its last one (PaddedLayout::size), so the word stays inside it.
+    Gather64(di, reinterpret_cast<const int64_t*>(f.cell_dist), cell, true, &c, nullptr);
+    c = And(c, Set(di, 0xFF));
+    const VF base = Sub(ConvertTo(df, Sub(c, one)), Set(df, f.cell_slack));
+    VF x[3];
+    for (int a = 0; a < 3; ++a) {
+      const VF room = IfThenElse(up[a], Sub(ConvertTo(df, Add(b[a], one)), q[a]),
+                                 Sub(q[a], ConvertTo(df, b[a])));
+      x[a] = Mul(Add(room, base), inv[a]);
+    }
+    const VF xm = Min(Min(x[0], x[1]), x[2]);
+    k = IfThenElseZero(RebindMask(di, Ge(xm, Set(df, 1.0f))), Add(ConvertTo(di, xm), one));
+    const MI at_cap = And(live, Eq(c, Set(di, kCellDistanceCap)));
+    if (!AllFalse(di, at_cap)) [[unlikely]] {
+      // Deep in empty space the cell distance saturates and Ds may reach further. Integer from
+      // here on: Ds is stored in 1/kDsUnitsPerStep steps, rounded down, and the margin rounded
+      // up, so k * step <= Ds - margin holds exactly. q > 0, so truncating q + 0.5 rounds.
+      const VF half = Set(df, 0.5f);
+      const VI near = IfThenElseZero(
+          at_cap, GridAt(di, f.grid, ConvertTo(di, Add(q[0], half)), ConvertTo(di, Add(q[1], half)),
+                         ConvertTo(di, Add(q[2], half))));
+      const VI room = Sub(And(Gather32(di, reinterpret_cast<const int32_t*>(f.ds), Add(near, near)),
+                              Set(di, 0xFFFF)),
+                          Set(di, f.margin_units));
+      const VI steps = ShiftRight<kDsUnitsPerStepLog2>(room);
+      const MI use = And(And(at_cap, Gt(room, Set(di, kDsUnitsPerStep - 1))), Gt(steps, k));
+      k = IfThenElse(use, steps, k);
+      *ds_leaps = Add(*ds_leaps, IfThenElseZero(use, one));
+    }
+  }
+};
+
+// The eight corners of each lane's cell, their maximum (exactly the cell maximum) and the
+// trilinear value and record differences at the lane's position. Many lanes: 64-bit gathers, one
+// record per corner and lane, the edges along x interpolated at once. One ray: trilinear4, a
+// 16-byte load per cell edge across the record's four fields. The same IEEE operations in the
+// same order (x, then y, then z) either way.
+template <class DF, Shading S>
+struct Corners {
+  using T = LaneTypes<DF>;
+  using VF = typename T::VF;
+  using VI = typename T::VI;
+
+  VF e_v[4], e_x[4], e_y[4], e_z[4];  // edges along x, in trilinear4's order
+  VI vmax;
+  VF fy, fz;
+
+  HWY_INLINE void read(const FrameConstants& f, VI base, VF fx) {
+    const DF df;
+    const typename T::DI di;
+    const auto* records = reinterpret_cast<const int64_t*>(f.vox);  // one record per word
+    const int32_t sy = f.grid.sy, sz = f.grid.sz;
+    const int32_t corner[8] = {0, 1, sy, sy + 1, sz, sz + 1, sz + sy, sz + sy + 1};
+    const auto lerp = [](VF a, VF b, VF t) { return Add(a, Mul(t, Sub(b, a))); };
+    const auto low16 = [&](VI w) { return ConvertTo(df, ShiftRight<16>(ShiftLeft<16>(w))); };
+    const auto high16 = [&](VI w) { return ConvertTo(df, ShiftRight<16>(w)); };
+    vmax = Zero(di);
+    for (int e = 0; e < 4; ++e) {
+      VI a_lo, a_hi, b_lo, b_hi;
+      Gather64(di, records + corner[2 * e], base, false, &a_lo, &a_hi);
+      Gather64(di, records + corner[2 * e + 1], base, false, &b_lo, &b_hi);
+      const VI va = ShiftRight<16>(ShiftLeft<16>(a_lo));
+      const VI vb = ShiftRight<16>(ShiftLeft<16>(b_lo));
+      vmax = Max(vmax, Max(va, vb));
+      e_v[e] = lerp(ConvertTo(df, va), ConvertTo(df, vb), fx);
+      e_x[e] = lerp(high16(a_lo), high16(b_lo), fx);
+      if constexpr (S != Shading::kNone) {
+        e_y[e] = lerp(low16(a_hi), low16(b_hi), fx);
+        e_z[e] = lerp(high16(a_hi), high16(b_hi), fx);
+      }
+    }
+  }
+  HWY_INLINE VF across(const VF* e) const {
+    const auto lerp = [](VF a, VF b, VF t) { return Add(a, Mul(t, Sub(b, a))); };
+    return lerp(lerp(e[0], e[1], fy), lerp(e[2], e[3], fy), fz);
+  }
+  HWY_INLINE VF value() const { return across(e_v); }
+  HWY_INLINE void differences(VF* gx, VF* gy, VF* gz) const {
+    *gx = across(e_x);
+    *gy = across(e_y);
+    *gz = across(e_z);
+  }
+};
+template <Shading S>
+struct Corners<OneRay, S> {
+  float lanes[4];
+  int32_t vmax;
+  float fy, fz;
+
+  [[gnu::always_inline]] inline void read(const FrameConstants& f, int32_t base, float fx) {
+    vmax = detail::trilinear4<true>(f.vox + base, f.grid.sy, f.grid.sz, fx, fy, fz, lanes);
+  }
+  float value() const { return lanes[0]; }
+  void differences(float* gx, float* gy, float* gz) const {
+    *gx = lanes[1];
+    *gy = lanes[2];
+    *gz = lanes[3];
+  }
+};
+
+// What a trip did, across its lanes (many lanes only: they price a frame in gathers).
+struct TripCounts {
+  uint64_t trips = 0, open = 0, dense = 0, shade = 0;
+};
+
+// The rays in flight, one per lane, and the trip that moves each by one iteration. A trip is
+// RayWalker's step (ray_walker-inl.h) for one ray and packet_walk's loop body for many.
+template <class DF>
+struct WalkLanes {
+  using T = LaneTypes<DF>;
+  using DI = typename T::DI;
+  using VF = typename T::VF;
+  using VI = typename T::VI;
+  using MF = typename T::MF;
+  using MI = typename T::MI;
+
+  VF ex, ey, ez;      // the eye, padded index space
+  VF dx, dy, dz;      // direction in index units per mm
+  VF wx, wy, wz;      // unit world direction, for shading
+  VF inv[3];          // detail::inv_axis_advance
+  MF up[3];           // the axes the ray travels up
+  VI i, end;          // the next sample index and i1 + 1
+  VF t_paper, t_end;  // the paper's leap only: the position along the ray, mm, and its last
+  VF acc_r, acc_g, acc_b, acc_a, hit_t;
+  VI first, samples, shaded, leaps, ds_leaps, skipped;
+  MI live;  // lanes with a ray and iterations left
+
+  // One trip of every live lane. Returns the live lanes whose ray ended in it (it stopped, or
+  // passed its last index); `live` is left to the caller. kPlain: the paper's plain Pure, every
+  // sample classified with no cell test first.
+  template <Shading S, Gradient G, LeapMode M, bool kPlain>
+  HWY_INLINE MI trip(const FrameConstants& f, bool ert, TripCounts& n) {
+    static_assert(!kPlain || M == LeapMode::kPure, "plain sampling is a pure-mode variant");
+    static_assert(T::kOneRay || (G != Gradient::kCell && M != LeapMode::kPaper && !kPlain),
+                  "the cell gradient, the paper's leap and plain sampling take one ray");
+    const DF df;
+    const DI di;
+    const VI zero = Zero(di), one = Set(di, 1);
+    const VF step = Set(df, f.step);
+    const VI transparent_max = Set(di, f.transparent_max);
+    const MI none = Lt(zero, zero);
+    ++n.trips;
+    VF t;
+    if constexpr (M == LeapMode::kPaper) {
+      t = t_paper;
+    } else {
+      t = Mul(ConvertTo(df, i), step);
+    }
+    const VF q[3] = {Add(ex, Mul(t, dx)), Add(ey, Mul(t, dy)), Add(ez, Mul(t, dz))};
+    // q > 0 inside the support box, so truncation is floor. Empty lanes read cell 0.
+    const VI b[3] = {ConvertTo(di, q[0]), ConvertTo(di, q[1]), ConvertTo(di, q[2])};
+    const VI cell = IfThenElseZero(live, GridAt(di, f.grid, b[0], b[1], b[2]));
+    const VF fx = Sub(q[0], ConvertTo(df, b[0]));
+    Corners<DF, S> corners;
+    corners.fy = Sub(q[1], ConvertTo(df, b[1]));
+    corners.fz = Sub(q[2], ConvertTo(df, b[2]));
+    // stay: the lanes that take a sample position (counted as a sample); visible: of those, the
+    // ones whose cell maximum is above the transparent prefix (cell distance 0 is exactly that).
+    MI leap = none, stay = live, visible;
+    VI k = zero;
+    VF ds = Zero(df);
+    bool have_corners = false;
+    const auto cell_max = [&](MI m) {
+      VI cmax;
+      Gather64(di, reinterpret_cast<const int64_t*>(f.cell_max), Add(cell, cell), true, &cmax,
+               nullptr);
+      return And(m, Gt(And(cmax, Set(di, 0xFFFF)), transparent_max));
+    };
+    if constexpr (M == LeapMode::kLossless && !T::kOneRay) {
+      // Many lanes: the corners first, in every live lane. Most trips at the wall have some lane
+      // in a visible cell, so they skip the cell distance's gathers and the leap length.
+      corners.read(f, cell, fx);
+      have_corners = true;
+      visible = And(live, Gt(corners.vmax, transparent_max));
+      const MI open = AndNot(visible, live);
+      if (!AllFalse(di, open)) {
+        ++n.open;
+        const LeapTrip<DF> lt(df, f, open, q, b, cell, up, inv, &ds_leaps);
+        k = lt.k;
+        leap = And(open, Gt(k, one));
+      }
+      stay = AndNot(leap, live);
+    } else if constexpr (M == LeapMode::kLossless) {
+      // One ray: the cell distance first, so that a leap reads no corner. A trip that does not
+      // leap samples this cell: its record loads start now, to overlap the distance's miss.
+      __builtin_prefetch(f.cell_max + cell);
+      __builtin_prefetch(f.vox + cell);
+      const LeapTrip<DF> lt(df, f, live, q, b, cell, up, inv, &ds_leaps);
+      k = lt.k;
+      leap = And(live, Gt(k, one));
+      stay = AndNot(leap, live);
+      // The cell distance may be a lower bound (0 for a transparent cell): the cell test decides.
+      visible = And(stay, Not(Gt(lt.c, zero)));
+      if (!AllFalse(di, visible)) visible = cell_max(visible);
+    } else if constexpr (M == LeapMode::kPaper) {
+      // The interpolated Ds, off the sample grid.
+      ds = Set(df, detail::interpolated_ds(f, q));
+      leap = And(live, RebindMask(di, Ge(ds, step)));
+      stay = AndNot(leap, live);
+      visible = cell_max(stay);
+    } else if constexpr (kPlain) {
+      // The corner maximum still clamps the value exactly as the cell test's path does.
+      corners.read(f, cell, fx);
+      have_corners = true;
+      visible = And(live, Gt(corners.vmax, transparent_max));
+    } else {
+      visible = cell_max(live);
+    }
+    if constexpr (M == LeapMode::kLossless) {
+      leaps = Add(leaps, IfThenElseZero(leap, one));
+      skipped = Add(skipped, IfThenElseZero(leap, Min(k, Sub(end, i))));
+    } else if constexpr (M == LeapMode::kPaper) {
+      leaps = Add(leaps, IfThenElseZero(leap, one));
+    }
+    samples = Add(samples, IfThenElseZero(stay, one));
+    const MI classify = kPlain ? live : visible;
+    MI stop = none;
+    if (!AllFalse(di, classify)) {
+      ++n.dense;
+      first = IfThenElse(And(visible, Lt(first, zero)), i, first);
+      if (!have_corners) corners.read(f, IfThenElseZero(classify, cell), fx);
+      stop = sample<S, G>(f, corners, classify, t, cell, fx, ert, n);
+    }
+    if constexpr (M == LeapMode::kPaper) {
+      t_paper = IfThenElse(RebindMask(df, leap), Add(t_paper, ds),
+                           IfThenElse(RebindMask(df, stay), Add(t_paper, step), t_paper));
+      i = Add(i, IfThenElseZero(stay, one));
+      return And(live, Or(stop, RebindMask(di, Gt(t_paper, t_end))));
+    } else {
+      i = Add(i, IfThenElse(leap, k, IfThenElseZero(stay, one)));
+      return And(live, Or(stop, Not(Lt(i, end))));
+    }
+  }
+
+  // Classifies, shades and composites the lanes in `classify` at t; returns the lanes whose
+  // opacity reached the ERT threshold (with ert). Every table is read with 64-bit words: an {r, g}
+  // LUT pair, or two adjacent entries of the alpha, blue or specular table.
+  template <Shading S, Gradient G>
+  HWY_INLINE MI sample(const FrameConstants& f, const Corners<DF, S>& corners, MI classify, VF t,
+                       VI cell, VF fx, bool ert, TripCounts& n) {
+    const DF df;
+    const DI di;
+    const VI zero = Zero(di), one = Set(di, 1);
+    const VF zero_f = Zero(df), one_f = Set(df, 1.0f);
+    const auto lerp = [](VF a, VF b, VF x) { return Add(a, Mul(x, Sub(b, a))); };
+    MI stop = Lt(zero, zero);
+    const VF s = Min(Max(corners.value(), zero_f), ConvertTo(df, corners.vmax));
+    const VI si = IfThenElseZero(classify, ConvertTo(di, s));
+    const VF sf = Sub(s, ConvertTo(df, si));
+    const VI si4 = ShiftLeft<2>(si);
+    VI aa, ab;  // alpha of entries si and si + 1
+    Gather64(di, reinterpret_cast<const int64_t*>(f.lut_alpha), si4, true, &aa, &ab);
+    const VF alpha = lerp(BitCast(df, aa), BitCast(df, ab), sf);
+    const MI shade = And(classify, RebindMask(di, Gt(alpha, zero_f)));
+    if (AllFalse(di, shade)) return stop;
+    ++n.shade;
+    const MI first_hit = And(shade, Eq(shaded, zero));
+    hit_t = IfThenElse(RebindMask(df, first_hit), t, hit_t);
+    shaded = Add(shaded, IfThenElseZero(shade, one));
+    const auto* lut = reinterpret_cast<const int64_t*>(f.lut);  // {r, g}, {b, a} per entry
+    const VI la = Add(si, si);  // LUT word index of entry si's {r, g}
+    VI r_a, g_a, r_b, g_b, ba, bb;
+    Gather64(di, lut, la, false, &r_a, &g_a);
+    Gather64(di, lut, Add(la, Set(di, 2)), false, &r_b, &g_b);
+    Gather64(di, reinterpret_cast<const int64_t*>(f.lut_blue), si4, true, &ba, &bb);
+    VF r = lerp(BitCast(df, r_a), BitCast(df, r_b), sf);
+    VF g = lerp(BitCast(df, g_a), BitCast(df, g_b), sf);
+    VF b = lerp(BitCast(df, ba), BitCast(df, bb), sf);
+    if constexpr (S != Shading::kNone) {
+      VF gx, gy, gz;
+      if constexpr (G == Gradient::kCell) {
+        detail::cell_gradient(f, cell, fx, corners.fy, corners.fz, &gx, &gy, &gz);
+      } else {
+        corners.differences(&gx, &gy, &gz);
+        gx = Mul(gx, Set(df, f.grad_scale[0]));
+        gy = Mul(gy, Set(df, f.grad_scale[1]));
+        gz = Mul(gz, Set(df, f.grad_scale[2]));
+      }
+      const VF g2 = Add(Add(Mul(gx, gx), Mul(gy, gy)), Mul(gz, gz));
+      const VF dot = Add(Add(Mul(gx, wx), Mul(gy, wy)), Mul(gz, wz));
+      // A flat neighbourhood is lit as if it faced the light.
+      const VF cosine = IfThenElse(Gt(g2, zero_f), Min(Div(Abs(dot), Sqrt(g2)), one_f), one_f);
+      const VF light = Add(Set(df, f.ka), Mul(Set(df, f.kd), cosine));
+      r = Mul(r, light);
+      g = Mul(g, light);
+      b = Mul(b, light);
+      if constexpr (S == Shading::kPhong) {
+        // ks * c^shininess from a fine table: pow per sample would cost more than the rest.
+        const VF xs = Mul(cosine, Set(df, float(kSpecularTable)));
+        const VI j = IfThenElseZero(shade, Min(ConvertTo(di, xs), Set(di, kSpecularTable - 1)));
+        VI s0, s1;  // entries j and j + 1
+        Gather64(di, reinterpret_cast<const int64_t*>(f.specular), ShiftLeft<2>(j), true, &s0, &s1);
+        const VF spec = lerp(BitCast(df, s0), BitCast(df, s1), Sub(xs, ConvertTo(df, j)));
+        r = Add(r, spec);
+        g = Add(g, spec);
+        b = Add(b, spec);
+      }
+      r = Min(r, one_f);
+      g = Min(g, one_f);
+      b = Min(b, one_f);
+    }
+    const MF shade_f = RebindMask(df, shade);
+    const VF w = Mul(Sub(one_f, acc_a), alpha);
+    acc_r = IfThenElse(shade_f, Add(acc_r, Mul(w, r)), acc_r);
+    acc_g = IfThenElse(shade_f, Add(acc_g, Mul(w, g)), acc_g);
+    acc_b = IfThenElse(shade_f, Add(acc_b, Mul(w, b)), acc_b);
+    acc_a = IfThenElse(shade_f, Add(acc_a, w), acc_a);
+    if (ert) stop = And(shade, RebindMask(di, Ge(acc_a, Set(df, f.ert))));
+    return stop;
+  }
+};
+
+}  // namespace leapcast::software::HWY_NAMESPACE
+HWY_AFTER_NAMESPACE();
+
+#endif  // LEAPCAST_SOFTWARE_WALK_STEP_INL_H_
