@@ -75,6 +75,8 @@ std::vector<std::string> brick_choices() {
   return c;
 }
 
+}  // namespace
+
 // What every task of a frame shares besides the FrameConstants.
 struct FrameJob {
   FrameConstants f;
@@ -94,6 +96,8 @@ struct FrameJob {
   bool walk = false;     // leap and cell-test pure: whole rays in SIMD lanes (packet_walk.hpp)
   RaySetup rays;         // for ray_directions, with walk
 };
+
+namespace {
 
 bool inside(const FrameConstants& f, const float q[3]) {
   return q[0] > f.lo[0] && q[0] < f.hi[0] && q[1] > f.lo[1] && q[1] < f.hi[1] && q[2] > f.lo[2] &&
@@ -564,20 +568,11 @@ Frame SoftwareRenderer::render_with_iterations(const Camera& camera, int width, 
   return render_impl(camera, width, height, iterations);
 }
 
-Frame SoftwareRenderer::render_impl(const Camera& camera, int width, int height,
-                                    std::vector<uint32_t>* iterations) {
-  const auto t_start = std::chrono::steady_clock::now();
-  if (!volume_) throw std::logic_error("software: render() called before set_volume()");
-  if (width < 1 || width > kMaxImageSide || height < 1 || height > kMaxImageSide) {
-    const std::string m = std::to_string(kMaxImageSide);
-    throw InputError("software: image size must be in [1, " + m + "] x [1, " + m + "], got " +
-                     std::to_string(width) + "x" + std::to_string(height));
-  }
-  const CameraBasis basis = camera_basis(camera);  // validates
-  prepare();
-
+// The frame's rays and constants: camera, grids, tables, lighting, and whether the SIMD kernels
+// take it.
+void SoftwareRenderer::set_up_job(const Camera& camera, const CameraBasis& basis, int width,
+                                  int height, FrameJob& job) const {
   const Volume& vol = *volume_;
-  FrameJob job;
   job.basis = basis;
   job.lanes = lanes_;
   const bool simd = lanes_ == 1 && voxels_.layout.size() < kPacketMaxCells;
@@ -615,7 +610,6 @@ Frame SoftwareRenderer::render_impl(const Camera& camera, int width, int height,
   f.ka = float(lighting_.ambient);
   f.kd = float(lighting_.diffuse);
   f.specular = specular_.data();
-  const bool ert = effects_.early_termination < 1.0;
   f.ert = float(effects_.early_termination);
   f.inv_mean_spacing = float(3.0 / (vol.spacing_mm.x + vol.spacing_mm.y + vol.spacing_mm.z));
 
@@ -626,86 +620,145 @@ Frame SoftwareRenderer::render_impl(const Camera& camera, int width, int height,
   job.walk = simd && packets_ == Packets::kOn && !basis.ortho &&
              (mode == LeapMode::kLossless || (mode == LeapMode::kPure && occupancy_)) &&
              (effects_.gradient != Gradient::kCell || effects_.shading == Shading::kNone);
-  if (job.walk) {
-    RaySetup& rs = job.rays;
-    for (int a = 0; a < 3; ++a) {
-      rs.forward[a] = basis.forward[a];
-      rs.right[a] = basis.right[a];
-      rs.up[a] = basis.up[a];
-      rs.inv_spacing[a] = job.inv_spacing[a];
-      rs.eye[a] = float(job.eye_index[a]);  // as make_ray stores it
-      rs.lo[a] = f.lo[a];
-      rs.hi[a] = f.hi[a];
-    }
-    rs.width = width;
-    rs.height = height;
-    rs.tan_half_fov = basis.tan_half_fov;
-    rs.aspect = double(width) / double(height);
-    rs.step = f.step;
-    rs.max_index = f.max_index;
+  if (!job.walk) return;
+  RaySetup& rs = job.rays;
+  for (int a = 0; a < 3; ++a) {
+    rs.forward[a] = basis.forward[a];
+    rs.right[a] = basis.right[a];
+    rs.up[a] = basis.up[a];
+    rs.inv_spacing[a] = job.inv_spacing[a];
+    rs.eye[a] = float(job.eye_index[a]);  // as make_ray stores it
+    rs.lo[a] = f.lo[a];
+    rs.hi[a] = f.hi[a];
   }
-  double cell_dist_ms = 0.0;  // building the cell distance for a new transparent prefix
-  bool cell_dist_built = false;
-  double cell_bricks_ms = 0.0;  // of which the per-volume brick summary, on its first frame
-  if (mode != LeapMode::kPure) {
-    f.ds = padded_ds_.units.data();
-    f.ds_unit = float(padded_ds_.unit_mm);
-    // Float positions stray from the exact p_i by a few ulps of the largest coordinate involved
-    // (the leap arithmetic itself is exact integer): 16 ulps of everything covers it.
-    const double h = glm::length(vol.spacing_mm);
-    const double max_sp = std::max({vol.spacing_mm.x, vol.spacing_mm.y, vol.spacing_mm.z});
-    // An orthographic ray starts up to |ortho_right|*W/H + |ortho_up| from the eye.
-    const double aspect = double(width) / double(height);
-    const glm::dvec3 reach = glm::abs(job.ortho_right) * aspect + glm::abs(job.ortho_up);
-    const double coord =
-        std::max({std::fabs(job.eye_index.x) + reach.x, std::fabs(job.eye_index.y) + reach.y,
-                  std::fabs(job.eye_index.z) + reach.z}) +
-        double(
-            std::max({voxels_.layout.padded.x, voxels_.layout.padded.y, voxels_.layout.padded.z}));
-    const double allowance =
-        16.0 * double(FLT_EPSILON) * (coord * max_sp * std::sqrt(3.0) + padded_ds_.max_mm + h);
-    f.margin_units = int(std::ceil((1.5 * h + allowance) / padded_ds_.unit_mm));
-    if (mode == LeapMode::kLossless) {
-      auto hit = std::find_if(cell_dists_.begin(), cell_dists_.end(), [&](const CellDistance& c) {
-        return c.transparent_max == transparent_max_;
+  rs.width = width;
+  rs.height = height;
+  rs.tan_half_fov = basis.tan_half_fov;
+  rs.aspect = double(width) / double(height);
+  rs.step = f.step;
+  rs.max_index = f.max_index;
+}
+
+// The leap's constants: Ds and its margin, and for the lossless leap the cell distance of the
+// frame's transparent prefix.
+void SoftwareRenderer::set_up_leap(FrameJob& job, int width, int height, LeapTimes& times) {
+  const Volume& vol = *volume_;
+  FrameConstants& f = job.f;
+  f.ds = padded_ds_.units.data();
+  f.ds_unit = float(padded_ds_.unit_mm);
+  // Float positions stray from the exact p_i by a few ulps of the largest coordinate involved
+  // (the leap arithmetic itself is exact integer): 16 ulps of everything covers it.
+  const double h = glm::length(vol.spacing_mm);
+  const double max_sp = std::max({vol.spacing_mm.x, vol.spacing_mm.y, vol.spacing_mm.z});
+  // An orthographic ray starts up to |ortho_right|*W/H + |ortho_up| from the eye.
+  const double aspect = double(width) / double(height);
+  const glm::dvec3 reach = glm::abs(job.ortho_right) * aspect + glm::abs(job.ortho_up);
+  const double coord =
+      std::max({std::fabs(job.eye_index.x) + reach.x, std::fabs(job.eye_index.y) + reach.y,
+                std::fabs(job.eye_index.z) + reach.z}) +
+      double(std::max({voxels_.layout.padded.x, voxels_.layout.padded.y, voxels_.layout.padded.z}));
+  const double allowance =
+      16.0 * double(FLT_EPSILON) * (coord * max_sp * std::sqrt(3.0) + padded_ds_.max_mm + h);
+  f.margin_units = int(std::ceil((1.5 * h + allowance) / padded_ds_.unit_mm));
+  if (plan_.mode != LeapMode::kLossless) return;
+  f.cell_dist = frame_cell_distance(times);
+  // The same ulps, on a difference of two positions in index units, plus 1/256 cell for the
+  // float rounding of the leap length computed from it.
+  f.cell_slack = float(1.0 / 256.0 + 16.0 * double(FLT_EPSILON) * coord);
+}
+
+// The cell distance of the current transparent prefix, from the cache or built now.
+const uint8_t* SoftwareRenderer::frame_cell_distance(LeapTimes& times) {
+  auto hit = std::find_if(cell_dists_.begin(), cell_dists_.end(), [&](const CellDistance& c) {
+    return c.transparent_max == transparent_max_;
+  });
+  if (hit == cell_dists_.end()) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const size_t keep = exact_cell_distance_ ? kCellDistanceCache : 1;
+    CellDistance next;
+    if (cell_dists_.size() >= keep) {
+      next = std::move(cell_dists_.back());
+      cell_dists_.pop_back();
+    }
+    next.transparent_max = transparent_max_;
+    if (exact_cell_distance_) {
+      next.field = cell_distance(voxels_, transparent_max_);
+    } else {
+      arena_.execute([&] {
+        if (cell_bricks_.lo.empty()) {
+          const auto b0 = std::chrono::steady_clock::now();
+          cell_bricks_ = cell_bricks(voxels_);
+          times.cell_bricks_ms =
+              std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - b0)
+                  .count();
+        }
+        cell_distance_bricks(voxels_, cell_bricks_, transparent_max_, &next.field);
       });
-      if (hit == cell_dists_.end()) {
-        const auto t0 = std::chrono::steady_clock::now();
-        const size_t keep = exact_cell_distance_ ? kCellDistanceCache : 1;
-        CellDistance next;
-        if (cell_dists_.size() >= keep) {
-          next = std::move(cell_dists_.back());
-          cell_dists_.pop_back();
-        }
-        next.transparent_max = transparent_max_;
-        if (exact_cell_distance_) {
-          next.field = cell_distance(voxels_, transparent_max_);
-        } else {
-          arena_.execute([&] {
-            if (cell_bricks_.lo.empty()) {
-              const auto b0 = std::chrono::steady_clock::now();
-              cell_bricks_ = cell_bricks(voxels_);
-              cell_bricks_ms =
-                  std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - b0)
-                      .count();
-            }
-            cell_distance_bricks(voxels_, cell_bricks_, transparent_max_, &next.field);
-          });
-        }
-        cell_dists_.push_back(std::move(next));
-        cell_dist_ms =
-            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
-                .count();
-        cell_dist_built = true;
-        hit = cell_dists_.end() - 1;
-      }
-      std::rotate(cell_dists_.begin(), hit, hit + 1);
-      f.cell_dist = cell_dists_.front().field.data();
-      // The same ulps, on a difference of two positions in index units, plus 1/256 cell for the
-      // float rounding of the leap length computed from it.
-      f.cell_slack = float(1.0 / 256.0 + 16.0 * double(FLT_EPSILON) * coord);
     }
+    cell_dists_.push_back(std::move(next));
+    times.cell_dist_ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    times.cell_dist_built = true;
+    hit = cell_dists_.end() - 1;
   }
+  std::rotate(cell_dists_.begin(), hit, hit + 1);
+  return cell_dists_.front().field.data();
+}
+
+// The frame's counters, beside the counts every backend keeps.
+void SoftwareRenderer::fill_stats(const FrameJob& job, const RayStats& total, const LeapTimes& lt,
+                                  const ZbufferTimes& zt, bool reused, size_t tasks,
+                                  FrameStats& st) const {
+  describe_plan(st, name(), plan_);
+  st.counts() = total.counts();
+  st.empty_vox_sum = double(total.hit_distance_fixed) / 65536.0 * effects_.step_mm *
+                     double(job.f.inv_mean_spacing);
+  st.counters["nonfinite_pixels"] = double(total.nonfinite);
+  st.counters["skipped_samples"] = double(total.skipped);
+  st.counters["ds_leaps"] = double(total.ds_leaps);
+  st.counters["biopsy_reused"] = reused ? 1.0 : 0.0;
+  st.counters["tasks"] = double(tasks);
+  st.counters["cell_distance_ms"] = lt.cell_dist_ms;
+  st.counters["cell_distance_built"] = lt.cell_dist_built ? 1.0 : 0.0;
+  st.counters["cell_bricks_ms"] = lt.cell_bricks_ms;
+  st.counters["ds_pad_ms"] = ds_pad_ms_;
+  st.counters["leap_packets"] = plan_.mode == LeapMode::kLossless && job.packets ? 1.0 : 0.0;
+  st.counters["walk_packets"] = job.walk ? 1.0 : 0.0;
+  st.counters["occupancy_test"] = occupancy_ ? 1.0 : 0.0;
+  if (job.walk) {
+    st.counters["walk.leap_trips"] = double(total.leap_trips);
+    st.counters["walk.trips"] = double(total.trips);
+    st.counters["walk.trips_open"] = double(total.trips_open);
+    st.counters["walk.trips_dense"] = double(total.trips_dense);
+    st.counters["walk.trips_shade"] = double(total.trips_shade);
+    st.counters["walk.lanes"] = double(packet_walk_lanes());
+  }
+  if (effects_.leap == LeapMode::kZbuffer) {
+    st.method = "zbuffer";
+    st.counters["zbuffer_mesh_ms"] = zt.mesh_ms;
+    st.counters["zbuffer_raster_ms"] = zt.raster_ms;
+    st.counters["zbuffer_mesh_built"] = zt.mesh_built ? 1.0 : 0.0;
+    st.counters["zbuffer_triangles"] = double(zt.triangles);
+  }
+}
+
+Frame SoftwareRenderer::render_impl(const Camera& camera, int width, int height,
+                                    std::vector<uint32_t>* iterations) {
+  const auto t_start = std::chrono::steady_clock::now();
+  if (!volume_) throw std::logic_error("software: render() called before set_volume()");
+  if (width < 1 || width > kMaxImageSide || height < 1 || height > kMaxImageSide) {
+    const std::string m = std::to_string(kMaxImageSide);
+    throw InputError("software: image size must be in [1, " + m + "] x [1, " + m + "], got " +
+                     std::to_string(width) + "x" + std::to_string(height));
+  }
+  const CameraBasis basis = camera_basis(camera);  // validates
+  prepare();
+
+  FrameJob job;
+  set_up_job(camera, basis, width, height, job);
+  const LeapMode mode = plan_.mode;
+  LeapTimes leap_times;
+  if (mode != LeapMode::kPure) set_up_leap(job, width, height, leap_times);
 
   // Biopsy reuse is lossless when the rays are the same and every value the previous TF kept
   // transparent is still transparent.
@@ -744,6 +797,7 @@ Frame SoftwareRenderer::render_impl(const Camera& camera, int width, int height,
     job.iterations = iterations->data();
   }
 
+  const bool ert = effects_.early_termination < 1.0;
   const TaskFn kernel = pick_kernel(effects_.shading, effects_.gradient, mode, ert, occupancy_);
   const std::vector<PixelSet> tasks = partition_image(partition_, width, height);
   std::vector<RayStats> task_stats(tasks.size());
@@ -762,40 +816,8 @@ Frame SoftwareRenderer::render_impl(const Camera& camera, int width, int height,
     first_dense_ = std::move(next_first_dense);
     reuse_key_ = {camera, width, height, effects_.step_mm, volume_.get(), transparent_max_};
   }
-
-  FrameStats& st = frame.stats;
-  describe_plan(st, name(), plan_);
-  st.counts() = total.counts();
-  st.empty_vox_sum =
-      double(total.hit_distance_fixed) / 65536.0 * effects_.step_mm * double(f.inv_mean_spacing);
-  st.counters["nonfinite_pixels"] = double(total.nonfinite);
-  st.counters["skipped_samples"] = double(total.skipped);
-  st.counters["ds_leaps"] = double(total.ds_leaps);
-  st.counters["biopsy_reused"] = reused ? 1.0 : 0.0;
-  st.counters["tasks"] = double(tasks.size());
-  st.counters["cell_distance_ms"] = cell_dist_ms;
-  st.counters["cell_distance_built"] = cell_dist_built ? 1.0 : 0.0;
-  st.counters["cell_bricks_ms"] = cell_bricks_ms;
-  st.counters["ds_pad_ms"] = ds_pad_ms_;
-  st.counters["leap_packets"] = mode == LeapMode::kLossless && job.packets ? 1.0 : 0.0;
-  st.counters["walk_packets"] = job.walk ? 1.0 : 0.0;
-  st.counters["occupancy_test"] = occupancy_ ? 1.0 : 0.0;
-  if (job.walk) {
-    st.counters["walk.leap_trips"] = double(total.leap_trips);
-    st.counters["walk.trips"] = double(total.trips);
-    st.counters["walk.trips_open"] = double(total.trips_open);
-    st.counters["walk.trips_dense"] = double(total.trips_dense);
-    st.counters["walk.trips_shade"] = double(total.trips_shade);
-    st.counters["walk.lanes"] = double(packet_walk_lanes());
-  }
-  if (effects_.leap == LeapMode::kZbuffer) {
-    st.method = "zbuffer";
-    st.counters["zbuffer_mesh_ms"] = zt.mesh_ms;
-    st.counters["zbuffer_raster_ms"] = zt.raster_ms;
-    st.counters["zbuffer_mesh_built"] = zt.mesh_built ? 1.0 : 0.0;
-    st.counters["zbuffer_triangles"] = double(zt.triangles);
-  }
-  st.ms =
+  fill_stats(job, total, leap_times, zt, reused, tasks.size(), frame.stats);
+  frame.stats.ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_start).count();
   return frame;
 }

@@ -17,6 +17,8 @@
 
 namespace leapcast::software {
 
+struct FrameJob;
+
 // RendererOptions::params: see params() (docs/params.md lists them).
 class SoftwareRenderer final : public Renderer {
  public:
@@ -46,6 +48,18 @@ class SoftwareRenderer final : public Renderer {
   SoftwareRenderer(const RendererOptions& options, const ParamDict& params);
   void prepare();
   Frame render_impl(const Camera& camera, int width, int height, std::vector<uint32_t>* iterations);
+  // render_impl's steps.
+  struct LeapTimes {
+    double cell_dist_ms = 0.0;  // building the cell distance for a new transparent prefix
+    bool cell_dist_built = false;
+    double cell_bricks_ms = 0.0;  // of which the per-volume brick summary, on its first frame
+  };
+  void set_up_job(const Camera& camera, const CameraBasis& basis, int width, int height,
+                  FrameJob& job) const;
+  void set_up_leap(FrameJob& job, int width, int height, LeapTimes& times);
+  const uint8_t* frame_cell_distance(LeapTimes& times);
+  void fill_stats(const FrameJob& job, const RayStats& total, const LeapTimes& lt,
+                  const ZbufferTimes& zt, bool reused, size_t tasks, FrameStats& st) const;
 
   Partition partition_;
   int lanes_ = 1;
