@@ -220,8 +220,11 @@ HWY_INLINE void RetireLanes(WalkMask done, WalkQueue& q, WalkLog& log, Walk& w, 
 
 // The logged results to their rays' slots. Every iteration leaps or takes a sample position; a
 // ray that shaded a sample hit; one whose opacity reached the threshold stopped there (it is
-// tested after every composite).
-void WriteResults(const WalkLog& log, bool ert, float ert_threshold, WalkBatch& batch) {
+// tested after every composite). Inlined: as a call that uses no vector wider than 128 bits it
+// returned without vzeroupper, and GCC emitted none after it either, so the walk left the
+// upper halves of the vector registers dirty and the scalar walker's SSE code that ran next on
+// the thread paid for it (plain Pure 2.3x slower in `leapcast bench`).
+HWY_INLINE void WriteResults(const WalkLog& log, bool ert, float ert_threshold, WalkBatch& batch) {
   using O = WalkLog;
   for (size_t j = 0; j < log.finished; ++j) {
     const int s = log.oi[O::kSlot][j];
