@@ -504,24 +504,39 @@ struct WalkLanes {
     const VI si = IfThenElseZero(classify, ConvertTo(di, s));
     const VF sf = Sub(s, ConvertTo(df, si));
     const VI si4 = ShiftLeft<2>(si);
-    VI aa, ab;  // alpha of entries si and si + 1
-    Gather64(di, reinterpret_cast<const int64_t*>(f.lut_alpha), si4, true, &aa, &ab);
-    const VF alpha = lerp(BitCast(df, aa), BitCast(df, ab), sf);
+    VF alpha;
+    if constexpr (T::kOneRay) {
+      // One ray reads the LUT's two entries whole (they hold the channel tables' values).
+      alpha = lerp(f.lut[si].a, f.lut[si + 1].a, sf);
+    } else {
+      VI aa, ab;  // alpha of entries si and si + 1
+      Gather64(di, reinterpret_cast<const int64_t*>(f.lut_alpha), si4, true, &aa, &ab);
+      alpha = lerp(BitCast(df, aa), BitCast(df, ab), sf);
+    }
     const MI shade = And(classify, RebindMask(di, Gt(alpha, zero_f)));
     if (AllFalse(di, shade)) return stop;
     ++n.shade;
     const MI first_hit = And(shade, Eq(shaded, zero));
     hit_t = IfThenElse(RebindMask(df, first_hit), t, hit_t);
     shaded = Add(shaded, IfThenElseZero(shade, one));
-    const auto* lut = reinterpret_cast<const int64_t*>(f.lut);  // {r, g}, {b, a} per entry
-    const VI la = Add(si, si);  // LUT word index of entry si's {r, g}
-    VI r_a, g_a, r_b, g_b, ba, bb;
-    Gather64(di, lut, la, false, &r_a, &g_a);
-    Gather64(di, lut, Add(la, Set(di, 2)), false, &r_b, &g_b);
-    Gather64(di, reinterpret_cast<const int64_t*>(f.lut_blue), si4, true, &ba, &bb);
-    VF r = lerp(BitCast(df, r_a), BitCast(df, r_b), sf);
-    VF g = lerp(BitCast(df, g_a), BitCast(df, g_b), sf);
-    VF b = lerp(BitCast(df, ba), BitCast(df, bb), sf);
+    VF r, g, b;
+    if constexpr (T::kOneRay) {
+      const LutEntry& la = f.lut[si];
+      const LutEntry& lb = f.lut[si + 1];
+      r = lerp(la.r, lb.r, sf);
+      g = lerp(la.g, lb.g, sf);
+      b = lerp(la.b, lb.b, sf);
+    } else {
+      const auto* lut = reinterpret_cast<const int64_t*>(f.lut);  // {r, g}, {b, a} per entry
+      const VI la = Add(si, si);  // LUT word index of entry si's {r, g}
+      VI r_a, g_a, r_b, g_b, ba, bb;
+      Gather64(di, lut, la, false, &r_a, &g_a);
+      Gather64(di, lut, Add(la, Set(di, 2)), false, &r_b, &g_b);
+      Gather64(di, reinterpret_cast<const int64_t*>(f.lut_blue), si4, true, &ba, &bb);
+      r = lerp(BitCast(df, r_a), BitCast(df, r_b), sf);
+      g = lerp(BitCast(df, g_a), BitCast(df, g_b), sf);
+      b = lerp(BitCast(df, ba), BitCast(df, bb), sf);
+    }
     if constexpr (S != Shading::kNone) {
       VF gx, gy, gz;
       if constexpr (G == Gradient::kCell) {
