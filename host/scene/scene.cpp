@@ -138,6 +138,69 @@ json transfer_function_to_json(const TransferFunction& tf) {
   return {{"name", tf.name()}, {"points", pts}};
 }
 
+namespace {
+
+// effects.cleanse: true/false, or an object of its values (which turns it on).
+Cleansing parse_cleansing(const Ctx& c, const json& cl) {
+  Cleansing out;
+  if (cl.is_boolean()) {
+    out.on = cl.get<bool>();
+    return out;
+  }
+  if (!cl.is_object())
+    c.fail("effects.cleanse", "must be true, false or {\"fluid_hu\": .., \"tissue_hu\": ..}");
+  only_keys(c, cl, "effects.cleanse", {"fluid_hu", "tissue_hu"});
+  out.on = true;
+  if (cl.contains("fluid_hu"))
+    out.fluid_hu = integer_in(c, cl["fluid_hu"], "effects.cleanse.fluid_hu", -1023, 3071);
+  if (cl.contains("tissue_hu"))
+    out.tissue_hu = integer_in(c, cl["tissue_hu"], "effects.cleanse.tissue_hu", -699, 3070);
+  if (out.fluid_hu <= out.tissue_hu) {
+    c.fail("effects.cleanse.fluid_hu",
+           "must be above tissue_hu (" + std::to_string(out.tissue_hu) + ")");
+  }
+  return out;
+}
+
+// The "effects" object into the scene's effects (and its cleansing).
+void parse_effects(const Ctx& c, const json& e, const std::string& what, Scene& s) {
+  only_keys(c, e, "effects",
+            {"shading", "gradient", "early_termination", "invalid_leap", "biopsy_reuse",
+             "prefilter_mm", "cleanse"});
+  try {
+    if (e.contains("shading"))
+      s.effects.shading = parse_shading(text(c, e["shading"], "effects.shading"));
+    if (e.contains("gradient")) {
+      s.effects.gradient = parse_gradient(text(c, e["gradient"], "effects.gradient"));
+    }
+  } catch (const InputError& err) {
+    throw InputError(what + ": effects: " + err.what());
+  }
+  if (e.contains("early_termination")) {
+    s.effects.early_termination =
+        number_in(c, e["early_termination"], "effects.early_termination", 1e-6, 1.0);
+  }
+  if (e.contains("prefilter_mm")) {
+    s.effects.prefilter_mm = number_in(c, e["prefilter_mm"], "effects.prefilter_mm", 0, 5);
+  }
+  if (e.contains("cleanse")) s.cleanse = parse_cleansing(c, e["cleanse"]);
+  if (e.contains("invalid_leap")) {
+    const std::string p = text(c, e["invalid_leap"], "effects.invalid_leap");
+    if (p == "fallback")
+      s.effects.invalid_leap = InvalidLeapPolicy::kFallback;
+    else if (p == "rebuild")
+      s.effects.invalid_leap = InvalidLeapPolicy::kRebuild;
+    else
+      c.fail("effects.invalid_leap", "unknown policy '" + p + "' (valid: fallback, rebuild)");
+  }
+  if (e.contains("biopsy_reuse")) {
+    if (!e["biopsy_reuse"].is_boolean()) c.fail("effects.biopsy_reuse", "must be true or false");
+    s.effects.biopsy_reuse = e["biopsy_reuse"].get<bool>();
+  }
+}
+
+}  // namespace
+
 Scene scene_from_json(const json& j, const std::string& base_dir, const std::string& what) {
   const Ctx c{what};
   only_keys(c, j, "",
@@ -234,62 +297,7 @@ Scene scene_from_json(const json& j, const std::string& base_dir, const std::str
       throw InputError(what + ": " + e.what());
     }
   }
-  if (j.contains("effects")) {
-    const json& e = j["effects"];
-    only_keys(c, e, "effects",
-              {"shading", "gradient", "early_termination", "invalid_leap", "biopsy_reuse",
-               "prefilter_mm", "cleanse"});
-    try {
-      if (e.contains("shading"))
-        s.effects.shading = parse_shading(text(c, e["shading"], "effects.shading"));
-      if (e.contains("gradient")) {
-        s.effects.gradient = parse_gradient(text(c, e["gradient"], "effects.gradient"));
-      }
-    } catch (const InputError& err) {
-      throw InputError(what + ": effects: " + err.what());
-    }
-    if (e.contains("early_termination")) {
-      s.effects.early_termination =
-          number_in(c, e["early_termination"], "effects.early_termination", 1e-6, 1.0);
-    }
-    if (e.contains("prefilter_mm")) {
-      s.effects.prefilter_mm = number_in(c, e["prefilter_mm"], "effects.prefilter_mm", 0, 5);
-    }
-    if (e.contains("cleanse")) {
-      const json& cl = e["cleanse"];
-      if (cl.is_boolean()) {
-        s.cleanse.on = cl.get<bool>();
-      } else if (cl.is_object()) {
-        only_keys(c, cl, "effects.cleanse", {"fluid_hu", "tissue_hu"});
-        s.cleanse.on = true;
-        if (cl.contains("fluid_hu"))
-          s.cleanse.fluid_hu =
-              integer_in(c, cl["fluid_hu"], "effects.cleanse.fluid_hu", -1023, 3071);
-        if (cl.contains("tissue_hu")) {
-          s.cleanse.tissue_hu =
-              integer_in(c, cl["tissue_hu"], "effects.cleanse.tissue_hu", -699, 3070);
-        }
-        if (s.cleanse.fluid_hu <= s.cleanse.tissue_hu)
-          c.fail("effects.cleanse.fluid_hu",
-                 "must be above tissue_hu (" + std::to_string(s.cleanse.tissue_hu) + ")");
-      } else {
-        c.fail("effects.cleanse", "must be true, false or {\"fluid_hu\": .., \"tissue_hu\": ..}");
-      }
-    }
-    if (e.contains("invalid_leap")) {
-      const std::string p = text(c, e["invalid_leap"], "effects.invalid_leap");
-      if (p == "fallback")
-        s.effects.invalid_leap = InvalidLeapPolicy::kFallback;
-      else if (p == "rebuild")
-        s.effects.invalid_leap = InvalidLeapPolicy::kRebuild;
-      else
-        c.fail("effects.invalid_leap", "unknown policy '" + p + "' (valid: fallback, rebuild)");
-    }
-    if (e.contains("biopsy_reuse")) {
-      if (!e["biopsy_reuse"].is_boolean()) c.fail("effects.biopsy_reuse", "must be true or false");
-      s.effects.biopsy_reuse = e["biopsy_reuse"].get<bool>();
-    }
-  }
+  if (j.contains("effects")) parse_effects(c, j["effects"], what, s);
   if (j.contains("method")) {
     try {
       s.effects.leap = parse_leap_mode(text(c, j["method"], "method"));

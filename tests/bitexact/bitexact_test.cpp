@@ -17,6 +17,8 @@
 namespace leapcast {
 namespace {
 
+using testing::make_orthographic;
+using testing::orthographic_from_outside;
 using testing::Prepared;
 
 const Prepared& phantom(const std::string& kind) {
@@ -138,25 +140,14 @@ TEST(BitExact, PipeAxisAlignedFromOutsideTheVolume) {
 
 TEST(BitExact, ColonOrthographicLeapPhong) {
   expect_identical({"colon", fx(Shading::kPhong, LeapMode::kLossless), "wall", 48,
-                    [](Camera& c, const Prepared&) {
-                      c.projection = Projection::kOrthographic;
-                      c.ortho_height_mm = 30.0;
-                    }});
+                    [](Camera& c, const Prepared&) { make_orthographic(c, 30.0); }});
 }
 
 TEST(BitExact, PipeOrthographicFromOutsideEverySampleShaded) {
   // VolumePro-like: parallel rays through the whole volume, a translucent TF, no termination.
   Effects e = fx(Shading::kPhong, LeapMode::kPure);
   e.early_termination = 1.0;
-  expect_identical({"pipe", e, "biopsy", 40, [](Camera& c, const Prepared& p) {
-                      const glm::dvec3 ext = glm::dvec3(p.volume->dims) * p.volume->spacing_mm;
-                      const glm::dvec3 centre = p.volume->origin_mm + ext * 0.5;
-                      c.position = {centre.x, centre.y, p.volume->origin_mm.z - 5.0};
-                      c.look_at = centre;
-                      c.up = {0.0, 1.0, 0.0};
-                      c.projection = Projection::kOrthographic;
-                      c.ortho_height_mm = 1.2 * ext.y;
-                    }});
+  expect_identical({"pipe", e, "biopsy", 40, orthographic_from_outside});
 }
 
 // The memory system changes when data arrives, never what arrives: every knob value gives
@@ -230,10 +221,8 @@ TEST(BitExact, MemoryKnobsColonLeapPhong) {
 TEST(BitExact, MemoryKnobsPipeOrthographicPureDiffuseCell) {
   Effects e = fx(Shading::kDiffuse, LeapMode::kPure, Gradient::kCell);
   e.early_termination = 1.0;
-  expect_identical_across_memory_knobs({"pipe", e, "biopsy", 32, [](Camera& c, const Prepared&) {
-                                          c.projection = Projection::kOrthographic;
-                                          c.ortho_height_mm = 40.0;
-                                        }});
+  expect_identical_across_memory_knobs(
+      {"pipe", e, "biopsy", 32, [](Camera& c, const Prepared&) { make_orthographic(c, 40.0); }});
 }
 
 TEST(BitExact, ColonOpaqueAirFallsBackToPure) {

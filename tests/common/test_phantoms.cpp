@@ -25,4 +25,18 @@ const Prepared& prepared_phantom(const std::string& kind) {
   return cache.emplace(kind, std::move(out)).first->second;
 }
 
+void make_orthographic(Camera& c, double height_mm) {
+  c.projection = Projection::kOrthographic;
+  c.ortho_height_mm = height_mm;
+}
+
+void orthographic_from_outside(Camera& c, const Prepared& p) {
+  const glm::dvec3 ext = glm::dvec3(p.volume->dims) * p.volume->spacing_mm;
+  const glm::dvec3 centre = p.volume->origin_mm + ext * 0.5;
+  c.position = {centre.x, centre.y, p.volume->origin_mm.z - 5.0};
+  c.look_at = centre;
+  c.up = {0.0, 1.0, 0.0};
+  make_orthographic(c, 1.2 * ext.y);
+}
+
 }  // namespace leapcast::testing

@@ -20,4 +20,11 @@ struct Prepared {
 // "pipe" (96x96x48) or "colon" (160x160x128), seed 7, with its lumen field.
 const Prepared& prepared_phantom(const std::string& kind);
 
+// Camera changes that whole-frame scenes share. The suggested camera made orthographic, with an
+// image this high:
+void make_orthographic(Camera& c, double height_mm);
+// VolumePro-like: orthographic from outside the volume, 5 mm before its first slice, looking
+// along +z through its centre, the image 1.2 times as high as the volume.
+void orthographic_from_outside(Camera& c, const Prepared& p);
+
 }  // namespace leapcast::testing

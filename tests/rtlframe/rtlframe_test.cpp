@@ -27,6 +27,8 @@
 namespace leapcast {
 namespace {
 
+using testing::make_orthographic;
+using testing::orthographic_from_outside;
 using testing::Prepared;
 
 // "vpN": the N^3 pipe phantom of `leapcast bench --volumepro` (0.5 x 0.5 x 1 mm voxels, rays
@@ -452,24 +454,13 @@ TEST(RtlFrame, MissSlotsCacheColonPaperSmallCache) {
 // The orthographic camera: the origin moves across the image (leapcast_ray_setup's origin steps).
 TEST(RtlFrame, OrthoColonLosslessPhong) {
   compare({"colon", fx(Shading::kPhong, LeapMode::kLossless), "wall", 32, dev(4),
-           [](Camera& c, const Prepared&) {
-             c.projection = Projection::kOrthographic;
-             c.ortho_height_mm = 30.0;
-           }});
+           [](Camera& c, const Prepared&) { make_orthographic(c, 30.0); }});
 }
 
 TEST(RtlFrame, OrthoPipeFromOutsidePurePhongTranslucent) {
   Effects e = fx(Shading::kPhong, LeapMode::kPure);
   e.early_termination = 1.0;
-  compare({"pipe", e, "biopsy", 16, dev(2, 32), [](Camera& c, const Prepared& p) {
-             const glm::dvec3 ext = glm::dvec3(p.volume->dims) * p.volume->spacing_mm;
-             const glm::dvec3 centre = p.volume->origin_mm + ext * 0.5;
-             c.position = {centre.x, centre.y, p.volume->origin_mm.z - 5.0};
-             c.look_at = centre;
-             c.up = {0.0, 1.0, 0.0};
-             c.projection = Projection::kOrthographic;
-             c.ortho_height_mm = 1.2 * ext.y;
-           }});
+  compare({"pipe", e, "biopsy", 16, dev(2, 32), orthographic_from_outside});
 }
 
 TEST(RtlFrame, OrthoCacheColonPaperDiffuseCellTiles) {
@@ -477,10 +468,7 @@ TEST(RtlFrame, OrthoCacheColonPaperDiffuseCellTiles) {
   d.ray_tile = 6;
   d.ray_tile_rows = 3;
   compare({"colon", fx(Shading::kDiffuse, LeapMode::kPaper, Gradient::kCell), "wall", 26, d,
-           [](Camera& c, const Prepared&) {
-             c.projection = Projection::kOrthographic;
-             c.ortho_height_mm = 40.0;
-           }});
+           [](Camera& c, const Prepared&) { make_orthographic(c, 40.0); }});
 }
 
 // The VolumePro design on the RTL (every VolumePro knob; the 64^3 frame is in rtlframe).
