@@ -122,7 +122,8 @@ void check_config(const FrameTopConfig& cfg) {
   // A box of 4 voxels per axis (the fused gradient's) spans at most 2 bricks of 4 or more.
   if (cfg.brick_log2 < 2 || cfg.brick_log2 > 4) fail("cache_brick_log2 must be in [2, 4]");
   if (cfg.cache_latency < 1) fail("cache_latency must be at least 1 cycle");
-  if (cfg.cache_miss_slots < 0 || cfg.cache_miss_slots > 64) fail("cache_miss_slots must be in [0, 64]");
+  if (cfg.cache_miss_slots < 0 || cfg.cache_miss_slots > 64)
+    fail("cache_miss_slots must be in [0, 64]");
   if (cfg.dram_bytes_per_cycle < 1 || cfg.dram_banks < 1 || cfg.dram_row_bytes < 1 ||
       cfg.dram_row_hit_cycles < 1 || cfg.dram_row_miss_cycles < cfg.dram_row_hit_cycles) {
     fail("DRAM knobs must be positive, dram_row_miss_cycles >= dram_row_hit_cycles");
