@@ -1,9 +1,9 @@
-// Electronic cleansing as three materials: air (the lumen), tissue (the wall) and tagged fluid.
-// A voxel of the fluid's partial-volume rim mixes two of them, and its neighbours say which two:
-// air on one side and fluid on the other along one axis is the air/fluid level, otherwise it is
-// the wall under the fluid. With two known materials one HU value gives the mixture, so the
-// cleansed voxel is the same mixture with air in place of fluid. Only the three materials'
-// nominal values are assumed (docs/preprocessing.md, "Electronic cleansing").
+// Electronic cleansing as three materials: air (the lumen), tissue (the wall) and tagged fluid,
+// with the fluid below a horizontal level. Gravity and each pool's level are read from the voxels
+// between air and fluid; then a voxel near the fluid holds, by its height, a known mixture of air
+// and fluid in its lumen part, so its one HU value gives its tissue fraction, and the cleansed
+// voxel is that tissue fraction against air. Only the three materials' values are assumed (the
+// fluid's is measured; docs/preprocessing.md, "Electronic cleansing").
 
 #include "leapcast/prep/cleanse.hpp"
 
