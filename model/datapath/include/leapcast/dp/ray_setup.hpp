@@ -24,7 +24,7 @@ RaySetupIn ray_setup_in(const FrameRegs& regs, uint16_t px, uint16_t py);
 
 struct RayState {
   bool valid = false;       // the clipped sample range is not empty
-  Vec3i64 origin{0, 0, 0};  // eye in index space, Q.24 (41 bits signed)
+  Vec3i64 origin{0, 0, 0};  // ray origin in index space, Q.24 (46 bits signed, the RTL's ORG_BITS)
   Vec3i32 inc{0, 0, 0};     // index-space increment per step, signed Q7.24
   Vec3i32 light{0, 0, 0};   // unit world direction of the ray, signed Q1.16 (|.| <= 65536)
   uint32_t i_begin = 0;     // first and last sample index strictly inside the support box
