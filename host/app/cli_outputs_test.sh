@@ -124,6 +124,22 @@ rm "ph/.pipe.nrrd.tmp-$$-0"
 refused "seed" "$bin" prep ph/pipe.nrrd -o newprep --seed-voxel 1000,1000,1000
 absent newprep
 
+# convert: every writable format reads back as the same volume; a bad target leaves nothing.
+"$bin" info ph/pipe.nrrd | tail -n +2 >info_src.txt
+for f in cv.nii.gz cv.nii cv.mha cv.nhdr; do
+  ok "$bin" convert ph/pipe.nrrd "$f"
+  "$bin" info "$f" | tail -n +2 >info_cv.txt
+  cmp -s info_src.txt info_cv.txt || fail "convert to $f changed the volume: $(cat info_cv.txt)"
+done
+ok "$bin" convert ph/pipe.nrrd cvz.mha --compression gzip
+"$bin" info cvz.mha | tail -n +2 | cmp -s info_src.txt - || fail "gzip MetaImage differs"
+refused "unknown volume format for writing" "$bin" convert ph/pipe.nrrd cv.xyz
+absent cv.xyz
+refused "is not one of none, gzip" "$bin" convert ph/pipe.nrrd cv2.nrrd --compression lz4
+absent cv2.nrrd
+refused "no such file" "$bin" convert missing.nrrd cv3.nrrd
+absent cv3.nrrd
+
 # Standard output that cannot be written is a failure too.
 set +e
 "$bin" info ph/pipe.nrrd >/dev/full 2>err.txt

@@ -38,6 +38,16 @@ struct PrepArgs {
 };
 int run_prep(const PrepArgs& a);
 
+// One volume file or DICOM folder to another format, chosen by the output's extension (.nrrd,
+// .nhdr, .mha, .mhd, .nii, .nii.gz), as int16 HU with spacing and origin.
+struct ConvertArgs {
+  std::string in;
+  std::string out;
+  std::string rescale;               // "SLOPE,INTERCEPT", empty: the file's own
+  std::string compression = "none";  // none or gzip (NIfTI: the name decides)
+};
+int run_convert(const ConvertArgs& a);
+
 struct RenderArgs {
   std::string scene;
   std::string out;

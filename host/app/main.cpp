@@ -71,6 +71,7 @@ struct Commands {
   leapcast::app::PhantomArgs phantom;
   std::string info_path, info_rescale, params_backend;
   leapcast::app::PrepArgs prep;
+  leapcast::app::ConvertArgs convert;
   leapcast::app::RenderArgs render;
   leapcast::app::DemoArgs demo;
   leapcast::app::BenchArgs bench;
@@ -79,12 +80,12 @@ struct Commands {
   leapcast::app::FlyArgs fly;
   leapcast::app::ViewArgs view;
   leapcast::app::HwSweepArgs hws;
-  CLI::App *ph = nullptr, *info = nullptr, *pa = nullptr, *pr = nullptr, *re = nullptr,
-           *de = nullptr, *be = nullptr, *me = nullptr, *ac = nullptr, *fl = nullptr, *vw = nullptr,
-           *hs = nullptr, *hs_plan = nullptr, *hs_point = nullptr;
+  CLI::App *ph = nullptr, *info = nullptr, *cv = nullptr, *pa = nullptr, *pr = nullptr,
+           *re = nullptr, *de = nullptr, *be = nullptr, *me = nullptr, *ac = nullptr, *fl = nullptr,
+           *vw = nullptr, *hs = nullptr, *hs_plan = nullptr, *hs_point = nullptr;
 };
 
-// The commands that make or describe inputs: phantom, info, params, prep.
+// The commands that make or describe inputs: phantom, info, convert, params, prep.
 void add_inspection_commands(CLI::App& app, Commands& c) {
   auto& phantom = c.phantom;
   auto* ph = c.ph =
@@ -104,6 +105,15 @@ void add_inspection_commands(CLI::App& app, Commands& c) {
   auto* info = c.info = app.add_subcommand("info", "Describe a volume file or DICOM folder");
   info->add_option("volume", info_path, "Volume file or DICOM folder")->required();
   info->add_option("--rescale", info_rescale, kRescaleHelp);
+
+  auto& convert = c.convert;
+  auto* cv = c.cv =
+      app.add_subcommand("convert", "Write a volume file or DICOM folder as another format");
+  cv->add_option("volume", convert.in, "Volume file or DICOM folder")->required();
+  cv->add_option("out", convert.out, "Output volume (.nrrd, .nhdr, .mha, .mhd, .nii, .nii.gz)")
+      ->required();
+  cv->add_option("--rescale", convert.rescale, kRescaleHelp);
+  cv->add_option("--compression", convert.compression, "none or gzip (NIfTI: .nii.gz)");
 
   auto& params_backend = c.params_backend;
   auto* pa = c.pa = app.add_subcommand("params", "List the backend parameters --param takes");
@@ -305,6 +315,7 @@ int dispatch(Commands& c) {
   using namespace leapcast::app;
   if (*c.ph) return run_phantom(c.phantom);
   if (*c.info) return run_info(c.info_path, c.info_rescale);
+  if (*c.cv) return run_convert(c.convert);
   if (*c.pa) return run_params(c.params_backend);
   if (*c.pr) return run_prep(c.prep);
   if (*c.re) return run_render(c.render);
