@@ -436,25 +436,28 @@ struct ViewState {
                   "leaps/ray %.1f  iterations/ray %.0f  clearance %.1f mm  speed %.1f%s",
                   stats.mean_leaps_per_ray(), stats.mean_iterations_per_ray(), clearance, speed,
                   target ? "  target pull" : "");
-    draw_text(shown, 8, 8, line1, 2);
-    draw_text(shown, 8, 28, line2, 2);
-    if (edit_frame_ms >= 0.0) {
-      char line3[200];
-      if (edit_rebuild_ms >= 0.0) {
-        std::snprintf(line3, sizeof line3, "last TF change: frame %.0f ms, cell distance %.0f ms",
-                      edit_frame_ms, edit_rebuild_ms);
-      } else {
-        std::snprintf(line3, sizeof line3, "last TF change: frame %.0f ms", edit_frame_ms);
-      }
-      draw_text(shown, 8, 48, line3, 2);
+    char line3[200] = "";
+    if (edit_frame_ms >= 0.0 && edit_rebuild_ms >= 0.0) {
+      std::snprintf(line3, sizeof line3, "last TF change: frame %.0f ms, cell distance %.0f ms",
+                    edit_frame_ms, edit_rebuild_ms);
+    } else if (edit_frame_ms >= 0.0) {
+      std::snprintf(line3, sizeof line3, "last TF change: frame %.0f ms", edit_frame_ms);
     }
+    // The large font only where its widest line fits the view: a small window gets the small one.
+    int widest = std::max({text_width(line1, 2), text_width(line2, 2), text_width(line3, 2)});
+    if (help)
+      for (const char* h : kHelp) widest = std::max(widest, text_width(h, 2) + 16);
+    const int sc = widest + 16 <= shown.width ? 2 : 1, dy = 10 * sc;
+    draw_text(shown, 8, 8, line1, sc);
+    draw_text(shown, 8, 8 + dy, line2, sc);
+    if (line3[0] != '\0') draw_text(shown, 8, 8 + 2 * dy, line3, sc);
     if (message_frames-- > 0 && !message.empty())
-      draw_text(shown, 8, shown.height - 24, message, 2, 0xffff60);
+      draw_text(shown, 8, shown.height - 12 * sc, message, sc, 0xffff60);
     if (help) {
       for (size_t i = 0; i < std::size(kHelp); ++i)
-        draw_text(shown, 24, 60 + int(i) * 20, kHelp[i], 2, 0x80ff80);
-    } else {
-      draw_text(shown, shown.width - text_width("H: help", 2) - 8, 8, "H: help", 2);
+        draw_text(shown, 8 + 8 * sc, 8 + 3 * dy + 2 * sc + int(i) * dy, kHelp[i], sc, 0x80ff80);
+    } else if (text_width(line1, sc) + text_width("H: help", sc) + 24 <= shown.width) {
+      draw_text(shown, shown.width - text_width("H: help", sc) - 8, 8, "H: help", sc);
     }
   }
 

@@ -376,11 +376,27 @@ def side_by_side(truth, ours, peer):
     return canvas
 
 
+def prepare_chest(leapcast, dicom_dir, pdir):
+    """A real scan in place of a phantom: prep's airway fields and scene, and the series as the
+    int16 NRRD that read_nrrd takes, which both renderers then read."""
+    log("chest %s -> %s" % (dicom_dir, pdir))
+    run([leapcast, "prep", dicom_dir, "-o", pdir, "--airway"])
+    run([leapcast, "convert", dicom_dir, os.path.join(pdir, "chest.nrrd")])
+    stem = os.path.basename(os.path.normpath(dicom_dir))
+    with open(os.path.join(pdir, stem + ".scene.json")) as f:
+        scene = json.load(f)
+    scene["volume"]["path"] = "chest.nrrd"
+    write_text(os.path.join(pdir, "scene.json"), json.dumps(scene, indent=2) + "\n")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--leapcast", default=os.path.join(REPO, "build-lead", "host", "app",
                                                        "leapcast"))
     ap.add_argument("--phantom", default="pipe", choices=["pipe", "colon"])
+    ap.add_argument("--chest", metavar="DICOM_DIR",
+                    help="instead of a phantom: this chest CT's airway (leapcast prep --airway) "
+                         "from its suggested trachea view")
     ap.add_argument("--work", default=os.path.join(REPO, "build-lead", "peer"),
                     help="phantom, scenes and cached ground truth")
     ap.add_argument("--out", default=os.path.join(REPO, "build-lead", "peer", "out"),
@@ -408,10 +424,15 @@ def main():
     commit = "%s, binary built %s" % (git_commit(), datetime.datetime.fromtimestamp(
         os.path.getmtime(args.leapcast), datetime.timezone.utc).strftime("%H:%M UTC"))
 
+    if args.chest:
+        args.phantom = "chest"
     pdir = os.path.join(args.work, args.phantom)
     if not os.path.exists(os.path.join(pdir, "scene.json")):
-        log("phantom %s -> %s" % (args.phantom, pdir))
-        run([args.leapcast, "phantom", args.phantom, "-o", pdir, "--prep"])
+        if args.chest:
+            prepare_chest(args.leapcast, args.chest, pdir)
+        else:
+            log("phantom %s -> %s" % (args.phantom, pdir))
+            run([args.leapcast, "phantom", args.phantom, "-o", pdir, "--prep"])
     with open(os.path.join(pdir, "scene.json")) as f:
         base = json.load(f)
     vol_path = base["volume"]["path"]
