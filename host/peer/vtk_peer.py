@@ -439,6 +439,9 @@ def main():
     if not os.path.isabs(vol_path):
         vol_path = os.path.join(pdir, vol_path)
     base["volume"]["path"] = vol_path
+    # The scenes written below live in --work, so the fields' paths must not stay relative.
+    if "distance_field" in base and not os.path.isabs(base["distance_field"]):
+        base["distance_field"] = os.path.join(pdir, base["distance_field"])
     step = float(base.get("step_mm", 0.25))
     lighting = base["lighting"]
     camera = base["camera"]
