@@ -256,6 +256,7 @@ void PacketWalkT(const FrameConstants& f, const float* eye, bool ert, WalkBatch&
   Walk w;
   Walk::VI slot;
   LoadLanes(queue, eye, w, slot);
+  w.reg.reset();
   TripCounts n;
   while (!hn::AllFalse(WalkI(), w.live)) {
     const WalkMask done = w.trip<S, Gradient::kCentral, kMode, false>(f, ert, n);
@@ -265,6 +266,7 @@ void PacketWalkT(const FrameConstants& f, const float* eye, bool ert, WalkBatch&
   batch.trips_open = n.open;
   batch.trips_dense = n.dense;
   batch.trips_shade = n.shade;
+  batch.corner_vectors = n.corner_vectors;
   WriteResults(log, ert, f.ert, batch);
 }
 

@@ -34,6 +34,9 @@ struct WalkBatch {
   // looked up) and some lane shaded (colour, and with Phong the specular table). They price a
   // frame in gathers for the roofline (`leapcast bench --roofline`, docs/performance.md).
   uint64_t trips = 0, trips_open = 0, trips_dense = 0, trips_shade = 0;
+  // Out: the corner gathers the walk issued, in vectors of eight corners (two a trip without the
+  // cell register, walk_step-inl.h; fewer with it).
+  uint64_t corner_vectors = 0;
 };
 
 // What ray_directions needs of a frame: the camera basis and the geometry of make_ray

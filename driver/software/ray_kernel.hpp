@@ -73,7 +73,8 @@ struct RayStats : RayCounts {
   // The packet walk's vector iterations (WalkBatch::trips and its subsets: one is one step of all
   // its SIMD lanes at once); zero for scalar walks.
   uint64_t trips = 0, trips_open = 0, trips_dense = 0, trips_shade = 0;
-  uint64_t leap_trips = 0;  // the leap kernel's vector iterations before the walk (leap_packet)
+  uint64_t corner_vectors = 0;  // the walk's corner gathers, in vectors of eight corners
+  uint64_t leap_trips = 0;      // the leap kernel's vector iterations before the walk (leap_packet)
 
   // One finished ray's counts (hit_t: distance from the eye to its first shaded sample, mm).
   void add_ray(uint32_t ray_iterations, uint32_t ray_samples, uint32_t ray_shaded,
@@ -100,6 +101,7 @@ struct RayStats : RayCounts {
     trips_open += o.trips_open;
     trips_dense += o.trips_dense;
     trips_shade += o.trips_shade;
+    corner_vectors += o.corner_vectors;
     leap_trips += o.leap_trips;
     return *this;
   }

@@ -256,6 +256,7 @@ void walk_task(const FrameJob& job, const PixelSet& ps, RayStats& st) {
     st.trips_open += b.trips_open;
     st.trips_dense += b.trips_dense;
     st.trips_shade += b.trips_shade;
+    st.corner_vectors += b.corner_vectors;
     for (int k = 0; k < b.n; ++k) {
       st.add_ray(uint32_t(b.iterations[k]), uint32_t(b.samples[k]), uint32_t(b.shaded[k]),
                  uint32_t(b.leaps[k]), uint32_t(b.ds_leaps[k]), uint32_t(b.skipped[k]),
@@ -731,6 +732,7 @@ void SoftwareRenderer::fill_stats(const FrameJob& job, const RayStats& total, co
     st.counters["walk.trips_open"] = double(total.trips_open);
     st.counters["walk.trips_dense"] = double(total.trips_dense);
     st.counters["walk.trips_shade"] = double(total.trips_shade);
+    st.counters["walk.corner_vectors"] = double(total.corner_vectors);
     st.counters["walk.lanes"] = double(packet_walk_lanes());
   }
   if (effects_.leap == LeapMode::kZbuffer) {

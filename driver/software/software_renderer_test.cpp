@@ -653,6 +653,14 @@ TEST(SoftwareRenderer, CountsAreConsistent) {
   EXPECT_LE(s.counters.at("walk.trips_dense"), trips);
   EXPECT_LE(s.counters.at("walk.trips_open"), trips);
   EXPECT_GE(s.counters.at("walk.trips_shade"), 1.0);
+  // Corner gathers, in vectors of eight corners: at most two a trip; with the cell register
+  // (16 lanes, AVX-512) some samples stay in the cell their lane read last and gather nothing.
+  const double corner_vectors = s.counters.at("walk.corner_vectors");
+  EXPECT_GE(corner_vectors, 1.0);
+  EXPECT_LE(corner_vectors, 2.0 * trips);
+  if (lanes == 16.0) {
+    EXPECT_LT(corner_vectors, 2.0 * trips);
+  }
 }
 
 TEST(SoftwareRenderer, RejectsBadInput) {

@@ -20,6 +20,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <type_traits>
 
 #include "ray_kernel.hpp"
 
@@ -286,22 +287,101 @@ struct LeapTrip {
   }
 };
 
+// The cell register, as the hardware's: each lane's last cell and its 8 corner records, so that
+// a sample in the cell of the lane's previous read gathers nothing. Only the lanes whose cell
+// changed are gathered, packed into as few vectors as they fill (one for up to 8 lanes instead
+// of the two a full read takes), and moved to their lanes by one permutation per corner. AVX-512
+// only: it needs lane compress and expand, and on the machine it was tuned on (AMD Zen 4) a
+// masked gather costs a full one, so packing is what saves the gathers. A record is a function
+// of its cell within a frame, so a reused word is the word a gather would return: the
+// arithmetic after it, and so every pixel and count, is unchanged.
+struct CellRegister {
+#if HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL
+  static constexpr bool kOn = true;
+  __m512i cell;         // 32-bit lanes: the cell each lane's words hold, -1 for none
+  __m512i words[8][2];  // per corner, the records of lanes 0-7 and 8-15
+
+  HWY_INLINE void reset() {
+    cell = _mm512_set1_epi32(-1);
+    for (auto& w : words) w[0] = w[1] = _mm512_setzero_si512();
+  }
+  // Reads the corners of the lanes in `need` whose cell is not held; returns the gathers' vector
+  // count (0, 1 or 2, eight corners each).
+  HWY_INLINE int refresh(const int64_t* records, const int32_t* corner, __m512i at,
+                         __mmask16 need) {
+    const __mmask16 changed = _mm512_mask_cmpneq_epi32_mask(need, at, cell);
+    if (changed == 0) return 0;
+    cell = _mm512_mask_mov_epi32(cell, changed, at);
+    if (changed == 0xFFFF) {
+      const __m512i a0 = _mm512_cvtepi32_epi64(_mm512_castsi512_si256(at));
+      const __m512i a1 = _mm512_cvtepi32_epi64(_mm512_extracti64x4_epi64(at, 1));
+      for (int c = 0; c < 8; ++c) {
+        words[c][0] = _mm512_i64gather_epi64(a0, records + corner[c], 8);
+        words[c][1] = _mm512_i64gather_epi64(a1, records + corner[c], 8);
+      }
+      return 2;
+    }
+    const __mmask8 lo = __mmask8(changed), hi = __mmask8(changed >> 8);
+    const int n = __builtin_popcount(changed);
+    // The changed lanes' cells in lane order; the rest 0, a valid index.
+    const __m512i packed = _mm512_maskz_compress_epi32(changed, at);
+    const __m512i iota = _mm512_set_epi64(7, 6, 5, 4, 3, 2, 1, 0);
+    // Lane l of a half takes packed word (changed lanes before l), counted from the half's start.
+    const __m512i pick_lo = _mm512_maskz_expand_epi64(lo, iota);
+    const __m512i pick_hi = _mm512_maskz_expand_epi64(
+        hi, _mm512_add_epi64(iota, _mm512_set1_epi64(__builtin_popcount(lo))));
+    const __m512i p0 = _mm512_cvtepi32_epi64(_mm512_castsi512_si256(packed));
+    if (n <= 8) {
+      for (int c = 0; c < 8; ++c) {
+        const __m512i g = _mm512_i64gather_epi64(p0, records + corner[c], 8);
+        words[c][0] = _mm512_mask_permutexvar_epi64(words[c][0], lo, pick_lo, g);
+        words[c][1] = _mm512_mask_permutexvar_epi64(words[c][1], hi, pick_hi, g);
+      }
+      return 1;
+    }
+    const __m512i p1 = _mm512_cvtepi32_epi64(_mm512_extracti64x4_epi64(packed, 1));
+    for (int c = 0; c < 8; ++c) {
+      const __m512i g0 = _mm512_i64gather_epi64(p0, records + corner[c], 8);
+      const __m512i g1 = _mm512_i64gather_epi64(p1, records + corner[c], 8);
+      words[c][0] =
+          _mm512_mask_mov_epi64(words[c][0], lo, _mm512_permutex2var_epi64(g0, pick_lo, g1));
+      words[c][1] =
+          _mm512_mask_mov_epi64(words[c][1], hi, _mm512_permutex2var_epi64(g0, pick_hi, g1));
+    }
+    return 2;
+  }
+#else
+  static constexpr bool kOn = false;
+  HWY_INLINE void reset() {}
+#endif
+};
+// One ray needs none: trilinear4 reads its cell in four loads.
+struct NoCellRegister {
+  static constexpr bool kOn = false;
+  HWY_INLINE void reset() {}
+};
+
 // The eight corners of each lane's cell, their maximum (exactly the cell maximum) and the
 // trilinear value and record differences at the lane's position. Many lanes: 64-bit gathers, one
-// record per corner and lane, the edges along x interpolated at once. One ray: trilinear4, a
-// 16-byte load per cell edge across the record's four fields. The same IEEE operations in the
-// same order (x, then y, then z) either way.
+// record per corner and lane (through the cell register where there is one), the edges along x
+// interpolated at once. One ray: trilinear4, a 16-byte load per cell edge across the record's
+// four fields. The same IEEE operations in the same order (x, then y, then z) either way.
 template <class DF, Shading S>
 struct Corners {
   using T = LaneTypes<DF>;
   using VF = typename T::VF;
   using VI = typename T::VI;
+  using MI = typename T::MI;
 
   VF e_v[4], e_x[4], e_y[4], e_z[4];  // edges along x, in trilinear4's order
   VI vmax;
   VF fy, fz;
 
-  HWY_INLINE void read(const FrameConstants& f, VI base, VF fx) {
+  // The corners of the lanes in `need` (the others' are left unspecified); returns the corner
+  // gathers' vector count (eight corners each).
+  // (R is CellRegister; a template so that its AVX-512 members are only named where they exist.)
+  template <class R>
+  HWY_INLINE int read(const FrameConstants& f, VI base, VF fx, MI need, R& reg) {
     const DF df;
     const typename T::DI di;
     const auto* records = reinterpret_cast<const int64_t*>(f.vox);  // one record per word
@@ -310,11 +390,26 @@ struct Corners {
     const auto lerp = [](VF a, VF b, VF t) { return Add(a, Mul(t, Sub(b, a))); };
     const auto low16 = [&](VI w) { return ConvertTo(df, ShiftRight<16>(ShiftLeft<16>(w))); };
     const auto high16 = [&](VI w) { return ConvertTo(df, ShiftRight<16>(w)); };
+    int vectors = 2;
+    constexpr bool kRegister = R::kOn && hn::MaxLanes(DF()) == 16;
+    if constexpr (kRegister) vectors = reg.refresh(records, corner, base.raw, need.raw);
+    (void)need;
+    (void)reg;
     vmax = Zero(di);
     for (int e = 0; e < 4; ++e) {
       VI a_lo, a_hi, b_lo, b_hi;
-      Gather64(di, records + corner[2 * e], base, false, &a_lo, &a_hi);
-      Gather64(di, records + corner[2 * e + 1], base, false, &b_lo, &b_hi);
+      if constexpr (kRegister) {
+        const auto split = [&](const auto* w, VI* lo, VI* hi) {
+          const VI wa{w[0]}, wb{w[1]};
+          *lo = hn::ConcatEven(di, wb, wa);
+          *hi = hn::ConcatOdd(di, wb, wa);
+        };
+        split(reg.words[2 * e], &a_lo, &a_hi);
+        split(reg.words[2 * e + 1], &b_lo, &b_hi);
+      } else {
+        Gather64(di, records + corner[2 * e], base, false, &a_lo, &a_hi);
+        Gather64(di, records + corner[2 * e + 1], base, false, &b_lo, &b_hi);
+      }
       const VI va = ShiftRight<16>(ShiftLeft<16>(a_lo));
       const VI vb = ShiftRight<16>(ShiftLeft<16>(b_lo));
       vmax = Max(vmax, Max(va, vb));
@@ -325,6 +420,7 @@ struct Corners {
         e_z[e] = lerp(high16(a_hi), high16(b_hi), fx);
       }
     }
+    return vectors;
   }
   HWY_INLINE VF across(const VF* e) const {
     const auto lerp = [](VF a, VF b, VF t) { return Add(a, Mul(t, Sub(b, a))); };
@@ -343,8 +439,10 @@ struct Corners<OneRay, S> {
   int32_t vmax;
   float fy, fz;
 
-  [[gnu::always_inline]] inline void read(const FrameConstants& f, int32_t base, float fx) {
+  [[gnu::always_inline]] inline int read(const FrameConstants& f, int32_t base, float fx, bool,
+                                         NoCellRegister&) {
     vmax = detail::trilinear4<true>(f.vox + base, f.grid.sy, f.grid.sz, fx, fy, fz, lanes);
+    return 0;
   }
   float value() const { return lanes[0]; }
   void differences(float* gx, float* gy, float* gz) const {
@@ -357,6 +455,7 @@ struct Corners<OneRay, S> {
 // What a trip did, across its lanes (many lanes only: they price a frame in gathers).
 struct TripCounts {
   uint64_t trips = 0, open = 0, dense = 0, shade = 0;
+  uint64_t corner_vectors = 0;  // corner gathers issued, in vectors of eight corners
 };
 
 // The rays in flight, one per lane, and the trip that moves each by one iteration. A trip is
@@ -380,6 +479,8 @@ struct WalkLanes {
   VF acc_r, acc_g, acc_b, acc_a, hit_t;
   VI first, samples, shaded, leaps, ds_leaps, skipped;
   MI live;  // lanes with a ray and iterations left
+  // Many lanes: the cell register, reset() before the first trip.
+  std::conditional_t<T::kOneRay, NoCellRegister, CellRegister> reg;
 
   // One trip of every live lane. Returns the live lanes whose ray ended in it (it stopped, or
   // passed its last index); `live` is left to the caller. kPlain: the paper's plain Pure, every
@@ -425,7 +526,7 @@ struct WalkLanes {
     if constexpr (M == LeapMode::kLossless && !T::kOneRay) {
       // Many lanes: the corners first, in every live lane. Most trips at the wall have some lane
       // in a visible cell, so they skip the cell distance's gathers and the leap length.
-      corners.read(f, cell, fx);
+      n.corner_vectors += corners.read(f, cell, fx, live, reg);
       have_corners = true;
       visible = And(live, Gt(corners.vmax, transparent_max));
       const MI open = AndNot(visible, live);
@@ -456,7 +557,7 @@ struct WalkLanes {
       visible = cell_max(stay);
     } else if constexpr (kPlain) {
       // The corner maximum still clamps the value exactly as the cell test's path does.
-      corners.read(f, cell, fx);
+      corners.read(f, cell, fx, live, reg);
       have_corners = true;
       visible = And(live, Gt(corners.vmax, transparent_max));
     } else {
@@ -474,7 +575,9 @@ struct WalkLanes {
     if (!AllFalse(di, classify)) {
       ++n.dense;
       first = IfThenElse(And(visible, Lt(first, zero)), i, first);
-      if (!have_corners) corners.read(f, IfThenElseZero(classify, cell), fx);
+      if (!have_corners) {
+        n.corner_vectors += corners.read(f, IfThenElseZero(classify, cell), fx, classify, reg);
+      }
       stop = sample<S, G>(f, corners, classify, t, cell, fx, ert, n);
     }
     if constexpr (M == LeapMode::kPaper) {

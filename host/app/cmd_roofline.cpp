@@ -67,12 +67,14 @@ Demand measure(Renderer& r, LeapMode mode, const Camera& cam, int size, int fram
   const double open = counter(f.stats, "walk.trips_open"),
                dense = counter(f.stats, "walk.trips_dense"),
                shade = counter(f.stats, "walk.trips_shade");
+  // The corner reads as the walk issued them: a vector of eight corner gathers per half of a
+  // trip's lanes, fewer where the cell register held a lane's cell.
+  const double corners = 8.0 * counter(f.stats, "walk.corner_vectors");
   const double shade_gathers = 6.0 + (e.shading == Shading::kPhong ? 2.0 : 0.0);
   if (mode == LeapMode::kLossless) {
-    d.gathers =
-        16.0 * d.trips + 2.0 * open + 2.0 * dense + shade_gathers * shade + 2.0 * d.leap_trips;
+    d.gathers = corners + 2.0 * open + 2.0 * dense + shade_gathers * shade + 2.0 * d.leap_trips;
   } else {
-    d.gathers = 2.0 * d.trips + 18.0 * dense + shade_gathers * shade;
+    d.gathers = 2.0 * d.trips + corners + 2.0 * dense + shade_gathers * shade;
   }
   return d;
 }
