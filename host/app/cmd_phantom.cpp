@@ -1,5 +1,7 @@
 #include <cstdio>
 #include <filesystem>
+#include <sstream>
+#include <vector>
 
 #include "commands.hpp"
 #include "leapcast/imageio/image_file.hpp"
@@ -15,11 +17,40 @@ namespace leapcast::app {
 
 namespace fs = std::filesystem;
 
+std::optional<glm::dvec3> parse_scanner_psf(const std::string& text) {
+  if (text.empty()) return std::nullopt;
+  if (text == "spacing") return glm::dvec3{0.0};
+  std::vector<double> v;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    size_t used = 0;
+    double f = 0.0;
+    try {
+      f = std::stod(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != item.size() || !(f > 0.0 && f <= 10.0)) {
+      throw InputError("--scanner-psf: expected 'spacing', one FWHM in (0, 10] mm or X,Y,Z, got '" +
+                       text + "'");
+    }
+    v.push_back(f);
+  }
+  if (v.size() == 1) return glm::dvec3{v[0]};
+  if (v.size() != 3) {
+    throw InputError("--scanner-psf: expected 'spacing', one FWHM in (0, 10] mm or X,Y,Z, got '" +
+                     text + "'");
+  }
+  return glm::dvec3{v[0], v[1], v[2]};
+}
+
 int run_phantom(const PhantomArgs& a) {
   prep::PhantomOptions po;
   po.kind = a.kind;
   po.seed = a.seed;
   po.threads = a.threads;
+  po.scanner_psf_mm = parse_scanner_psf(a.scanner_psf);
   if (!a.size.empty()) {
     const auto d = parse_dims(a.size, 3, "--size");
     po.dims = {d[0], d[1], d[2]};

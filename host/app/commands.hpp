@@ -17,8 +17,12 @@ struct PhantomArgs {
   uint64_t seed = 1;
   int threads = 0;
   bool prep = false;
+  std::string scanner_psf;  // empty: off; see parse_scanner_psf
 };
 int run_phantom(const PhantomArgs& a);
+// "spacing" (each axis's voxel spacing), one FWHM in mm, or "X,Y,Z" mm: the PSF a band-limited
+// phantom is voxelised through (prep::PhantomOptions::scanner_psf_mm); empty: off.
+std::optional<glm::dvec3> parse_scanner_psf(const std::string& text);
 
 // rescale: "SLOPE,INTERCEPT" or empty for the file's own.
 int run_info(const std::string& path, const std::string& rescale);
@@ -112,9 +116,9 @@ struct AccuracyArgs {
   // The image-quality study instead (docs/image-quality.md): reconstruction options in the
   // demo's views against the continuous truth.
   bool quality = false;
-  double noise_sigma_hu = -1.0;
-  double truth_gradient_h_mm = 0.02;  // quality study: the continuous truth's difference step  //
-                                      // quality study: phantom noise (< 0: the phantom's default)
+  double noise_sigma_hu = -1.0;       // quality study: phantom noise (< 0: the phantom's default)
+  double truth_gradient_h_mm = 0.02;  // quality study: the continuous truth's difference step
+  std::string scanner_psf;            // quality study: band-limited phantoms (parse_scanner_psf)
 };
 int run_accuracy(const AccuracyArgs& a);
 

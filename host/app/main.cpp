@@ -98,6 +98,9 @@ void add_inspection_commands(CLI::App& app, Commands& c) {
   ph->add_option("--seed", phantom.seed, "Random seed");
   add_threads(*ph, phantom.threads);
   ph->add_flag("--prep", phantom.prep, "Also build the lumen fields now");
+  ph->add_option("--scanner-psf", phantom.scanner_psf,
+                 "Band-limit the phantom by a Gaussian scanner PSF: 'spacing' (FWHM = each axis's "
+                 "voxel spacing), one FWHM in mm or X,Y,Z (default: off, the linear ramp)");
 
   auto& info_path = c.info_path;
   auto& info_rescale = c.info_rescale;
@@ -220,6 +223,8 @@ void add_study_commands(CLI::App& app, Commands& c) {
                  "Quality study: phantom noise sigma in HU (default: the phantom's)");
   ac->add_option("--truth-gradient-h", accuracy.truth_gradient_h_mm,
                  "Quality study: the continuous truth's central-difference step in mm");
+  ac->add_option("--scanner-psf", accuracy.scanner_psf,
+                 "Quality study: band-limited phantoms, as `phantom --scanner-psf` (default: off)");
 }
 
 // Fly and view.

@@ -204,6 +204,7 @@ double segment_distance(const Segment& seg, const glm::dvec3& p, double* arc) {
 struct ColonModel {
   glm::dvec3 sp, extent;
   double ramp = 1.0;
+  Psf psf;  // how each surface is blurred; psf.reach bounds every cull below
   double sigma = 0.0;
   uint64_t seed_key = 0;
   double g = 1.0, gr = 1.0;  // scale of the body and of the colon's cross-section
@@ -232,6 +233,11 @@ struct ColonModel {
     return tab[i] * (1.0 - w) + tab[i + 1] * w;
   }
   double radius(double s) const { return table(radius_tab, s); }
+  // d constricted / ds: the folds' slope, which tilts the lumen's normal along the axis.
+  double constricted_slope(double s) const {
+    return (table(constricted_tab, s + table_step) - table(constricted_tab, s - table_step)) /
+           (2.0 * table_step);
+  }
   double constricted(double s) const { return table(constricted_tab, s); }
 
   double body_sd(double x, double y) const {
@@ -240,6 +246,10 @@ struct ColonModel {
     if (f < 1e-12) return -std::min(body_a, body_b);
     const double gx = dx / (body_a * f), gy = dy / (body_b * f);
     return (f - 1.0) / std::sqrt(gx * gx + gy * gy);
+  }
+  // The direction of body_sd's gradient (that of the ellipse's implicit function).
+  glm::dvec3 body_grad(double x, double y) const {
+    return {(x - body_cx) / (body_a * body_a), (y - body_cy) / (body_b * body_b), 0.0};
   }
 
   // Distance from p to the centre line, with the arc length of the nearest point, by brute force
@@ -265,6 +275,7 @@ ColonModel scaled_model(const PhantomOptions& options, glm::ivec3 dims) {
   m.sp = phantom_spacing_mm("colon");
   m.extent = glm::dvec3(dims - 1) * m.sp;
   m.ramp = (m.sp.x + m.sp.y + m.sp.z) / 3.0;
+  m.psf = make_psf(options, m.sp, m.ramp);
   m.sigma = options.noise_sigma_hu;
   m.seed_key = splitmix64(options.seed);
   const glm::ivec3 full = default_phantom_dims("colon");
@@ -353,7 +364,7 @@ void tabulate_radius(ColonModel& m, GeometryRng& rng) {
     m.radius_max = std::max(m.radius_max, r);
     m.radius_min = std::min(m.radius_min, r);
   }
-  m.influence = m.radius_max + m.wall + m.pericolic + m.ramp;
+  m.influence = m.radius_max + m.wall + m.pericolic + m.psf.reach;
 }
 
 // Fluid pool: between the folds nearest the pool's ends, filled to kPoolDepth of the radius above
@@ -464,49 +475,68 @@ double colon_value(const ColonModel& m, const glm::dvec3& p,
                    const std::vector<const Segment*>& cands,
                    const std::vector<const PhantomPolyp*>& polyps,
                    const std::vector<const std::pair<glm::dvec3, double>*>& pockets) {
+  const Psf& f = m.psf;
+  constexpr glm::dvec3 kY{0.0, 1.0, 0.0}, kZ{0.0, 0.0, 1.0};
   double v = kAirHu;
   const double body = m.body_sd(p.x, p.y);
-  v = blend(v, kFatHu, coverage(body, m.ramp));
-  v = blend(v, kSoftHu, coverage(body + m.subcutaneous, m.ramp));
+  const glm::dvec3 body_n = m.body_grad(p.x, p.y);
+  v = blend(v, kFatHu, f.cover(body, body_n));
+  v = blend(v, kSoftHu, f.cover(body + m.subcutaneous, body_n));
 
   const double sx = p.x - m.spine_x, sy = p.y - m.spine_y;
   const double spine = std::sqrt(sx * sx + sy * sy) - m.spine_r;
-  if (spine < m.ramp) {
-    v = blend(v, kCorticalHu, coverage(spine, m.ramp));
-    v = blend(v, kCancellousHu, coverage(spine + m.spine_shell, m.ramp));
+  if (spine < f.reach) {
+    const glm::dvec3 spine_n{sx, sy, 0.0};
+    v = blend(v, kCorticalHu, f.cover(spine, spine_n));
+    v = blend(v, kCancellousHu, f.cover(spine + m.spine_shell, spine_n));
     const double zz = std::fmod(p.z, m.vertebra);
     const double disc = std::abs(zz - 0.5 * m.vertebra) - (0.5 * m.vertebra - 0.5 * m.disc);
-    v = blend(v, kDiscHu, coverage(spine, m.ramp) * coverage(-disc, m.ramp));
+    v = blend(v, kDiscHu, f.cover(spine, spine_n) * f.cover(-disc, kZ));
   }
   for (const auto* pk : pockets)
-    v = blend(v, kAirHu, coverage(glm::length(p - pk->first) - pk->second, m.ramp));
+    v = blend(v, kAirHu, f.cover(glm::length(p - pk->first) - pk->second, p - pk->first));
 
   if (cands.empty()) return v;
   double r2 = std::numeric_limits<double>::infinity(), s = 0.0;
+  const Segment* nearest = nullptr;
   for (const Segment* seg : cands) {
     double t = 0.0;
     const double d2 = segment_distance2(*seg, p, &t);
     if (d2 < r2) {
       r2 = d2;
       s = seg->arc + t;
+      nearest = seg;
     }
   }
   const double r = std::sqrt(r2);
   const double outer = r - m.radius(s);
-  if (outer > m.wall + m.pericolic + m.ramp) return v;
-  v = blend(v, kFatHu, coverage(outer - m.wall - m.pericolic, m.ramp));
-  const double in_colon = coverage(outer - m.wall, m.ramp);
+  if (outer > m.wall + m.pericolic + f.reach) return v;
+  // The tube's normal: away from the nearest point of the centre line (the radius varies too
+  // slowly along it to tilt the outer surfaces; the folds do tilt the lumen's).
+  glm::dvec3 radial{0.0}, axis{0.0};
+  if (f.band_limited) {
+    axis = nearest->u;
+    const glm::dvec3 d = p - nearest->a;
+    radial = d - axis * std::clamp(glm::dot(d, axis), 0.0, nearest->length);
+  }
+  v = blend(v, kFatHu, f.cover(outer - m.wall - m.pericolic, radial));
+  const double in_colon = f.cover(outer - m.wall, radial);
   v = blend(v, kWallHu, in_colon);
   double lumen_sd = r - m.constricted(s);
+  glm::dvec3 lumen_n{0.0};
+  if (f.band_limited && r > 0.0) lumen_n = radial / r - m.constricted_slope(s) * axis;
   for (const PhantomPolyp* pp : polyps) {
     const double d = glm::length(p - pp->centre_mm) - pp->radius_mm;
-    v = blend(v, pp->hu, coverage(d, m.ramp) * in_colon);
-    lumen_sd = std::max(lumen_sd, -d);
+    v = blend(v, pp->hu, f.cover(d, p - pp->centre_mm) * in_colon);
+    if (-d > lumen_sd) {
+      lumen_sd = -d;
+      lumen_n = pp->centre_mm - p;
+    }
   }
-  const double lumen = coverage(lumen_sd, m.ramp);
+  const double lumen = f.cover(lumen_sd, lumen_n);
   if (lumen <= 0.0) return v;
-  const double fluid = coverage(p.y - m.pool_level_y, m.ramp) * coverage(m.pool_from - s, m.ramp) *
-                       coverage(s - m.pool_to, m.ramp);
+  const double fluid = f.cover(p.y - m.pool_level_y, kY) * f.cover(m.pool_from - s, axis) *
+                       f.cover(s - m.pool_to, axis);
   return blend(v, blend(kAirHu, m.pool_hu, fluid), lumen);
 }
 
@@ -556,12 +586,12 @@ void paint(const ColonModel& m, Volume& vol) {
                 }
                 near_polyps.clear();
                 for (const PhantomPolyp& pp : m.polyps) {
-                  if (glm::length(pp.centre_mm - bcentre) <= pp.radius_mm + breach + m.ramp)
+                  if (glm::length(pp.centre_mm - bcentre) <= pp.radius_mm + breach + m.psf.reach)
                     near_polyps.push_back(&pp);
                 }
                 near_pockets.clear();
                 for (const auto& pk : m.pockets) {
-                  if (glm::length(pk.first - bcentre) <= pk.second + breach + m.ramp)
+                  if (glm::length(pk.first - bcentre) <= pk.second + breach + m.psf.reach)
                     near_pockets.push_back(&pk);
                 }
                 for (int z = blo.z; z < bhi.z; ++z)
@@ -633,11 +663,11 @@ class ColonField {
               }
             }
             for (const PhantomPolyp& pp : m_.polyps) {
-              if (glm::length(pp.centre_mm - centre) <= pp.radius_mm + reach + m_.ramp)
+              if (glm::length(pp.centre_mm - centre) <= pp.radius_mm + reach + m_.psf.reach)
                 cell.polyps.push_back(&pp);
             }
             for (const auto& pk : m_.pockets) {
-              if (glm::length(pk.first - centre) <= pk.second + reach + m_.ramp)
+              if (glm::length(pk.first - centre) <= pk.second + reach + m_.psf.reach)
                 cell.pockets.push_back(&pk);
             }
           }
@@ -778,6 +808,8 @@ Phantom make_colon(const PhantomOptions& options, glm::ivec3 dims) {
       {"lumen_path_mm", path},
       {"camera", to_json(out.camera)},
   };
+  // Only when on, so today's sidecars stay as they were.
+  if (m.psf.band_limited) out.sidecar["scanner_psf_fwhm_mm"] = psf_json(m.psf);
   return out;
 }
 

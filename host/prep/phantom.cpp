@@ -1,8 +1,11 @@
 #include "leapcast/prep/phantom.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <string>
 
 #include <tbb/task_arena.h>
+#include <glm/exponential.hpp>
 
 #include "leapcast/io/memory_budget.hpp"
 #include "phantom_detail.hpp"
@@ -21,6 +24,30 @@ namespace detail {
 void run_with_threads(int threads, const std::function<void()>& fn) {
   tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
   arena.execute(fn);
+}
+
+Psf make_psf(const PhantomOptions& options, const glm::dvec3& sp, double ramp_mm) {
+  Psf psf;
+  psf.ramp_mm = ramp_mm;
+  psf.reach = ramp_mm;
+  if (!options.scanner_psf_mm) return psf;
+  // FWHM = 2 sqrt(2 ln 2) sigma.
+  const double fwhm_per_sigma = 2.0 * std::sqrt(2.0 * std::log(2.0));
+  double widest = 0.0;
+  for (int a = 0; a < 3; ++a) {
+    const double fwhm = (*options.scanner_psf_mm)[a] > 0.0 ? (*options.scanner_psf_mm)[a] : sp[a];
+    const double sigma = fwhm / fwhm_per_sigma;
+    psf.var[a] = sigma * sigma;
+    widest = std::max(widest, sigma);
+  }
+  psf.band_limited = true;
+  psf.reach = 6.0 * widest;
+  return psf;
+}
+
+nlohmann::json psf_json(const Psf& psf) {
+  const double fwhm_per_sigma = 2.0 * std::sqrt(2.0 * std::log(2.0));
+  return to_json(glm::sqrt(psf.var) * fwhm_per_sigma);
 }
 
 glm::dvec3 up_for(const glm::dvec3& forward) {
@@ -72,6 +99,17 @@ Phantom make_phantom(const PhantomOptions& options) {
     throw InputError("phantom: noise sigma must be in [0, 500] HU");
   }
   if (options.threads < 0) throw InputError("phantom: threads must be >= 0");
+  if (options.scanner_psf_mm) {
+    for (int a = 0; a < 3; ++a) {
+      const double f = (*options.scanner_psf_mm)[a];
+      if (!(f >= 0.0 && f <= 10.0)) {
+        throw InputError(
+            "phantom: scanner PSF FWHM must be in [0, 10] mm per axis (0: the "
+            "axis's voxel spacing), got " +
+            std::to_string(f));
+      }
+    }
+  }
   io::check_memory(io::grid_bytes(dims, kPhantomBytesPerVoxel),
                    "phantom " + options.kind + " " + std::to_string(dims.x) + "x" +
                        std::to_string(dims.y) + "x" + std::to_string(dims.z));

@@ -42,6 +42,36 @@ inline double coverage(double sd, double ramp_mm) {
   return std::clamp(0.5 - sd / ramp_mm, 0.0, 1.0);
 }
 
+// How a surface is blurred. Off (today's phantoms): the linear ramp one ramp_mm wide, whatever the
+// surface's direction. Band-limited (PhantomOptions::scanner_psf_mm): the sharp step seen through
+// an anisotropic Gaussian PSF of per-axis variance var. For a locally planar surface with unit
+// normal n that is exactly a 1-D Gaussian blur along n of variance sum_i n_i^2 var_i, i.e. an erf
+// profile in the signed distance; curvature and the products of layers are what it neglects
+// (phantom_test checks it against a quadrature of the sharp field). reach is how far from a
+// surface its cover still differs from 0 or 1: the generators skip shapes farther away than that.
+struct Psf {
+  double ramp_mm = 1.0;
+  bool band_limited = false;
+  glm::dvec3 var{0.0};
+  double reach = 1.0;
+
+  // The cover of a shape with signed distance sd (negative inside) whose gradient is grad (any
+  // length; only its direction counts).
+  double cover(double sd, const glm::dvec3& grad) const {
+    if (!band_limited) return coverage(sd, ramp_mm);
+    const glm::dvec3 g2 = grad * grad;
+    const double n2 = g2.x + g2.y + g2.z;
+    const double s2 = n2 > 0.0 ? (g2.x * var.x + g2.y * var.y + g2.z * var.z) / n2
+                               : std::max({var.x, var.y, var.z});
+    return 0.5 * std::erfc(sd / std::sqrt(2.0 * s2));
+  }
+};
+
+// The PSF the options ask for on a grid of spacing sp with today's ramp ramp_mm. Off: reach is
+// the ramp itself (what the generators always culled by, so today's bytes stay as they were).
+// On: six sigmas of the widest axis, where the erf is within 1e-9 of 0 or 1.
+Psf make_psf(const PhantomOptions& options, const glm::dvec3& sp, double ramp_mm);
+
 inline double blend(double under, double over, double cover) {
   return under + (over - under) * cover;
 }
@@ -76,6 +106,8 @@ glm::dvec3 up_for(const glm::dvec3& forward);
 nlohmann::json to_json(const glm::dvec3& v);
 nlohmann::json to_json(const glm::ivec3& v);
 nlohmann::json to_json(const Camera& c);
+// The PSF's FWHM per axis in mm, for the sidecar.
+nlohmann::json psf_json(const Psf& psf);
 
 Phantom make_pipe(const PhantomOptions& options, glm::ivec3 dims);
 Phantom make_colon(const PhantomOptions& options, glm::ivec3 dims);

@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
+#include <tuple>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <glm/common.hpp>
@@ -37,9 +40,14 @@ TEST_P(PhantomKinds, SameSeedSameBytesForAnyThreadCount) {
 }
 
 // The continuous object at a voxel centre is that voxel's value before noise.
-TEST_P(PhantomKinds, ContinuousFieldIsTheNoiseFreeVoxelAtCentres) {
-  PhantomOptions o = small(GetParam(), 3);
+// The continuous object at a voxel centre is that voxel's value before noise, with or without
+// the scanner's PSF.
+class PhantomPsfs : public ::testing::TestWithParam<std::tuple<std::string, bool>> {};
+
+TEST_P(PhantomPsfs, ContinuousFieldIsTheNoiseFreeVoxelAtCentres) {
+  PhantomOptions o = small(std::get<0>(GetParam()), 3);
   o.noise_sigma_hu = 0.0;
+  if (std::get<1>(GetParam())) o.scanner_psf_mm = glm::dvec3{0.0};
   const Phantom p = make_phantom(o);
   ASSERT_TRUE(p.hu_at);
   const Volume& v = p.volume;
@@ -62,6 +70,9 @@ TEST_P(PhantomKinds, ContinuousFieldIsTheNoiseFreeVoxelAtCentres) {
     EXPECT_LE(c, 1100.0);
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(KindsAndPsfs, PhantomPsfs,
+                         ::testing::Combine(::testing::Values("pipe", "colon"), ::testing::Bool()));
 
 TEST_P(PhantomKinds, DifferentSeedDifferentNoise) {
   const Phantom a = make_phantom(small(GetParam(), 1));
@@ -204,6 +215,137 @@ TEST(ColonPhantom, PaperSizeRadiiAndPolypsAreInRange) {
   }
 }
 
+// A Halton point set (bases 2, 3, 5, 7) through Box-Muller: n quasi-random offsets drawn from
+// the anisotropic Gaussian of per-axis sigma. Low-discrepancy, so the average of a step over
+// them converges far faster than with pseudo-random points.
+std::vector<glm::dvec3> gaussian_cloud(const glm::dvec3& sigma, int n) {
+  const auto halton = [](int i, int base) {
+    double f = 1.0, r = 0.0;
+    for (int k = i; k > 0; k /= base) {
+      f /= base;
+      r += f * (k % base);
+    }
+    return r;
+  };
+  std::vector<glm::dvec3> out;
+  for (int i = 1; i <= n; ++i) {
+    const double r1 = std::sqrt(-2.0 * std::log(halton(i, 2))), t1 = 2.0 * M_PI * halton(i, 3);
+    const double r2 = std::sqrt(-2.0 * std::log(halton(i, 5))), t2 = 2.0 * M_PI * halton(i, 7);
+    out.push_back(glm::dvec3{r1 * std::cos(t1), r1 * std::sin(t1), r2 * std::cos(t2)} * sigma);
+  }
+  return out;
+}
+
+// The FWHM of the default PSF is each axis's spacing.
+glm::dvec3 default_sigma(const std::string& kind) {
+  return phantom_spacing_mm(kind) / (2.0 * std::sqrt(2.0 * std::log(2.0)));
+}
+
+// The erf profile in the signed distance against the brute-force blur of the sharp object: the
+// same phantom with a vanishing PSF, averaged over a Gaussian cloud of the scanner's PSF around
+// each point. Points straddle the surfaces (within 1.5 sigma of them) where the profile matters.
+struct QuadratureError {
+  double max_abs = 0.0;
+  int points = 0;
+  glm::dvec3 worst{0.0};
+  double band = 0.0, quadrature = 0.0;
+  std::string where() const {
+    return "of " + std::to_string(points) + " points; worst at (" + std::to_string(worst.x) + ", " +
+           std::to_string(worst.y) + ", " + std::to_string(worst.z) + "): erf profile " +
+           std::to_string(band) + " HU, quadrature " + std::to_string(quadrature) + " HU";
+  }
+};
+
+QuadratureError quadrature_error(const std::string& kind, const std::vector<glm::dvec3>& points) {
+  PhantomOptions o = small(kind, 3);
+  o.noise_sigma_hu = 0.0;
+  o.scanner_psf_mm = glm::dvec3{0.0};
+  const Phantom band = make_phantom(o);
+  o.scanner_psf_mm = glm::dvec3{1e-6};
+  const Phantom sharp = make_phantom(o);
+  const std::vector<glm::dvec3> cloud = gaussian_cloud(default_sigma(kind), 8192);
+  QuadratureError e;
+  for (const glm::dvec3& p : points) {
+    double sum = 0.0;
+    for (const glm::dvec3& d : cloud) sum += sharp.hu_at(p + d);
+    const double q = sum / double(cloud.size()), b = band.hu_at(p);
+    if (std::abs(q - b) > e.max_abs) e = {std::abs(q - b), e.points, p, b, q};
+    ++e.points;
+  }
+  return e;
+}
+
+// The pipe's walls: radial ones (in-plane sigma) and the cap's face (the slices' sigma), on the
+// pipe's 1150 HU steps.
+TEST(BandLimitedPhantom, PipeMatchesAQuadratureOfTheSharpObject) {
+  const Phantom p = make_phantom(small("pipe", 3));
+  const auto& pipe = p.sidecar.at("pipe");
+  const double cx = pipe.at("axis_mm")[0], cy = pipe.at("axis_mm")[1];
+  const double r = pipe.at("inner_radius_mm"), wall = pipe.at("wall_mm");
+  const double z_lo = pipe.at("lumen_z_mm")[0];
+  const glm::dvec3 s = default_sigma("pipe");
+  std::vector<glm::dvec3> pts;
+  for (double t : {-1.5, -0.5, 0.0, 0.5, 1.5}) {
+    for (double a : {0.3, 1.9, 4.0}) {
+      const glm::dvec3 u{std::cos(a), std::sin(a), 0.0};
+      pts.push_back(glm::dvec3{cx, cy, 26.0} + (r + t * s.x) * u);
+      pts.push_back(glm::dvec3{cx, cy, 26.0} + (r + wall + t * s.x) * u);
+    }
+    pts.push_back({cx + 1.0, cy, z_lo + t * s.z});
+  }
+  const QuadratureError e = quadrature_error("pipe", pts);
+  // Seen: up to 12.4 HU, on the inner wall (radius 3.75 mm): its curvature, as in the colon.
+  EXPECT_LT(e.max_abs, 20.0) << e.where();
+}
+
+// The colon's lumen wall where a ray from the centre line crosses it, a quarter of a fold period
+// from a fold (clear of its ridge and of the polyps midway), past the fluid pool. On a fold's
+// crest, whose radius of curvature is about sigma, the planar approximation does not hold: there
+// the erf profile is up to ~160 HU off the quadrature (docs/image-quality.md).
+TEST(BandLimitedPhantom, ColonMatchesAQuadratureOfTheSharpObject) {
+  PhantomOptions o = small("colon", 3);
+  o.noise_sigma_hu = 0.0;
+  o.scanner_psf_mm = glm::dvec3{0.0};
+  const Phantom band = make_phantom(o);
+  const glm::dvec3 s = default_sigma("colon");
+  const auto& folds = band.sidecar.at("folds");
+  const double first = folds.at("first_arc_mm"), period = folds.at("period_mm");
+  const double length = band.sidecar.at("lumen").at("length_mm");
+  std::vector<double> arc{0.0};
+  for (size_t i = 1; i < band.lumen_path_mm.size(); ++i)
+    arc.push_back(arc.back() + glm::length(band.lumen_path_mm[i] - band.lumen_path_mm[i - 1]));
+  std::vector<size_t> sites;
+  for (int k = 0; first + (k + 0.25) * period < 0.9 * length; k += 3) {
+    const double at = first + (k + 0.25) * period;
+    if (at < 0.3 * length) continue;
+    sites.push_back(size_t(std::lower_bound(arc.begin(), arc.end(), at) - arc.begin()));
+  }
+  std::vector<glm::dvec3> pts;
+  for (size_t i : sites) {
+    const glm::dvec3 c = band.lumen_path_mm[i];
+    const glm::dvec3 tangent =
+        glm::normalize(band.lumen_path_mm[i + 1] - band.lumen_path_mm[i - 1]);
+    glm::dvec3 u = glm::normalize(glm::cross(tangent, glm::dvec3{0.0, 0.0, 1.0}));
+    for (int side = 0; side < 2; ++side, u = glm::normalize(glm::cross(tangent, u))) {
+      // Midway between air and the wall (45 HU): the lumen's surface.
+      double lo = 0.0, hi = 0.0;
+      while (hi < 30.0 && band.hu_at(c + hi * u) < -477.5) hi += 0.25;
+      if (hi >= 30.0) continue;
+      lo = hi - 0.25;
+      for (int it = 0; it < 40; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        (band.hu_at(c + mid * u) < -477.5 ? lo : hi) = mid;
+      }
+      for (double t : {-1.0, 0.0, 1.0}) pts.push_back(c + (lo + t * s.x) * u);
+    }
+  }
+  ASSERT_GE(pts.size(), 18u);
+  const QuadratureError e = quadrature_error("colon", pts);
+  // 3 % of the 1045 HU step. Seen: up to 24 HU, mostly the tube's curvature (a radius of about
+  // 4 mm moves the blurred surface by about sigma^2 / 2R, which the planar profile ignores).
+  EXPECT_LT(e.max_abs, 35.0) << e.where();
+}
+
 TEST(Phantom, RejectsBadOptions) {
   PhantomOptions o;
   o.kind = "torus";
@@ -218,6 +360,9 @@ TEST(Phantom, RejectsBadOptions) {
   EXPECT_THROW(make_phantom(o), InputError);
   o.dims = {128, 128, 112};
   o.noise_sigma_hu = -1.0;
+  EXPECT_THROW(make_phantom(o), InputError);
+  o.noise_sigma_hu = 15.0;
+  o.scanner_psf_mm = glm::dvec3{0.5, -1.0, 0.5};
   EXPECT_THROW(make_phantom(o), InputError);
   EXPECT_THROW(default_phantom_dims("cube"), InputError);
 }

@@ -68,17 +68,26 @@ Phantom make_pipe(const PhantomOptions& options, glm::ivec3 dims) {
   v.spacing_mm = sp;
   v.origin_mm = {0.0, 0.0, 0.0};
   v.hu = zeroed<int16_t>(v.voxel_count());
-  const auto value_at = [radius, wall, cx, cy, z_lo, z_hi, ramp,
+  const Psf psf = make_psf(options, sp, ramp);
+  const auto value_at = [radius, wall, cx, cy, z_lo, z_hi, psf,
                          polyps = out.polyps](const glm::dvec3& w) {
     const double rr = std::sqrt((w.x - cx) * (w.x - cx) + (w.y - cy) * (w.y - cy));
+    const glm::dvec3 radial{w.x - cx, w.y - cy, 0.0};
     double value = kAirHu;
-    value = blend(value, kPlasticHu, coverage(rr - (radius + wall), ramp));
-    const double lumen = coverage(std::max({rr - radius, z_lo - w.z, w.z - z_hi}), ramp);
+    value = blend(value, kPlasticHu, psf.cover(rr - (radius + wall), radial));
+    // The lumen is the intersection of the cylinder and the slab between the caps; its distance's
+    // gradient is that of whichever bound is active.
+    const double side = rr - radius, below = z_lo - w.z, above = w.z - z_hi;
+    const double lumen_sd = std::max({side, below, above});
+    const glm::dvec3 lumen_grad = lumen_sd == side    ? radial
+                                  : lumen_sd == below ? glm::dvec3{0.0, 0.0, -1.0}
+                                                      : glm::dvec3{0.0, 0.0, 1.0};
+    const double lumen = psf.cover(lumen_sd, lumen_grad);
     value = blend(value, kAirHu, lumen);
     for (const PhantomPolyp& p : polyps) {
       const double d = glm::length(w - p.centre_mm);
-      if (d > p.radius_mm + ramp) continue;
-      value = blend(value, p.hu, coverage(d - p.radius_mm, ramp) * lumen);
+      if (d > p.radius_mm + psf.reach) continue;
+      value = blend(value, p.hu, psf.cover(d - p.radius_mm, w - p.centre_mm) * lumen);
     }
     return value;
   };
@@ -137,6 +146,8 @@ Phantom make_pipe(const PhantomOptions& options, glm::ivec3 dims) {
       {"polyps", polyps},
       {"camera", to_json(out.camera)},
   };
+  // Only when on, so today's sidecars stay as they were.
+  if (psf.band_limited) out.sidecar["scanner_psf_fwhm_mm"] = psf_json(psf);
   return out;
 }
 

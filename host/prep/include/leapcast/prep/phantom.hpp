@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,12 @@ struct PhantomOptions {
   // false: the colon's pool is air, the phantom otherwise the same voxel for voxel (noise too), so
   // it is what electronic cleansing (cleanse.hpp) should give. The pipe has no pool.
   bool tagged_fluid = true;
+  // The scanner's point-spread function as a Gaussian's FWHM in mm per axis (0 on an axis: that
+  // axis's voxel spacing). Set, the phantom is band-limited: every surface is the sharp object
+  // convolved with that PSF (an erf profile across it), and hu_at is that same smooth field, the
+  // object the scanner saw (docs/image-quality.md). Unset: today's linear ramp one mean voxel
+  // spacing wide, byte for byte as before.
+  std::optional<glm::dvec3> scanner_psf_mm;
   int threads = 0;  // 0: all hardware threads. The bytes produced never depend on it.
 };
 
