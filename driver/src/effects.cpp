@@ -49,6 +49,10 @@ void Effects::validate() const {
     throw InputError("effects: prefilter_mm must be in [0, 5] mm, got " +
                      std::to_string(prefilter_mm));
   }
+  if (!(resample_mm == 0.0 || (resample_mm >= 0.1 && resample_mm <= 5.0))) {
+    throw InputError("effects: resample_mm must be 0 (off) or in [0.1, 5] mm, got " +
+                     std::to_string(resample_mm));
+  }
 }
 
 std::string to_string(Shading s) {

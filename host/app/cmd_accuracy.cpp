@@ -9,6 +9,7 @@
 #include "leapcast/accuracy/continuous.hpp"
 #include "leapcast/accuracy/metrics.hpp"
 #include "leapcast/prep/prefilter.hpp"
+#include "leapcast/prep/resample.hpp"
 #include "views.hpp"
 
 #include "commands.hpp"
@@ -56,6 +57,9 @@ struct QualityOption {
   std::string name;
   double prefilter_mm = 0.0;
   Gradient gradient = Gradient::kCentral;
+  double resample_mm = 0.0;
+  // The prepared volume this option renders: the prep-time filter and resampling it applies.
+  std::pair<double, double> volume_key() const { return {prefilter_mm, resample_mm}; }
 };
 
 std::vector<QualityOption> quality_options() {
@@ -65,7 +69,10 @@ std::vector<QualityOption> quality_options() {
           {"prefilter 0.5", 0.5, Gradient::kCentral},
           {"prefilter 0.7", 0.7, Gradient::kCentral},
           {"prefilter 0.35 + sobel", 0.35, Gradient::kSobel},
-          {"prefilter 0.5 + sobel", 0.5, Gradient::kSobel}};
+          {"prefilter 0.5 + sobel", 0.5, Gradient::kSobel},
+          {"resample 0.7", 0.0, Gradient::kCentral, 0.7},
+          {"resample 0.5", 0.0, Gradient::kCentral, 0.5},
+          {"resample 0.5 + sobel", 0.0, Gradient::kSobel, 0.5}};
 }
 
 std::string file_stem(const std::string& s) {
@@ -102,6 +109,7 @@ QualityView quality_view(const std::string& name, const AccuracyArgs& a) {
     ph.dims = {d.x / 2, d.y / 2, d.z / 2};
     ph.threads = a.threads;
     if (a.noise_sigma_hu >= 0.0) ph.noise_sigma_hu = a.noise_sigma_hu;
+    ph.scanner_psf_mm = parse_scanner_psf(a.scanner_psf);
     prep::Phantom phantom = prep::make_phantom(ph);
     const std::vector<NamedView> views = phantom_views(name, phantom);
     const NamedView& nv = name == "pipe" ? views.front() : views.at(1);
@@ -114,23 +122,33 @@ QualityView quality_view(const std::string& name, const AccuracyArgs& a) {
 }
 
 using PreparedVolumes =
-    std::map<double,
+    std::map<std::pair<double, double>,
              std::pair<std::shared_ptr<const Volume>, std::shared_ptr<const DistanceField>>>;
+constexpr std::pair<double, double> kRawVolume{0.0, 0.0};
 
-// One prepared volume per prefilter: Ds is built from the volume the backend renders. The chest
-// takes the camera its unfiltered prep suggests.
-PreparedVolumes prepare_per_prefilter(QualityView& q, const std::vector<QualityOption>& opts,
-                                      bool chest, int threads) {
+// One prepared volume per prefilter and resampling (in that order, as host/app/session.cpp
+// applies them): Ds is built from the volume the backend renders. The chest takes the camera its
+// unfiltered prep suggests.
+PreparedVolumes prepare_per_volume(QualityView& q, const std::vector<QualityOption>& opts,
+                                   bool chest, int threads) {
   PreparedVolumes prepared;
   for (const QualityOption& o : opts) {
-    if (prepared.count(o.prefilter_mm)) continue;
-    Volume v = prep::prefilter_volume(q.raw, o.prefilter_mm, threads);
+    if (prepared.count(o.volume_key())) continue;
+    Volume v = prep::resample_volume(prep::prefilter_volume(q.raw, o.prefilter_mm, threads),
+                                     o.resample_mm, threads);
     const prep::PrepResult pr = prep::prepare(v, q.po);
-    if (chest && o.prefilter_mm == 0.0) q.camera = pr.camera;
-    prepared[o.prefilter_mm] = {std::make_shared<const Volume>(std::move(v)),
+    if (chest && o.volume_key() == kRawVolume) q.camera = pr.camera;
+    prepared[o.volume_key()] = {std::make_shared<const Volume>(std::move(v)),
                                 std::make_shared<const DistanceField>(pr.field)};
   }
   return prepared;
+}
+
+// What the software renderer holds for a volume, in MB: its grids (host/app/session.cpp's
+// accounting: 17 bytes per voxel of the grid padded by two voxels a side) and the int16 volume.
+double software_mb(const Volume& v) {
+  const glm::ivec3 d = v.dims + glm::ivec3(4);
+  return (17.0 * double(d.x) * d.y * d.z + 2.0 * double(v.voxel_count())) / 1e6;
 }
 
 // The continuous truth at the default effects, and its row: today's truth (trilinear, double
@@ -158,12 +176,12 @@ Image continuous_truth(const QualityView& q, const PreparedVolumes& prepared, co
   ro.params["step_mm"] = std::to_string(a.truth_step_mm);
   ro.params["early_termination"] = std::to_string(base.early_termination);
   auto ref = make_renderer("reference", ro);
-  ref->set_volume(prepared.at(0.0).first);
+  ref->set_volume(prepared.at(kRawVolume).first);
   ref->set_transfer_function(transfer_function_preset("wall"));
   ref->set_effects(base);
   const Frame tri = ref->render(q.camera, a.size, a.size);
   char line[256];
-  std::snprintf(line, sizeof line, "| %s | trilinear truth | %.2f | | %.4f | %.2f | | | |\n",
+  std::snprintf(line, sizeof line, "| %s | trilinear truth | %.2f | | %.4f | %.2f | | | | |\n",
                 q.view.c_str(), psnr_rgb(truth, tri.image), accuracy::ssim(truth, tri.image),
                 accuracy::ring_rms(truth, tri.image));
   md << line;
@@ -190,7 +208,7 @@ TimedOptions time_options(const QualityView& q, const PreparedVolumes& prepared,
     RendererOptions ro;
     ro.threads = a.threads;
     auto r = make_renderer("software", ro);
-    const auto& [vol, field] = prepared.at(opts[i].prefilter_mm);
+    const auto& [vol, field] = prepared.at(opts[i].volume_key());
     r->set_volume(vol);
     r->set_distance_field(field);
     r->set_transfer_function(transfer_function_preset("wall"));
@@ -198,6 +216,7 @@ TimedOptions time_options(const QualityView& q, const PreparedVolumes& prepared,
     Effects e = base;
     e.gradient = opts[i].gradient;
     e.prefilter_mm = opts[i].prefilter_mm;
+    e.resample_mm = opts[i].resample_mm;
     e.leap = LeapMode::kPure;
     r->set_effects(e);
     const Frame pure = r->render(q.camera, a.size, a.size);
@@ -220,25 +239,26 @@ TimedOptions time_options(const QualityView& q, const PreparedVolumes& prepared,
 
 // A row per option (against the continuous truth where there is one, and against today's time),
 // with its image and error map.
-void option_rows(const QualityView& q, const std::vector<QualityOption>& opts,
-                 const TimedOptions& t, const Image& truth, const AccuracyArgs& a,
-                 std::ostringstream& md) {
+void option_rows(const QualityView& q, const PreparedVolumes& prepared,
+                 const std::vector<QualityOption>& opts, const TimedOptions& t, const Image& truth,
+                 const AccuracyArgs& a, std::ostringstream& md) {
   const bool continuous = bool(q.continuous);
   const double base_ms = median(t.ms[0]);
   const double base_db = continuous ? psnr_rgb(truth, t.frames[0].image) : 0.0;
   for (size_t i = 0; i < opts.size(); ++i) {
     const double ms = median(t.ms[i]);
+    const double mb = software_mb(*prepared.at(opts[i].volume_key()).first);
     const Image& im = t.frames[i].image;
     char line[512];
     if (continuous) {
       const double db = psnr_rgb(truth, im);
-      std::snprintf(line, sizeof line,
-                    "| %s | %s | %.2f | %+.2f | %.4f | %.2f | %.1f | %.2f | %s |\n", q.view.c_str(),
-                    opts[i].name.c_str(), db, db - base_db, accuracy::ssim(truth, im),
-                    accuracy::ring_rms(truth, im), ms, ms / base_ms, t.same[i] ? "yes" : "NO");
+      std::snprintf(
+          line, sizeof line, "| %s | %s | %.2f | %+.2f | %.4f | %.2f | %.1f | %.2f | %.0f | %s |\n",
+          q.view.c_str(), opts[i].name.c_str(), db, db - base_db, accuracy::ssim(truth, im),
+          accuracy::ring_rms(truth, im), ms, ms / base_ms, mb, t.same[i] ? "yes" : "NO");
     } else {
-      std::snprintf(line, sizeof line, "| %s | %s | - | - | - | - | %.1f | %.2f | %s |\n",
-                    q.view.c_str(), opts[i].name.c_str(), ms, ms / base_ms,
+      std::snprintf(line, sizeof line, "| %s | %s | - | - | - | - | %.1f | %.2f | %.0f | %s |\n",
+                    q.view.c_str(), opts[i].name.c_str(), ms, ms / base_ms, mb,
                     t.same[i] ? "yes" : "NO");
     }
     md << line;
@@ -259,7 +279,7 @@ int run_quality(const AccuracyArgs& a) {
   const std::vector<QualityOption> opts = quality_options();
   std::ostringstream md;
   md << "| view | option | PSNR dB vs continuous | gain dB | SSIM | ring LSB | ms (median) | "
-        "x today | leap == pure |\n|---|---|---|---|---|---|---|---|---|\n";
+        "x today | MB | leap == pure |\n|---|---|---|---|---|---|---|---|---|---|\n";
   io::OutputSet outputs;
   if (!a.out_dir.empty()) outputs.folder(a.out_dir);
   for (const std::string& name : a.scenes) {
@@ -268,12 +288,12 @@ int run_quality(const AccuracyArgs& a) {
     }
     progress.update("scene " + name, 0.0);
     QualityView q = quality_view(name, a);
-    const PreparedVolumes prepared = prepare_per_prefilter(q, opts, name == "chest", a.threads);
+    const PreparedVolumes prepared = prepare_per_volume(q, opts, name == "chest", a.threads);
     progress.finish("scene " + name);
     Image truth;
     if (q.continuous) truth = continuous_truth(q, prepared, a, progress, md);
     const TimedOptions t = time_options(q, prepared, opts, a, progress);
-    option_rows(q, opts, t, truth, a, md);
+    option_rows(q, prepared, opts, t, truth, a, md);
   }
   if (!a.out_dir.empty()) {
     imageio::write_text_file((fs::path(a.out_dir) / "quality.md").string(), md.str());

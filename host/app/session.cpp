@@ -9,6 +9,7 @@
 #include "leapcast/prep/phantom.hpp"
 #include "leapcast/prep/prefilter.hpp"
 #include "leapcast/prep/prep.hpp"
+#include "leapcast/prep/resample.hpp"
 
 namespace leapcast::app {
 
@@ -45,12 +46,20 @@ LoadedScene load_scene_data(const scene::Scene& s, Progress& progress, int threa
     out.volume = std::make_shared<Volume>(io::read_volume(s.volume.path, read));
     progress.finish("read volume");
   }
-  const bool filtered = s.effects.prefilter_mm > 0.0;
-  if (filtered) {
+  const bool resampled =
+      prep::resampled_dims(*out.volume, s.effects.resample_mm) != out.volume->dims;
+  const bool filtered = s.effects.prefilter_mm > 0.0 || resampled;
+  if (s.effects.prefilter_mm > 0.0) {
     progress.update("prefilter", 0.0);
     out.volume = std::make_shared<Volume>(
         prep::prefilter_volume(*out.volume, s.effects.prefilter_mm, threads));
     progress.finish("prefilter");
+  }
+  if (resampled) {
+    progress.update("resample", 0.0);
+    out.volume = std::make_shared<Volume>(
+        prep::resample_volume(*out.volume, s.effects.resample_mm, threads));
+    progress.finish("resample");
   }
   if (s.cleanse.on) {
     progress.update("cleanse", 0.0);
@@ -60,8 +69,8 @@ LoadedScene load_scene_data(const scene::Scene& s, Progress& progress, int threa
     out.volume = std::make_shared<Volume>(prep::cleanse_volume(*out.volume, co, &out.cleansed));
     progress.finish("cleanse");
   }
-  // A scene's explicit Ds describes the volume as read, not the cleansed one.
-  if (!s.distance_field.empty() && !s.cleanse.on) {
+  // A scene's explicit Ds describes the volume as read, not the cleansed or resampled one.
+  if (!s.distance_field.empty() && !s.cleanse.on && !resampled) {
     auto f = std::make_shared<DistanceField>(io::read_distance_field(s.distance_field));
     if (f->dims != out.volume->dims) {
       throw InputError(s.distance_field + ": distance field is " + std::to_string(f->dims.x) + "x" +

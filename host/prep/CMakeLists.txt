@@ -11,6 +11,7 @@ add_library(leapcast_prep STATIC
   suggest_camera.cpp
   prep.cpp
   prefilter.cpp
+  resample.cpp
   cleanse.cpp
   cache.cpp)
 target_include_directories(leapcast_prep PUBLIC include PRIVATE .)
@@ -27,3 +28,4 @@ target_link_libraries(leapcast_prep_bench PRIVATE leapcast_prep leapcast_io TBB:
 target_compile_definitions(leapcast_prep_bench PRIVATE LEAPCAST_DATA_DIR="${LEAPCAST_DATA_DIR}")
 leapcast_add_test(prep_cleanse_test SOURCES cleanse_test.cpp LIBS leapcast_prep leapcast_driver)
 leapcast_add_test(prep_prefilter_test SOURCES prefilter_test.cpp LIBS leapcast_prep leapcast_driver)
+leapcast_add_test(prep_resample_test SOURCES resample_test.cpp LIBS leapcast_prep leapcast_driver)

@@ -166,7 +166,7 @@ Cleansing parse_cleansing(const Ctx& c, const json& cl) {
 void parse_effects(const Ctx& c, const json& e, const std::string& what, Scene& s) {
   only_keys(c, e, "effects",
             {"shading", "gradient", "early_termination", "invalid_leap", "biopsy_reuse",
-             "prefilter_mm", "cleanse"});
+             "prefilter_mm", "resample_mm", "cleanse"});
   try {
     if (e.contains("shading"))
       s.effects.shading = parse_shading(text(c, e["shading"], "effects.shading"));
@@ -182,6 +182,11 @@ void parse_effects(const Ctx& c, const json& e, const std::string& what, Scene& 
   }
   if (e.contains("prefilter_mm")) {
     s.effects.prefilter_mm = number_in(c, e["prefilter_mm"], "effects.prefilter_mm", 0, 5);
+  }
+  if (e.contains("resample_mm")) {
+    s.effects.resample_mm = number_in(c, e["resample_mm"], "effects.resample_mm", 0, 5);
+    if (s.effects.resample_mm > 0.0 && s.effects.resample_mm < 0.1)
+      c.fail("effects.resample_mm", "must be 0 (off) or in [0.1, 5] mm");
   }
   if (e.contains("cleanse")) s.cleanse = parse_cleansing(c, e["cleanse"]);
   if (e.contains("invalid_leap")) {
@@ -369,6 +374,7 @@ json scene_to_json(const Scene& s, const std::string& base_dir) {
                   {"biopsy_reuse", s.effects.biopsy_reuse}};
   // Written only when on, so scenes without it stay as they were.
   if (s.effects.prefilter_mm > 0.0) j["effects"]["prefilter_mm"] = s.effects.prefilter_mm;
+  if (s.effects.resample_mm > 0.0) j["effects"]["resample_mm"] = s.effects.resample_mm;
   if (s.cleanse.on) {
     j["effects"]["cleanse"] = {{"fluid_hu", s.cleanse.fluid_hu},
                                {"tissue_hu", s.cleanse.tissue_hu}};

@@ -64,9 +64,14 @@ struct Effects {
   // applied by the host to the volume before preprocessing; 0 = off. Backends ignore it: the
   // volume they are given is already filtered, which is why every backend supports it.
   double prefilter_mm = 0.0;
+  // Prep-time resampling: every axis coarser than this many mm is resampled to it by a cubic
+  // (Catmull-Rom) interpolant (prep::resample_volume), after the prefilter; 0 = off. Like the
+  // prefilter it changes only the volume the backends are given (and its grid).
+  double resample_mm = 0.0;
 
   // Throws InputError naming the bad field (step not finite or outside [0.01, 10] mm,
-  // termination threshold outside (0, 1], prefilter outside [0, 5] mm).
+  // termination threshold outside (0, 1], prefilter outside [0, 5] mm, resample neither 0 nor
+  // in [0.1, 5] mm).
   void validate() const;
 };
 
