@@ -163,5 +163,15 @@ suggested=$(sed -n 's/.*(e\.g\. \([0-9x]*\)).*/\1/p' err.txt)
 [ -n "$suggested" ] || fail "no size suggested: $(cat err.txt)"
 ok "$bin" phantom colon -o c2 --size "$suggested"
 
+# A band-limited phantom records its PSF; a bad PSF is refused and leaves nothing behind.
+ok "$bin" phantom pipe -o psf --size 64x64x48 --scanner-psf spacing
+grep -q '"scanner_psf_fwhm_mm"' psf/pipe.json || fail "no scanner_psf_fwhm_mm in the sidecar"
+refused "--scanner-psf" "$bin" phantom pipe -o psf2 --size 64x64x48 --scanner-psf 0.5,x,1
+absent psf2
+# A scene that resamples renders (the session resamples before it builds Ds).
+sed 's/"effects": *{/"effects": {"resample_mm": 0.5, /' ph/scene.json >resampled.json
+grep -q resample_mm resampled.json || fail "could not add resample_mm to the scene"
+ok "$bin" render resampled.json --size 32x32 -o resampled.png
+
 no_temps
 echo "cli_outputs_test: all passed"

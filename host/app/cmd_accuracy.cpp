@@ -53,6 +53,8 @@ accuracy::StudyScene make_scene(const std::string& name, const AccuracyArgs& a) 
 }
 
 // One reconstruction option of the image-quality study.
+constexpr double kIsotropic = -1.0;  // resample_mm: the view's finest spacing (view_options)
+
 struct QualityOption {
   std::string name;
   double prefilter_mm = 0.0;
@@ -70,9 +72,30 @@ std::vector<QualityOption> quality_options() {
           {"prefilter 0.7", 0.7, Gradient::kCentral},
           {"prefilter 0.35 + sobel", 0.35, Gradient::kSobel},
           {"prefilter 0.5 + sobel", 0.5, Gradient::kSobel},
-          {"resample 0.7", 0.0, Gradient::kCentral, 0.7},
+          {"resample iso", 0.0, Gradient::kCentral, kIsotropic},
           {"resample 0.5", 0.0, Gradient::kCentral, 0.5},
-          {"resample 0.5 + sobel", 0.0, Gradient::kSobel, 0.5}};
+          {"resample iso + sobel", 0.0, Gradient::kSobel, kIsotropic}};
+}
+
+// The options as one view runs them: "iso" resamples to the view's finest spacing (only the
+// slices are refined), and an option whose grid would exceed kMaxGrowth times the view's voxels is
+// left out (named in `skipped`): at 0.5 mm the chest CT's 37 M voxels become 586 M, more than the
+// machine's memory once prepared and rendered.
+constexpr double kMaxGrowth = 5.0;
+std::vector<QualityOption> view_options(const std::vector<QualityOption>& opts, const Volume& raw,
+                                        std::string* skipped) {
+  std::vector<QualityOption> out;
+  const double finest = std::min({raw.spacing_mm.x, raw.spacing_mm.y, raw.spacing_mm.z});
+  for (QualityOption o : opts) {
+    if (o.resample_mm == kIsotropic) o.resample_mm = finest;
+    const glm::ivec3 d = prep::resampled_dims(raw, o.resample_mm);
+    if (double(d.x) * d.y * d.z > kMaxGrowth * double(raw.voxel_count())) {
+      *skipped += (skipped->empty() ? "" : ", ") + o.name;
+      continue;
+    }
+    out.push_back(o);
+  }
+  return out;
 }
 
 std::string file_stem(const std::string& s) {
@@ -276,7 +299,7 @@ void option_rows(const QualityView& q, const PreparedVolumes& prepared,
 // against today's rendering within one run, and measured against the continuous truth.
 int run_quality(const AccuracyArgs& a) {
   Progress progress(a.quiet);
-  const std::vector<QualityOption> opts = quality_options();
+  const std::vector<QualityOption> all_opts = quality_options();
   std::ostringstream md;
   md << "| view | option | PSNR dB vs continuous | gain dB | SSIM | ring LSB | ms (median) | "
         "x today | MB | leap == pure |\n|---|---|---|---|---|---|---|---|---|---|\n";
@@ -288,12 +311,18 @@ int run_quality(const AccuracyArgs& a) {
     }
     progress.update("scene " + name, 0.0);
     QualityView q = quality_view(name, a);
+    std::string skipped;
+    const std::vector<QualityOption> opts = view_options(all_opts, q.raw, &skipped);
     const PreparedVolumes prepared = prepare_per_volume(q, opts, name == "chest", a.threads);
     progress.finish("scene " + name);
     Image truth;
     if (q.continuous) truth = continuous_truth(q, prepared, a, progress, md);
     const TimedOptions t = time_options(q, prepared, opts, a, progress);
     option_rows(q, prepared, opts, t, truth, a, md);
+    if (!skipped.empty()) {
+      md << "| " << q.view << " | " << skipped << " | not run: over " << kMaxGrowth
+         << " times the voxels | | | | | | | |\n";
+    }
   }
   if (!a.out_dir.empty()) {
     imageio::write_text_file((fs::path(a.out_dir) / "quality.md").string(), md.str());

@@ -63,6 +63,14 @@ TEST(Scene, ReconstructionEffects) {
   EXPECT_DOUBLE_EQ(back.effects.prefilter_mm, 0.5);
   j["effects"]["prefilter_mm"] = 7;
   EXPECT_NE(error_of(j).find("effects.prefilter_mm"), std::string::npos);
+  j["effects"]["prefilter_mm"] = 0.5;
+  EXPECT_FALSE(scene_to_json(s, "")["effects"].contains("resample_mm"));
+  j["effects"]["resample_mm"] = 0.5;
+  const Scene r = scene_from_json(j, "", "s.json");
+  EXPECT_DOUBLE_EQ(r.effects.resample_mm, 0.5);
+  EXPECT_DOUBLE_EQ(scene_from_json(scene_to_json(r, ""), "", "s.json").effects.resample_mm, 0.5);
+  j["effects"]["resample_mm"] = 0.05;
+  EXPECT_NE(error_of(j).find("effects.resample_mm"), std::string::npos);
 }
 
 TEST(Scene, CleansingIsOffUnlessAskedAndItsValuesAreChecked) {
