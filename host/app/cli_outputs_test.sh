@@ -169,9 +169,9 @@ grep -q '"scanner_psf_fwhm_mm"' psf/pipe.json || fail "no scanner_psf_fwhm_mm in
 refused "--scanner-psf" "$bin" phantom pipe -o psf2 --size 64x64x48 --scanner-psf 0.5,x,1
 absent psf2
 # A scene that resamples renders (the session resamples before it builds Ds).
-sed 's/"effects": *{/"effects": {"resample_mm": 0.5, /' ph/scene.json >resampled.json
-grep -q resample_mm resampled.json || fail "could not add resample_mm to the scene"
-ok "$bin" render resampled.json --size 32x32 -o resampled.png
+sed 's/"effects": *{/"effects": {"resample_mm": 0.5, /' ph/scene.json >ph/resampled.json
+grep -q resample_mm ph/resampled.json || fail "could not add resample_mm to the scene"
+ok "$bin" render ph/resampled.json --size 32x32 -o resampled.png
 
 no_temps
 echo "cli_outputs_test: all passed"
