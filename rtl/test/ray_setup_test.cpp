@@ -110,7 +110,10 @@ TEST(RtlRaySetup, MatchesDatapath) {
   }
   std::printf("[ vectors  ] %llu rays, %llu with a non-empty range\n", (unsigned long long)checked,
               (unsigned long long)valid);
-  EXPECT_GT(valid, checked / 10);
+  // The range comparison must have been exercised. With a third of the frames orthographic and
+  // their origins anywhere, about a tenth of the rays meet the volume (9.5 to 13.7 % over 25
+  // seeds), so a floor of a tenth failed one seed in six: the floor is a twenty-fifth.
+  EXPECT_GT(valid, checked / 25);
 }
 
 }  // namespace
