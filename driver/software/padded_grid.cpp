@@ -1,6 +1,10 @@
 #include "padded_grid.hpp"
 
+#include <sys/mman.h>
+
 #include <algorithm>
+#include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <new>
 #include <stdexcept>
@@ -126,7 +130,7 @@ PaddedVolume pad_volume(const Volume& volume, GridOrder order, int brick_log2, b
   out.layout = PaddedLayout(volume.dims, order, brick_log2);
   // The values in row order, where neighbours are fixed strides apart.
   const PaddedLayout L(volume.dims);
-  std::vector<uint16_t> value(L.size(), 0);
+  GridVector<uint16_t> value(L.size());  // zero, padding included
   for_slices(volume.dims.z, [&](int z) {
     for (int y = 0; y < volume.dims.y; ++y) {
       const int16_t* in = &volume.hu[volume.index(0, y, z)];
@@ -134,7 +138,7 @@ PaddedVolume pad_volume(const Volume& volume, GridOrder order, int brick_log2, b
       for (int x = 0; x < volume.dims.x; ++x) row[x] = voxel12(in[x]);
     }
   });
-  GridVector<uint16_t> cell_max(L.size(), 0);
+  GridVector<uint16_t> cell_max(L.size());
   const ptrdiff_t sy = L.address.sy, sz = L.address.sz;
   // Neighbours beyond the padded grid are zeros too, and so is everything next to them: only
   // voxels at least one voxel inside the padded grid get a non-zero record.
@@ -161,7 +165,8 @@ PaddedVolume pad_volume(const Volume& volume, GridOrder order, int brick_log2, b
                        smoothed(i, sz, 1, sy)};
   };
   // Straight into the layout's order, bricks and aprons included: no copy of the largest grid.
-  out.records.assign(out.layout.size(), VoxelRecord{0, 0, 0, 0});
+  // The grid starts zero, so only the records that can be non-zero are written.
+  out.records.resize(out.layout.size());
   const glm::ivec3 n = L.padded;
   for_each_run(out.layout, [&](size_t dst, int px, int py, int pz, int count) {
     if (pz < 1 || pz > n.z - 2 || py < 1 || py > n.y - 2) return;
@@ -465,7 +470,7 @@ PaddedDistance pad_distance(const DistanceField& field, double unit_mm, GridOrde
                             int brick_log2) {
   PaddedDistance d;
   d.layout = PaddedLayout(field.dims);
-  d.units.assign(d.layout.size(), 0);
+  d.units.resize(d.layout.size());  // zero: padding and wall need no writes
   d.unit_mm = unit_mm;
   d.max_mm = 65535.0 * d.unit_mm;
   const double inv_unit = 1.0 / d.unit_mm;
@@ -477,8 +482,10 @@ PaddedDistance pad_distance(const DistanceField& field, double unit_mm, GridOrde
         // The conversion truncates, which is floor() for the values >= 0 it sees: without SSE4.1
         // std::floor is a library call per voxel, a second of the first leap frame.
         const double units = static_cast<double>(in[x]) * inv_unit;
-        // NaN and negatives are treated as wall: no leap.
-        out[x] = units >= 0.0 ? static_cast<uint16_t>(std::min(units, 65535.0)) : 0;
+        // NaN and negatives are treated as wall: no leap. Ds is 0 beyond the lumen, most of the
+        // volume, and a page holding only zeros is never written.
+        const uint16_t u = units >= 0.0 ? static_cast<uint16_t>(std::min(units, 65535.0)) : 0;
+        if (u != 0) out[x] = u;
       }
     }
   });

@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <glm/vec3.hpp>
@@ -15,7 +16,12 @@ namespace leapcast::software {
 
 // Allocates big grids on 2 MiB boundaries and asks the kernel for transparent huge pages: rays
 // step through z slices tens of kB apart, and with 4 kB pages nearly every sample needs a new TLB
-// entry.
+// entry. Every allocation is zero already (big ones are fresh pages from mmap, small ones are
+// cleared), so a grid's elements are default-initialised, not value-initialised: writing the
+// zeros again would cost a pass over the grid on top of the kernel's own page clearing, and a
+// grid that is mostly zero (padding, Ds outside the lumen) then touches only the pages it writes.
+// So a GridVector<T>(n) or a first resize(n) holds zeros, but one that shrinks and then grows
+// again keeps whatever its reused elements held: callers that reuse a grid overwrite it.
 template <class T>
 struct HugePageAllocator {
   using value_type = T;
@@ -25,11 +31,21 @@ struct HugePageAllocator {
   T* allocate(size_t n);
   void deallocate(T* p, size_t n);
   template <class U>
+  void construct(U* p) noexcept {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <class U, class... Args>
+  void construct(U* p, Args&&... args) {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
+  template <class U>
   bool operator==(const HugePageAllocator<U>&) const {
     return true;
   }
 };
-void* huge_page_allocate(size_t bytes);
+// `bytes` of zeros; huge pages are asked for when `huge`, else the pages stay 4 kB so that a
+// sparse grid only costs the pages it writes.
+void* huge_page_allocate(size_t bytes, bool huge = true);
 void huge_page_deallocate(void* p, size_t bytes);
 template <class T>
 T* HugePageAllocator<T>::allocate(size_t n) {

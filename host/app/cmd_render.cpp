@@ -89,7 +89,7 @@ int run_render(const RenderArgs& a) {
   };
   auto t = Clock::now();
   Progress progress;
-  const LoadedScene loaded = load_scene_data(s, progress, a.threads);
+  const LoadedScene loaded = load_scene_data(s, progress, a.threads, /*need_field=*/false);
   const double load_ms = ms_since(t);
   t = Clock::now();
   configure_renderer(*renderer, loaded);

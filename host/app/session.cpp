@@ -24,7 +24,8 @@ std::string cleansed_cache_name(const std::string& volume_path) {
 
 }  // namespace
 
-LoadedScene load_scene_data(const scene::Scene& s, Progress& progress, int threads) {
+LoadedScene load_scene_data(const scene::Scene& s, Progress& progress, int threads,
+                            bool need_field) {
   LoadedScene out;
   out.scene = s;
   auto stage = [&progress](const std::string& name, double f) { progress.update(name, f); };
@@ -60,8 +61,10 @@ LoadedScene load_scene_data(const scene::Scene& s, Progress& progress, int threa
     out.volume = std::make_shared<Volume>(prep::cleanse_volume(*out.volume, co, &out.cleansed));
     progress.finish("cleanse");
   }
-  // A scene's explicit Ds describes the volume as read, not the cleansed one.
-  if (!s.distance_field.empty() && !s.cleanse.on) {
+  const bool leaps = s.effects.leap != LeapMode::kPure && s.effects.leap != LeapMode::kZbuffer;
+  // A scene's explicit Ds describes the volume as read, not the cleansed one. A caller that only
+  // renders without leaping does not read it (it is twice the volume's bytes).
+  if (!s.distance_field.empty() && !s.cleanse.on && (leaps || need_field)) {
     auto f = std::make_shared<DistanceField>(io::read_distance_field(s.distance_field));
     if (f->dims != out.volume->dims) {
       throw InputError(s.distance_field + ": distance field is " + std::to_string(f->dims.x) + "x" +
@@ -79,7 +82,6 @@ LoadedScene load_scene_data(const scene::Scene& s, Progress& progress, int threa
       std::fprintf(stderr, "leapcast: %s; rebuilding the distance field\n", bad.c_str());
     }
   }
-  const bool leaps = s.effects.leap != LeapMode::kPure && s.effects.leap != LeapMode::kZbuffer;
   if (!out.field && leaps) {
     // The cache is keyed to the file's own voxels: a filtered volume is prepared afresh, and a
     // cleansed one has its own cache beside the file's (<stem>.cleansed.ds.nrrd and so on).

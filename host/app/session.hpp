@@ -22,8 +22,10 @@ struct LoadedScene {
 
 // Loads the scene's volume (reading the file or generating the phantom) and its Ds: the scene's
 // explicit field, else the prep cache beside the volume, else computed now (and cached when the
-// volume is a file). Phantoms are cached too, in `cache_dir` when it is given.
-LoadedScene load_scene_data(const scene::Scene& scene, Progress& progress, int threads);
+// volume is a file). Phantoms are cached too, in `cache_dir` when it is given. need_field false:
+// the caller only renders, so a scene that does not leap gets no field (field_source "none").
+LoadedScene load_scene_data(const scene::Scene& scene, Progress& progress, int threads,
+                            bool need_field = true);
 
 // Sends volume, field, TF, lighting and effects to a renderer.
 void configure_renderer(Renderer& r, const LoadedScene& s);

@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -232,6 +233,7 @@ void check_data_sizes(const std::string& path, const NrrdLayout& layout, const N
 }  // namespace
 
 void NrrdDeleter::operator()(Nrrd* n) const {
+  if (borrowed) n->data = nullptr;
   nrrdNuke(n);
 }
 
@@ -239,7 +241,7 @@ struct NrrdIoStateDeleter {
   void operator()(NrrdIoState* n) const { nrrdIoStateNix(n); }
 };
 
-NrrdPtr load_nrrd(const std::string& path) {
+NrrdPtr load_nrrd(const std::string& path, const NrrdDataTarget& into) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) {
     fail(path, std::filesystem::exists(path, ec) ? "not a regular file" : "no such file");
@@ -266,8 +268,19 @@ NrrdPtr load_nrrd(const std::string& path) {
                           static_cast<int>(nrrd->axis[2].size));
     check_read_memory(path, dims, static_cast<double>(bytes));
   }
+  if (into && nrrd->data == nullptr && bytes > 0) {
+    if (void* target = into(*nrrd, bytes)) {
+      nrrd->data = target;
+      nrrd.get_deleter().borrowed = true;
+    }
+  }
   if (nrrd->data == nullptr && bytes > 0) nrrd->data = allocate_bytes(bytes).release();
+  const void* given = nrrd->data;
   if (nrrdLoad(nrrd.get(), path.c_str(), nullptr) != 0) fail(path, teem_error());
+  // teem keeps a buffer of the right size; had it replaced ours, it would have freed it.
+  if (nrrd.get_deleter().borrowed && nrrd->data != given) {
+    throw std::logic_error(path + ": teem did not read into the buffer it was given");
+  }
   if (nrrd->data == nullptr) fail(path, "the NRRD holds no voxel data");
   if (nrrd->dim != 3) {
     fail(path, "is a " + std::to_string(nrrd->dim) + "-D NRRD; only 3-D volumes are supported");
@@ -343,11 +356,26 @@ std::string key_value(const Nrrd* nrrd, const char* key) {
 }  // namespace detail
 
 Volume read_nrrd(const std::string& path, const ReadOptions& options) {
-  auto nrrd = detail::load_nrrd(path);
+  const detail::Rescale rescale = detail::chosen_rescale(options, {});
+  // int16 samples in Volume order with no rescale are the Volume's own bytes: teem reads them
+  // straight into it.
+  Volume direct;
+  auto nrrd = detail::load_nrrd(path, [&](const Nrrd& header, size_t bytes) -> void* {
+    if (header.type != nrrdTypeShort || header.dim != 3 || !rescale.is_identity()) return nullptr;
+    const detail::NrrdGeometry g = detail::nrrd_geometry(&header, path);
+    const detail::AxisMap map = detail::map_to_world_axes(g.grid, path);
+    if (!map.identity) return nullptr;
+    direct = detail::make_volume(map);
+    if (direct.hu.size() * sizeof(int16_t) != bytes) return nullptr;
+    return direct.hu.data();
+  });
+  if (nrrd.get_deleter().borrowed) {
+    direct.validate(path);
+    return direct;
+  }
   const detail::NrrdGeometry g = detail::nrrd_geometry(nrrd.get(), path);
   const detail::AxisMap map = detail::map_to_world_axes(g.grid, path);
-  Volume volume = detail::convert_volume(nrrd->data, g.type, map, g.grid.dims,
-                                         detail::chosen_rescale(options, {}), path);
+  Volume volume = detail::convert_volume(nrrd->data, g.type, map, g.grid.dims, rescale, path);
   volume.validate(path);
   return volume;
 }

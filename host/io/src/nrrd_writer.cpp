@@ -15,6 +15,7 @@
 
 #include "atomic_file.hpp"
 #include "io_util.hpp"
+#include "leapcast/huge_pages.hpp"
 #include "leapcast/io/volume_io.hpp"
 #include "nrrd_reader.hpp"
 
@@ -172,7 +173,13 @@ void write_distance_field(const DistanceField& field, const std::string& path) {
 }
 
 DistanceField read_distance_field(const std::string& path) {
-  auto nrrd = detail::load_nrrd(path);
+  // Float samples are Ds's own values: teem reads them straight into the field.
+  std::vector<float> direct;
+  auto nrrd = detail::load_nrrd(path, [&](const Nrrd& header, size_t bytes) -> void* {
+    if (header.type != nrrdTypeFloat || bytes % sizeof(float) != 0) return nullptr;
+    direct = zeroed<float>(bytes / sizeof(float));
+    return direct.data();
+  });
   const detail::NrrdGeometry g = detail::nrrd_geometry(nrrd.get(), path);
   if (g.type != detail::Scalar::f32) fail(path, "a distance field must hold float samples");
   for (int a = 0; a < 3; ++a) {
@@ -191,8 +198,12 @@ DistanceField read_distance_field(const std::string& path) {
   if (field.kind.empty()) fail(path, "has no 'leapcast_kind' line; not a leapcast distance field");
   const size_t count = static_cast<size_t>(field.dims.x) * static_cast<size_t>(field.dims.y) *
                        static_cast<size_t>(field.dims.z);
-  const auto* data = static_cast<const float*>(nrrd->data);
-  field.ds_mm.assign(data, data + count);
+  if (nrrd.get_deleter().borrowed && direct.size() == count) {
+    field.ds_mm = std::move(direct);
+  } else {
+    const auto* data = static_cast<const float*>(nrrd->data);
+    field.ds_mm.assign(data, data + count);
+  }
   for (size_t i = 0; i < count; ++i) {
     if (!(field.ds_mm[i] >= 0.0f) || !std::isfinite(field.ds_mm[i])) {
       fail(path, "distance " + std::to_string(i) + " is negative or not finite");
