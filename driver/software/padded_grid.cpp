@@ -52,22 +52,38 @@ PaddedLayout::PaddedLayout(glm::ivec3 data_dims, GridOrder grid_order, int log2)
   count_ = size_t(address.brick_size) * size_t(bricks.x) * size_t(bricks.y) * size_t(bricks.z);
 }
 
-void* huge_page_allocate(size_t bytes) {
+void* huge_page_allocate(size_t bytes, bool huge) {
   constexpr size_t kHuge = size_t(2) << 20;
-  if (bytes < kHuge) return ::operator new(bytes);
+  if (bytes < kHuge) {
+    void* p = std::calloc(std::max<size_t>(bytes, 1), 1);
+    if (p == nullptr) throw std::bad_alloc();
+    return p;
+  }
+  // Fresh anonymous pages are zero, and a page is only backed once it is written. The mapping is
+  // over-allocated by one huge page and trimmed to a 2 MiB-aligned start.
   const size_t rounded = (bytes + kHuge - 1) / kHuge * kHuge;
-  void* p = ::operator new(rounded, std::align_val_t(kHuge));
+  void* raw =
+      mmap(nullptr, rounded + kHuge, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+  if (raw == MAP_FAILED) throw std::bad_alloc();
+  const auto base = reinterpret_cast<uintptr_t>(raw);
+  const uintptr_t aligned = (base + kHuge - 1) & ~(kHuge - 1);
+  if (aligned > base) munmap(raw, aligned - base);
+  const uintptr_t end = base + rounded + kHuge;
+  if (end > aligned + rounded) {
+    munmap(reinterpret_cast<void*>(aligned + rounded), end - aligned - rounded);
+  }
+  void* p = reinterpret_cast<void*>(aligned);
   // Only a hint: without huge pages the grid works the same, just with more TLB misses.
-  madvise(p, rounded, MADV_HUGEPAGE);
+  if (huge) madvise(p, rounded, MADV_HUGEPAGE);
   return p;
 }
 
 void huge_page_deallocate(void* p, size_t bytes) {
   constexpr size_t kHuge = size_t(2) << 20;
   if (bytes < kHuge) {
-    ::operator delete(p);
+    std::free(p);
   } else {
-    ::operator delete(p, std::align_val_t(kHuge));
+    munmap(p, (bytes + kHuge - 1) / kHuge * kHuge);
   }
 }
 
@@ -115,7 +131,7 @@ template <class T>
 GridVector<T> reorder(const GridVector<T>& rows, const PaddedLayout& layout) {
   if (layout.order == GridOrder::kRows) return rows;
   const PaddedLayout R(layout.dims);
-  GridVector<T> out(layout.size(), T{});
+  GridVector<T> out(layout.size());  // zero, aprons included
   for_each_run(layout, [&](size_t dst, int px, int py, int pz, int n) {
     std::copy_n(&rows[size_t(R.at(px, py, pz))], n, &out[dst]);
   });
@@ -125,27 +141,22 @@ template GridVector<VoxelRecord> reorder(const GridVector<VoxelRecord>&, const P
 template GridVector<uint16_t> reorder(const GridVector<uint16_t>&, const PaddedLayout&);
 template GridVector<uint8_t> reorder(const GridVector<uint8_t>&, const PaddedLayout&);
 
-PaddedVolume pad_volume(const Volume& volume, GridOrder order, int brick_log2, bool sobel) {
-  PaddedVolume out;
-  out.layout = PaddedLayout(volume.dims, order, brick_log2);
-  // The values in row order, where neighbours are fixed strides apart.
-  const PaddedLayout L(volume.dims);
-  GridVector<uint16_t> value(L.size());  // zero, padding included
-  for_slices(volume.dims.z, [&](int z) {
-    for (int y = 0; y < volume.dims.y; ++y) {
-      const int16_t* in = &volume.hu[volume.index(0, y, z)];
-      uint16_t* row = &value[L.index(0, y, z)];
-      for (int x = 0; x < volume.dims.x; ++x) row[x] = voxel12(in[x]);
-    }
-  });
-  GridVector<uint16_t> cell_max(L.size());
+namespace {
+
+// The records' difference lanes and cell_max from the values in row order, which `value(i)`
+// reads at row index i (zero in the padding). dst_index(run_dst, i) is where the record of row
+// index i goes. Only the difference lanes are written, so `value` may read the records' own value
+// lanes while other threads fill their neighbours' differences.
+template <class Value>
+void fill_differences(const Value& value, const PaddedLayout& L, PaddedVolume& out, bool sobel,
+                      GridVector<uint16_t>& cell_max) {
   const ptrdiff_t sy = L.address.sy, sz = L.address.sz;
   // Neighbours beyond the padded grid are zeros too, and so is everything next to them: only
   // voxels at least one voxel inside the padded grid get a non-zero record.
-  const auto central = [&](ptrdiff_t i) {
-    return VoxelRecord{int16_t(value[i]), int16_t(value[i + 1] - value[i - 1]),
-                       int16_t(value[i + sy] - value[i - sy]),
-                       int16_t(value[i + sz] - value[i - sz])};
+  const auto central = [&](ptrdiff_t i, VoxelRecord& r) {
+    r.dx = int16_t(value(i + 1) - value(i - 1));
+    r.dy = int16_t(value(i + sy) - value(i - sy));
+    r.dz = int16_t(value(i + sz) - value(i - sz));
   };
   // Integer weights 1 2 1 across each of the two other axes sum to 16; halved, the lane is
   // kSobelLaneScale times the normalised Sobel difference.
@@ -155,39 +166,70 @@ PaddedVolume pad_volume(const Volume& volume, GridOrder order, int brick_log2, b
     for (int a = -1; a <= 1; ++a)
       for (int b = -1; b <= 1; ++b) {
         const ptrdiff_t j = i + a * u + b * w;
-        sum += kW[a + 1] * kW[b + 1] * (int(value[j + along]) - int(value[j - along]));
+        sum += kW[a + 1] * kW[b + 1] * (int(value(j + along)) - int(value(j - along)));
       }
     return int16_t(sum >= 0 ? (sum + 1) / 2 : -((-sum + 1) / 2));
   };
-  const auto record = [&](ptrdiff_t i) {
-    if (!sobel) return central(i);
-    return VoxelRecord{int16_t(value[i]), smoothed(i, 1, sy, sz), smoothed(i, sy, 1, sz),
-                       smoothed(i, sz, 1, sy)};
+  const auto record = [&](ptrdiff_t i, VoxelRecord& r) {
+    if (!sobel) return central(i, r);
+    r.dx = smoothed(i, 1, sy, sz);
+    r.dy = smoothed(i, sy, 1, sz);
+    r.dz = smoothed(i, sz, 1, sy);
   };
-  // Straight into the layout's order, bricks and aprons included: no copy of the largest grid.
-  // The grid starts zero, so only the records that can be non-zero are written.
-  out.records.resize(out.layout.size());
   const glm::ivec3 n = L.padded;
+  const bool rows = out.layout.order == GridOrder::kRows;
   for_each_run(out.layout, [&](size_t dst, int px, int py, int pz, int count) {
     if (pz < 1 || pz > n.z - 2 || py < 1 || py > n.y - 2) return;
-    const ptrdiff_t row = L.at(px, py, pz);  // x runs contiguously in `value` too
+    const ptrdiff_t row = L.at(px, py, pz);  // x runs contiguously in row order too
     for (int j = std::max(0, 1 - px); j < count && px + j <= n.x - 2; ++j) {
-      out.records[dst + size_t(j)] = record(row + j);
+      VoxelRecord& r = out.records[dst + size_t(j)];
+      if (!rows) r.v = int16_t(value(row + j));
+      record(row + j, r);
     }
   });
-  for_slices(L.padded.z - 1, [&](int z) {
-    for (int y = 0; y < L.padded.y - 1; ++y) {
-      for (int x = 0; x < L.padded.x - 1; ++x) {
+  for_slices(n.z - 1, [&](int z) {
+    for (int y = 0; y < n.y - 1; ++y) {
+      for (int x = 0; x < n.x - 1; ++x) {
         const ptrdiff_t i = z * sz + y * sy + x;
         cell_max[i] =
-            std::max({value[i], value[i + 1], value[i + sy], value[i + sy + 1], value[i + sz],
-                      value[i + sz + 1], value[i + sz + sy], value[i + sz + sy + 1]});
+            std::max({value(i), value(i + 1), value(i + sy), value(i + sy + 1), value(i + sz),
+                      value(i + sz + 1), value(i + sz + sy), value(i + sz + sy + 1)});
       }
     }
   });
+}
+
+}  // namespace
+
+PaddedVolume pad_volume(const Volume& volume, GridOrder order, int brick_log2, bool sobel) {
+  PaddedVolume out;
+  out.layout = PaddedLayout(volume.dims, order, brick_log2);
+  // Straight into the layout's order, bricks and aprons included: no copy of the largest grid.
+  // The grid starts zero, so only the records that can be non-zero are written.
+  out.records.resize(out.layout.size());
+  const PaddedLayout L(volume.dims);
+  GridVector<uint16_t> cell_max(L.size());
+  // The values in row order, where neighbours are fixed strides apart: in row order the records'
+  // own value lanes, written first; in bricks a grid of their own (zero, padding included).
+  const auto fill_values = [&](auto store) {
+    for_slices(volume.dims.z, [&](int z) {
+      for (int y = 0; y < volume.dims.y; ++y) {
+        const int16_t* in = &volume.hu[volume.index(0, y, z)];
+        const ptrdiff_t row = L.index(0, y, z);
+        for (int x = 0; x < volume.dims.x; ++x) store(row + x, voxel12(in[x]));
+      }
+    });
+  };
   if (order == GridOrder::kRows) {
+    VoxelRecord* rec = out.records.data();
+    fill_values([rec](ptrdiff_t i, uint16_t v) { rec[i].v = int16_t(v); });
+    fill_differences([rec](ptrdiff_t i) { return uint16_t(rec[i].v); }, L, out, sobel, cell_max);
     out.cell_max = std::move(cell_max);
   } else {
+    GridVector<uint16_t> value(L.size());
+    uint16_t* val = value.data();
+    fill_values([val](ptrdiff_t i, uint16_t v) { val[i] = v; });
+    fill_differences([val](ptrdiff_t i) { return val[i]; }, L, out, sobel, cell_max);
     out.cell_max = reorder(cell_max, out.layout);
     out.cell_max_rows = std::move(cell_max);
   }
