@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <random>
 #include <stdexcept>
@@ -12,6 +13,25 @@
 
 namespace leapcast::software {
 namespace {
+
+// The grids skip value-initialisation (padded_grid.hpp): a new one must still read zero, small
+// (calloc) or large (fresh mmap pages), also where freed memory was dirty before.
+TEST(PaddedGrid, NewGridsAreZero) {
+  for (const size_t n : {size_t(100), size_t(3) << 20}) {
+    {
+      GridVector<uint16_t> dirty(n);
+      std::fill(dirty.begin(), dirty.end(), uint16_t(0xBEEF));
+    }
+    GridVector<uint16_t> fresh(n);
+    EXPECT_EQ(std::count(fresh.begin(), fresh.end(), uint16_t(0)), ptrdiff_t(n)) << n;
+    EXPECT_EQ(reinterpret_cast<uintptr_t>(fresh.data()) % alignof(VoxelRecord), 0u);
+    GridVector<VoxelRecord> records;
+    records.resize(n);
+    EXPECT_TRUE(std::all_of(records.begin(), records.end(), [](const VoxelRecord& r) {
+      return r.v == 0 && r.dx == 0 && r.dy == 0 && r.dz == 0;
+    })) << n;
+  }
+}
 
 TEST(PaddedGrid, VolumeIsConvertedAndSurroundedByZeros) {
   Volume v;
