@@ -163,5 +163,11 @@ suggested=$(sed -n 's/.*(e\.g\. \([0-9x]*\)).*/\1/p' err.txt)
 [ -n "$suggested" ] || fail "no size suggested: $(cat err.txt)"
 ok "$bin" phantom colon -o c2 --size "$suggested"
 
+# A render that does not leap does not read the scene's Ds (docs/preprocessing.md); one that
+# leaps still refuses a Ds file that is not there.
+python3 -c "import json,sys; s=json.load(open(sys.argv[1])); s['distance_field']='missing.ds.nrrd'; json.dump(s, open('ph/no_ds.scene.json','w'))" "$scene"
+ok "$bin" render ph/no_ds.scene.json --method pure --size 16x16 -o no_ds.png
+refused "missing.ds.nrrd" "$bin" render ph/no_ds.scene.json --method leap --size 16x16 -o no_ds_leap.png
+
 no_temps
 echo "cli_outputs_test: all passed"
