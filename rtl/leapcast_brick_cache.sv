@@ -4,8 +4,9 @@
 // The volume lives in DRAM as bricks of B^3 voxels (B = 2^brick_log2_i, bricks numbered x
 // fastest); brick id sits at byte address id * 2 B^3. A lookup names a box of voxels [lo_i,
 // hi_i] (clamped to the volume), which touches at most SPAN bricks per axis; the bricks are
-// visited in z, y, x order, then those of the prefetch box, each seeing the set state its
-// predecessors in the same cycle left (so two bricks of one set behave as in sequence).
+// visited in z, y, x order, then those of the pf_n_i prefetch boxes (the first at [pf_lo_i,
+// pf_hi_i], each next one pf_step_i further), each seeing the set state its predecessors in the
+// same cycle left (so two bricks of one set behave as in sequence).
 //   set   = (bx * 73856093 ^ by * 19349663 ^ bz * 83492791) mod sets_i: the bricks of a tile's
 //           column, which share x and y, spread over every set;
 //   LRU   = a rank per way (0 least recently used); the ways start ranked by index, which is the
@@ -20,7 +21,8 @@
 // the scheduler's voxel port; this module decides when that access may go.
 module leapcast_brick_cache #(
   parameter int unsigned MaxWays = leapcast_hw_pkg::CACHE_WAYS,
-  parameter int unsigned MaxSets = leapcast_hw_pkg::CACHE_BRICKS / leapcast_hw_pkg::CACHE_WAYS
+  parameter int unsigned MaxSets = leapcast_hw_pkg::CACHE_BRICKS / leapcast_hw_pkg::CACHE_WAYS,
+  parameter int unsigned MaxPrefetch = 4  // prefetch boxes per lookup (cache_prefetch_bricks)
 ) (
   input  logic                clk_i,
   input  logic                rst_ni,
@@ -31,19 +33,22 @@ module leapcast_brick_cache #(
   input  logic [2:0]          brick_log2_i,  // 1..4
   input  logic [3*32-1:0]     dims_i,
 
-  // The access of the head of the voxel stage: its box, and the prefetch box beside it.
+  // The access of the head of the voxel stage: its box, and the prefetch boxes ahead of it.
   input  logic                lookup_i,
   input  logic [3*18-1:0]     lo_i,          // signed voxel coordinates, inclusive
   input  logic [3*18-1:0]     hi_i,
   input  logic                prefetch_i,
-  input  logic [3*18-1:0]     pf_lo_i,
+  input  logic [2:0]          pf_n_i,        // prefetch boxes, 1..MaxPrefetch
+  input  logic [3*18-1:0]     pf_lo_i,       // the first
   input  logic [3*18-1:0]     pf_hi_i,
+  input  logic [3*18-1:0]     pf_step_i,     // from one to the next (signed)
   output logic                hit_o,         // every brick of the box is resident and arrived
   output logic [31:0]         need_o,        // else the request whose fill the ray waits for
 
   // The DRAM behind the cache: this cycle's requests in visiting order, their fills back.
-  output logic [15:0]         dram_req_o,
-  output logic [16*32-1:0]    dram_addr_o,   // byte addresses
+  // Up to 8 bricks per box, the access's then the prefetches'.
+  output logic [8*(1+MaxPrefetch)-1:0]    dram_req_o,
+  output logic [8*(1+MaxPrefetch)*32-1:0] dram_addr_o,   // byte addresses
   input  logic                fill_i,
   output logic [31:0]         done_o,        // fills received (request n arrived: done_o > n)
 
@@ -55,7 +60,7 @@ module leapcast_brick_cache #(
 );
   localparam int SPAN = 2;                 // bricks per axis of a box (a 4-voxel box, B >= 4)
   localparam int BOX = SPAN * SPAN * SPAN;
-  localparam int STEPS = 2 * BOX;          // the access's bricks, then the prefetch's
+  localparam int STEPS = BOX * (1 + int'(MaxPrefetch));  // the access's, then the prefetches'
   localparam int SETW = MaxSets > 1 ? $clog2(MaxSets) : 1;
   localparam int RANKW = MaxWays > 1 ? $clog2(MaxWays) : 1;
 
@@ -87,7 +92,7 @@ module leapcast_brick_cache #(
     logic signed [17:0] c;
     logic [31:0] h;
     logic in;
-    int j;
+    int j, d;
     step_span = '0;
     for (int a = 0; a < 3; a++) begin
       nb[a] = 12'((dims_i[32*a +: 32] + (32'd1 << brick_log2_i) - 32'd1) >> brick_log2_i);
@@ -106,17 +111,21 @@ module leapcast_brick_cache #(
     h = '0;
     in = 1'b0;
     j = 0;
+    d = 0;
     // Without a lookup no brick is visited (a prefetch comes only with one); skipping the walk
-    // then changes nothing but spares the simulator 16 brick walks a cycle.
+    // then changes nothing but spares the simulator the brick walks.
     if (lookup_i) for (int k = 0; k < STEPS; k++) begin
       j = k % BOX;
-      in = k < BOX ? lookup_i : prefetch_i;
+      d = k / BOX - 1;  // the prefetch box, -1 for the access
+      in = k < BOX ? lookup_i : prefetch_i && d < int'(pf_n_i);
       for (int a = 0; a < 3; a++) begin
-        c = $signed(k < BOX ? lo_i[18*a +: 18] : pf_lo_i[18*a +: 18]);
+        c = $signed(k < BOX ? lo_i[18*a +: 18] : pf_lo_i[18*a +: 18]) +
+            18'(d > 0 ? d : 0) * $signed(pf_step_i[18*a +: 18]);
         if (c < 0) c = '0;
         if (c > $signed(18'(dims_i[32*a +: 32]) - 18'sd1)) c = $signed(18'(dims_i[32*a +: 32])) - 18'sd1;
         blo[a] = 12'(c >>> brick_log2_i);
-        c = $signed(k < BOX ? hi_i[18*a +: 18] : pf_hi_i[18*a +: 18]);
+        c = $signed(k < BOX ? hi_i[18*a +: 18] : pf_hi_i[18*a +: 18]) +
+            18'(d > 0 ? d : 0) * $signed(pf_step_i[18*a +: 18]);
         if (c < 0) c = '0;
         if (c > $signed(18'(dims_i[32*a +: 32]) - 18'sd1)) c = $signed(18'(dims_i[32*a +: 32])) - 18'sd1;
         bhi[a] = 12'(c >>> brick_log2_i);
@@ -138,9 +147,9 @@ module leapcast_brick_cache #(
   logic [MaxWays*32-1:0]    aft_tag  [STEPS];
   logic [MaxWays*RANKW-1:0] aft_rank [STEPS];
   logic [MaxWays*32-1:0]    aft_seq  [STEPS];
-  logic [4:0]               n_req;
+  logic [5:0]               n_req;
   logic                     wait_any;
-  logic [4:0]               n_bhit, n_bmiss, n_pf;
+  logic [5:0]               n_bhit, n_bmiss, n_pf;
   always_comb begin
     logic [MaxWays-1:0]       av [STEPS];
     logic [MaxWays*32-1:0]    at [STEPS];
@@ -178,7 +187,8 @@ module leapcast_brick_cache #(
     way = 0;
     victim = 0;
     seq = '0;
-    if (lookup_i) for (int k = 0; k < STEPS; k++) begin
+    // Steps outside the boxes change no set (and are never forwarded): skipped.
+    if (lookup_i) for (int k = 0; k < STEPS; k++) if (step_v[k]) begin
       v = val_q[step_set[k]];
       t = tag_q[step_set[k]];
       r = rank_q[step_set[k]];
@@ -213,7 +223,7 @@ module leapcast_brick_cache #(
           q[32*way +: 32] = seq;
           dram_req_o[k] = 1'b1;
           dram_addr_o[32*k +: 32] = step_id[k] << (3 * int'(brick_log2_i) + 1);
-          n_req = n_req + 5'd1;
+          n_req = n_req + 6'd1;
         end
         touched = r[RANKW*way +: RANKW];
         for (int w = 0; w < int'(MaxWays); w++) begin
@@ -223,15 +233,15 @@ module leapcast_brick_cache #(
         end
         r[RANKW*way +: RANKW] = top;
         if (k < BOX) begin
-          if (found) n_bhit = n_bhit + 5'd1;
-          else n_bmiss = n_bmiss + 5'd1;
+          if (found) n_bhit = n_bhit + 6'd1;
+          else n_bmiss = n_bmiss + 6'd1;
           // Newer requests have later fills: the newest the box needs is the one to wait for.
           if (seq >= done_eff) begin
             if (!wait_any || seq > need_o) need_o = seq;
             wait_any = 1'b1;
           end
         end else if (!found) begin
-          n_pf = n_pf + 5'd1;
+          n_pf = n_pf + 6'd1;
         end
       end
       av[k] = v;
@@ -266,8 +276,10 @@ module leapcast_brick_cache #(
       cnt_access_misses_o <= '0;
       cnt_prefetches_o <= '0;
     end else begin
-      for (int k = 0; k < STEPS; k++) begin
-        if (step_v[k]) val_q[step_set[k]] <= aft_val[k];
+      for (int d = 0; d <= int'(MaxPrefetch); d++) begin
+        for (int j = 0; j < BOX; j++) begin
+          if (step_v[d * BOX + j]) val_q[step_set[d * BOX + j]] <= aft_val[d * BOX + j];
+        end
       end
       req_q <= req_q + 32'(n_req);
       done_q <= done_eff;
@@ -286,11 +298,15 @@ module leapcast_brick_cache #(
     if (start_i) begin
       rank_q <= {MaxSets{rank_init()}};
     end else begin
-      for (int k = 0; k < STEPS; k++) begin
-        if (step_v[k]) begin
-          tag_q[step_set[k]] <= aft_tag[k];
-          rank_q[step_set[k]] <= aft_rank[k];
-          seq_q[step_set[k]] <= aft_seq[k];
+      // Box by box: loops short enough for the frame top's Verilator build to unroll (a
+      // delayed assignment to an array must not sit in a loop it keeps).
+      for (int d = 0; d <= int'(MaxPrefetch); d++) begin
+        for (int j = 0; j < BOX; j++) begin
+          if (step_v[d * BOX + j]) begin
+            tag_q[step_set[d * BOX + j]] <= aft_tag[d * BOX + j];
+            rank_q[step_set[d * BOX + j]] <= aft_rank[d * BOX + j];
+            seq_q[step_set[d * BOX + j]] <= aft_seq[d * BOX + j];
+          end
         end
       end
     end

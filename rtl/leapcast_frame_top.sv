@@ -9,7 +9,8 @@
 // one: the figure the SystemC model reports as the frame's cycles.
 module leapcast_frame_top #(
   parameter int unsigned MaxPipes = 4,
-  parameter int unsigned Slots = leapcast_hw_pkg::RTL_RAY_SLOTS
+  parameter int unsigned Slots = leapcast_hw_pkg::RTL_RAY_SLOTS,
+  parameter int unsigned MaxPrefetch = 4  // cache_prefetch_bricks up to this
 ) (
   input  logic                          clk_i,
   input  logic                          rst_ni,
@@ -29,12 +30,14 @@ module leapcast_frame_top #(
   // memory=cache: a brick cache per pipeline (leapcast_brick_cache) instead of the banks.
   input  logic                          cache_i,
   input  logic                          prefetch_i,
+  input  logic [2:0]                    prefetch_bricks_i,  // 1..MaxPrefetch
   input  logic [6:0]                    ways_i,
   input  logic [15:0]                   sets_i,
   input  logic [2:0]                    brick_log2_i,
   input  logic [8:0]                    ray_tile_i,    // 0: pixels interleaved; N: N wide tiles
   input  logic [8:0]                    ray_tile_rows_i,  // their height (0: N)
   input  logic                          ray_end_early_i,  // the loop test in the write-backs
+  input  logic                          ray_wave_sync_i,  // rays start in waves
   input  logic [6:0]                    cache_miss_slots_i,  // memory=cache: miss slots, 0..64
 
   // Frame registers.
@@ -95,8 +98,8 @@ module leapcast_frame_top #(
   // pipelines rot_o, rot_o + 1, ... (mod pipes_i) and, within one, slice order; and their
   // fills, each pipeline's in the order of its requests.
   output logic [7:0]                    rot_o,
-  output logic [MaxPipes*16-1:0]        dram_req_o,
-  output logic [MaxPipes*16*32-1:0]     dram_addr_o,
+  output logic [MaxPipes*8*(1+MaxPrefetch)-1:0]    dram_req_o,
+  output logic [MaxPipes*8*(1+MaxPrefetch)*32-1:0] dram_addr_o,
   input  logic [MaxPipes-1:0]           fill_i,
 
   // Frame counters, summed over the pipelines.
@@ -112,8 +115,17 @@ module leapcast_frame_top #(
   output logic [63:0]                   cnt_brick_misses_o,
   output logic [63:0]                   cnt_access_hits_o,
   output logic [63:0]                   cnt_access_misses_o,
-  output logic [63:0]                   cnt_prefetches_o
+  output logic [63:0]                   cnt_prefetches_o,
+  output logic [63:0]                   cnt_miss_parks_o,
+  output logic [63:0]                   cnt_replays_o,
+
+  // Per-cycle strobes of each pipeline (leapcast_ray_sched), pipeline p in slice p: the stages
+  // that issue (15 per pipeline), and the voxel request's kind and bank words read.
+  output logic [MaxPipes*15-1:0]        stage_iss_o,
+  output logic [MaxPipes-1:0]           vox_req_grad_o,
+  output logic [MaxPipes*8-1:0]         vox_req_reads_o
 );
+  localparam int DramReqs = 8 * (1 + int'(MaxPrefetch));  // per pipeline per cycle
   logic        run_q;
   logic [31:0] now_q;
   logic [31:0] issued_q;   // Pixel operations issued: rays finished
@@ -136,17 +148,19 @@ module leapcast_frame_top #(
   logic [31:0] c_ahit [MaxPipes];
   logic [31:0] c_amis [MaxPipes];
   logic [31:0] c_pref [MaxPipes];
+  logic [31:0] c_park [MaxPipes];
+  logic [31:0] c_rply [MaxPipes];
 
   for (genvar p = 0; p < int'(MaxPipes); p++) begin : g_pipe
-    leapcast_ray_sched #(.Slots(Slots)) u_sched (
+    leapcast_ray_sched #(.Slots(Slots), .MaxPrefetch(MaxPrefetch)) u_sched (
       .clk_i, .rst_ni,
       .start_i,
       .run_i           (run_q && 8'(p) < pipes_i),
       .now_i           (now_q),
       .pipe_i          (8'(p)),
       .pipes_i, .slots_i, .banks_i, .cell_reuse_i, .gradient_block_i,
-      .cache_i, .prefetch_i, .ways_i, .sets_i, .brick_log2_i, .ray_tile_i, .ray_tile_rows_i,
-      .ray_end_early_i, .cache_miss_slots_i,
+      .cache_i, .prefetch_i, .prefetch_bricks_i, .ways_i, .sets_i, .brick_log2_i, .ray_tile_i, .ray_tile_rows_i,
+      .ray_end_early_i, .ray_wave_sync_i, .cache_miss_slots_i,
       .img_w_i, .img_h_i, .shading_i, .grad_cell_i, .leap_i, .ert_i, .dims_i, .eye_i,
       .dir_base_i, .dir_du_i, .dir_dv_i, .org_du_i, .org_dv_i, .step_idx_i, .grad_scale_i,
       .margin_i, .inv_step_i,
@@ -162,8 +176,8 @@ module leapcast_frame_top #(
       .vox_rsp_i       (vox_rsp_i[p]),
       .vox_rsp_tag_i   (vox_rsp_tag_i[p*8 +: 8]),
       .vox_rsp_data_i  (vox_rsp_data_i[p*896 +: 896]),
-      .dram_req_o      (dram_req_o[p*16 +: 16]),
-      .dram_addr_o     (dram_addr_o[p*512 +: 512]),
+      .dram_req_o      (dram_req_o[p*DramReqs +: DramReqs]),
+      .dram_addr_o     (dram_addr_o[p*DramReqs*32 +: DramReqs*32]),
       .fill_i          (fill_i[p]),
       .ds_req_o        (ds_req_o[p]),
       .ds_req_tag_o    (ds_req_tag_o[p*8 +: 8]),
@@ -201,7 +215,12 @@ module leapcast_frame_top #(
       .cnt_brick_misses_o(c_bmis[p]),
       .cnt_access_hits_o(c_ahit[p]),
       .cnt_access_misses_o(c_amis[p]),
-      .cnt_prefetches_o(c_pref[p])
+      .cnt_prefetches_o(c_pref[p]),
+      .cnt_miss_parks_o(c_park[p]),
+      .cnt_replays_o   (c_rply[p]),
+      .stage_iss_o     (stage_iss_o[p*15 +: 15]),
+      .vox_req_grad_o  (vox_req_grad_o[p]),
+      .vox_req_reads_o (vox_req_reads_o[p*8 +: 8])
     );
   end
 
@@ -269,6 +288,8 @@ module leapcast_frame_top #(
     cnt_access_hits_o = '0;
     cnt_access_misses_o = '0;
     cnt_prefetches_o = '0;
+    cnt_miss_parks_o = '0;
+    cnt_replays_o = '0;
     for (int p = 0; p < int'(MaxPipes); p++) begin
       cnt_iterations_o += c_iter[p];
       cnt_samples_o += c_samp[p];
@@ -283,6 +304,8 @@ module leapcast_frame_top #(
       cnt_access_hits_o += 64'(c_ahit[p]);
       cnt_access_misses_o += 64'(c_amis[p]);
       cnt_prefetches_o += 64'(c_pref[p]);
+      cnt_miss_parks_o += 64'(c_park[p]);
+      cnt_replays_o += 64'(c_rply[p]);
     end
   end
 endmodule

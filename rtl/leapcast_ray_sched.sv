@@ -11,7 +11,8 @@
 // Memory stages issue when the bank arbiter (leapcast_bank_arb) has granted every read; the
 // memory answers on the *_rsp_* ports with the request's tag a fixed latency later.
 module leapcast_ray_sched #(
-  parameter int unsigned Slots = 64
+  parameter int unsigned Slots = 64,
+  parameter int unsigned MaxPrefetch = 4  // the brick cache's prefetch boxes per lookup
 ) (
   input  logic                clk_i,
   input  logic                rst_ni,
@@ -31,6 +32,7 @@ module leapcast_ray_sched #(
   // cycle, and a central gradient's six neighbour cells come with the sample's cell.
   input  logic                cache_i,
   input  logic                prefetch_i,
+  input  logic [2:0]          prefetch_bricks_i,  // boxes ahead, 1..MaxPrefetch
   input  logic [6:0]          ways_i,
   input  logic [15:0]         sets_i,
   input  logic [2:0]          brick_log2_i,
@@ -39,6 +41,9 @@ module leapcast_ray_sched #(
   // ray_end_early: the loop test runs in the write-back of the operation that moved the index,
   // so a finished ray goes to its pixel write without a last trip through the position stage.
   input  logic                ray_end_early_i,
+  // ray_wave_sync: a slot whose ray is written back waits for the pipeline's other rays; the
+  // last one's write-back starts the next wave in every slot at once (model/sc start_wave).
+  input  logic                ray_wave_sync_i,
   // memory=cache: miss slots (0..64). A lookup that misses issues anyway when a slot is free: the
   // ray parks there until its last fill, which hands it on without a second lookup turn.
   input  logic [6:0]          cache_miss_slots_i,
@@ -84,8 +89,8 @@ module leapcast_ray_sched #(
   input  logic [7*8*16-1:0]   vox_rsp_data_i,   // bank order, invalid banks 0
 
   // memory=cache: the cache's DRAM requests (in order) and their fills.
-  output logic [15:0]         dram_req_o,
-  output logic [16*32-1:0]    dram_addr_o,
+  output logic [8*(1+MaxPrefetch)-1:0]    dram_req_o,
+  output logic [8*(1+MaxPrefetch)*32-1:0] dram_addr_o,
   input  logic                fill_i,
 
   // Distance memory: one cell of 8 bank words (lossless reads one of them).
@@ -130,7 +135,19 @@ module leapcast_ray_sched #(
   output logic [31:0]         cnt_brick_misses_o,
   output logic [31:0]         cnt_access_hits_o,
   output logic [31:0]         cnt_access_misses_o,
-  output logic [31:0]         cnt_prefetches_o
+  output logic [31:0]         cnt_prefetches_o,
+  // memory=cache with miss slots: misses parked in a miss slot, and voxel-stage turns spent on a
+  // second try after a fill (sc::FrameCounters cache_miss_parks, cache_replays).
+  output logic [31:0]         cnt_miss_parks_o,
+  output logic [31:0]         cnt_replays_o,
+
+  // Per-cycle strobes for the frame's priced counters, which the harness sums: the stages that
+  // issue an operation this cycle (unit.<stage>.ops, ST_* order), whether this cycle's voxel
+  // request is a gradient fetch, and the bank words it reads (the arbiter's need: the sample or
+  // neighbour cell, or a gradient block less the words the slot holds).
+  output logic [14:0]         stage_iss_o,
+  output logic                vox_req_grad_o,
+  output logic [7:0]          vox_req_reads_o
 );
   // The operations of a ray, in trace_ray order, and the stage each runs on.
   localparam logic [4:0] OP_SETUP = 5'd0, OP_POSITION = 5'd1, OP_SKIP_ADDR = 5'd2,
@@ -596,6 +613,9 @@ module leapcast_ray_sched #(
   logic [2:0]  ad_gn, tr_gn;
   logic        ad_reuse;
   logic        new_ray;
+  logic        wave;       // ray_wave_sync: this write-back ends the wave's last ray
+  logic [8:0]  live_q;     // rays taken and not yet written back
+  assign wave = ray_wave_sync_i && px_v && live_q == 9'd1;
   logic [15:0] ds_word;
   logic [8*16-1:0]   vx_cor;
   logic [6*8*16-1:0] vx_ncor;
@@ -701,7 +721,7 @@ module leapcast_ray_sched #(
     logic [SW-1:0] s;
     // Setup: the pixel a finished ray's slot takes next.
     s = sel[ST_SETUP];
-    pix_fw = (px_v && px_t == s) ? nxt_pix : pix_q[s];
+    pix_fw = wave ? start_pix[s] : (px_v && px_t == s) ? nxt_pix : pix_q[s];
 
     // Position: the loop index and the ray state.
     s = sel[ST_POSITION];
@@ -910,8 +930,15 @@ module leapcast_ray_sched #(
     if (cm_v) begin op_eff[cm_t] = cm_next; wait_eff[cm_t] = 1'b1; arr_eff[cm_t] = now_i; end
     if (px_v) begin
       op_eff[px_t] = OP_SETUP;
-      wait_eff[px_t] = new_ray;
+      wait_eff[px_t] = new_ray && !ray_wave_sync_i;
       arr_eff[px_t] = now_i;
+    end
+    if (wave) begin
+      for (int k = 0; k < int'(Slots); k++) begin
+        op_eff[k] = OP_SETUP;
+        wait_eff[k] = k < int'(slots_i) && start_ok[k];
+        arr_eff[k] = now_i;
+      end
     end
     // A fill forwards its brick to the rays that waited for it: they rejoin the voxel stage's
     // queue in the cycle it arrives, as a write-back would.
@@ -953,26 +980,38 @@ module leapcast_ray_sched #(
   logic [31:0] start_pix [Slots];
   logic        start_ok  [Slots];
   logic [50:0] start_cur;
+  logic [8:0]  n_take;     // slots that take a ray at START or at a wave's start
   // The tile's width and height, 1 when pixels interleave (no division by zero).
   logic [8:0]  tile_t, tile_h;
   assign tile_t = ray_tile_i == '0 ? 9'd1 : ray_tile_i;
   assign tile_h = ray_tile_i == '0 ? 9'd1 : ray_tile_rows_i == '0 ? ray_tile_i : ray_tile_rows_i;
+  // The same at a wave's start (ray_wave_sync): slot k takes the k-th pixel from the cursor.
+  // Computed only then: the cursor moves with every ray.
   always_comb begin
-    logic [31:0] tiles;
+    logic [31:0] tiles, pix0;
     logic [50:0] cur;
     tiles = ((32'(img_w_i) + 32'(tile_t) - 32'd1) / 32'(tile_t)) *
             ((32'(img_h_i) + 32'(tile_h) - 32'd1) / 32'(tile_h));
-    cur = {32'(pipe_i) < tiles, 32'(pipe_i), 9'd0, 9'd0};
+    cur = start_i ? {32'(pipe_i) < tiles, 32'(pipe_i), 9'd0, 9'd0} : cur_q;
+    pix0 = start_i ? 32'(pipe_i) : next_pix_q;
+    n_take = '0;
     for (int k = 0; k < int'(Slots); k++) begin
-      if (ray_tile_i == '0) begin
-        start_pix[k] = 32'(pipe_i) + 32'(k) * 32'(pipes_i);
-        start_ok[k] = start_pix[k] < pix_count;
-      end else begin
-        start_pix[k] = tile_pix(cur[49:0], img_w_i, tile_t, tile_h);
-        start_ok[k] = cur[50];
-        if (k < int'(slots_i)) begin
-          cur = tile_next(cur[49:0], img_w_i, img_h_i, tile_t, tile_h, pipes_i);
+      start_pix[k] = '0;
+      start_ok[k] = 1'b0;
+    end
+    if (start_i || wave) begin
+      for (int k = 0; k < int'(Slots); k++) begin
+        if (ray_tile_i == '0) begin
+          start_pix[k] = pix0 + 32'(k) * 32'(pipes_i);
+          start_ok[k] = start_pix[k] < pix_count;
+        end else begin
+          start_pix[k] = tile_pix(cur[49:0], img_w_i, tile_t, tile_h);
+          start_ok[k] = cur[50];
+          if (k < int'(slots_i)) begin
+            cur = tile_next(cur[49:0], img_w_i, img_h_i, tile_t, tile_h, pipes_i);
+          end
         end
+        if (k < int'(slots_i) && start_ok[k]) n_take = n_take + 9'd1;
       end
     end
     start_cur = cur;
@@ -1017,6 +1056,7 @@ module leapcast_ray_sched #(
     end
     if (iss[ST_VOX_MEM]) filled_d[sel[ST_VOX_MEM]] = 1'b0;
     if (px_v) pix_d[px_t] = nxt_pix;
+    if (wave) pix_d = start_pix;
     if (start_i) begin
       for (int k = 0; k < int'(Slots); k++) begin
         op_d[k] = OP_SETUP;
@@ -1114,7 +1154,7 @@ module leapcast_ray_sched #(
   // memory=cache: the head's box (its cell, or with the fused gradient the 4x4x4 voxels around
   // it) and, with prefetch, the same box one brick further along the ray's main axis: the rays
   // of a tile cross brick boundaries together, so without it they would all wait for DRAM.
-  logic [3*18-1:0] c_lo, c_hi, c_pf_lo, c_pf_hi;
+  logic [3*18-1:0] c_lo, c_hi, c_pf_lo, c_pf_hi, c_pf_step;
   always_comb begin
     logic [3*32-1:0] inc;
     logic [31:0] mag [3];
@@ -1135,12 +1175,13 @@ module leapcast_ray_sched #(
       c_hi[18*a +: 18] = b + (fused ? 18'sd2 : 18'sd1);
       c_pf_lo[18*a +: 18] = c_lo[18*a +: 18] + (a == axis ? shift : 18'sd0);
       c_pf_hi[18*a +: 18] = c_hi[18*a +: 18] + (a == axis ? shift : 18'sd0);
+      c_pf_step[18*a +: 18] = a == axis ? shift : 18'sd0;
     end
   end
   assign c_lookup = cache_i && cand[ST_VOX_MEM] && !filled_q[sel[ST_VOX_MEM]];
   assign c_miss = c_lookup && !c_hit;
   assign c_park = c_miss && n_parked < cache_miss_slots_i;
-  leapcast_brick_cache u_cache (
+  leapcast_brick_cache #(.MaxPrefetch(MaxPrefetch)) u_cache (
     .clk_i, .rst_ni,
     .start_i,
     .ways_i, .sets_i, .brick_log2_i, .dims_i,
@@ -1150,6 +1191,8 @@ module leapcast_ray_sched #(
     .prefetch_i         (c_lookup && prefetch_i),
     .pf_lo_i            (c_pf_lo),
     .pf_hi_i            (c_pf_hi),
+    .pf_n_i             (prefetch_bricks_i),
+    .pf_step_i          (c_pf_step),
     .hit_o              (c_hit),
     .need_o             (c_need),
     .dram_req_o,
@@ -1207,6 +1250,14 @@ module leapcast_ray_sched #(
                                                                       : SPEC_LAST;
   end
 
+  assign stage_iss_o = iss;
+  assign vox_req_grad_o = iss[ST_VOX_MEM] && sel_op[ST_VOX_MEM] == OP_GRAD_FETCH;
+  always_comb begin
+    vox_req_reads_o = '0;
+    for (int b = 0; b < 8; b++) vox_req_reads_o = vox_req_reads_o + 8'(vneed_init[5*b +: 5]);
+    if (!iss[ST_VOX_MEM]) vox_req_reads_o = '0;
+  end
+
   assign fb_we_o   = px_v;
   assign fb_addr_o = pix_q[px_t];
   assign fb_data_o = px_pixel;
@@ -1228,6 +1279,7 @@ module leapcast_ray_sched #(
     if (start_i) begin
       next_pix_q <= 32'(pipe_i) + 32'(slots_i) * 32'(pipes_i);
       cur_q <= start_cur;
+      live_q <= n_take;
     end else begin
       // A ray's registers start empty: its set-up issues before anything reads them.
       if (iss[ST_SETUP]) begin
@@ -1351,9 +1403,17 @@ module leapcast_ray_sched #(
         if (!(ert_i && cm_term)) idx_q[cm_t] <= cm_idx;
       end
       // The slot takes the pipeline's next pixel.
-      if (px_v && new_ray) begin
-        next_pix_q <= next_pix_q + 32'(pipes_i);
-        cur_q <= tile_next(cur_q[49:0], img_w_i, img_h_i, tile_t, tile_h, pipes_i);
+      if (wave) begin
+        next_pix_q <= next_pix_q + 32'(slots_i) * 32'(pipes_i);
+        cur_q <= start_cur;
+        live_q <= n_take;
+      end else if (px_v) begin
+        if (new_ray && !ray_wave_sync_i) begin
+          next_pix_q <= next_pix_q + 32'(pipes_i);
+          cur_q <= tile_next(cur_q[49:0], img_w_i, img_h_i, tile_t, tile_h, pipes_i);
+        end else begin
+          live_q <= live_q - 9'd1;
+        end
       end
     end
   end
@@ -1392,6 +1452,21 @@ module leapcast_ray_sched #(
       end
       if (cm_v && ert_i && cm_term) cnt_terminated_o <= cnt_terminated_o + 32'd1;
       if (px_v) cnt_rays_o <= cnt_rays_o + 32'd1;
+    end
+  end
+
+  always_ff @(posedge clk_i or negedge rst_ni) begin
+    if (!rst_ni) begin
+      cnt_miss_parks_o <= '0;
+      cnt_replays_o <= '0;
+    end else if (start_i) begin
+      cnt_miss_parks_o <= '0;
+      cnt_replays_o <= '0;
+    end else begin
+      if (c_park) cnt_miss_parks_o <= cnt_miss_parks_o + 32'd1;
+      if (cache_i && iss[ST_VOX_MEM] && filled_q[sel[ST_VOX_MEM]]) begin
+        cnt_replays_o <= cnt_replays_o + 32'd1;
+      end
     end
   end
 

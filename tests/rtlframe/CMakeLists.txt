@@ -13,6 +13,7 @@ if(LEAPCAST_WITH_HW)
     leapcast_add_test(${name} NO_MAIN
       SOURCES rtlframe_test.cpp ${PROJECT_SOURCE_DIR}/model/sc/test/test_main.cpp
       LIBS leapcast_driver leapcast_program leapcast_prep leapcast_scmodel leapcast_rtl_bridge
+           leapcast_cost
            leapcast_test_phantoms
       LABELS ${labels})
     if(variant STREQUAL "full")

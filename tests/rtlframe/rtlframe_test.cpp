@@ -14,12 +14,14 @@
 #include <string>
 #include <vector>
 
+#include "leapcast/cost/cost.hpp"
 #include "leapcast/prep/phantom.hpp"
 #include "leapcast/prep/prep.hpp"
 #include "leapcast/program/device_images.hpp"
 #include "leapcast/program/frame_program.hpp"
 #include "leapcast/renderer.hpp"
 #include "leapcast/rtl/frame_top.hpp"
+#include "leapcast/sc/counters.hpp"
 #include "leapcast/sc/frame_engine.hpp"
 #include "leapcast/sc/units.hpp"
 #include "test_phantoms.hpp"
@@ -121,34 +123,58 @@ rtl::FrameTopConfig cache_dev(int pipelines, bool prefetch, int rays = 64) {
   return c;
 }
 
-sc::SimConfig sim_config(const rtl::FrameTopConfig& d) {
-  sc::SimConfig s;
-  s.pipelines = d.pipelines;
-  s.rays_in_flight = d.rays_in_flight;
-  s.banks = d.banks;
-  s.mem_ports = d.mem_ports;
-  s.voxel_mem_latency = d.voxel_mem_latency;
-  s.ds_mem_latency = d.ds_mem_latency;
-  s.lut_latency = d.lut_latency;
-  s.cell_reuse = d.cell_reuse;
-  s.gradient_block = d.gradient_block;
-  s.ray_tile = d.ray_tile;
-  s.ray_tile_rows = d.ray_tile_rows;
-  s.ray_end_early = d.ray_end_early ? 1 : 0;
-  s.memory = d.cache ? sc::SimConfig::Memory::kCache : sc::SimConfig::Memory::kBanks;
-  s.cache_bricks = d.cache_bricks;
-  s.cache_ways = d.cache_ways;
-  s.brick_log2 = d.brick_log2;
-  s.cache_latency = d.cache_latency;
-  s.cache_prefetch = d.cache_prefetch;
-  s.cache_miss_slots = d.cache_miss_slots;
-  s.dram_bytes_per_cycle = d.dram_bytes_per_cycle;
-  s.dram_banks = d.dram_banks;
-  s.dram_row_bytes = d.dram_row_bytes;
-  s.dram_row_hit_cycles = d.dram_row_hit_cycles;
-  s.dram_row_miss_cycles = d.dram_row_miss_cycles;
-  s.dram_brick_order = d.dram_brick_order;
-  return s;
+// The counters the cost model prices (model/cost), under their counter-window names.
+cost::Counters priced(const sc::FrameCounters& c, bool cache) {
+  cost::Counters out;
+  for (const auto& [name, v] : sc::counter_list(c)) {
+    if (name.rfind("mem.", 0) == 0 || (name.rfind("unit.", 0) == 0 && name.size() > 4 &&
+                                       name.substr(name.size() - 4) == ".ops")) {
+      out[name] = double(v);
+    }
+  }
+  out["memory.cache"] = cache ? 1 : 0;
+  return out;
+}
+// What the RTL frame top gives of them.
+cost::Counters priced(const rtl::FrameTopResult& r, bool cache) {
+  cost::Counters out = {{"memory.cache", cache ? 1 : 0},
+                        {"mem.voxel_reads", double(r.voxel_reads)},
+                        {"mem.gradient_reads", double(r.gradient_reads)},
+                        {"mem.distance_reads", double(r.distance_reads)},
+                        {"mem.lut_reads", double(r.lut_reads)},
+                        {"mem.spec_reads", double(r.spec_reads)},
+                        {"mem.fb_writes", double(r.fb_writes)},
+                        {"mem.dram_bytes", double(r.dram_bytes)}};
+  for (int s = 0; s < sc::kStageCount; ++s) {
+    out[std::string("unit.") + sc::stage_name(sc::Stage(s)) + ".ops"] =
+        double(r.stage_ops[size_t(s)]);
+  }
+  return out;
+}
+
+// The priced counters, and the energy and traffic the cost model derives from them, equal.
+void compare_priced(const rtl::FrameTopResult& r, const sc::FrameCounters& sc_cnt, bool cache) {
+  const cost::Counters rc = priced(r, cache);
+  const cost::Counters all = priced(sc_cnt, cache);
+  for (const auto& [name, v] : rc) {
+    const auto it = all.find(name);
+    ASSERT_NE(it, all.end()) << name;
+    EXPECT_EQ(v, it->second) << name;
+  }
+  // The SystemC side's other counters (bank conflicts, reuses, ...) price nothing.
+  cost::Counters sc_only = all;
+  for (const auto& [name, v] : rc) sc_only.erase(name);
+  const cost::FrameEnergy re = cost::frame_energy(rc), se = cost::frame_energy(all);
+  const cost::FrameEnergy missing = cost::frame_energy(sc_only);
+  EXPECT_EQ(missing.total_pj, 0.0) << "a priced counter the RTL frame top does not give";
+  EXPECT_EQ(re.total_pj, se.total_pj);
+  EXPECT_EQ(cost::frame_traffic(rc).total(), cost::frame_traffic(all).total());
+  EXPECT_GT(re.total_pj, 0.0);
+  std::printf("rtlframe %s: priced: %.1f pJ/sample, %.2f bytes/sample (systemc %.1f, %.2f)\n",
+              ::testing::UnitTest::GetInstance()->current_test_info()->name(),
+              re.total_pj / double(r.samples), cost::frame_traffic(rc).total() / double(r.samples),
+              se.total_pj / double(sc_cnt.samples),
+              cost::frame_traffic(all).total() / double(sc_cnt.samples));
 }
 
 // `fst` non-empty: the RTL's waveform goes there.
@@ -164,7 +190,7 @@ void compare(const Scene& s, const std::string& fst = {}) {
   images.set_distance_field(p.field);
   images.set_transfer_function(transfer_function_preset(s.tf));
   images.set_effects(s.effects);
-  images.prepare(true);
+  images.prepare(s.dev.skip_unit);
   const program::FrameProgram fp =
       program::compile_frame(*images.volume(), cam, s.size, s.size, images.effects(),
                              images.lighting(), images.plan(), dcfg);
@@ -181,7 +207,7 @@ void compare(const Scene& s, const std::string& fst = {}) {
   std::vector<uint8_t> sc_fb(bytes, 0);
   setup.framebuffer = sc_fb.data();
   setup.units = units.get();
-  setup.sim = sim_config(s.dev);
+  setup.sim = rtl::sim_config(s.dev);
   sc::FrameCounters sc_cnt;
   {
     sc::FrameEngine engine(setup, sc_cnt);
@@ -201,7 +227,10 @@ void compare(const Scene& s, const std::string& fst = {}) {
   ex->set_volume(p.volume);
   ex->set_distance_field(p.field);
   ex->set_transfer_function(transfer_function_preset(s.tf));
-  ex->set_effects(s.effects);
+  // A device without skip units renders a leap request pure (DeviceImages::prepare).
+  Effects ref_fx = s.effects;
+  if (!s.dev.skip_unit) ref_fx.leap = LeapMode::kPure;
+  ex->set_effects(ref_fx);
   const Frame ref = ex->render(cam, s.size, s.size);
 
   const double diff = 100.0 * (double(r.cycles) - double(sc_cnt.cycles)) / double(sc_cnt.cycles);
@@ -224,6 +253,7 @@ void compare(const Scene& s, const std::string& fst = {}) {
   EXPECT_EQ(r.hit_steps, sc_cnt.hit_steps);
   EXPECT_EQ(r.rays_hit, sc_cnt.rays_hit);
   EXPECT_EQ(r.terminated, sc_cnt.terminated);
+  compare_priced(r, sc_cnt, s.dev.cache);
   if (s.dev.cache) {
     // The same cache behaviour, brick for brick, and the same DRAM traffic.
     std::printf(
@@ -246,12 +276,18 @@ void compare(const Scene& s, const std::string& fst = {}) {
     EXPECT_GT(r.cache_brick_hits, 0u);
     if (s.dev.cache_miss_slots > 0) {
       // The scene must exercise the miss slots (the model counts them; the RTL's cycles follow).
-      std::printf("rtlframe %s: systemc misses parked %llu, second turns %llu\n",
+      std::printf("rtlframe %s: misses parked %llu, second turns %llu (systemc %llu, %llu)\n",
                   ::testing::UnitTest::GetInstance()->current_test_info()->name(),
+                  (unsigned long long)r.cache_miss_parks, (unsigned long long)r.cache_replays,
                   (unsigned long long)sc_cnt.cache_miss_parks,
                   (unsigned long long)sc_cnt.cache_replays);
       EXPECT_GT(sc_cnt.cache_miss_parks, 0u);
+      EXPECT_EQ(r.cache_miss_parks, sc_cnt.cache_miss_parks);
+      EXPECT_EQ(r.cache_replays, sc_cnt.cache_replays);
     }
+    EXPECT_EQ(r.dram_bus_cycles, sc_cnt.dram_bus_cycles);
+    EXPECT_EQ(r.dram_bank_wait_cycles, sc_cnt.dram_bank_wait_cycles);
+    EXPECT_EQ(r.dram_bus_wait_cycles, sc_cnt.dram_bus_wait_cycles);
   }
   EXPECT_EQ(rtl_fb, sc_fb);
   ASSERT_EQ(ref.image.rgba.size(), bytes);
@@ -449,6 +485,49 @@ TEST(RtlFrame, MissSlotsCacheColonPaperSmallCache) {
   d.cache_latency = 3;
   d.cache_miss_slots = 2;
   compare({"colon", fx(Shading::kDiffuse, LeapMode::kPaper, Gradient::kCell), "wall", 20, d, {}});
+}
+
+// skip_unit=off: the driver plans a leap request as pure (DeviceImages::prepare), and the RTL
+// renders that pure frame; its skip stages never issue.
+TEST(RtlFrame, NoSkipUnitPipeLosslessAsPure) {
+  rtl::FrameTopConfig d = dev(2, 32);
+  d.skip_unit = false;
+  compare({"pipe", fx(Shading::kDiffuse, LeapMode::kLossless), "wall", 20, d, {}});
+}
+
+// cache_prefetch_bricks > 1: the cache walks that many prefetch boxes behind the access, each a
+// brick further along the ray's main axis, in the model's order.
+TEST(RtlFrame, PrefetchTwoBricksCachePurePhongTiles) {
+  rtl::FrameTopConfig d = cache_dev(4, true);
+  d.ray_tile = 8;
+  d.cache_prefetch_bricks = 2;
+  compare({"pipe", fx(Shading::kPhong, LeapMode::kPure), "wall", 24, d, {}});
+}
+
+TEST(RtlFrame, PrefetchFourBricksMissSlots) {
+  // Four boxes ahead, 256 bricks in 4 ways: up to 40 bricks a lookup, several in one set.
+  rtl::FrameTopConfig d = cache_dev(3, true, 32);
+  d.cache_prefetch_bricks = 4;
+  d.cache_bricks = 256;
+  d.cache_ways = 4;
+  d.cache_miss_slots = 3;
+  compare({"pipe", fx(Shading::kDiffuse, LeapMode::kLossless), "wall", 16, d, {}});
+}
+
+// ray_wave_sync: a pipeline's rays start together once its last one is written back.
+TEST(RtlFrame, WaveSyncCachePurePhongTiles) {
+  rtl::FrameTopConfig d = cache_dev(4, true, 16);
+  d.ray_tile = 8;
+  d.ray_wave_sync = true;
+  d.cache_miss_slots = 4;
+  compare({"pipe", fx(Shading::kPhong, LeapMode::kPure), "wall", 24, d, {}});
+}
+
+TEST(RtlFrame, WaveSyncBanksLosslessInterleaved) {
+  rtl::FrameTopConfig d = dev(3, 16);
+  d.ray_wave_sync = true;
+  d.ray_end_early = true;
+  compare({"colon", fx(Shading::kDiffuse, LeapMode::kLossless), "wall", 14, d, {}});
 }
 
 // The orthographic camera: the origin moves across the image (leapcast_ray_setup's origin steps).

@@ -233,13 +233,9 @@ HwRenderer::HwRenderer(sc::UnitImpl impl, const RendererOptions& options)
                        std::to_string(rtl::kFrameTopMaxPipelines) + " pipelines and " +
                        std::to_string(rtl::kFrameTopMaxSlots) + " rays in flight");
     }
-    if (!sim_cfg_.skip_unit) throw InputError("rtl: rtl_top=frame always has a skip unit");
-    // The frame top's cache and scheduler mirror these knobs at their JSON defaults only.
-    if (sim_cfg_.ray_wave_sync != (hw::kRayWaveSync != 0) ||
-        sim_cfg_.cache_prefetch_bricks != hw::kCachePrefetchBricks) {
-      throw InputError(
-          "rtl: rtl_top=frame takes ray_wave_sync and cache_prefetch_bricks only at their JSON "
-          "defaults; use the systemc backend for others");
+    if (sim_cfg_.cache_prefetch_bricks > rtl::kFrameTopMaxPrefetchBricks) {
+      throw InputError("rtl: rtl_top=frame is built for cache_prefetch_bricks up to " +
+                       std::to_string(rtl::kFrameTopMaxPrefetchBricks));
     }
 #else
     throw InputError("rtl: rtl_top=frame needs a build with the Verilated RTL");
@@ -278,18 +274,8 @@ void HwRenderer::upload(const std::string& region, uint64_t version, uint64_t ad
   device_.set_resident(region, tag);
 }
 
-Frame HwRenderer::render(const Camera& camera, int width, int height) {
-  const auto t0 = std::chrono::steady_clock::now();
-  if (!images_.volume()) throw std::logic_error(name() + ": render() called before set_volume()");
-  images_.prepare(sim_cfg_.skip_unit);
-  const LeapPlan& plan = images_.plan();
-  const program::FrameProgram fp = program::compile_frame(
-      *images_.volume(), camera, width, height, images_.effects(), images_.lighting(), plan, cfg_);
-  const bool leap = plan.mode != LeapMode::kPure;
-  const bool phong = fp.regs.flags.shading == dp::ShadeMode::kPhong;
-  if (frame_top_) return render_frame_top(fp, plan, width, height, t0);
-
-  // The device memory map: 8 voxel banks, 8 distance banks, LUT, specular LUT, frame buffer.
+HwRenderer::Layout HwRenderer::layout(int width, int height) const {
+  // 8 voxel banks, 8 distance banks, LUT, specular LUT, frame buffer.
   Layout m;
   m.stride = round_up(uint64_t(dp::bank_words(images_.voxels().dims)) * 2, kPage);
   m.vox = 0;
@@ -300,7 +286,10 @@ Frame HwRenderer::render(const Camera& camera, int width, int height) {
   if (m.fb + uint64_t(width) * height * 4 > (uint64_t(1) << 32)) {
     throw InputError(name() + ": volume and image do not fit the 32-bit device address map");
   }
+  return m;
+}
 
+uint64_t HwRenderer::upload_images(const Layout& m, bool leap, bool phong) {
   const uint64_t dma0 = device_.dma_bytes();
   for (int b = 0; b < 8; ++b) {
     const auto& bank = images_.voxels().banks[b];
@@ -316,7 +305,49 @@ Frame HwRenderer::render(const Camera& camera, int width, int height) {
   const auto& spec = images_.spec();
   upload("lut", images_.lut_version(), m.lut, lut.data(), lut.size() * 8);
   if (phong) upload("spec", images_.spec_version(), m.spec, spec.data(), spec.size() * 4);
-  const uint64_t dma_in = device_.dma_bytes() - dma0;
+  return device_.dma_bytes() - dma0;
+}
+
+void HwRenderer::describe_frame(FrameStats& st, double cycles, uint64_t dma_in) const {
+  st.counters["clock_mhz"] = sim_cfg_.clock_mhz;
+  st.counters["pipelines"] = sim_cfg_.pipelines;
+  st.counters["rays_in_flight"] = sim_cfg_.rays_in_flight;
+  // The rest of the configuration, so a result names every knob's actual value.
+  st.counters["banks"] = sim_cfg_.banks;
+  st.counters["mem_ports"] = sim_cfg_.mem_ports;
+  st.counters["voxel_mem_latency"] = sim_cfg_.voxel_mem_latency;
+  st.counters["ds_mem_latency"] = sim_cfg_.ds_mem_latency;
+  st.counters["lut_latency"] = sim_cfg_.lut_latency;
+  st.counters["skip_unit"] = sim_cfg_.skip_unit ? 1 : 0;
+  st.counters["cell_reuse"] = sim_cfg_.cell_reuse ? 1 : 0;
+  st.counters["gradient_block"] = sim_cfg_.gradient_block ? 1 : 0;
+  st.counters["memory.cache"] = sim_cfg_.memory == sc::SimConfig::Memory::kCache ? 1 : 0;
+  st.counters["ray_tile"] = sim_cfg_.ray_tile;
+  st.counters["cache_bricks"] = sim_cfg_.cache_bricks;
+  st.counters["cache_brick_log2"] = sim_cfg_.brick_log2;
+  st.counters["cache_miss_slots"] = sim_cfg_.cache_miss_slots;
+  for (size_t i = 0; i < hw::kLatencies.size(); ++i) {
+    st.counters[std::string("lat.") + hw::kLatencies[i].name] = sim_cfg_.unit_cycles[i];
+  }
+  st.counters["frame_time_ms"] = cycles / (sim_cfg_.clock_mhz * 1e3);
+  st.counters["fps_modelled"] = cycles > 0 ? sim_cfg_.clock_mhz * 1e6 / cycles : 0.0;
+  st.counters["dma_in_bytes"] = double(dma_in);
+  add_cost_counters(st.counters, st.samples);
+}
+
+Frame HwRenderer::render(const Camera& camera, int width, int height) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (!images_.volume()) throw std::logic_error(name() + ": render() called before set_volume()");
+  images_.prepare(sim_cfg_.skip_unit);
+  const LeapPlan& plan = images_.plan();
+  const program::FrameProgram fp = program::compile_frame(
+      *images_.volume(), camera, width, height, images_.effects(), images_.lighting(), plan, cfg_);
+  const bool leap = plan.mode != LeapMode::kPure;
+  const bool phong = fp.regs.flags.shading == dp::ShadeMode::kPhong;
+  if (frame_top_) return render_frame_top(fp, plan, width, height, t0);
+
+  const Layout m = layout(width, height);
+  const uint64_t dma_in = upload_images(m, leap, phong);
 
   device_.configure(sim_cfg_);
   device_.select_units(impl_);
@@ -377,30 +408,7 @@ Frame HwRenderer::render(const Camera& camera, int width, int height) {
     st.counters[names[k]] = double(v);
   }
   const double cycles = double(reg64(r::CNT_CYCLES_LO));
-  st.counters["clock_mhz"] = sim_cfg_.clock_mhz;
-  st.counters["pipelines"] = sim_cfg_.pipelines;
-  st.counters["rays_in_flight"] = sim_cfg_.rays_in_flight;
-  // The rest of the configuration, so a result names every knob's actual value.
-  st.counters["banks"] = sim_cfg_.banks;
-  st.counters["mem_ports"] = sim_cfg_.mem_ports;
-  st.counters["voxel_mem_latency"] = sim_cfg_.voxel_mem_latency;
-  st.counters["ds_mem_latency"] = sim_cfg_.ds_mem_latency;
-  st.counters["lut_latency"] = sim_cfg_.lut_latency;
-  st.counters["skip_unit"] = sim_cfg_.skip_unit ? 1 : 0;
-  st.counters["cell_reuse"] = sim_cfg_.cell_reuse ? 1 : 0;
-  st.counters["gradient_block"] = sim_cfg_.gradient_block ? 1 : 0;
-  st.counters["memory.cache"] = sim_cfg_.memory == sc::SimConfig::Memory::kCache ? 1 : 0;
-  st.counters["ray_tile"] = sim_cfg_.ray_tile;
-  st.counters["cache_bricks"] = sim_cfg_.cache_bricks;
-  st.counters["cache_brick_log2"] = sim_cfg_.brick_log2;
-  st.counters["cache_miss_slots"] = sim_cfg_.cache_miss_slots;
-  for (size_t i = 0; i < hw::kLatencies.size(); ++i) {
-    st.counters[std::string("lat.") + hw::kLatencies[i].name] = sim_cfg_.unit_cycles[i];
-  }
-  st.counters["frame_time_ms"] = cycles / (sim_cfg_.clock_mhz * 1e3);
-  st.counters["fps_modelled"] = cycles > 0 ? sim_cfg_.clock_mhz * 1e6 / cycles : 0.0;
-  st.counters["dma_in_bytes"] = double(dma_in);
-  add_cost_counters(st.counters, st.samples);
+  describe_frame(st, cycles, dma_in);
   st.counters["sim.wall_s"] = sim_s;
   st.counters["sim.cycles_per_s"] = sim_s > 0 ? cycles / sim_s : 0.0;
   st.counters["sim.delta_cycles"] = double(deltas);
@@ -414,34 +422,13 @@ Frame HwRenderer::render_frame_top(const program::FrameProgram& fp, const LeapPl
   frame.image = Image(width, height);
 #ifdef LEAPCAST_HAVE_RTL_BRIDGE
   const bool leap = plan.mode != LeapMode::kPure;
+  // The driver sends the images as for the systemc backend (dma_in_bytes); the harness's memory
+  // model reads the same images from the host.
+  const uint64_t dma_in =
+      upload_images(layout(width, height), leap, fp.regs.flags.shading == dp::ShadeMode::kPhong);
   const dp::DeviceMemory mem = program::device_memory(
       images_.voxels(), leap ? &images_.ds() : nullptr, images_.lut(), images_.spec());
-  rtl::FrameTopConfig c;
-  c.pipelines = sim_cfg_.pipelines;
-  c.rays_in_flight = sim_cfg_.rays_in_flight;
-  c.banks = sim_cfg_.banks;
-  c.mem_ports = sim_cfg_.mem_ports;
-  c.voxel_mem_latency = sim_cfg_.voxel_mem_latency;
-  c.ds_mem_latency = sim_cfg_.ds_mem_latency;
-  c.lut_latency = sim_cfg_.lut_latency;
-  c.cell_reuse = sim_cfg_.cell_reuse;
-  c.gradient_block = sim_cfg_.gradient_block;
-  c.ray_tile = sim_cfg_.ray_tile;
-  c.ray_tile_rows = sim_cfg_.ray_tile_rows;
-  c.ray_end_early = sim_cfg_.ray_end_early != 0;
-  c.cache_miss_slots = sim_cfg_.cache_miss_slots;
-  c.cache = sim_cfg_.memory == sc::SimConfig::Memory::kCache;
-  c.cache_bricks = sim_cfg_.cache_bricks;
-  c.cache_ways = sim_cfg_.cache_ways;
-  c.brick_log2 = sim_cfg_.brick_log2;
-  c.cache_latency = sim_cfg_.cache_latency;
-  c.cache_prefetch = sim_cfg_.cache_prefetch;
-  c.dram_bytes_per_cycle = sim_cfg_.dram_bytes_per_cycle;
-  c.dram_banks = sim_cfg_.dram_banks;
-  c.dram_row_bytes = sim_cfg_.dram_row_bytes;
-  c.dram_row_hit_cycles = sim_cfg_.dram_row_hit_cycles;
-  c.dram_row_miss_cycles = sim_cfg_.dram_row_miss_cycles;
-  c.dram_brick_order = sim_cfg_.dram_brick_order;
+  const rtl::FrameTopConfig c = rtl::frame_top_config(sim_cfg_);
   const auto sim0 = std::chrono::steady_clock::now();
   const rtl::FrameTopResult r =
       rtl::run_frame_top(fp.regs, mem, c, frame.image.rgba.data(), frame_trace_);
@@ -460,27 +447,40 @@ Frame HwRenderer::render_frame_top(const program::FrameProgram& fp, const LeapPl
   const uint64_t hit_t_q8 =
       plan.mode == LeapMode::kPaper ? r.hit_steps : r.hit_steps << hw::kPaperTFracBits;
   st.empty_vox_sum = double(hit_t_q8) / 256.0 * fp.step_mm / fp.mean_spacing_mm;
+  // The RTL's counters and the harness's memory-word counts, under the SystemC model's names
+  // (sc::FrameCounters), so that the frame is priced as the systemc backend's is.
   const double cycles = double(r.cycles);
-  st.counters["cycles"] = cycles;
-  st.counters["rtl_top.frame"] = 1;
-  st.counters["clock_mhz"] = sim_cfg_.clock_mhz;
-  st.counters["pipelines"] = sim_cfg_.pipelines;
-  st.counters["rays_in_flight"] = sim_cfg_.rays_in_flight;
-  st.counters["frame_time_ms"] = cycles / (sim_cfg_.clock_mhz * 1e3);
-  st.counters["fps_modelled"] = cycles > 0 ? sim_cfg_.clock_mhz * 1e6 / cycles : 0.0;
-  st.counters["sim.wall_s"] = sim_s;
-  st.counters["sim.cycles_per_s"] = sim_s > 0 ? double(r.simulated_cycles) / sim_s : 0.0;
-  if (c.cache) {
-    // The SystemC model's names for the same counters (sc::FrameCounters).
-    st.counters["mem.cache_access_hits"] = double(r.cache_access_hits);
-    st.counters["mem.cache_access_misses"] = double(r.cache_access_misses);
-    st.counters["mem.cache_brick_hits"] = double(r.cache_brick_hits);
-    st.counters["mem.cache_brick_misses"] = double(r.cache_brick_misses);
-    st.counters["mem.cache_prefetches"] = double(r.cache_prefetches);
-    st.counters["mem.dram_bytes"] = double(r.dram_bytes);
-    st.counters["mem.dram_row_hits"] = double(r.dram_row_hits);
-    st.counters["mem.dram_row_misses"] = double(r.dram_row_misses);
+  auto& n = st.counters;
+  n["cycles"] = cycles;
+  n["rtl_top.frame"] = 1;
+  n["mem.voxel_reads"] = double(r.voxel_reads);
+  n["mem.gradient_reads"] = double(r.gradient_reads);
+  n["mem.distance_reads"] = double(r.distance_reads);
+  n["mem.lut_reads"] = double(r.lut_reads);
+  n["mem.spec_reads"] = double(r.spec_reads);
+  n["mem.fb_writes"] = double(r.fb_writes);
+  for (int s = 0; s < sc::kStageCount; ++s) {
+    n[std::string("unit.") + sc::stage_name(sc::Stage(s)) + ".ops"] =
+        double(r.stage_ops[size_t(s)]);
   }
+  if (c.cache) {
+    n["mem.cache_access_hits"] = double(r.cache_access_hits);
+    n["mem.cache_access_misses"] = double(r.cache_access_misses);
+    n["mem.cache_brick_hits"] = double(r.cache_brick_hits);
+    n["mem.cache_brick_misses"] = double(r.cache_brick_misses);
+    n["mem.cache_prefetches"] = double(r.cache_prefetches);
+    n["mem.cache_miss_parks"] = double(r.cache_miss_parks);
+    n["mem.cache_replays"] = double(r.cache_replays);
+    n["mem.dram_bytes"] = double(r.dram_bytes);
+    n["mem.dram_row_hits"] = double(r.dram_row_hits);
+    n["mem.dram_row_misses"] = double(r.dram_row_misses);
+    n["mem.dram_bank_wait_cycles"] = double(r.dram_bank_wait_cycles);
+    n["mem.dram_bus_wait_cycles"] = double(r.dram_bus_wait_cycles);
+    n["mem.dram_bus_cycles"] = double(r.dram_bus_cycles);
+  }
+  describe_frame(st, cycles, dma_in);
+  n["sim.wall_s"] = sim_s;
+  n["sim.cycles_per_s"] = sim_s > 0 ? double(r.simulated_cycles) / sim_s : 0.0;
 #else
   (void)fp;
   (void)plan;

@@ -16,7 +16,73 @@ namespace leapcast::rtl {
 
 namespace {
 
+// The knobs the frame top and the SystemC model share, each pair once: both conversions below
+// read this table.
+struct IntKnob {
+  int FrameTopConfig::*top;
+  int sc::SimConfig::*sim;
+};
+constexpr IntKnob kIntKnobs[] = {
+    {&FrameTopConfig::pipelines, &sc::SimConfig::pipelines},
+    {&FrameTopConfig::rays_in_flight, &sc::SimConfig::rays_in_flight},
+    {&FrameTopConfig::banks, &sc::SimConfig::banks},
+    {&FrameTopConfig::mem_ports, &sc::SimConfig::mem_ports},
+    {&FrameTopConfig::voxel_mem_latency, &sc::SimConfig::voxel_mem_latency},
+    {&FrameTopConfig::ds_mem_latency, &sc::SimConfig::ds_mem_latency},
+    {&FrameTopConfig::lut_latency, &sc::SimConfig::lut_latency},
+    {&FrameTopConfig::ray_tile, &sc::SimConfig::ray_tile},
+    {&FrameTopConfig::ray_tile_rows, &sc::SimConfig::ray_tile_rows},
+    {&FrameTopConfig::cache_bricks, &sc::SimConfig::cache_bricks},
+    {&FrameTopConfig::cache_ways, &sc::SimConfig::cache_ways},
+    {&FrameTopConfig::brick_log2, &sc::SimConfig::brick_log2},
+    {&FrameTopConfig::cache_latency, &sc::SimConfig::cache_latency},
+    {&FrameTopConfig::cache_prefetch_bricks, &sc::SimConfig::cache_prefetch_bricks},
+    {&FrameTopConfig::cache_miss_slots, &sc::SimConfig::cache_miss_slots},
+    {&FrameTopConfig::dram_bytes_per_cycle, &sc::SimConfig::dram_bytes_per_cycle},
+    {&FrameTopConfig::dram_banks, &sc::SimConfig::dram_banks},
+    {&FrameTopConfig::dram_row_bytes, &sc::SimConfig::dram_row_bytes},
+    {&FrameTopConfig::dram_row_hit_cycles, &sc::SimConfig::dram_row_hit_cycles},
+    {&FrameTopConfig::dram_row_miss_cycles, &sc::SimConfig::dram_row_miss_cycles},
+    {&FrameTopConfig::dram_brick_order, &sc::SimConfig::dram_brick_order},
+};
+struct BoolKnob {
+  bool FrameTopConfig::*top;
+  bool sc::SimConfig::*sim;
+};
+constexpr BoolKnob kBoolKnobs[] = {
+    {&FrameTopConfig::skip_unit, &sc::SimConfig::skip_unit},
+    {&FrameTopConfig::cell_reuse, &sc::SimConfig::cell_reuse},
+    {&FrameTopConfig::gradient_block, &sc::SimConfig::gradient_block},
+    {&FrameTopConfig::cache_prefetch, &sc::SimConfig::cache_prefetch},
+    {&FrameTopConfig::ray_wave_sync, &sc::SimConfig::ray_wave_sync},
+};
+}  // namespace
+
+FrameTopConfig frame_top_config(const sc::SimConfig& s) {
+  FrameTopConfig c;
+  for (const IntKnob& k : kIntKnobs) c.*k.top = s.*k.sim;
+  for (const BoolKnob& k : kBoolKnobs) c.*k.top = s.*k.sim;
+  c.ray_end_early = s.ray_end_early != 0;
+  c.cache = s.memory == sc::SimConfig::Memory::kCache;
+  return c;
+}
+
+sc::SimConfig sim_config(const FrameTopConfig& c) {
+  sc::SimConfig s;
+  for (const IntKnob& k : kIntKnobs) s.*k.sim = c.*k.top;
+  for (const BoolKnob& k : kBoolKnobs) s.*k.sim = c.*k.top;
+  s.ray_end_early = c.ray_end_early ? 1 : 0;
+  s.memory = c.cache ? sc::SimConfig::Memory::kCache : sc::SimConfig::Memory::kBanks;
+  return s;
+}
+
+namespace {
+
 constexpr int kP = kFrameTopMaxPipelines;
+constexpr int kStages = kFrameTopStages;
+// DRAM requests a pipeline's cache may send in one cycle: 8 bricks of the access's box and of
+// each prefetch box.
+constexpr int kDramReqs = 8 * (1 + kFrameTopMaxPrefetchBricks);
 
 // Bit fields of Verilated ports: wide ports are arrays of 32-bit words, narrow ones integers.
 template <size_t N>
@@ -122,25 +188,16 @@ void check_config(const FrameTopConfig& cfg) {
   // A box of 4 voxels per axis (the fused gradient's) spans at most 2 bricks of 4 or more.
   if (cfg.brick_log2 < 2 || cfg.brick_log2 > 4) fail("cache_brick_log2 must be in [2, 4]");
   if (cfg.cache_latency < 1) fail("cache_latency must be at least 1 cycle");
+  if (cfg.cache_prefetch_bricks < 1 || cfg.cache_prefetch_bricks > kFrameTopMaxPrefetchBricks) {
+    fail("cache_prefetch_bricks must be in [1, " + std::to_string(kFrameTopMaxPrefetchBricks) +
+         "]");
+  }
   if (cfg.cache_miss_slots < 0 || cfg.cache_miss_slots > 64)
     fail("cache_miss_slots must be in [0, 64]");
   if (cfg.dram_bytes_per_cycle < 1 || cfg.dram_banks < 1 || cfg.dram_row_bytes < 1 ||
       cfg.dram_row_hit_cycles < 1 || cfg.dram_row_miss_cycles < cfg.dram_row_hit_cycles) {
     fail("DRAM knobs must be positive, dram_row_miss_cycles >= dram_row_hit_cycles");
   }
-}
-
-// The DRAM behind the caches: the SystemC model's timing, with the same knobs.
-sc::SimConfig dram_config(const FrameTopConfig& cfg) {
-  sc::SimConfig d;
-  d.dram_bytes_per_cycle = cfg.dram_bytes_per_cycle;
-  d.dram_banks = cfg.dram_banks;
-  d.dram_row_bytes = cfg.dram_row_bytes;
-  d.dram_row_hit_cycles = cfg.dram_row_hit_cycles;
-  d.dram_row_miss_cycles = cfg.dram_row_miss_cycles;
-  d.dram_brick_order = cfg.dram_brick_order;
-  d.brick_log2 = cfg.brick_log2;
-  return d;
 }
 
 // Device knobs and frame registers, stable for the whole frame.
@@ -153,6 +210,7 @@ void drive_inputs(Vleapcast_frame_top& top, const dp::FrameRegs& regs, const Fra
   top.gradient_block_i = cfg.gradient_block;
   top.cache_i = cfg.cache;
   top.prefetch_i = cfg.cache_prefetch;
+  top.prefetch_bricks_i = uint8_t(cfg.cache ? cfg.cache_prefetch_bricks : 1);
   top.ways_i = uint8_t(cfg.cache ? cfg.cache_ways : 1);
   top.sets_i = uint16_t(cfg.cache ? cfg.cache_bricks / cfg.cache_ways : 1);
   top.brick_log2_i = uint8_t(cfg.cache ? cfg.brick_log2 : 2);
@@ -160,6 +218,7 @@ void drive_inputs(Vleapcast_frame_top& top, const dp::FrameRegs& regs, const Fra
   top.ray_tile_i = uint16_t(cfg.ray_tile);
   top.ray_tile_rows_i = uint16_t(cfg.ray_tile_rows);
   top.ray_end_early_i = cfg.ray_end_early;
+  top.ray_wave_sync_i = cfg.ray_wave_sync;
   top.cache_miss_slots_i = uint8_t(cfg.cache_miss_slots);
   top.img_w_i = regs.img_w;
   top.img_h_i = regs.img_h;
@@ -198,9 +257,11 @@ class FrameHarness {
         mem_(mem),
         framebuffer_(framebuffer),
         pixels_(uint64_t(regs.img_w) * regs.img_h),
-        dram_cfg_(dram_config(cfg)),
+        dram_cfg_(sim_config(cfg)),  // the DRAM behind the caches: the model's timing and knobs
         dram_(dram_cfg_),
-        brick_bytes_(2u << (3 * cfg.brick_log2)) {
+        brick_bytes_(2u << (3 * cfg.brick_log2)),
+        fused_(cfg.cache && regs.flags.shading != dp::ShadeMode::kNone &&
+               regs.flags.gradient == dp::GradMode::kCentral) {
     ctx_->traceEverOn(!fst_path.empty());
     top_ = std::make_unique<Vleapcast_frame_top>(ctx_.get(), "frame");
     if (!fst_path.empty()) {
@@ -310,11 +371,12 @@ class FrameHarness {
     const int rot = int(top_->rot_o);
     for (int k = 0; k < cfg_.pipelines; ++k) {
       const int p = (rot + k) % cfg_.pipelines;
-      for (int j = 0; j < 16; ++j) {
-        if (!get(top_->dram_req_o, 16 * p + j, 1)) continue;
+      for (int j = 0; j < kDramReqs; ++j) {
+        if (!get(top_->dram_req_o, kDramReqs * p + j, 1)) continue;
         // The cache numbers bricks x fastest; where a brick lives in DRAM is the backing
         // store's layout (dram_brick_order), as in the SystemC model.
-        const int64_t id = int64_t(get(top_->dram_addr_o, 512 * p + 32 * j, 32) / brick_bytes_);
+        const int64_t id =
+            int64_t(get(top_->dram_addr_o, 32 * (kDramReqs * p + j), 32) / brick_bytes_);
         const uint64_t a = sc::dram_brick_address(dram_cfg_, bricks_, int(id % bricks_[0]),
                                                   int(id / bricks_[0] % bricks_[1]),
                                                   int(id / (int64_t(bricks_[0]) * bricks_[1])));
@@ -331,8 +393,21 @@ class FrameHarness {
   // This cycle's requests and frame-buffer writes.
   void take_requests(uint64_t now) {
     Vleapcast_frame_top& top = *top_;
+    const uint64_t iss = top.stage_iss_o;
+    for (int s = 0; s < kStages; ++s) {
+      for (int p = 0; p < kP; ++p) stage_ops_[size_t(s)] += (iss >> (kStages * p + s)) & 1u;
+    }
     for (int p = 0; p < kP; ++p) {
       if (get(top.vox_req_o, p, 1)) {
+        // The RTL's bank reads for this request; a fused gradient's neighbour words come from the
+        // cache's data arrays, counted here.
+        const uint64_t reads = get(top.vox_req_reads_o, 8 * p, 8);
+        if (get(top.vox_req_grad_o, p, 1)) {
+          cnt_.gradient_reads += reads;
+        } else {
+          cnt_.voxel_reads += reads;
+          if (fused_) cnt_.gradient_reads += fused_words(p);
+        }
         Cells c{};
         for (int n = 0; n < 7; ++n) {
           for (int b = 0; b < 8; ++b) {
@@ -352,16 +427,19 @@ class FrameHarness {
           if (!get(top.ds_req_valid_o, 8 * p + b, 1)) continue;
           c[size_t(b)] = mem_.ds_banks[size_t(b)][get(top.ds_req_addr_o, 256 * p + 32 * b, 32)];
         }
+        for (int b = 0; b < 8; ++b) cnt_.distance_reads += get(top.ds_req_valid_o, 8 * p + b, 1);
         auto& port = ds_[size_t(p)];
         port.q.push_back(
             {now + uint64_t(port.latency), uint32_t(get(top.ds_req_tag_o, 8 * p, 8)), c});
       }
       if (get(top.lut_req_o, p, 1)) {
+        ++cnt_.lut_reads;
         auto& port = lut_[size_t(p)];
         port.q.push_back({now + uint64_t(port.latency), uint32_t(get(top.lut_req_tag_o, 8 * p, 8)),
                           mem_.lut[get(top.lut_req_addr_o, 12 * p, 12)]});
       }
       if (get(top.spec_req_o, p, 1)) {
+        cnt_.spec_reads += 2;
         auto& port = spec_[size_t(p)];
         const std::array<uint32_t, 2> w = {
             mem_.spec_lut[get(top.spec_req_addr_o, 22 * p, 11)],
@@ -370,6 +448,7 @@ class FrameHarness {
             {now + uint64_t(port.latency), uint32_t(get(top.spec_req_tag_o, 8 * p, 8)), w});
       }
       if (get(top.fb_we_o, p, 1)) {
+        ++cnt_.fb_writes;
         const uint64_t at = get(top.fb_addr_o, 32 * p, 32);
         if (at >= pixels_) {
           throw std::runtime_error("rtl frame top: frame-buffer write out of range");
@@ -378,6 +457,29 @@ class FrameHarness {
         for (int c = 0; c < 4; ++c) framebuffer_[at * 4 + size_t(c)] = uint8_t(rgba >> (8 * c));
       }
     }
+  }
+
+  // memory=cache with a central gradient: the words of the six neighbour cells (request cells
+  // 1-6) the sample cell (cell 0) does not already hold, per bank, as sc::gradient_block_words.
+  uint64_t fused_words(int p) const {
+    const Vleapcast_frame_top& top = *top_;
+    uint64_t n = 0;
+    for (int b = 0; b < 8; ++b) {
+      std::array<uint64_t, 7> seen{};
+      int k = 0;
+      if (get(top.vox_req_valid_o, 56 * p + b, 1)) {
+        seen[size_t(k++)] = get(top.vox_req_addr_o, 1792 * p + 32 * b, 32);
+      }
+      const int held = k;
+      for (int c = 1; c < 7; ++c) {
+        const int w = 8 * c + b;
+        if (!get(top.vox_req_valid_o, 56 * p + w, 1)) continue;
+        const uint64_t a = get(top.vox_req_addr_o, 1792 * p + 32 * w, 32);
+        if (std::find(seen.begin(), seen.begin() + k, a) == seen.begin() + k) seen[size_t(k++)] = a;
+      }
+      n += uint64_t(k - held);
+    }
+    return n;
   }
 
   FrameTopResult result() const {
@@ -400,6 +502,18 @@ class FrameHarness {
     r.dram_bytes = dram_cnt_.dram_bytes;
     r.dram_row_hits = dram_cnt_.dram_row_hits;
     r.dram_row_misses = dram_cnt_.dram_row_misses;
+    r.dram_bank_wait_cycles = dram_cnt_.dram_bank_wait_cycles;
+    r.dram_bus_wait_cycles = dram_cnt_.dram_bus_wait_cycles;
+    r.dram_bus_cycles = dram_cnt_.dram_bus_cycles;
+    r.cache_miss_parks = top.cnt_miss_parks_o;
+    r.cache_replays = top.cnt_replays_o;
+    r.voxel_reads = cnt_.voxel_reads;
+    r.gradient_reads = cnt_.gradient_reads;
+    r.distance_reads = cnt_.distance_reads;
+    r.lut_reads = cnt_.lut_reads;
+    r.spec_reads = cnt_.spec_reads;
+    r.fb_writes = cnt_.fb_writes;
+    r.stage_ops = stage_ops_;
     return r;
   }
 
@@ -411,6 +525,9 @@ class FrameHarness {
   sc::Dram dram_;
   sc::FrameCounters dram_cnt_;
   const uint32_t brick_bytes_;
+  const bool fused_;       // memory=cache, central gradient: neighbour cells with the sample's
+  sc::FrameCounters cnt_;  // the memory words the harness counts
+  std::array<uint64_t, kStages> stage_ops_{};
   dp::Vec3i32 bricks_{};  // bricks per axis
   std::unique_ptr<VerilatedContext> ctx_ = std::make_unique<VerilatedContext>();
   std::unique_ptr<Vleapcast_frame_top> top_;
@@ -430,6 +547,10 @@ FrameTopResult run_frame_top(const dp::FrameRegs& regs, const dp::DeviceMemory& 
                              const FrameTopConfig& cfg, uint8_t* framebuffer,
                              const std::string& fst_path) {
   check_config(cfg);
+  // The SystemC device rejects such a frame (FLAGS.LEAP without a skip unit); so does this one.
+  if (!cfg.skip_unit && regs.flags.leap != dp::LeapMode::kPure) {
+    throw std::invalid_argument("rtl frame top: FLAGS.LEAP set on a device without a skip unit");
+  }
   FrameHarness h(regs, mem, cfg, framebuffer, fst_path);
   return h.run();
 }

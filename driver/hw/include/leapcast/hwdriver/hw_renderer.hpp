@@ -46,6 +46,13 @@ class HwRenderer final : public Renderer {
   // DMAs an image into a region unless the device already holds this version of it.
   void upload(const std::string& region, uint64_t version, uint64_t addr, const void* data,
               size_t bytes);
+  // The device memory map of a frame; throws InputError if it does not fit 32 bits.
+  Layout layout(int width, int height) const;
+  // The frame's images into the device (those it does not hold yet); returns the bytes sent.
+  uint64_t upload_images(const Layout& m, bool leap, bool phong);
+  // The configuration counters (every knob's value), the frame's time and its price (model/cost)
+  // from the counters already in `st`.
+  void describe_frame(FrameStats& st, double cycles, uint64_t dma_in) const;
   // rtl_top=frame: the frame on the Verilated frame top, from the same images and registers.
   Frame render_frame_top(const program::FrameProgram& fp, const LeapPlan& plan, int width,
                          int height, std::chrono::steady_clock::time_point t0);
