@@ -11,6 +11,9 @@
 #include "leapcast/hwdriver/sc_device.hpp"
 #include "leapcast/renderer.hpp"
 #include "leapcast/sc/rtl_units.hpp"
+#ifdef LEAPCAST_HAVE_RTL_BRIDGE
+#include "leapcast/rtl/frame_top.hpp"
+#endif
 
 namespace leapcast::hwdriver {
 namespace {
@@ -205,14 +208,24 @@ TEST(HwDriver, RtlFrameTopRendersTheSystemcFrame) {
   RendererOptions too_wide;
   too_wide.params = {{"rtl_top", "frame"}, {"pipelines", "8"}};
   EXPECT_THROW(make_renderer("rtl", too_wide), InputError);
-  // Cache knobs the frame top does not mirror are refused, not ignored.
+#ifdef LEAPCAST_HAVE_RTL_BRIDGE
+  // Waves, prefetch boxes up to the build's and a device without skip units are mirrored; more
+  // prefetch boxes than the build has are refused, not ignored.
   for (const auto& [name, value] : std::vector<std::pair<std::string, std::string>>{
-           {"ray_wave_sync", "on"}, {"cache_prefetch_bricks", "3"}}) {
+           {"ray_wave_sync", "on"},
+           {"cache_prefetch_bricks", std::to_string(rtl::kFrameTopMaxPrefetchBricks)},
+           {"skip_unit", "off"}}) {
     SCOPED_TRACE(name);
-    RendererOptions unmirrored;
-    unmirrored.params = {{"rtl_top", "frame"}, {"memory", "cache"}, {name, value}};
-    EXPECT_THROW(make_renderer("rtl", unmirrored), InputError);
+    RendererOptions mirrored;
+    mirrored.params = {{"rtl_top", "frame"}, {"memory", "cache"}, {name, value}};
+    EXPECT_NO_THROW(make_renderer("rtl", mirrored));
   }
+  RendererOptions too_far;
+  too_far.params = {{"rtl_top", "frame"},
+                    {"memory", "cache"},
+                    {"cache_prefetch_bricks", std::to_string(rtl::kFrameTopMaxPrefetchBricks + 1)}};
+  EXPECT_THROW(make_renderer("rtl", too_far), InputError);
+#endif
   // The VolumePro design's knobs are mirrored; one slot more than the build has is not.
   RendererOptions volumepro;
   volumepro.params = {{"rtl_top", "frame"},   {"memory", "cache"},       {"ray_tile", "16"},
@@ -245,6 +258,13 @@ TEST(HwDriver, RtlFrameTopRendersTheSystemcFrame) {
   EXPECT_EQ(a.stats.counters.at("cycles"), b.stats.counters.at("cycles"));
   EXPECT_EQ(a.stats.samples, b.stats.samples);
   EXPECT_EQ(a.stats.counters.at("rtl_top.frame"), 1.0);
+  // Priced as the systemc frame is: the same traffic and energy.
+  for (const char* name : {"bytes_per_sample", "energy.total_uj", "energy.dma_uj", "bytes.total",
+                           "unit.shade.ops", "mem.spec_reads"}) {
+    SCOPED_TRACE(name);
+    EXPECT_EQ(a.stats.counters.at(name), b.stats.counters.at(name));
+  }
+  EXPECT_GT(a.stats.counters.at("energy.total_uj"), 0.0);
   EXPECT_GT(std::filesystem::file_size(fst), 0u);
   std::filesystem::remove(fst);
 }
