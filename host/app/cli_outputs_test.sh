@@ -160,9 +160,14 @@ absent m3
 refused "LEAPCAST_MEMORY_LIMIT" env LEAPCAST_MEMORY_LIMIT=bogus "$bin" phantom pipe -o m4 --size 64x64x48
 absent m4
 # The render and prep estimates (the 64x64x48 volume itself fits both budgets).
-refused "software renderer for a 64x64x48 volume needs 3.9 MiB, this process can use 2.0 MiB" \
+refused "software renderer for a 64x64x48 volume needs 2.3 MiB, this process can use 2.0 MiB" \
   env LEAPCAST_MEMORY_LIMIT=2M $render -o m5.png
 absent m5.png
+# The estimate follows the backend's parameters: leap fits 3 MiB, leap in bricks does not.
+ok env LEAPCAST_MEMORY_LIMIT=3M "$bin" render "$scene" --method leap --size 48x48 -o m5b.png
+refused "needs 5.5 MiB, this process can use 3.0 MiB" env LEAPCAST_MEMORY_LIMIT=3M \
+  "$bin" render "$scene" --method leap --param layout=bricks --size 48x48 -o m5c.png
+absent m5c.png
 refused "prep of a 64x64x48 volume needs 1.5 MiB, this process can use 1.0 MiB" \
   env LEAPCAST_MEMORY_LIMIT=1M "$bin" prep ph/pipe.nrrd -o m6
 absent m6

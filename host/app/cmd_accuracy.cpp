@@ -167,8 +167,9 @@ PreparedVolumes prepare_per_volume(QualityView& q, const std::vector<QualityOpti
   return prepared;
 }
 
-// What the software renderer holds for a volume, in MB: its grids (host/app/session.cpp's
-// accounting: 17 bytes per voxel of the grid padded by two voxels a side) and the int16 volume.
+// What the software renderer holds for a volume, in MB: its grids at 17 bytes per voxel of the
+// grid padded by two voxels a side (the memory check's figure when docs/image-quality.md's study
+// was run; the default leap grids take 13, session.cpp) and the int16 volume.
 double software_mb(const Volume& v) {
   const glm::ivec3 d = v.dims + glm::ivec3(4);
   return (17.0 * double(d.x) * d.y * d.z + 2.0 * double(v.voxel_count())) / 1e6;

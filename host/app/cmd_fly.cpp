@@ -188,11 +188,12 @@ void report_missed(Flight& fl, nlohmann::json& summary) {
 int run_fly(const FlyArgs& a) {
   check_fly_args(a);
   const scene::Scene s = fly_scene(a);
-  auto renderer = make_renderer(s.backend, renderer_options(a.threads, a.params));
+  const RendererOptions options = renderer_options(a.threads, a.params);
+  auto renderer = make_renderer(s.backend, options);
 
   Progress progress(a.quiet);
   const LoadedScene loaded = load_nav_scene(s, progress, a.threads);
-  configure_renderer(*renderer, loaded);
+  configure_renderer(*renderer, loaded, options.params);
   const glm::dvec3 origin = loaded.volume->origin_mm;
 
   nav::CenterlineOptions co;

@@ -81,7 +81,8 @@ int run_render(const RenderArgs& a) {
   outputs.add(a.out);
   if (!a.stats.empty()) outputs.add(a.stats);
   // Create the backend before loading data so a wrong name fails fast.
-  auto renderer = make_renderer(s.backend, renderer_options(a.threads, a.params));
+  const RendererOptions options = renderer_options(a.threads, a.params);
+  auto renderer = make_renderer(s.backend, options);
   // Where a one-shot render's time goes, from here to the image written (docs/performance.md).
   using Clock = std::chrono::steady_clock;
   const auto ms_since = [](Clock::time_point t) {
@@ -92,7 +93,7 @@ int run_render(const RenderArgs& a) {
   const LoadedScene loaded = load_scene_data(s, progress, a.threads, /*need_field=*/false);
   const double load_ms = ms_since(t);
   t = Clock::now();
-  configure_renderer(*renderer, loaded);
+  configure_renderer(*renderer, loaded, options.params);
   const double configure_ms = ms_since(t);
   // Repeated frames let a benchmark time the steady state without the first frame's setup.
   Frame frame;

@@ -113,22 +113,40 @@ LoadedScene load_scene_data(const scene::Scene& s, Progress& progress, int threa
 
 namespace {
 
-// Bytes per voxel of the grids a backend builds from the volume and Ds, for the memory check.
-// software (driver/software/padded_grid.hpp): VoxelRecord 8, cell_max 2 and its row-order copy 2,
-// the cell distance 1 and its two sweep buffers 2, Ds units 2. exact, systemc and rtl: the 12-bit
-// voxel and Ds images 2 + 2, their banked device copies 2 + 2 and the padded banks 2 + 2.
-double render_bytes_per_voxel(const std::string& backend) {
-  return backend == "software" ? 17.0 : 12.0;
+// Bytes per voxel of the grids a backend builds from the volume and Ds, for the memory check,
+// from the backend's parameters (`params` as --param gave them). software
+// (driver/software/padded_grid.hpp): VoxelRecord 8 and cell_max 2; leaping adds the Ds units 2
+// and the cell distance 1, and cell_distance=exact its two sweep buffers 2. A bricks layout is
+// built in row order and reordered, so the records are held twice for a moment (8 more), and
+// keeps cell_max in row order too (2), plus the cell distance's row-order copy when leaping (1).
+// exact, systemc and rtl: the 12-bit voxel and Ds images 2 + 2, their banked device copies 2 + 2
+// and the padded banks 2 + 2.
+double render_bytes_per_voxel(const std::string& backend,
+                              const std::map<std::string, std::string>& params, bool leaps) {
+  if (backend != "software") return 12.0;
+  const auto param = [&params](const std::string& name) {
+    const auto it = params.find(name);
+    return it == params.end() ? std::string() : it->second;
+  };
+  const bool bricks = param("layout").rfind("bricks", 0) == 0;
+  double b = 10.0;
+  if (leaps) b += 3.0 + (param("cell_distance") == "exact" ? 2.0 : 0.0);
+  if (bricks) b += 10.0 + (leaps ? 1.0 : 0.0);
+  return b;
 }
 
 }  // namespace
 
-void configure_renderer(Renderer& r, const LoadedScene& s) {
+void configure_renderer(Renderer& r, const LoadedScene& s,
+                        const std::map<std::string, std::string>& params) {
   const glm::ivec3 d = s.volume->dims;
+  const LeapMode m = s.scene.effects.leap;
+  const bool leaps = m != LeapMode::kPure && m != LeapMode::kZbuffer;
   // The grids are padded by an apron of up to two voxels on each side.
-  io::check_memory(io::grid_bytes(d + glm::ivec3(4), render_bytes_per_voxel(r.name())),
-                   "the " + r.name() + " renderer for a " + std::to_string(d.x) + "x" +
-                       std::to_string(d.y) + "x" + std::to_string(d.z) + " volume");
+  io::check_memory(
+      io::grid_bytes(d + glm::ivec3(4), render_bytes_per_voxel(r.name(), params, leaps)),
+      "the " + r.name() + " renderer for a " + std::to_string(d.x) + "x" + std::to_string(d.y) +
+          "x" + std::to_string(d.z) + " volume");
   r.set_volume(s.volume);
   r.set_distance_field(s.field);
   r.set_transfer_function(s.scene.transfer_function);

@@ -2,6 +2,7 @@
 // and hand everything to the backend. Shared by every subcommand that renders.
 #pragma once
 
+#include <map>
 #include <memory>
 #include <string>
 
@@ -27,7 +28,10 @@ struct LoadedScene {
 LoadedScene load_scene_data(const scene::Scene& scene, Progress& progress, int threads,
                             bool need_field = true);
 
-// Sends volume, field, TF, lighting and effects to a renderer.
-void configure_renderer(Renderer& r, const LoadedScene& s);
+// Sends volume, field, TF, lighting and effects to a renderer, after checking that the grids it
+// will build fit in memory; `params` are the backend parameters it was made with, which decide
+// some of those grids.
+void configure_renderer(Renderer& r, const LoadedScene& s,
+                        const std::map<std::string, std::string>& params = {});
 
 }  // namespace leapcast::app
