@@ -4,6 +4,8 @@
 #include <cmath>
 #include <string>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 #include <glm/exponential.hpp>
 
@@ -24,6 +26,14 @@ namespace detail {
 void run_with_threads(int threads, const std::function<void()>& fn) {
   tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
   arena.execute(fn);
+}
+
+void store_hu(const std::vector<float>& grid, std::vector<int16_t>& hu) {
+  hu.resize(grid.size());
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, grid.size(), 1 << 16),
+                    [&](const tbb::blocked_range<size_t>& r) {
+                      for (size_t i = r.begin(); i != r.end(); ++i) hu[i] = to_hu(grid[i]);
+                    });
 }
 
 Psf make_psf(const PhantomOptions& options, const glm::dvec3& sp, double ramp_mm) {

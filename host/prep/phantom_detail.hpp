@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <functional>
+#include <vector>
 
 #include <glm/geometric.hpp>
 #include <glm/vec3.hpp>
@@ -98,6 +99,9 @@ class GeometryRng {
 
 // Runs fn inside an arena of the requested size (0: all hardware threads).
 void run_with_threads(int threads, const std::function<void()>& fn);
+
+// A filter's float grid back into whole HU (to_hu), in parallel: the filters' last pass.
+void store_hu(const std::vector<float>& grid, std::vector<int16_t>& hu);
 
 // An up vector perpendicular to the view direction, close to +y (the phantoms' "up", against
 // gravity), falling back to +z when looking along y.

@@ -64,11 +64,7 @@ Volume prefilter_volume(const Volume& volume, double sigma_mm, int threads) {
     for (int a = 0; a < 3; ++a) {
       if (volume.dims[a] > 1) pass(g, volume.dims, a, kernel(sigma_mm / volume.spacing_mm[a]));
     }
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, g.size(), 1 << 16),
-                      [&](const tbb::blocked_range<size_t>& rg) {
-                        for (size_t i = rg.begin(); i != rg.end(); ++i)
-                          out.hu[i] = detail::to_hu(g[i]);
-                      });
+    detail::store_hu(g, out.hu);
   });
   return out;
 }

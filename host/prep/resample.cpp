@@ -116,12 +116,7 @@ Volume resample_volume(const Volume& volume, double spacing_mm, int threads) {
       g = pass(g, d, a, to[a]);
       d[a] = to[a];
     }
-    out.hu.resize(g.size());
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, g.size(), 1 << 16),
-                      [&](const tbb::blocked_range<size_t>& rg) {
-                        for (size_t i = rg.begin(); i != rg.end(); ++i)
-                          out.hu[i] = detail::to_hu(g[i]);
-                      });
+    detail::store_hu(g, out.hu);
   });
   return out;
 }
