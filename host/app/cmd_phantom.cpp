@@ -20,6 +20,10 @@ namespace fs = std::filesystem;
 std::optional<glm::dvec3> parse_scanner_psf(const std::string& text) {
   if (text.empty()) return std::nullopt;
   if (text == "spacing") return glm::dvec3{0.0};
+  const auto bad = [&text] {
+    return InputError("--scanner-psf: expected 'spacing', one FWHM in (0, 10] mm or X,Y,Z, got '" +
+                      text + "'");
+  };
   std::vector<double> v;
   std::stringstream ss(text);
   std::string item;
@@ -31,17 +35,11 @@ std::optional<glm::dvec3> parse_scanner_psf(const std::string& text) {
     } catch (const std::exception&) {
       used = 0;
     }
-    if (used == 0 || used != item.size() || !(f > 0.0 && f <= 10.0)) {
-      throw InputError("--scanner-psf: expected 'spacing', one FWHM in (0, 10] mm or X,Y,Z, got '" +
-                       text + "'");
-    }
+    if (used == 0 || used != item.size() || !(f > 0.0 && f <= 10.0)) throw bad();
     v.push_back(f);
   }
   if (v.size() == 1) return glm::dvec3{v[0]};
-  if (v.size() != 3) {
-    throw InputError("--scanner-psf: expected 'spacing', one FWHM in (0, 10] mm or X,Y,Z, got '" +
-                     text + "'");
-  }
+  if (v.size() != 3) throw bad();
   return glm::dvec3{v[0], v[1], v[2]};
 }
 

@@ -18,11 +18,12 @@ namespace {
 
 // The knobs the frame top and the SystemC model share, each pair once: both conversions below
 // read this table.
-struct IntKnob {
-  int FrameTopConfig::*top;
-  int sc::SimConfig::*sim;
+template <class T>
+struct Knob {
+  T FrameTopConfig::*top;
+  T sc::SimConfig::*sim;
 };
-constexpr IntKnob kIntKnobs[] = {
+constexpr Knob<int> kIntKnobs[] = {
     {&FrameTopConfig::pipelines, &sc::SimConfig::pipelines},
     {&FrameTopConfig::rays_in_flight, &sc::SimConfig::rays_in_flight},
     {&FrameTopConfig::banks, &sc::SimConfig::banks},
@@ -45,11 +46,7 @@ constexpr IntKnob kIntKnobs[] = {
     {&FrameTopConfig::dram_row_miss_cycles, &sc::SimConfig::dram_row_miss_cycles},
     {&FrameTopConfig::dram_brick_order, &sc::SimConfig::dram_brick_order},
 };
-struct BoolKnob {
-  bool FrameTopConfig::*top;
-  bool sc::SimConfig::*sim;
-};
-constexpr BoolKnob kBoolKnobs[] = {
+constexpr Knob<bool> kBoolKnobs[] = {
     {&FrameTopConfig::skip_unit, &sc::SimConfig::skip_unit},
     {&FrameTopConfig::cell_reuse, &sc::SimConfig::cell_reuse},
     {&FrameTopConfig::gradient_block, &sc::SimConfig::gradient_block},
@@ -60,8 +57,8 @@ constexpr BoolKnob kBoolKnobs[] = {
 
 FrameTopConfig frame_top_config(const sc::SimConfig& s) {
   FrameTopConfig c;
-  for (const IntKnob& k : kIntKnobs) c.*k.top = s.*k.sim;
-  for (const BoolKnob& k : kBoolKnobs) c.*k.top = s.*k.sim;
+  for (const auto& k : kIntKnobs) c.*k.top = s.*k.sim;
+  for (const auto& k : kBoolKnobs) c.*k.top = s.*k.sim;
   c.ray_end_early = s.ray_end_early != 0;
   c.cache = s.memory == sc::SimConfig::Memory::kCache;
   return c;
@@ -69,8 +66,8 @@ FrameTopConfig frame_top_config(const sc::SimConfig& s) {
 
 sc::SimConfig sim_config(const FrameTopConfig& c) {
   sc::SimConfig s;
-  for (const IntKnob& k : kIntKnobs) s.*k.sim = c.*k.top;
-  for (const BoolKnob& k : kBoolKnobs) s.*k.sim = c.*k.top;
+  for (const auto& k : kIntKnobs) s.*k.sim = c.*k.top;
+  for (const auto& k : kBoolKnobs) s.*k.sim = c.*k.top;
   s.ray_end_early = c.ray_end_early ? 1 : 0;
   s.memory = c.cache ? sc::SimConfig::Memory::kCache : sc::SimConfig::Memory::kBanks;
   return s;
