@@ -27,5 +27,7 @@ add_executable(leapcast_prep_bench prep_bench.cpp)
 target_link_libraries(leapcast_prep_bench PRIVATE leapcast_prep leapcast_io TBB::tbb leapcast_warnings)
 target_compile_definitions(leapcast_prep_bench PRIVATE LEAPCAST_DATA_DIR="${LEAPCAST_DATA_DIR}")
 leapcast_add_test(prep_cleanse_test SOURCES cleanse_test.cpp LIBS leapcast_prep leapcast_driver)
-leapcast_add_test(prep_prefilter_test SOURCES prefilter_test.cpp LIBS leapcast_prep leapcast_driver)
-leapcast_add_test(prep_resample_test SOURCES resample_test.cpp LIBS leapcast_prep leapcast_driver)
+leapcast_add_test(prep_prefilter_test SOURCES prefilter_test.cpp LIBS leapcast_prep leapcast_driver
+                  leapcast_test_phantoms)
+leapcast_add_test(prep_resample_test SOURCES resample_test.cpp LIBS leapcast_prep leapcast_driver
+                  leapcast_test_phantoms)

@@ -7,6 +7,7 @@
 #include "leapcast/prep/phantom.hpp"
 #include "leapcast/prep/prep.hpp"
 #include "leapcast/renderer.hpp"
+#include "test_phantoms.hpp"
 
 namespace leapcast::prep {
 namespace {
@@ -48,16 +49,10 @@ TEST(Prefilter, SmoothsNoiseAndKeepsTheMean) {
 
 Frame render(const std::shared_ptr<const Volume>& v, const std::shared_ptr<const DistanceField>& f,
              const Camera& cam, LeapMode mode) {
-  RendererOptions ro;
-  ro.threads = 2;
-  auto r = make_renderer("software", ro);
-  r->set_volume(v);
-  r->set_distance_field(f);
   Effects e;
   e.leap = mode;
   e.prefilter_mm = 0.5;
-  r->set_effects(e);
-  return r->render(cam, 64, 64);
+  return testing::render_software(v, f, cam, e, 64);
 }
 
 // docs/rendering-model.md, "Reconstruction options and the leap": with Ds built from the

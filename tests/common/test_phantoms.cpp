@@ -39,4 +39,16 @@ void orthographic_from_outside(Camera& c, const Prepared& p) {
   make_orthographic(c, 1.2 * ext.y);
 }
 
+Frame render_software(const std::shared_ptr<const Volume>& volume,
+                      const std::shared_ptr<const DistanceField>& field, const Camera& camera,
+                      const Effects& effects, int size) {
+  RendererOptions ro;
+  ro.threads = 2;
+  auto r = make_renderer("software", ro);
+  r->set_volume(volume);
+  r->set_distance_field(field);
+  r->set_effects(effects);
+  return r->render(camera, size, size);
+}
+
 }  // namespace leapcast::testing

@@ -7,6 +7,7 @@
 
 #include "leapcast/camera.hpp"
 #include "leapcast/fields.hpp"
+#include "leapcast/renderer.hpp"
 #include "leapcast/volume.hpp"
 
 namespace leapcast::testing {
@@ -26,5 +27,10 @@ void make_orthographic(Camera& c, double height_mm);
 // VolumePro-like: orthographic from outside the volume, 5 mm before its first slice, looking
 // along +z through its centre, the image 1.2 times as high as the volume.
 void orthographic_from_outside(Camera& c, const Prepared& p);
+
+// One software frame, 2 threads, size x size pixels, of `volume` with `field` and `effects`.
+Frame render_software(const std::shared_ptr<const Volume>& volume,
+                      const std::shared_ptr<const DistanceField>& field, const Camera& camera,
+                      const Effects& effects, int size);
 
 }  // namespace leapcast::testing
