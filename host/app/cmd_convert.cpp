@@ -16,9 +16,11 @@ int run_convert(const ConvertArgs& a) {
   } else if (a.compression != "none") {
     throw InputError("--compression: '" + a.compression + "' is not one of none, gzip");
   }
-  // Read first: a bad input leaves no output file behind.
+  // The format is checked before the (possibly long) read, and the output is written only after
+  // a good read, so a bad input leaves no file behind.
+  const io::VolumeWriter write = io::volume_writer(a.out);
   const Volume v = io::read_volume(a.in, options);
-  io::write_volume(v, a.out, compression);
+  write(v, compression);
   std::printf("%s -> %s: %d x %d x %d voxels, %.4f x %.4f x %.4f mm, int16 HU\n", a.in.c_str(),
               a.out.c_str(), v.dims.x, v.dims.y, v.dims.z, v.spacing_mm.x, v.spacing_mm.y,
               v.spacing_mm.z);

@@ -53,17 +53,22 @@ ValueRescale parse_rescale(const std::string& text, const std::string& what) {
   return {*slope, *intercept};
 }
 
-void write_volume(const Volume& volume, const std::string& path, Compression compression) {
+VolumeWriter volume_writer(const std::string& path) {
   if (ends_with_ci(path, ".nrrd") || ends_with_ci(path, ".nhdr")) {
-    write_nrrd(volume, path, compression);
-  } else if (ends_with_ci(path, ".mha") || ends_with_ci(path, ".mhd")) {
-    write_metaimage(volume, path, compression);
-  } else if (ends_with_ci(path, ".nii.gz") || ends_with_ci(path, ".nii")) {
-    // NIfTI says compression with the name (.nii.gz), not with an option.
-    write_nifti(volume, path);
-  } else {
-    fail(path, "unknown volume format for writing (use .nrrd, .nhdr, .mha, .mhd, .nii or .nii.gz)");
+    return [path](const Volume& v, Compression c) { write_nrrd(v, path, c); };
   }
+  if (ends_with_ci(path, ".mha") || ends_with_ci(path, ".mhd")) {
+    return [path](const Volume& v, Compression c) { write_metaimage(v, path, c); };
+  }
+  if (ends_with_ci(path, ".nii.gz") || ends_with_ci(path, ".nii")) {
+    // NIfTI says compression with the name (.nii.gz), not with an option.
+    return [path](const Volume& v, Compression) { write_nifti(v, path); };
+  }
+  fail(path, "unknown volume format for writing (use .nrrd, .nhdr, .mha, .mhd, .nii or .nii.gz)");
+}
+
+void write_volume(const Volume& volume, const std::string& path, Compression compression) {
+  volume_writer(path)(volume, compression);
 }
 
 void write_volume(const Volume& volume, const std::string& path) {

@@ -10,6 +10,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -59,6 +60,10 @@ void write_nrrd(const Volume& volume, const std::string& path);
 // The writers above store raw data; these take a Compression (ignored for NIfTI, whose name
 // decides). A .nhdr gets its data beside it as <stem>.raw or <stem>.raw.gz.
 void write_volume(const Volume& volume, const std::string& path, Compression compression);
+// The writer write_volume would use for `path`, chosen now: InputError for an extension no writer
+// takes, so a caller can refuse before it reads anything.
+using VolumeWriter = std::function<void(const Volume&, Compression)>;
+VolumeWriter volume_writer(const std::string& path);
 void write_nrrd(const Volume& volume, const std::string& path, Compression compression);
 // .nii, or .nii.gz (gzip); int16 with a qform and sform that carry spacing and origin.
 void write_nifti(const Volume& volume, const std::string& path);
