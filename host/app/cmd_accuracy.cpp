@@ -336,6 +336,7 @@ int run_quality(const AccuracyArgs& a) {
 }  // namespace
 
 int run_accuracy(const AccuracyArgs& a) {
+  if (a.decompose) return run_decompose(a);
   if (a.quality) return run_quality(a);
   Progress progress(a.quiet);
   std::vector<accuracy::StudyScene> scenes;

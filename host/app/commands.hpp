@@ -129,8 +129,12 @@ struct AccuracyArgs {
   double noise_sigma_hu = -1.0;       // quality study: phantom noise (< 0: the phantom's default)
   double truth_gradient_h_mm = 0.02;  // quality study: the continuous truth's difference step
   std::string scanner_psf;            // quality study: band-limited phantoms (parse_scanner_psf)
+  // Where the error against the continuous truth sits (pixel classes, geometry vs shading, finer
+  // grids, per-sample cubics), docs/image-quality.md.
+  bool decompose = false;
 };
 int run_accuracy(const AccuracyArgs& a);
+int run_decompose(const AccuracyArgs& a);
 
 struct FlyArgs {
   std::string scene;

@@ -42,6 +42,7 @@ Image render_continuous(const HuField& hu, const Volume& grid, const Camera& cam
     return std::clamp(hu(w), double(Volume::kMinHu), double(Volume::kMaxHu));
   };
   Image image(width, height);
+  if (o.hits) o.hits->assign(size_t(width) * size_t(height), RayHit{});
   const auto trace = [&](int px, int py) {
     const PixelRay ray = pixel_ray(basis, px, py, width, height);
     const glm::dvec3 dw = ray.dir;
@@ -51,24 +52,30 @@ Image render_continuous(const HuField& hu, const Volume& grid, const Camera& cam
     const StepRange steps = steps_inside(eye, di, step, lo, hi);
     const int64_t i0 = steps.first, i1 = steps.last;
     double C[3] = {0, 0, 0}, A = 0.0;
+    RayHit* hit = o.hits ? &(*o.hits)[size_t(py) * size_t(width) + size_t(px)] : nullptr;
     for (int64_t i = i0; i <= i1 && A < stop_at; ++i) {
       const glm::dvec3 w = ray.origin + (double(i) * step) * dw;
       const TfPoint p = tf.evaluate(value(w));
       if (!(p.alpha > 0.0)) continue;
       const double alpha = p.alpha >= 1.0 ? 1.0 : 1.0 - std::pow(1.0 - p.alpha, step);
       double rgb[3] = {p.r, p.g, p.b};
-      if (fx.shading != Shading::kNone) {
-        glm::dvec3 g;
-        for (int a = 0; a < 3; ++a) {
-          glm::dvec3 e(0.0);
-          e[a] = h;
-          g[a] = (value(w + e) - value(w - e)) / (2.0 * h);
+      glm::dvec3 g(0.0);
+      if (fx.shading != Shading::kNone || hit) {
+        if (o.gradient) {
+          g = o.gradient(w);
+        } else {
+          for (int a = 0; a < 3; ++a) {
+            glm::dvec3 e(0.0);
+            e[a] = h;
+            g[a] = (value(w + e) - value(w - e)) / (2.0 * h);
+          }
         }
-        shade_headlight(g, dw, li, fx.shading, rgb);
       }
+      if (fx.shading != Shading::kNone) shade_headlight(g, dw, li, fx.shading, rgb);
       const double wgt = (1.0 - A) * alpha;
       for (int k = 0; k < 3; ++k) C[k] += wgt * rgb[k];
       A += wgt;
+      if (hit && !hit->hit && A >= 0.5) *hit = RayHit{double(i) * step, g, true};
     }
     uint8_t* out = image.pixel(px, py);
     for (int k = 0; k < 3; ++k) out[k] = quantise(C[k]);

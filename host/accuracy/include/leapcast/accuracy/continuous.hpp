@@ -4,6 +4,7 @@
 #pragma once
 
 #include <functional>
+#include <vector>
 
 #include <glm/vec3.hpp>
 
@@ -13,6 +14,17 @@ namespace leapcast::accuracy {
 
 // HU at a world point (mm); called from several threads at once.
 using HuField = std::function<double(const glm::dvec3& world_mm)>;
+// The gradient of a field at a world point, in HU per mm.
+using GradientField = std::function<glm::dvec3(const glm::dvec3& world_mm)>;
+
+// Where a ray's opacity first reaches one half (the surface it shows), for the error
+// decomposition (docs/image-quality.md): depth along the ray in mm (+inf: never) and the
+// gradient the shading used at that sample.
+struct RayHit {
+  double depth_mm = 0.0;
+  glm::dvec3 gradient{0.0};
+  bool hit = false;
+};
 
 struct ContinuousOptions {
   double step_mm = 0.03125;
@@ -21,6 +33,11 @@ struct ContinuousOptions {
   // Stop once A >= this, as the reference backend's "early_termination" (1: run until opaque).
   double early_termination = 1.0;
   int threads = 0;
+  // Set: the shading's gradient comes from here instead of differences of the field, so a
+  // rendering can take its geometry from one field and its normals from another.
+  GradientField gradient;
+  // Set: filled with one RayHit per pixel, row-major.
+  std::vector<RayHit>* hits = nullptr;
 };
 
 // As the reference backend renders `grid` (the same camera, TF with opacity corrected for the
