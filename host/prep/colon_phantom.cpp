@@ -524,7 +524,13 @@ double colon_value(const ColonModel& m, const glm::dvec3& p,
   v = blend(v, kWallHu, in_colon);
   double lumen_sd = r - m.constricted(s);
   glm::dvec3 lumen_n{0.0};
-  if (f.band_limited && r > 0.0) lumen_n = radial / r - m.constricted_slope(s) * axis;
+  if (f.band_limited && r > 0.0) {
+    lumen_n = radial / r - m.constricted_slope(s) * axis;
+    // On a fold's flank r - constricted(s) grows sqrt(1 + slope^2) times faster than the distance
+    // to the wall (up to 4 times on the half-size phantom's folds), so without this the erf would
+    // blur the flanks that many times less than the PSF: the first-order distance f / |grad f|.
+    lumen_sd /= glm::length(lumen_n);
+  }
   for (const PhantomPolyp* pp : polyps) {
     const double d = glm::length(p - pp->centre_mm) - pp->radius_mm;
     v = blend(v, pp->hu, f.cover(d, p - pp->centre_mm) * in_colon);

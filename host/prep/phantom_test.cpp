@@ -346,6 +346,52 @@ TEST(BandLimitedPhantom, ColonMatchesAQuadratureOfTheSharpObject) {
   EXPECT_LT(e.max_abs, 35.0) << e.where();
 }
 
+// The folds' flanks, halfway up each side of a fold (where its slope is steepest, up to about 4
+// on this phantom): the lumen's distance there is radial, sqrt(1 + slope^2) times the distance to
+// the flank, so it must be divided by its gradient's length or the erf blurs the flanks that
+// many times less than the PSF. Seen: up to 83 HU off the quadrature with the division (the
+// slope changes within a sigma there, which the first-order distance ignores), 182 HU without.
+TEST(BandLimitedPhantom, ColonFoldFlanksMatchAQuadratureOfTheSharpObject) {
+  PhantomOptions o = small("colon", 3);
+  o.noise_sigma_hu = 0.0;
+  o.scanner_psf_mm = glm::dvec3{0.0};
+  const Phantom band = make_phantom(o);
+  const glm::dvec3 s = default_sigma("colon");
+  const auto& folds = band.sidecar.at("folds");
+  const double first = folds.at("first_arc_mm"), period = folds.at("period_mm");
+  const double half = folds.at("half_width_mm");
+  const double length = band.sidecar.at("lumen").at("length_mm");
+  std::vector<double> arc{0.0};
+  for (size_t i = 1; i < band.lumen_path_mm.size(); ++i)
+    arc.push_back(arc.back() + glm::length(band.lumen_path_mm[i] - band.lumen_path_mm[i - 1]));
+  std::vector<glm::dvec3> pts;
+  for (int k = 0; first + k * period < 0.9 * length; k += 3) {
+    for (double side : {-0.5, 0.5}) {
+      const double at = first + k * period + side * half;
+      if (at < 0.3 * length) continue;
+      const size_t i = size_t(std::lower_bound(arc.begin(), arc.end(), at) - arc.begin());
+      // The centre line's point at exactly that arc, between vertices i - 1 and i.
+      const double w = (at - arc[i - 1]) / (arc[i] - arc[i - 1]);
+      const glm::dvec3 c = band.lumen_path_mm[i - 1] * (1.0 - w) + band.lumen_path_mm[i] * w;
+      const glm::dvec3 tangent =
+          glm::normalize(band.lumen_path_mm[i + 1] - band.lumen_path_mm[i - 1]);
+      const glm::dvec3 u = glm::normalize(glm::cross(tangent, glm::dvec3{0.0, 0.0, 1.0}));
+      double lo = 0.0, hi = 0.0;
+      while (hi < 30.0 && band.hu_at(c + hi * u) < -477.5) hi += 0.25;
+      if (hi >= 30.0) continue;
+      lo = hi - 0.25;
+      for (int it = 0; it < 40; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        (band.hu_at(c + mid * u) < -477.5 ? lo : hi) = mid;
+      }
+      for (double t : {-1.0, 0.0, 1.0}) pts.push_back(c + (lo + t * s.x) * u);
+    }
+  }
+  ASSERT_GE(pts.size(), 9u);
+  const QuadratureError e = quadrature_error("colon", pts);
+  EXPECT_LT(e.max_abs, 120.0) << e.where();
+}
+
 TEST(Phantom, RejectsBadOptions) {
   PhantomOptions o;
   o.kind = "torus";
