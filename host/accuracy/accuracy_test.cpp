@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "leapcast/accuracy/continuous.hpp"
+#include "leapcast/accuracy/fields.hpp"
 #include "leapcast/accuracy/metrics.hpp"
 #include "leapcast/accuracy/plot.hpp"
 #include "leapcast/accuracy/sweep.hpp"
@@ -85,6 +86,84 @@ TEST(Continuous, MatchesTheReferenceOnAFieldTrilinearReproduces) {
   EXPECT_THROW(
       render_continuous({}, *v, cam, transfer_function_preset("wall"), Lighting{}, fx, 8, 8, co),
       InputError);
+}
+
+// Every interpolant passes through the voxel values at the centres (the B-spline through its
+// prefilter), reads air outside, and the rendering model's central gradient of a linear field is
+// its slope.
+TEST(Fields, InterpolantsPassThroughTheVoxelsAndReadAirOutside) {
+  auto v = std::make_shared<Volume>();
+  v->dims = {9, 8, 7};
+  v->spacing_mm = {0.7, 0.7, 1.0};
+  v->origin_mm = {1.0, -2.0, 3.0};
+  v->hu.resize(v->voxel_count());
+  for (size_t i = 0; i < v->hu.size(); ++i) v->hu[i] = int16_t(int(i * 7919 % 2000) - 1000);
+  for (Interpolant in :
+       {Interpolant::kTrilinear, Interpolant::kCatmullRom, Interpolant::kBSpline}) {
+    const HuField f = voxel_field(v, in);
+    for (int z = 0; z < v->dims.z; ++z)
+      for (int y = 0; y < v->dims.y; ++y)
+        for (int x = 0; x < v->dims.x; ++x)
+          ASSERT_NEAR(f(v->world_of_index(glm::dvec3(x, y, z))), v->at(x, y, z), 0.01)
+              << int(in) << " at " << x << "," << y << "," << z;
+    EXPECT_NEAR(f(v->world_of_index(glm::dvec3(-6.0, 3.0, 3.0))), Volume::kMinHu, 1e-6);
+  }
+  const HuField linear = [](const glm::dvec3& w) { return 3.0 * w.x - 2.0 * w.z; };
+  const glm::dvec3 g = central_gradient(linear, v->spacing_mm)({2.0, 1.0, 5.0});
+  EXPECT_NEAR(g.x, 3.0, 1e-9);
+  EXPECT_NEAR(g.y, 0.0, 1e-9);
+  EXPECT_NEAR(g.z, -2.0, 1e-9);
+}
+
+// The lazily voxelised finer grid holds the object's whole-HU values at its own lattice points,
+// which include the coarse grid's centres, and interpolates a linear object exactly between them.
+TEST(Fields, FineGridHoldsTheObjectAtItsLatticePoints) {
+  Volume grid;
+  grid.dims = {10, 10, 10};
+  grid.spacing_mm = {0.7, 0.7, 1.0};
+  const HuField object = [](const glm::dvec3& w) { return -500.0 + 40.0 * w.x + 25.0 * w.z; };
+  for (int factor : {1, 2, 4}) {
+    const FineGrid fg = fine_grid_field(object, grid, factor);
+    EXPECT_DOUBLE_EQ(fg.spacing_mm.x, 0.7 / factor);
+    for (const glm::dvec3 ijk : {glm::dvec3(0, 0, 0), glm::dvec3(3, 4, 5), glm::dvec3(9, 9, 9)}) {
+      const glm::dvec3 w = grid.world_of_index(ijk);
+      EXPECT_NEAR(fg.value(w), std::round(object(w)), 1e-9) << factor;
+    }
+    // Between lattice points: the linear object to within the rounding to whole HU.
+    const glm::dvec3 w{2.345, 3.21, 4.567};
+    EXPECT_NEAR(fg.value(w), object(w), 0.5) << factor;
+  }
+  EXPECT_THROW(fine_grid_field(object, grid, 0), InputError);
+}
+
+// The hit a ray records is where its opacity first reaches one half: on a slab that is opaque
+// from z = 12 mm (and clear before), every ray's depth is that plane's distance along it.
+TEST(Continuous, RecordsWhereEachRaysOpacityReachesAHalf) {
+  Volume grid;
+  grid.dims = {24, 24, 40};
+  grid.spacing_mm = {0.7, 0.7, 1.0};
+  const HuField field = [](const glm::dvec3& w) { return w.z < 12.0 ? -1000.0 : 2000.0; };
+  Camera cam;
+  cam.position = {8.0, 8.0, 2.0};
+  cam.look_at = {8.0, 8.0, 30.0};
+  cam.fov_y_deg = 20;
+  std::vector<RayHit> hits;
+  ContinuousOptions co;
+  co.step_mm = 0.05;
+  co.hits = &hits;
+  co.gradient = [](const glm::dvec3&) { return glm::dvec3(0.0, 0.0, 1.0); };
+  Effects fx;
+  render_continuous(field, grid, cam, transfer_function_preset("wall"), Lighting{}, fx, 8, 8, co);
+  ASSERT_EQ(hits.size(), 64u);
+  const CameraBasis basis = camera_basis(cam);
+  for (int py = 0; py < 8; ++py)
+    for (int px = 0; px < 8; ++px) {
+      const RayHit& h = hits[size_t(py) * 8 + px];
+      ASSERT_TRUE(h.hit);
+      const PixelRay ray = pixel_ray(basis, px, py, 8, 8);
+      EXPECT_NEAR(h.depth_mm, (12.0 - ray.origin.z) / ray.dir.z, co.step_mm + 1e-9);
+      EXPECT_DOUBLE_EQ(h.gradient.z, 1.0);
+    }
 }
 
 TEST(Metrics, ParetoFrontKeepsOnlyUndominatedPoints) {
