@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <limits>
 #include <sstream>
+#include <vector>
 
 #include <glm/geometric.hpp>
 
@@ -142,7 +143,7 @@ int run_decompose(const AccuracyArgs& a) {
     prep::PhantomOptions ph;
     ph.kind = name;
     const glm::ivec3 d = prep::default_phantom_dims(name);
-    ph.dims = {d.x / 2, d.y / 2, d.z / 2};
+    ph.dims = a.full_size ? d : glm::ivec3{d.x / 2, d.y / 2, d.z / 2};
     ph.threads = a.threads;
     if (a.noise_sigma_hu >= 0.0) ph.noise_sigma_hu = a.noise_sigma_hu;
     ph.scanner_psf_mm = parse_scanner_psf(a.scanner_psf);
@@ -199,7 +200,7 @@ int run_decompose(const AccuracyArgs& a) {
     rs.push_back({"voxels at step " + std::to_string(st / 2).substr(0, 5), "voxels_half_step", tri,
                   tri_g, st / 2});
     std::vector<std::shared_ptr<const Volume>> resampled;
-    for (double r : {0.5, 0.35}) {
+    for (double r : a.full_size ? std::vector<double>{} : std::vector<double>{0.5, 0.35}) {
       resampled.push_back(
           std::make_shared<const Volume>(prep::resample_volume(*vol, r, a.threads)));
       const auto f = accuracy::voxel_field(resampled.back(), accuracy::Interpolant::kTrilinear);
@@ -209,7 +210,7 @@ int run_decompose(const AccuracyArgs& a) {
                     accuracy::central_gradient(f, resampled.back()->spacing_mm), st});
     }
     std::vector<accuracy::FineGrid> fine;
-    for (int f : {1, 2, 4}) {
+    for (int f : a.full_size ? std::vector<int>{1, 2} : std::vector<int>{1, 2, 4}) {
       fine.push_back(accuracy::fine_grid_field(truth_field, *vol, f));
       const auto& fg = fine.back();
       rs.push_back({"object voxelised 1/" + std::to_string(f) + " spacing, no noise",
@@ -243,13 +244,15 @@ int run_decompose(const AccuracyArgs& a) {
       double step_mm;
       std::shared_ptr<const Volume> volume;
     };
-    const std::vector<SoftwareOption> sw_opts = {
+    std::vector<SoftwareOption> sw_opts = {
         {"software renderer (today)", st, vol},
         {"software, step " + std::to_string(st / 2).substr(0, 5), st / 2, vol},
-        {"software, resample 0.5", st, resampled[0]},
-        {"software, resample 0.5, step " + std::to_string(st / 2).substr(0, 5), st / 2,
-         resampled[0]},
     };
+    if (!resampled.empty()) {
+      sw_opts.push_back({"software, resample 0.5", st, resampled[0]});
+      sw_opts.push_back({"software, resample 0.5, step " + std::to_string(st / 2).substr(0, 5),
+                         st / 2, resampled[0]});
+    }
     std::vector<std::unique_ptr<Renderer>> sws;
     std::vector<Frame> sw_frames(sw_opts.size());
     std::vector<std::vector<double>> sw_ms(sw_opts.size());

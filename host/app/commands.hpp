@@ -132,6 +132,9 @@ struct AccuracyArgs {
   // Where the error against the continuous truth sits (pixel classes, geometry vs shading, finer
   // grids, per-sample cubics), docs/image-quality.md.
   bool decompose = false;
+  // The decomposition on the paper-sized phantoms (the demo's default) instead of the half-size
+  // ones; it leaves out the resampled grids and the 4x finer grid, which would not fit in memory.
+  bool full_size = false;
 };
 int run_accuracy(const AccuracyArgs& a);
 int run_decompose(const AccuracyArgs& a);

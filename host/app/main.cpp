@@ -231,6 +231,8 @@ void add_study_commands(CLI::App& app, Commands& c) {
                "Reconstruction options in the demo views against the continuous truth");
   ac->add_flag("--decompose", accuracy.decompose,
                "Where the error against the continuous truth sits (pipe, colon)");
+  ac->add_flag("--full-size", accuracy.full_size,
+               "Decomposition: the paper-sized phantoms (the demo's default) instead of half-size");
   ac->add_option("--noise", accuracy.noise_sigma_hu,
                  "Quality study: phantom noise sigma in HU (default: the phantom's)");
   ac->add_option("--truth-gradient-h", accuracy.truth_gradient_h_mm,
