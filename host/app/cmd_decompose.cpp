@@ -217,6 +217,12 @@ int run_decompose(const AccuracyArgs& a) {
                     "fine" + std::to_string(f), fg.value,
                     accuracy::central_gradient(fg.value, fg.spacing_mm), st});
     }
+    // Past the step's ceiling: the object and the 2x grid at half today's step.
+    rs.push_back(
+        {"truth at half today's step", "truth_half_step", truth_field, truth_gradient, st / 2});
+    rs.push_back({"object voxelised 1/2 spacing, no noise, half step", "fine2_half_step",
+                  fine[1].value, accuracy::central_gradient(fine[1].value, fine[1].spacing_mm),
+                  st / 2});
 
     std::vector<Rendered> out(rs.size());
     for (size_t i = 0; i < rs.size(); ++i) {
