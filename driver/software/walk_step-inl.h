@@ -321,34 +321,27 @@ struct CellRegister {
       }
       return 2;
     }
-    const __mmask8 lo = __mmask8(changed), hi = __mmask8(changed >> 8);
-    const int n = __builtin_popcount(changed);
-    // The changed lanes' cells in lane order; the rest 0, a valid index.
-    const __m512i packed = _mm512_maskz_compress_epi32(changed, at);
-    const __m512i iota = _mm512_set_epi64(7, 6, 5, 4, 3, 2, 1, 0);
-    // Lane l of a half takes packed word (changed lanes before l), counted from the half's start.
-    const __m512i pick_lo = _mm512_maskz_expand_epi64(lo, iota);
-    const __m512i pick_hi = _mm512_maskz_expand_epi64(
-        hi, _mm512_add_epi64(iota, _mm512_set1_epi64(__builtin_popcount(lo))));
-    const __m512i p0 = _mm512_cvtepi32_epi64(_mm512_castsi512_si256(packed));
-    if (n <= 8) {
-      for (int c = 0; c < 8; ++c) {
-        const __m512i g = _mm512_i64gather_epi64(p0, records + corner[c], 8);
-        words[c][0] = _mm512_mask_permutexvar_epi64(words[c][0], lo, pick_lo, g);
-        words[c][1] = _mm512_mask_permutexvar_epi64(words[c][1], hi, pick_hi, g);
+    // The changed lanes one at a time, each corner's record broadcast into its lane from memory
+    // under a one-lane mask: the records of a cell's x edge are adjacent words in L1 at the wall,
+    // and eight one-word loads per lane cost less than a gather's eight lanes of address work.
+    // The same words a gather would return; the count is the gathers' vector count as before
+    // (one vector of up to eight cells), the roofline's measure of the register's reloads.
+    alignas(64) int32_t cells[16];
+    _mm512_store_si512(cells, at);
+    for (int h = 0; h < 2; ++h) {
+      const uint32_t half = (changed >> (8 * h)) & 0xFF;
+      if (half == 0) continue;
+      __m512i w[8];
+      for (int c = 0; c < 8; ++c) w[c] = words[c][h];
+      for (uint32_t m = half; m != 0; m &= m - 1) {
+        const int l = __builtin_ctz(m);
+        const int64_t* p = records + cells[8 * h + l];
+        const __mmask8 k = __mmask8(1u << l);
+        for (int c = 0; c < 8; ++c) w[c] = _mm512_mask_set1_epi64(w[c], k, p[corner[c]]);
       }
-      return 1;
+      for (int c = 0; c < 8; ++c) words[c][h] = w[c];
     }
-    const __m512i p1 = _mm512_cvtepi32_epi64(_mm512_extracti64x4_epi64(packed, 1));
-    for (int c = 0; c < 8; ++c) {
-      const __m512i g0 = _mm512_i64gather_epi64(p0, records + corner[c], 8);
-      const __m512i g1 = _mm512_i64gather_epi64(p1, records + corner[c], 8);
-      words[c][0] =
-          _mm512_mask_mov_epi64(words[c][0], lo, _mm512_permutex2var_epi64(g0, pick_lo, g1));
-      words[c][1] =
-          _mm512_mask_mov_epi64(words[c][1], hi, _mm512_permutex2var_epi64(g0, pick_hi, g1));
-    }
-    return 2;
+    return __builtin_popcount(changed) <= 8 ? 1 : 2;
   }
 #else
   static constexpr bool kOn = false;
@@ -360,6 +353,48 @@ struct NoCellRegister {
   static constexpr bool kOn = false;
   HWY_INLINE void reset() {}
 };
+
+// The LUT entries si and si + 1 of 16 lanes as eight vectors, r, g, b, a of entry si then of
+// si + 1: one 32-byte load per lane (the two entries are adjacent) and an 8 x 8 transpose in each
+// 256-bit half, instead of eight 64-bit gathers. AVX-512 only, as the cell register. The same
+// words the gathers would read (lut_alpha and lut_blue hold the LUT's a and b).
+#if HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL
+constexpr bool kLutRows = true;
+template <class VI, class VF>
+HWY_INLINE void LutRows16(const LutEntry* lut, VI si, VF out[8]) {
+  alignas(64) int32_t at[16];
+  _mm512_store_si512(at, si.raw);
+  const float* base = &lut[0].r;
+  __m512 v[8];
+  for (int j = 0; j < 8; ++j) {
+    v[j] = _mm512_insertf32x8(_mm512_castps256_ps512(_mm256_loadu_ps(base + 4 * at[j])),
+                              _mm256_loadu_ps(base + 4 * at[j + 8]), 1);
+  }
+  __m512 t[8], u[8];
+  for (int j = 0; j < 4; ++j) {
+    t[2 * j] = _mm512_unpacklo_ps(v[2 * j], v[2 * j + 1]);
+    t[2 * j + 1] = _mm512_unpackhi_ps(v[2 * j], v[2 * j + 1]);
+  }
+  for (int j = 0; j < 2; ++j) {
+    u[4 * j] = _mm512_shuffle_ps(t[4 * j], t[4 * j + 2], 0x44);
+    u[4 * j + 1] = _mm512_shuffle_ps(t[4 * j], t[4 * j + 2], 0xEE);
+    u[4 * j + 2] = _mm512_shuffle_ps(t[4 * j + 1], t[4 * j + 3], 0x44);
+    u[4 * j + 3] = _mm512_shuffle_ps(t[4 * j + 1], t[4 * j + 3], 0xEE);
+  }
+  // 128-bit blocks: entry si's fields from blocks 0 and 2, entry si + 1's from 1 and 3.
+  const __m512i first = _mm512_set_epi32(27, 26, 25, 24, 11, 10, 9, 8, 19, 18, 17, 16, 3, 2, 1, 0);
+  const __m512i second =
+      _mm512_set_epi32(31, 30, 29, 28, 15, 14, 13, 12, 23, 22, 21, 20, 7, 6, 5, 4);
+  for (int k = 0; k < 4; ++k) {
+    out[k].raw = _mm512_permutex2var_ps(u[k], first, u[k + 4]);
+    out[k + 4].raw = _mm512_permutex2var_ps(u[k], second, u[k + 4]);
+  }
+}
+#else
+constexpr bool kLutRows = false;
+template <class VI, class VF>
+HWY_INLINE void LutRows16(const LutEntry*, VI, VF*) {}
+#endif
 
 // The eight corners of each lane's cell, their maximum (exactly the cell maximum) and the
 // trilinear value and record differences at the lane's position. Many lanes: 64-bit gathers, one
@@ -608,9 +643,20 @@ struct WalkLanes {
     const VF sf = Sub(s, ConvertTo(df, si));
     const VI si4 = ShiftLeft<2>(si);
     VF alpha;
+    constexpr bool kRows = [] {
+      if constexpr (T::kOneRay) {
+        return false;
+      } else {
+        return kLutRows && hn::MaxLanes(DF()) == 16;
+      }
+    }();
+    [[maybe_unused]] VF rows[8];  // with kRows: r, g, b, a of entry si, then of si + 1
     if constexpr (T::kOneRay) {
       // One ray reads the LUT's two entries whole (they hold the channel tables' values).
       alpha = lerp(f.lut[si].a, f.lut[si + 1].a, sf);
+    } else if constexpr (kRows) {
+      LutRows16(f.lut, si, rows);
+      alpha = lerp(rows[3], rows[7], sf);
     } else {
       VI aa, ab;  // alpha of entries si and si + 1
       Gather64(di, reinterpret_cast<const int64_t*>(f.lut_alpha), si4, true, &aa, &ab);
@@ -629,6 +675,10 @@ struct WalkLanes {
       r = lerp(la.r, lb.r, sf);
       g = lerp(la.g, lb.g, sf);
       b = lerp(la.b, lb.b, sf);
+    } else if constexpr (kRows) {
+      r = lerp(rows[0], rows[4], sf);
+      g = lerp(rows[1], rows[5], sf);
+      b = lerp(rows[2], rows[6], sf);
     } else {
       const auto* lut = reinterpret_cast<const int64_t*>(f.lut);  // {r, g}, {b, a} per entry
       const VI la = Add(si, si);  // LUT word index of entry si's {r, g}
