@@ -364,6 +364,9 @@ template <class VI, class VF>
 HWY_INLINE void LutRows16(const LutEntry* lut, VI si, VF out[8]) {
   alignas(64) int32_t at[16];
   _mm512_store_si512(at, si.raw);
+  // Read back through memory: GCC would otherwise take the indices out of the vector register by
+  // lane extracts, two-uop moves that cost more than a store and 16 reloads.
+  asm("" : "+m"(at));
   const float* base = &lut[0].r;
   __m512 v[8];
   for (int j = 0; j < 8; ++j) {
