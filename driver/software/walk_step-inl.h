@@ -393,10 +393,38 @@ HWY_INLINE void LutRows16(const LutEntry* lut, VI si, VF out[8]) {
     out[k + 4].raw = _mm512_permutex2var_ps(u[k], second, u[k + 4]);
   }
 }
+// Gather64 with byte offsets for 16 lanes, as one 64-bit load per lane: for a small table whose
+// address waits on a long chain (the specular table after the shading's square root and
+// division), where a gather's latency would sit on it.
+template <class DI>
+HWY_INLINE void Words64Of16(DI di, const void* base, hn::Vec<DI> at, hn::Vec<DI>* lo,
+                            hn::Vec<DI>* hi) {
+  alignas(64) int32_t off[16];
+  _mm512_store_si512(off, at.raw);
+  asm("" : "+m"(off));
+  const char* b = static_cast<const char*>(base);
+  const auto word = [&](int l) {
+    int64_t w;
+    std::memcpy(&w, b + off[l], sizeof w);
+    return w;
+  };
+  __m128i p[8];
+  for (int k = 0; k < 8; ++k) p[k] = _mm_set_epi64x(word(2 * k + 1), word(2 * k));
+  __m256i q[4];
+  for (int k = 0; k < 4; ++k) {
+    q[k] = _mm256_inserti128_si256(_mm256_castsi128_si256(p[2 * k]), p[2 * k + 1], 1);
+  }
+  const hn::Vec<DI> wa{_mm512_inserti64x4(_mm512_castsi256_si512(q[0]), q[1], 1)};
+  const hn::Vec<DI> wb{_mm512_inserti64x4(_mm512_castsi256_si512(q[2]), q[3], 1)};
+  *lo = hn::ConcatEven(di, wb, wa);
+  *hi = hn::ConcatOdd(di, wb, wa);
+}
 #else
 constexpr bool kLutRows = false;
 template <class VI, class VF>
 HWY_INLINE void LutRows16(const LutEntry*, VI, VF*) {}
+template <class DI, class VI>
+HWY_INLINE void Words64Of16(DI, const void*, VI, VI*, VI*) {}
 #endif
 
 // The eight corners of each lane's cell, their maximum (exactly the cell maximum) and the
@@ -716,7 +744,12 @@ struct WalkLanes {
         const VF xs = Mul(cosine, Set(df, float(kSpecularTable)));
         const VI j = IfThenElseZero(shade, Min(ConvertTo(di, xs), Set(di, kSpecularTable - 1)));
         VI s0, s1;  // entries j and j + 1
-        Gather64(di, reinterpret_cast<const int64_t*>(f.specular), ShiftLeft<2>(j), true, &s0, &s1);
+        if constexpr (kRows) {
+          Words64Of16(di, f.specular, ShiftLeft<2>(j), &s0, &s1);
+        } else {
+          Gather64(di, reinterpret_cast<const int64_t*>(f.specular), ShiftLeft<2>(j), true, &s0,
+                   &s1);
+        }
         const VF spec = lerp(BitCast(df, s0), BitCast(df, s1), Sub(xs, ConvertTo(df, j)));
         r = Add(r, spec);
         g = Add(g, spec);
