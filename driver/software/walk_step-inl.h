@@ -221,6 +221,113 @@ HWY_INLINE int32_t Gather32(OneRayI, const int32_t* base, int32_t at) {
   return w;
 }
 
+// The LUT entries si and si + 1 of 16 lanes as eight vectors, r, g, b, a of entry si then of
+// si + 1: one 32-byte load per lane (the two entries are adjacent) and an 8 x 8 transpose in each
+// 256-bit half, instead of eight 64-bit gathers. AVX-512 only, as the cell register. The same
+// words the gathers would read (lut_alpha and lut_blue hold the LUT's a and b).
+#if HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL
+constexpr bool kLutRows = true;
+template <class VI, class VF>
+HWY_INLINE void LutRows16(const LutEntry* lut, VI si, VF out[8]) {
+  alignas(64) int32_t at[16];
+  _mm512_store_si512(at, si.raw);
+  // Read back through memory: GCC would otherwise take the indices out of the vector register by
+  // lane extracts, two-uop moves that cost more than a store and 16 reloads.
+  asm("" : "+m"(at));
+  const float* base = &lut[0].r;
+  __m512 v[8];
+  for (int j = 0; j < 8; ++j) {
+    v[j] = _mm512_insertf32x8(_mm512_castps256_ps512(_mm256_loadu_ps(base + 4 * at[j])),
+                              _mm256_loadu_ps(base + 4 * at[j + 8]), 1);
+  }
+  __m512 t[8], u[8];
+  for (int j = 0; j < 4; ++j) {
+    t[2 * j] = _mm512_unpacklo_ps(v[2 * j], v[2 * j + 1]);
+    t[2 * j + 1] = _mm512_unpackhi_ps(v[2 * j], v[2 * j + 1]);
+  }
+  for (int j = 0; j < 2; ++j) {
+    u[4 * j] = _mm512_shuffle_ps(t[4 * j], t[4 * j + 2], 0x44);
+    u[4 * j + 1] = _mm512_shuffle_ps(t[4 * j], t[4 * j + 2], 0xEE);
+    u[4 * j + 2] = _mm512_shuffle_ps(t[4 * j + 1], t[4 * j + 3], 0x44);
+    u[4 * j + 3] = _mm512_shuffle_ps(t[4 * j + 1], t[4 * j + 3], 0xEE);
+  }
+  // 128-bit blocks: entry si's fields from blocks 0 and 2, entry si + 1's from 1 and 3.
+  const __m512i first = _mm512_set_epi32(27, 26, 25, 24, 11, 10, 9, 8, 19, 18, 17, 16, 3, 2, 1, 0);
+  const __m512i second =
+      _mm512_set_epi32(31, 30, 29, 28, 15, 14, 13, 12, 23, 22, 21, 20, 7, 6, 5, 4);
+  for (int k = 0; k < 4; ++k) {
+    out[k].raw = _mm512_permutex2var_ps(u[k], first, u[k + 4]);
+    out[k + 4].raw = _mm512_permutex2var_ps(u[k], second, u[k + 4]);
+  }
+}
+// Gather64 with byte offsets for 16 lanes, as one 64-bit load per lane: for a small table whose
+// address waits on a long chain (the specular table after the shading's square root and
+// division), where a gather's latency would sit on it.
+template <class DI>
+HWY_INLINE void Words64Of16(DI di, const void* base, hn::Vec<DI> at, hn::Vec<DI>* lo,
+                            hn::Vec<DI>* hi) {
+  alignas(64) int32_t off[16];
+  _mm512_store_si512(off, at.raw);
+  asm("" : "+m"(off));
+  const char* b = static_cast<const char*>(base);
+  const auto word = [&](int l) {
+    int64_t w;
+    std::memcpy(&w, b + off[l], sizeof w);
+    return w;
+  };
+  __m128i p[8];
+  for (int k = 0; k < 8; ++k) p[k] = _mm_set_epi64x(word(2 * k + 1), word(2 * k));
+  __m256i q[4];
+  for (int k = 0; k < 4; ++k) {
+    q[k] = _mm256_inserti128_si256(_mm256_castsi128_si256(p[2 * k]), p[2 * k + 1], 1);
+  }
+  const hn::Vec<DI> wa{_mm512_inserti64x4(_mm512_castsi256_si512(q[0]), q[1], 1)};
+  const hn::Vec<DI> wb{_mm512_inserti64x4(_mm512_castsi256_si512(q[2]), q[3], 1)};
+  *lo = hn::ConcatEven(di, wb, wa);
+  *hi = hn::ConcatOdd(di, wb, wa);
+}
+// The 32-bit words at byte offsets `at` of 16 lanes, one load per lane: Gather64's low halves
+// (the cell distance's byte), for the leap decision's chain.
+template <class DI>
+HWY_INLINE hn::Vec<DI> Words32Of16(DI, const void* base, hn::Vec<DI> at) {
+  alignas(64) int32_t off[16];
+  _mm512_store_si512(off, at.raw);
+  asm("" : "+m"(off));
+  const char* b = static_cast<const char*>(base);
+  const auto word = [&](int l) {
+    int32_t w;
+    std::memcpy(&w, b + off[l], sizeof w);
+    return w;
+  };
+  __m128i p[4];
+  for (int k = 0; k < 4; ++k) {
+    p[k] = _mm_set_epi32(word(4 * k + 3), word(4 * k + 2), word(4 * k + 1), word(4 * k));
+  }
+  const __m256i q0 = _mm256_inserti128_si256(_mm256_castsi128_si256(p[0]), p[1], 1);
+  const __m256i q1 = _mm256_inserti128_si256(_mm256_castsi128_si256(p[2]), p[3], 1);
+  return hn::Vec<DI>{_mm512_inserti64x4(_mm512_castsi256_si512(q0), q1, 1)};
+}
+#else
+constexpr bool kLutRows = false;
+template <class DI, class VI>
+HWY_INLINE VI Words32Of16(DI, const void*, VI at) {
+  return at;
+}
+template <class VI, class VF>
+HWY_INLINE void LutRows16(const LutEntry*, VI, VF*) {}
+template <class DI, class VI>
+HWY_INLINE void Words64Of16(DI, const void*, VI, VI*, VI*) {}
+#endif
+// Whether lane type DF reads its small tables by per-lane loads (the helpers above).
+template <class DF>
+constexpr bool PerLaneLoads() {
+  if constexpr (LaneTypes<DF>::kOneRay) {
+    return false;
+  } else {
+    return kLutRows && hn::MaxLanes(DF()) == 16;
+  }
+}
+
 // GridAddress::at, lane for lane (coordinates >= 0).
 template <class DI, class VI>
 HWY_INLINE VI GridAt(DI di, const GridAddress& g, VI x, VI y, VI z) {
@@ -256,7 +363,11 @@ struct LeapTrip {
     const VI one = Set(di, 1);
     // The byte grid is read a 64-bit word at a byte offset and masked: every padded grid has 8
     // elements of slack past its last one (PaddedLayout::size), so the word stays inside it.
-    Gather64(di, reinterpret_cast<const int64_t*>(f.cell_dist), cell, true, &c, nullptr);
+    if constexpr (PerLaneLoads<DF>()) {
+      c = Words32Of16(di, f.cell_dist, cell);
+    } else {
+      Gather64(di, reinterpret_cast<const int64_t*>(f.cell_dist), cell, true, &c, nullptr);
+    }
     c = And(c, Set(di, 0xFF));
     const VF base = Sub(ConvertTo(df, Sub(c, one)), Set(df, f.cell_slack));
     VF x[3];
@@ -353,79 +464,6 @@ struct NoCellRegister {
   static constexpr bool kOn = false;
   HWY_INLINE void reset() {}
 };
-
-// The LUT entries si and si + 1 of 16 lanes as eight vectors, r, g, b, a of entry si then of
-// si + 1: one 32-byte load per lane (the two entries are adjacent) and an 8 x 8 transpose in each
-// 256-bit half, instead of eight 64-bit gathers. AVX-512 only, as the cell register. The same
-// words the gathers would read (lut_alpha and lut_blue hold the LUT's a and b).
-#if HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL
-constexpr bool kLutRows = true;
-template <class VI, class VF>
-HWY_INLINE void LutRows16(const LutEntry* lut, VI si, VF out[8]) {
-  alignas(64) int32_t at[16];
-  _mm512_store_si512(at, si.raw);
-  // Read back through memory: GCC would otherwise take the indices out of the vector register by
-  // lane extracts, two-uop moves that cost more than a store and 16 reloads.
-  asm("" : "+m"(at));
-  const float* base = &lut[0].r;
-  __m512 v[8];
-  for (int j = 0; j < 8; ++j) {
-    v[j] = _mm512_insertf32x8(_mm512_castps256_ps512(_mm256_loadu_ps(base + 4 * at[j])),
-                              _mm256_loadu_ps(base + 4 * at[j + 8]), 1);
-  }
-  __m512 t[8], u[8];
-  for (int j = 0; j < 4; ++j) {
-    t[2 * j] = _mm512_unpacklo_ps(v[2 * j], v[2 * j + 1]);
-    t[2 * j + 1] = _mm512_unpackhi_ps(v[2 * j], v[2 * j + 1]);
-  }
-  for (int j = 0; j < 2; ++j) {
-    u[4 * j] = _mm512_shuffle_ps(t[4 * j], t[4 * j + 2], 0x44);
-    u[4 * j + 1] = _mm512_shuffle_ps(t[4 * j], t[4 * j + 2], 0xEE);
-    u[4 * j + 2] = _mm512_shuffle_ps(t[4 * j + 1], t[4 * j + 3], 0x44);
-    u[4 * j + 3] = _mm512_shuffle_ps(t[4 * j + 1], t[4 * j + 3], 0xEE);
-  }
-  // 128-bit blocks: entry si's fields from blocks 0 and 2, entry si + 1's from 1 and 3.
-  const __m512i first = _mm512_set_epi32(27, 26, 25, 24, 11, 10, 9, 8, 19, 18, 17, 16, 3, 2, 1, 0);
-  const __m512i second =
-      _mm512_set_epi32(31, 30, 29, 28, 15, 14, 13, 12, 23, 22, 21, 20, 7, 6, 5, 4);
-  for (int k = 0; k < 4; ++k) {
-    out[k].raw = _mm512_permutex2var_ps(u[k], first, u[k + 4]);
-    out[k + 4].raw = _mm512_permutex2var_ps(u[k], second, u[k + 4]);
-  }
-}
-// Gather64 with byte offsets for 16 lanes, as one 64-bit load per lane: for a small table whose
-// address waits on a long chain (the specular table after the shading's square root and
-// division), where a gather's latency would sit on it.
-template <class DI>
-HWY_INLINE void Words64Of16(DI di, const void* base, hn::Vec<DI> at, hn::Vec<DI>* lo,
-                            hn::Vec<DI>* hi) {
-  alignas(64) int32_t off[16];
-  _mm512_store_si512(off, at.raw);
-  asm("" : "+m"(off));
-  const char* b = static_cast<const char*>(base);
-  const auto word = [&](int l) {
-    int64_t w;
-    std::memcpy(&w, b + off[l], sizeof w);
-    return w;
-  };
-  __m128i p[8];
-  for (int k = 0; k < 8; ++k) p[k] = _mm_set_epi64x(word(2 * k + 1), word(2 * k));
-  __m256i q[4];
-  for (int k = 0; k < 4; ++k) {
-    q[k] = _mm256_inserti128_si256(_mm256_castsi128_si256(p[2 * k]), p[2 * k + 1], 1);
-  }
-  const hn::Vec<DI> wa{_mm512_inserti64x4(_mm512_castsi256_si512(q[0]), q[1], 1)};
-  const hn::Vec<DI> wb{_mm512_inserti64x4(_mm512_castsi256_si512(q[2]), q[3], 1)};
-  *lo = hn::ConcatEven(di, wb, wa);
-  *hi = hn::ConcatOdd(di, wb, wa);
-}
-#else
-constexpr bool kLutRows = false;
-template <class VI, class VF>
-HWY_INLINE void LutRows16(const LutEntry*, VI, VF*) {}
-template <class DI, class VI>
-HWY_INLINE void Words64Of16(DI, const void*, VI, VI*, VI*) {}
-#endif
 
 // The eight corners of each lane's cell, their maximum (exactly the cell maximum) and the
 // trilinear value and record differences at the lane's position. Many lanes: 64-bit gathers, one
@@ -674,13 +712,7 @@ struct WalkLanes {
     const VF sf = Sub(s, ConvertTo(df, si));
     const VI si4 = ShiftLeft<2>(si);
     VF alpha;
-    constexpr bool kRows = [] {
-      if constexpr (T::kOneRay) {
-        return false;
-      } else {
-        return kLutRows && hn::MaxLanes(DF()) == 16;
-      }
-    }();
+    constexpr bool kRows = PerLaneLoads<DF>();
     [[maybe_unused]] VF rows[8];  // with kRows: r, g, b, a of entry si, then of si + 1
     if constexpr (T::kOneRay) {
       // One ray reads the LUT's two entries whole (they hold the channel tables' values).
