@@ -623,8 +623,12 @@ struct WalkLanes {
     bool have_corners = false;
     const auto cell_max = [&](MI m) {
       VI cmax;
-      Gather64(di, reinterpret_cast<const int64_t*>(f.cell_max), Add(cell, cell), true, &cmax,
-               nullptr);
+      if constexpr (PerLaneLoads<DF>()) {
+        cmax = Words32Of16(di, f.cell_max, Add(cell, cell));
+      } else {
+        Gather64(di, reinterpret_cast<const int64_t*>(f.cell_max), Add(cell, cell), true, &cmax,
+                 nullptr);
+      }
       return And(m, Gt(And(cmax, Set(di, 0xFFFF)), transparent_max));
     };
     if constexpr (M == LeapMode::kLossless && !T::kOneRay) {
