@@ -399,13 +399,13 @@ struct LeapTrip {
 };
 
 // The cell register, as the hardware's: each lane's last cell and its 8 corner records, so that
-// a sample in the cell of the lane's previous read gathers nothing. Only the lanes whose cell
-// changed are gathered, packed into as few vectors as they fill (one for up to 8 lanes instead
-// of the two a full read takes), and moved to their lanes by one permutation per corner. AVX-512
-// only: it needs lane compress and expand, and on the machine it was tuned on (AMD Zen 4) a
-// masked gather costs a full one, so packing is what saves the gathers. A record is a function
-// of its cell within a frame, so a reused word is the word a gather would return: the
-// arithmetic after it, and so every pixel and count, is unchanged.
+// a sample in the cell of the lane's previous read reads nothing. Only the lanes whose cell
+// changed are read, one lane at a time by masked one-word broadcasts (all 16 at once by
+// gathers). AVX-512 only: it needs one-lane masks on 64-bit lanes, and on the machine it was
+// tuned on (AMD Zen 4) a masked gather costs a full one whatever its mask, so a gather of the
+// changed lanes only would save nothing. A record is a function of its cell within a frame, so a
+// reused word is the word a gather would return: the arithmetic after it, and so every pixel and
+// count, is unchanged.
 struct CellRegister {
 #if HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL
   static constexpr bool kOn = true;
@@ -701,7 +701,8 @@ struct WalkLanes {
 
   // Classifies, shades and composites the lanes in `classify` at t; returns the lanes whose
   // opacity reached the ERT threshold (with ert). Every table is read with 64-bit words: an {r, g}
-  // LUT pair, or two adjacent entries of the alpha, blue or specular table.
+  // LUT pair, or two adjacent entries of the alpha, blue or specular table; on AVX-512 by
+  // per-lane loads instead (LutRows16, Words64Of16).
   template <Shading S, Gradient G>
   HWY_INLINE MI sample(const FrameConstants& f, const Corners<DF, S>& corners, MI classify, VF t,
                        VI cell, VF fx, bool ert, TripCounts& n) {

@@ -13,6 +13,11 @@
 //    above;
 //  - leap-kernel trip (before the walk): the cell distance (2).
 // The rare 32-bit Ds gather deep in empty space is not counted.
+// On AVX-512 the walk now serves most of these reads with per-lane loads instead of gathers (the
+// cell register's reloads, the LUT, the specular table, the cell distance, the cell maximum:
+// walk_step-inl.h). The demand still counts each as the gathers it replaced, the same 64-bit
+// words of 8 lanes, so the bound prices the same reads at the gather rate whichever instruction
+// serves them, and stays comparable with earlier runs.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
