@@ -221,6 +221,113 @@ HWY_INLINE int32_t Gather32(OneRayI, const int32_t* base, int32_t at) {
   return w;
 }
 
+// The LUT entries si and si + 1 of 16 lanes as eight vectors, r, g, b, a of entry si then of
+// si + 1: one 32-byte load per lane (the two entries are adjacent) and an 8 x 8 transpose in each
+// 256-bit half, instead of eight 64-bit gathers. AVX-512 only, as the cell register. The same
+// words the gathers would read (lut_alpha and lut_blue hold the LUT's a and b).
+#if HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL
+constexpr bool kLutRows = true;
+template <class VI, class VF>
+HWY_INLINE void LutRows16(const LutEntry* lut, VI si, VF out[8]) {
+  alignas(64) int32_t at[16];
+  _mm512_store_si512(at, si.raw);
+  // Read back through memory: GCC would otherwise take the indices out of the vector register by
+  // lane extracts, two-uop moves that cost more than a store and 16 reloads.
+  asm("" : "+m"(at));
+  const float* base = &lut[0].r;
+  __m512 v[8];
+  for (int j = 0; j < 8; ++j) {
+    v[j] = _mm512_insertf32x8(_mm512_castps256_ps512(_mm256_loadu_ps(base + 4 * at[j])),
+                              _mm256_loadu_ps(base + 4 * at[j + 8]), 1);
+  }
+  __m512 t[8], u[8];
+  for (int j = 0; j < 4; ++j) {
+    t[2 * j] = _mm512_unpacklo_ps(v[2 * j], v[2 * j + 1]);
+    t[2 * j + 1] = _mm512_unpackhi_ps(v[2 * j], v[2 * j + 1]);
+  }
+  for (int j = 0; j < 2; ++j) {
+    u[4 * j] = _mm512_shuffle_ps(t[4 * j], t[4 * j + 2], 0x44);
+    u[4 * j + 1] = _mm512_shuffle_ps(t[4 * j], t[4 * j + 2], 0xEE);
+    u[4 * j + 2] = _mm512_shuffle_ps(t[4 * j + 1], t[4 * j + 3], 0x44);
+    u[4 * j + 3] = _mm512_shuffle_ps(t[4 * j + 1], t[4 * j + 3], 0xEE);
+  }
+  // 128-bit blocks: entry si's fields from blocks 0 and 2, entry si + 1's from 1 and 3.
+  const __m512i first = _mm512_set_epi32(27, 26, 25, 24, 11, 10, 9, 8, 19, 18, 17, 16, 3, 2, 1, 0);
+  const __m512i second =
+      _mm512_set_epi32(31, 30, 29, 28, 15, 14, 13, 12, 23, 22, 21, 20, 7, 6, 5, 4);
+  for (int k = 0; k < 4; ++k) {
+    out[k].raw = _mm512_permutex2var_ps(u[k], first, u[k + 4]);
+    out[k + 4].raw = _mm512_permutex2var_ps(u[k], second, u[k + 4]);
+  }
+}
+// Gather64 with byte offsets for 16 lanes, as one 64-bit load per lane: for a small table whose
+// address waits on a long chain (the specular table after the shading's square root and
+// division), where a gather's latency would sit on it.
+template <class DI>
+HWY_INLINE void Words64Of16(DI di, const void* base, hn::Vec<DI> at, hn::Vec<DI>* lo,
+                            hn::Vec<DI>* hi) {
+  alignas(64) int32_t off[16];
+  _mm512_store_si512(off, at.raw);
+  asm("" : "+m"(off));
+  const char* b = static_cast<const char*>(base);
+  const auto word = [&](int l) {
+    int64_t w;
+    std::memcpy(&w, b + off[l], sizeof w);
+    return w;
+  };
+  __m128i p[8];
+  for (int k = 0; k < 8; ++k) p[k] = _mm_set_epi64x(word(2 * k + 1), word(2 * k));
+  __m256i q[4];
+  for (int k = 0; k < 4; ++k) {
+    q[k] = _mm256_inserti128_si256(_mm256_castsi128_si256(p[2 * k]), p[2 * k + 1], 1);
+  }
+  const hn::Vec<DI> wa{_mm512_inserti64x4(_mm512_castsi256_si512(q[0]), q[1], 1)};
+  const hn::Vec<DI> wb{_mm512_inserti64x4(_mm512_castsi256_si512(q[2]), q[3], 1)};
+  *lo = hn::ConcatEven(di, wb, wa);
+  *hi = hn::ConcatOdd(di, wb, wa);
+}
+// The 32-bit words at byte offsets `at` of 16 lanes, one load per lane: Gather64's low halves
+// (the cell distance's byte), for the leap decision's chain.
+template <class DI>
+HWY_INLINE hn::Vec<DI> Words32Of16(DI, const void* base, hn::Vec<DI> at) {
+  alignas(64) int32_t off[16];
+  _mm512_store_si512(off, at.raw);
+  asm("" : "+m"(off));
+  const char* b = static_cast<const char*>(base);
+  const auto word = [&](int l) {
+    int32_t w;
+    std::memcpy(&w, b + off[l], sizeof w);
+    return w;
+  };
+  __m128i p[4];
+  for (int k = 0; k < 4; ++k) {
+    p[k] = _mm_set_epi32(word(4 * k + 3), word(4 * k + 2), word(4 * k + 1), word(4 * k));
+  }
+  const __m256i q0 = _mm256_inserti128_si256(_mm256_castsi128_si256(p[0]), p[1], 1);
+  const __m256i q1 = _mm256_inserti128_si256(_mm256_castsi128_si256(p[2]), p[3], 1);
+  return hn::Vec<DI>{_mm512_inserti64x4(_mm512_castsi256_si512(q0), q1, 1)};
+}
+#else
+constexpr bool kLutRows = false;
+template <class DI, class VI>
+HWY_INLINE VI Words32Of16(DI, const void*, VI at) {
+  return at;
+}
+template <class VI, class VF>
+HWY_INLINE void LutRows16(const LutEntry*, VI, VF*) {}
+template <class DI, class VI>
+HWY_INLINE void Words64Of16(DI, const void*, VI, VI*, VI*) {}
+#endif
+// Whether lane type DF reads its small tables by per-lane loads (the helpers above).
+template <class DF>
+constexpr bool PerLaneLoads() {
+  if constexpr (LaneTypes<DF>::kOneRay) {
+    return false;
+  } else {
+    return kLutRows && hn::MaxLanes(DF()) == 16;
+  }
+}
+
 // GridAddress::at, lane for lane (coordinates >= 0).
 template <class DI, class VI>
 HWY_INLINE VI GridAt(DI di, const GridAddress& g, VI x, VI y, VI z) {
@@ -256,7 +363,11 @@ struct LeapTrip {
     const VI one = Set(di, 1);
     // The byte grid is read a 64-bit word at a byte offset and masked: every padded grid has 8
     // elements of slack past its last one (PaddedLayout::size), so the word stays inside it.
-    Gather64(di, reinterpret_cast<const int64_t*>(f.cell_dist), cell, true, &c, nullptr);
+    if constexpr (PerLaneLoads<DF>()) {
+      c = Words32Of16(di, f.cell_dist, cell);
+    } else {
+      Gather64(di, reinterpret_cast<const int64_t*>(f.cell_dist), cell, true, &c, nullptr);
+    }
     c = And(c, Set(di, 0xFF));
     const VF base = Sub(ConvertTo(df, Sub(c, one)), Set(df, f.cell_slack));
     VF x[3];
@@ -288,13 +399,13 @@ struct LeapTrip {
 };
 
 // The cell register, as the hardware's: each lane's last cell and its 8 corner records, so that
-// a sample in the cell of the lane's previous read gathers nothing. Only the lanes whose cell
-// changed are gathered, packed into as few vectors as they fill (one for up to 8 lanes instead
-// of the two a full read takes), and moved to their lanes by one permutation per corner. AVX-512
-// only: it needs lane compress and expand, and on the machine it was tuned on (AMD Zen 4) a
-// masked gather costs a full one, so packing is what saves the gathers. A record is a function
-// of its cell within a frame, so a reused word is the word a gather would return: the
-// arithmetic after it, and so every pixel and count, is unchanged.
+// a sample in the cell of the lane's previous read reads nothing. Only the lanes whose cell
+// changed are read, one lane at a time by masked one-word broadcasts (all 16 at once by
+// gathers). AVX-512 only: it needs one-lane masks on 64-bit lanes, and on the machine it was
+// tuned on (AMD Zen 4) a masked gather costs a full one whatever its mask, so a gather of the
+// changed lanes only would save nothing. A record is a function of its cell within a frame, so a
+// reused word is the word a gather would return: the arithmetic after it, and so every pixel and
+// count, is unchanged.
 struct CellRegister {
 #if HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL
   static constexpr bool kOn = true;
@@ -321,34 +432,27 @@ struct CellRegister {
       }
       return 2;
     }
-    const __mmask8 lo = __mmask8(changed), hi = __mmask8(changed >> 8);
-    const int n = __builtin_popcount(changed);
-    // The changed lanes' cells in lane order; the rest 0, a valid index.
-    const __m512i packed = _mm512_maskz_compress_epi32(changed, at);
-    const __m512i iota = _mm512_set_epi64(7, 6, 5, 4, 3, 2, 1, 0);
-    // Lane l of a half takes packed word (changed lanes before l), counted from the half's start.
-    const __m512i pick_lo = _mm512_maskz_expand_epi64(lo, iota);
-    const __m512i pick_hi = _mm512_maskz_expand_epi64(
-        hi, _mm512_add_epi64(iota, _mm512_set1_epi64(__builtin_popcount(lo))));
-    const __m512i p0 = _mm512_cvtepi32_epi64(_mm512_castsi512_si256(packed));
-    if (n <= 8) {
-      for (int c = 0; c < 8; ++c) {
-        const __m512i g = _mm512_i64gather_epi64(p0, records + corner[c], 8);
-        words[c][0] = _mm512_mask_permutexvar_epi64(words[c][0], lo, pick_lo, g);
-        words[c][1] = _mm512_mask_permutexvar_epi64(words[c][1], hi, pick_hi, g);
+    // The changed lanes one at a time, each corner's record broadcast into its lane from memory
+    // under a one-lane mask: the records of a cell's x edge are adjacent words in L1 at the wall,
+    // and eight one-word loads per lane cost less than a gather's eight lanes of address work.
+    // The same words a gather would return; the count is the gathers' vector count as before
+    // (one vector of up to eight cells), the roofline's measure of the register's reloads.
+    alignas(64) int32_t cells[16];
+    _mm512_store_si512(cells, at);
+    for (int h = 0; h < 2; ++h) {
+      const uint32_t half = (changed >> (8 * h)) & 0xFF;
+      if (half == 0) continue;
+      __m512i w[8];
+      for (int c = 0; c < 8; ++c) w[c] = words[c][h];
+      for (uint32_t m = half; m != 0; m &= m - 1) {
+        const int l = __builtin_ctz(m);
+        const int64_t* p = records + cells[8 * h + l];
+        const __mmask8 k = __mmask8(1u << l);
+        for (int c = 0; c < 8; ++c) w[c] = _mm512_mask_set1_epi64(w[c], k, p[corner[c]]);
       }
-      return 1;
+      for (int c = 0; c < 8; ++c) words[c][h] = w[c];
     }
-    const __m512i p1 = _mm512_cvtepi32_epi64(_mm512_extracti64x4_epi64(packed, 1));
-    for (int c = 0; c < 8; ++c) {
-      const __m512i g0 = _mm512_i64gather_epi64(p0, records + corner[c], 8);
-      const __m512i g1 = _mm512_i64gather_epi64(p1, records + corner[c], 8);
-      words[c][0] =
-          _mm512_mask_mov_epi64(words[c][0], lo, _mm512_permutex2var_epi64(g0, pick_lo, g1));
-      words[c][1] =
-          _mm512_mask_mov_epi64(words[c][1], hi, _mm512_permutex2var_epi64(g0, pick_hi, g1));
-    }
-    return 2;
+    return __builtin_popcount(changed) <= 8 ? 1 : 2;
   }
 #else
   static constexpr bool kOn = false;
@@ -519,8 +623,12 @@ struct WalkLanes {
     bool have_corners = false;
     const auto cell_max = [&](MI m) {
       VI cmax;
-      Gather64(di, reinterpret_cast<const int64_t*>(f.cell_max), Add(cell, cell), true, &cmax,
-               nullptr);
+      if constexpr (PerLaneLoads<DF>()) {
+        cmax = Words32Of16(di, f.cell_max, Add(cell, cell));
+      } else {
+        Gather64(di, reinterpret_cast<const int64_t*>(f.cell_max), Add(cell, cell), true, &cmax,
+                 nullptr);
+      }
       return And(m, Gt(And(cmax, Set(di, 0xFFFF)), transparent_max));
     };
     if constexpr (M == LeapMode::kLossless && !T::kOneRay) {
@@ -593,7 +701,8 @@ struct WalkLanes {
 
   // Classifies, shades and composites the lanes in `classify` at t; returns the lanes whose
   // opacity reached the ERT threshold (with ert). Every table is read with 64-bit words: an {r, g}
-  // LUT pair, or two adjacent entries of the alpha, blue or specular table.
+  // LUT pair, or two adjacent entries of the alpha, blue or specular table; on AVX-512 by
+  // per-lane loads instead (LutRows16, Words64Of16).
   template <Shading S, Gradient G>
   HWY_INLINE MI sample(const FrameConstants& f, const Corners<DF, S>& corners, MI classify, VF t,
                        VI cell, VF fx, bool ert, TripCounts& n) {
@@ -608,9 +717,14 @@ struct WalkLanes {
     const VF sf = Sub(s, ConvertTo(df, si));
     const VI si4 = ShiftLeft<2>(si);
     VF alpha;
+    constexpr bool kRows = PerLaneLoads<DF>();
+    [[maybe_unused]] VF rows[8];  // with kRows: r, g, b, a of entry si, then of si + 1
     if constexpr (T::kOneRay) {
       // One ray reads the LUT's two entries whole (they hold the channel tables' values).
       alpha = lerp(f.lut[si].a, f.lut[si + 1].a, sf);
+    } else if constexpr (kRows) {
+      LutRows16(f.lut, si, rows);
+      alpha = lerp(rows[3], rows[7], sf);
     } else {
       VI aa, ab;  // alpha of entries si and si + 1
       Gather64(di, reinterpret_cast<const int64_t*>(f.lut_alpha), si4, true, &aa, &ab);
@@ -629,6 +743,10 @@ struct WalkLanes {
       r = lerp(la.r, lb.r, sf);
       g = lerp(la.g, lb.g, sf);
       b = lerp(la.b, lb.b, sf);
+    } else if constexpr (kRows) {
+      r = lerp(rows[0], rows[4], sf);
+      g = lerp(rows[1], rows[5], sf);
+      b = lerp(rows[2], rows[6], sf);
     } else {
       const auto* lut = reinterpret_cast<const int64_t*>(f.lut);  // {r, g}, {b, a} per entry
       const VI la = Add(si, si);  // LUT word index of entry si's {r, g}
@@ -663,7 +781,12 @@ struct WalkLanes {
         const VF xs = Mul(cosine, Set(df, float(kSpecularTable)));
         const VI j = IfThenElseZero(shade, Min(ConvertTo(di, xs), Set(di, kSpecularTable - 1)));
         VI s0, s1;  // entries j and j + 1
-        Gather64(di, reinterpret_cast<const int64_t*>(f.specular), ShiftLeft<2>(j), true, &s0, &s1);
+        if constexpr (kRows) {
+          Words64Of16(di, f.specular, ShiftLeft<2>(j), &s0, &s1);
+        } else {
+          Gather64(di, reinterpret_cast<const int64_t*>(f.specular), ShiftLeft<2>(j), true, &s0,
+                   &s1);
+        }
         const VF spec = lerp(BitCast(df, s0), BitCast(df, s1), Sub(xs, ConvertTo(df, j)));
         r = Add(r, spec);
         g = Add(g, spec);
