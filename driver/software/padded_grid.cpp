@@ -1,17 +1,23 @@
 #include "padded_grid.hpp"
 
+#include <fcntl.h>
 #include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <new>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <xxhash.h>
 
 #include "leapcast/huge_pages.hpp"
 
@@ -335,8 +341,7 @@ void chessboard_yz(uint8_t* a, uint8_t* b, int nx, int ny, int nz, uint8_t cap) 
 GridVector<uint8_t> cell_distance(const PaddedVolume& volume, int transparent_max) {
   // The sweeps run along rows, so in row order; bricks get the result reordered.
   const PaddedLayout L(volume.layout.dims);
-  const GridVector<uint16_t>& cell_max =
-      volume.layout.order == GridOrder::kRows ? volume.cell_max : volume.cell_max_rows;
+  const uint16_t* cell_max = volume.cell_max_row_data();
   const int nx = L.padded.x, ny = L.padded.y, nz = L.padded.z;
   const ptrdiff_t sy = L.address.sy, sz = L.address.sz;
   const uint8_t cap = uint8_t(kCellDistanceCap);
@@ -364,8 +369,7 @@ GridVector<uint8_t> cell_distance(const PaddedVolume& volume, int transparent_ma
 
 CellBricks cell_bricks(const PaddedVolume& volume) {
   const PaddedLayout L(volume.layout.dims);
-  const GridVector<uint16_t>& cell_max =
-      volume.layout.order == GridOrder::kRows ? volume.cell_max : volume.cell_max_rows;
+  const uint16_t* cell_max = volume.cell_max_row_data();
   constexpr int kEdge = 1 << kCellBrickLog2;
   CellBricks out;
   out.dims = (L.padded + glm::ivec3(kEdge - 1)) / kEdge;
@@ -408,8 +412,7 @@ CellBricks cell_bricks(const PaddedVolume& volume) {
 void cell_distance_bricks(const PaddedVolume& volume, const CellBricks& bricks, int transparent_max,
                           GridVector<uint8_t>* out) {
   const PaddedLayout L(volume.layout.dims);
-  const GridVector<uint16_t>& cell_max =
-      volume.layout.order == GridOrder::kRows ? volume.cell_max : volume.cell_max_rows;
+  const uint16_t* cell_max = volume.cell_max_row_data();
   constexpr int kEdge = 1 << kCellBrickLog2;
   const glm::ivec3 nb = bricks.dims;
   const size_t count = size_t(nb.x) * size_t(nb.y) * size_t(nb.z);
@@ -536,6 +539,189 @@ PaddedDistance pad_distance(const DistanceField& field, double unit_mm, GridOrde
     d.units = reorder(d.units, d.layout);
   }
   return d;
+}
+
+namespace {
+
+constexpr char kGridMagic[8] = {'L', 'C', 'G', 'R', 'I', 'D', '\r', '\n'};
+// 1: the first layout (this header, the data at 4096, XXH3 of 8 MiB chunks).
+constexpr uint32_t kGridFileVersion = 1;
+constexpr size_t kHashChunk = size_t(8) << 20;
+
+// The header as stored (little-endian, as the grids themselves), zero-padded to kGridFileHeader.
+struct GridFileHeader {
+  char magic[8];
+  uint32_t version;
+  uint32_t kind;
+  int32_t dims[3];
+  int32_t order;
+  int32_t brick_log2;
+  uint32_t elem_size;
+  uint64_t count;
+  uint64_t source;
+  double unit_mm;
+  uint32_t flags;
+  uint32_t reserved;
+  uint64_t checksum;  // content_hash of the data
+};
+static_assert(sizeof(GridFileHeader) <= MappedGrid::kGridFileHeader);
+
+GridFileHeader header_of(const GridFileKey& key) {
+  GridFileHeader h;
+  std::memset(&h, 0, sizeof h);
+  std::memcpy(h.magic, kGridMagic, sizeof h.magic);
+  h.version = kGridFileVersion;
+  h.kind = key.kind;
+  for (int a = 0; a < 3; ++a) h.dims[a] = key.dims[a];
+  h.order = key.order == GridOrder::kRows ? 0 : 1;
+  h.brick_log2 = key.brick_log2;
+  h.elem_size = key.elem_size;
+  h.count = key.count;
+  h.source = key.source;
+  h.unit_mm = key.unit_mm;
+  h.flags = key.flags;
+  return h;
+}
+
+// Combines per-chunk hashes in chunk order, so the result does not depend on the threading.
+uint64_t combine(const std::vector<uint64_t>& parts) {
+  return XXH3_64bits(parts.data(), parts.size() * sizeof(uint64_t));
+}
+
+struct Fd {
+  int fd = -1;
+  ~Fd() {
+    if (fd >= 0) ::close(fd);
+  }
+};
+
+}  // namespace
+
+uint64_t content_hash(const void* data, size_t bytes) {
+  const size_t chunks = (bytes + kHashChunk - 1) / kHashChunk;
+  std::vector<uint64_t> part(chunks);
+  const auto* p = static_cast<const unsigned char*>(data);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, chunks, 1), [&](const auto& r) {
+    for (size_t c = r.begin(); c != r.end(); ++c) {
+      const size_t b = c * kHashChunk;
+      part[c] = XXH3_64bits(p + b, std::min(kHashChunk, bytes - b));
+    }
+  });
+  return combine(part);
+}
+
+MappedGrid::~MappedGrid() {
+  munmap(const_cast<void*>(base_), map_bytes_);
+}
+
+std::shared_ptr<const MappedGrid> map_grid_file(const std::string& path, const GridFileKey& key,
+                                                std::string* why) {
+  why->clear();
+  Fd f;
+  f.fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (f.fd < 0) {
+    if (errno != ENOENT) *why = "cannot open it (" + std::string(std::strerror(errno)) + ")";
+    return nullptr;
+  }
+  const size_t data_bytes = size_t(key.count) * key.elem_size;
+  const size_t total = MappedGrid::kGridFileHeader + data_bytes;
+  struct stat st {};
+  if (::fstat(f.fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    *why = "not a regular file";
+    return nullptr;
+  }
+  GridFileHeader h;
+  if (size_t(st.st_size) < sizeof h || ::pread(f.fd, &h, sizeof h, 0) != ssize_t(sizeof h)) {
+    *why = "truncated header";
+    return nullptr;
+  }
+  if (std::memcmp(h.magic, kGridMagic, sizeof kGridMagic) != 0) {
+    *why = "not a leapcast grid file";
+    return nullptr;
+  }
+  if (h.version != kGridFileVersion) {
+    *why = "grid file version " + std::to_string(h.version) + ", not " +
+           std::to_string(kGridFileVersion);
+    return nullptr;
+  }
+  GridFileHeader want = header_of(key);
+  want.checksum = h.checksum;
+  if (std::memcmp(&h, &want, sizeof h) != 0) {
+    *why = h.source != want.source ? "built from another volume or field (stale)"
+                                   : "built for another grid layout, size or step";
+    return nullptr;
+  }
+  if (size_t(st.st_size) != total) {
+    *why = "truncated or overlong: " + std::to_string(st.st_size) + " bytes, not " +
+           std::to_string(total);
+    return nullptr;
+  }
+  // pread copies from the page cache into a small buffer per thread: the checksum is verified
+  // without the grid's pages entering this process's resident set.
+  const size_t chunks = (data_bytes + kHashChunk - 1) / kHashChunk;
+  std::vector<uint64_t> part(chunks);
+  std::vector<char> failed(chunks, 0);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, chunks, 1), [&](const auto& r) {
+    std::vector<unsigned char> buf(kHashChunk);
+    for (size_t c = r.begin(); c != r.end(); ++c) {
+      const size_t b = c * kHashChunk, n = std::min(kHashChunk, data_bytes - b);
+      size_t got = 0;
+      while (got < n) {
+        const ssize_t k =
+            ::pread(f.fd, buf.data() + got, n - got, off_t(MappedGrid::kGridFileHeader + b + got));
+        if (k <= 0) break;
+        got += size_t(k);
+      }
+      if (got != n) failed[c] = 1;
+      part[c] = XXH3_64bits(buf.data(), n);
+    }
+  });
+  if (std::find(failed.begin(), failed.end(), 1) != failed.end()) {
+    *why = "read error";
+    return nullptr;
+  }
+  if (combine(part) != h.checksum) {
+    *why = "its checksum does not match its data (corrupt)";
+    return nullptr;
+  }
+  void* base = mmap(nullptr, total, PROT_READ, MAP_SHARED, f.fd, 0);
+  if (base == MAP_FAILED) {
+    *why = "cannot map it (" + std::string(std::strerror(errno)) + ")";
+    return nullptr;
+  }
+  return std::make_shared<const MappedGrid>(base, total);
+}
+
+void write_grid_file(const std::string& path, const GridFileKey& key, const void* data) {
+  const size_t data_bytes = size_t(key.count) * key.elem_size;
+  GridFileHeader h = header_of(key);
+  h.checksum = content_hash(data, data_bytes);
+  std::vector<char> head(MappedGrid::kGridFileHeader, 0);
+  std::memcpy(head.data(), &h, sizeof h);
+  std::string tmp = path + ".tmp-XXXXXX";
+  Fd f;
+  f.fd = ::mkstemp(tmp.data());
+  if (f.fd < 0) {
+    throw std::runtime_error(path + ": cannot create a grid file (" + std::strerror(errno) + ")");
+  }
+  ::fchmod(f.fd, 0644);  // mkstemp's 0600 would hide the cache from other users of the data
+  const auto put = [&](const char* p, size_t n) {
+    while (n > 0) {
+      const ssize_t k = ::write(f.fd, p, n);
+      if (k <= 0) return false;
+      p += k;
+      n -= size_t(k);
+    }
+    return true;
+  };
+  const bool ok = put(head.data(), head.size()) &&
+                  put(static_cast<const char*>(data), data_bytes) && ::close(f.fd) == 0;
+  f.fd = -1;
+  if (!ok || ::rename(tmp.c_str(), path.c_str()) != 0) {
+    const std::string err = std::strerror(errno);
+    ::unlink(tmp.c_str());
+    throw std::runtime_error(path + ": cannot write a grid file (" + err + ")");
+  }
 }
 
 }  // namespace leapcast::software

@@ -3,6 +3,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -130,6 +131,51 @@ struct alignas(8) VoxelRecord {
   int16_t v, dx, dy, dz;
 };
 
+// A padded grid kept in a file of the prep cache and mapped read-only: a page the frame never
+// touches is never read into the process, so a one-shot render holds only the pages near the
+// walls it sees, and nothing is built. The file is a 4096-byte header (magic, version, what the
+// grid is and what it was built from, the data's checksum) followed by the grid exactly as in
+// memory; docs/preprocessing.md has the layout.
+struct GridFileKey {
+  enum Kind : uint32_t { kRecords = 1, kCellMax = 2, kDsUnits = 3, kCellDistance = 4 };
+  Kind kind = kRecords;
+  glm::ivec3 dims{0, 0, 0};  // of the data, without padding
+  GridOrder order = GridOrder::kRows;
+  int brick_log2 = 0;
+  uint32_t elem_size = 0;
+  uint64_t count = 0;    // elements, PaddedLayout::size()
+  uint64_t source = 0;   // content_hash() of what the grid was built from (volume or Ds)
+  double unit_mm = 0.0;  // Ds units only
+  uint32_t flags = 0;    // cell distance: its transparent prefix + 1, bit 31 when exact
+};
+class MappedGrid {
+ public:
+  MappedGrid(const void* base, size_t map_bytes) : base_(base), map_bytes_(map_bytes) {}
+  MappedGrid(const MappedGrid&) = delete;
+  MappedGrid& operator=(const MappedGrid&) = delete;
+  ~MappedGrid();
+  template <class T>
+  const T* data() const {
+    return reinterpret_cast<const T*>(static_cast<const char*>(base_) + kGridFileHeader);
+  }
+  static constexpr size_t kGridFileHeader = 4096;
+
+ private:
+  const void* base_;
+  size_t map_bytes_;
+};
+// XXH3-64 of `bytes`, in 8 MiB chunks hashed in parallel and then hashed together (the files'
+// checksum and the grids' source keys).
+uint64_t content_hash(const void* data, size_t bytes);
+// Maps `path` if its header is `key`'s and its data's checksum is right. Otherwise null, with
+// *why saying what was wrong (empty when there is no file). The checksum is computed from chunks
+// read with pread into a small buffer, so verifying does not make the mapping resident.
+std::shared_ptr<const MappedGrid> map_grid_file(const std::string& path, const GridFileKey& key,
+                                                std::string* why);
+// Writes the grid under a temporary name beside `path` and renames it there, so a reader never
+// sees a half-written file. Throws std::runtime_error naming the path on failure.
+void write_grid_file(const std::string& path, const GridFileKey& key, const void* data);
+
 struct PaddedVolume {
   PaddedLayout layout;
   GridVector<VoxelRecord> records;
@@ -139,6 +185,18 @@ struct PaddedVolume {
   // cell_max in row order, kept for cell_distance() when the layout is bricks (whose sweeps run
   // along rows); empty in row order, where cell_max is it.
   GridVector<uint16_t> cell_max_rows;
+  // When set, the records or cell_max are these mappings (row order) and the vectors are empty.
+  std::shared_ptr<const MappedGrid> mapped_records, mapped_cell_max;
+  const VoxelRecord* record_data() const {
+    return mapped_records ? mapped_records->data<VoxelRecord>() : records.data();
+  }
+  const uint16_t* cell_max_data() const {
+    return mapped_cell_max ? mapped_cell_max->data<uint16_t>() : cell_max.data();
+  }
+  // cell_max in row order, whichever grid holds it.
+  const uint16_t* cell_max_row_data() const {
+    return layout.order == GridOrder::kRows ? cell_max_data() : cell_max_rows.data();
+  }
 };
 
 // The volume in the 12-bit renderer format (HU + 1024, clamped to 0..4095), in the given order.
@@ -184,6 +242,8 @@ void cell_distance_bricks(const PaddedVolume& volume, const CellBricks& bricks, 
 struct PaddedDistance {
   PaddedLayout layout;
   GridVector<uint16_t> units;
+  std::shared_ptr<const MappedGrid> mapped;  // when set, the units (row order); `units` is empty
+  const uint16_t* units_data() const { return mapped ? mapped->data<uint16_t>() : units.data(); }
   double unit_mm = 0.0;
   double max_mm = 0.0;  // the largest decoded distance
 };

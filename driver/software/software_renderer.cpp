@@ -468,15 +468,98 @@ SoftwareRenderer::SoftwareRenderer(const RendererOptions& options, const ParamDi
 void SoftwareRenderer::set_volume(std::shared_ptr<const Volume> volume) {
   if (!volume) throw InputError("software: set_volume got no volume");
   volume->validate("software: volume");
-  voxels_ = pad_volume(*volume, grid_order(), brick_log2_, sobel_records_);
+  voxels_ = PaddedVolume{};  // the old grids go before the new ones are built
+  voxels_ = volume_grids(*volume);
   volume_ = std::move(volume);
   leap_cache_ = LeapCache{};
   padded_ds_source_ = nullptr;
   padded_ds_ = PaddedDistance{};
   cell_dists_.clear();
+  cell_distance_kept_ = false;
   cell_bricks_ = CellBricks{};
   first_dense_.clear();
   plan_dirty_ = true;
+}
+
+void SoftwareRenderer::set_grid_cache(const std::string& stem,
+                                      std::function<void(const std::string&)> note) {
+  grid_cache_ = stem;
+  grid_note_ = std::move(note);
+}
+
+void SoftwareRenderer::grid_note(const std::string& line) const {
+  if (grid_note_) grid_note_(line);
+}
+
+// Only the default grids are kept: row order with central differences, what every one-shot
+// render of a scene uses. Bricks and Sobel lanes are built in memory as before.
+PaddedVolume SoftwareRenderer::volume_grids(const Volume& volume) {
+  if (grid_cache_.empty() || grid_order() != GridOrder::kRows || sobel_records_) {
+    return pad_volume(volume, grid_order(), brick_log2_, sobel_records_);
+  }
+  const PaddedLayout L(volume.dims);
+  GridFileKey rk;
+  rk.kind = GridFileKey::kRecords;
+  rk.dims = volume.dims;
+  rk.elem_size = sizeof(VoxelRecord);
+  rk.count = L.size();
+  rk.source = content_hash(volume.hu.data(), volume.hu.size() * sizeof(int16_t));
+  volume_source_ = rk.source;
+  GridFileKey ck = rk;
+  ck.kind = GridFileKey::kCellMax;
+  ck.elem_size = sizeof(uint16_t);
+  const std::string rpath = grid_cache_ + ".records.grid", cpath = grid_cache_ + ".cellmax.grid";
+  std::string why;
+  PaddedVolume out;
+  out.layout = L;
+  out.mapped_records = map_grid_file(rpath, rk, &why);
+  if (!why.empty()) grid_note(rpath + ": " + why + "; rebuilding it");
+  if (out.mapped_records) {
+    out.mapped_cell_max = map_grid_file(cpath, ck, &why);
+    if (!why.empty()) grid_note(cpath + ": " + why + "; rebuilding it");
+    if (out.mapped_cell_max) return out;
+  }
+  out = PaddedVolume{};
+  out = pad_volume(volume, GridOrder::kRows, brick_log2_, false);
+  try {
+    write_grid_file(rpath, rk, out.records.data());
+    write_grid_file(cpath, ck, out.cell_max.data());
+  } catch (const std::runtime_error& e) {
+    grid_note(std::string(e.what()) + "; the grids are not kept");
+  }
+  return out;
+}
+
+PaddedDistance SoftwareRenderer::distance_grid(const DistanceField& field, double unit_mm) {
+  if (grid_cache_.empty() || grid_order() != GridOrder::kRows) {
+    return pad_distance(field, unit_mm, grid_order(), brick_log2_);
+  }
+  const PaddedLayout L(field.dims);
+  GridFileKey key;
+  key.kind = GridFileKey::kDsUnits;
+  key.dims = field.dims;
+  key.elem_size = sizeof(uint16_t);
+  key.count = L.size();
+  key.source = content_hash(field.ds_mm.data(), field.ds_mm.size() * sizeof(float));
+  key.unit_mm = unit_mm;
+  const std::string path = grid_cache_ + ".dsunits.grid";
+  std::string why;
+  PaddedDistance d;
+  d.mapped = map_grid_file(path, key, &why);
+  if (!why.empty()) grid_note(path + ": " + why + "; rebuilding it");
+  if (d.mapped) {
+    d.layout = L;
+    d.unit_mm = unit_mm;
+    d.max_mm = 65535.0 * unit_mm;
+    return d;
+  }
+  d = pad_distance(field, unit_mm, GridOrder::kRows, brick_log2_);
+  try {
+    write_grid_file(path, key, d.units.data());
+  } catch (const std::runtime_error& e) {
+    grid_note(std::string(e.what()) + "; the grid is not kept");
+  }
+  return d;
 }
 
 void SoftwareRenderer::set_distance_field(std::shared_ptr<const DistanceField> field) {
@@ -518,6 +601,8 @@ void SoftwareRenderer::set_effects(const Effects& effects) {
   if (sobel != sobel_records_) {
     sobel_records_ = sobel;
     if (volume_) {
+      voxels_.mapped_records.reset();
+      voxels_.records = GridVector<VoxelRecord>{};
       voxels_.records = pad_volume(*volume_, grid_order(), brick_log2_, sobel).records;
     }
   }
@@ -549,8 +634,8 @@ void SoftwareRenderer::prepare() {
     if (plan_.mode != LeapMode::kPure &&
         (plan_.field.get() != padded_ds_source_ || padded_ds_step_ != effects_.step_mm)) {
       const auto t0 = std::chrono::steady_clock::now();
-      padded_ds_ =
-          pad_distance(*plan_.field, effects_.step_mm / kDsUnitsPerStep, grid_order(), brick_log2_);
+      padded_ds_ = PaddedDistance{};
+      padded_ds_ = distance_grid(*plan_.field, effects_.step_mm / kDsUnitsPerStep);
       ds_pad_ms_ =
           std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
       padded_ds_source_ = plan_.field.get();
@@ -591,8 +676,8 @@ void SoftwareRenderer::set_up_job(const Camera& camera, const CameraBasis& basis
   }
 
   FrameConstants& f = job.f;
-  f.vox = voxels_.records.data();
-  f.cell_max = voxels_.cell_max.data();
+  f.vox = voxels_.record_data();
+  f.cell_max = voxels_.cell_max_data();
   f.grid = voxels_.layout.address;
   f.lut = lut_.data();
   f.lut_alpha = lut_alpha_.data();
@@ -645,7 +730,7 @@ void SoftwareRenderer::set_up_job(const Camera& camera, const CameraBasis& basis
 void SoftwareRenderer::set_up_leap(FrameJob& job, int width, int height, LeapTimes& times) {
   const Volume& vol = *volume_;
   FrameConstants& f = job.f;
-  f.ds = padded_ds_.units.data();
+  f.ds = padded_ds_.units_data();
   f.ds_unit = float(padded_ds_.unit_mm);
   // Float positions stray from the exact p_i by a few ulps of the largest coordinate involved
   // (the leap arithmetic itself is exact integer): 16 ulps of everything covers it.
@@ -682,7 +767,28 @@ const uint8_t* SoftwareRenderer::frame_cell_distance(LeapTimes& times) {
       cell_dists_.pop_back();
     }
     next.transparent_max = transparent_max_;
-    if (exact_cell_distance_) {
+    next.mapped.reset();
+    // The first prefix of a volume with mapped grids is kept in the grid cache too.
+    const bool kept = voxels_.mapped_records && !cell_distance_kept_;
+    cell_distance_kept_ = true;
+    GridFileKey key;
+    key.kind = GridFileKey::kCellDistance;
+    key.dims = voxels_.layout.dims;
+    key.elem_size = 1;
+    key.count = voxels_.layout.size();
+    key.source = volume_source_;
+    key.flags = uint32_t(transparent_max_ + 1) | (exact_cell_distance_ ? 1u << 31 : 0u);
+    const std::string path = grid_cache_ + ".celldist-" +
+                             (exact_cell_distance_ ? "exact-" : "bricks-") +
+                             std::to_string(transparent_max_) + ".grid";
+    if (kept) {
+      std::string why;
+      next.mapped = map_grid_file(path, key, &why);
+      if (!why.empty()) grid_note(path + ": " + why + "; rebuilding it");
+    }
+    if (next.mapped) {
+      next.field = GridVector<uint8_t>{};
+    } else if (exact_cell_distance_) {
       next.field = cell_distance(voxels_, transparent_max_);
     } else {
       arena_.execute([&] {
@@ -696,6 +802,13 @@ const uint8_t* SoftwareRenderer::frame_cell_distance(LeapTimes& times) {
         cell_distance_bricks(voxels_, cell_bricks_, transparent_max_, &next.field);
       });
     }
+    if (kept && !next.mapped) {
+      try {
+        write_grid_file(path, key, next.field.data());
+      } catch (const std::runtime_error& e) {
+        grid_note(std::string(e.what()) + "; the grid is not kept");
+      }
+    }
     cell_dists_.push_back(std::move(next));
     times.cell_dist_ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -703,7 +816,7 @@ const uint8_t* SoftwareRenderer::frame_cell_distance(LeapTimes& times) {
     hit = cell_dists_.end() - 1;
   }
   std::rotate(cell_dists_.begin(), hit, hit + 1);
-  return cell_dists_.front().field.data();
+  return cell_dists_.front().data();
 }
 
 // The frame's counters, beside the counts every backend keeps.
@@ -723,6 +836,9 @@ void SoftwareRenderer::fill_stats(const FrameJob& job, const RayStats& total, co
   st.counters["cell_distance_built"] = lt.cell_dist_built ? 1.0 : 0.0;
   st.counters["cell_bricks_ms"] = lt.cell_bricks_ms;
   st.counters["ds_pad_ms"] = ds_pad_ms_;
+  // 1 where the grid came mapped from the grid cache (set_grid_cache) instead of being built.
+  st.counters["grid_cache_volume"] = voxels_.mapped_records ? 1.0 : 0.0;
+  st.counters["grid_cache_ds"] = padded_ds_.mapped ? 1.0 : 0.0;
   st.counters["leap_packets"] = plan_.mode == LeapMode::kLossless && job.packets ? 1.0 : 0.0;
   st.counters["walk_packets"] = job.walk ? 1.0 : 0.0;
   st.counters["occupancy_test"] = occupancy_ ? 1.0 : 0.0;

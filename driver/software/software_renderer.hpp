@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -31,6 +32,8 @@ class SoftwareRenderer final : public Renderer {
   void set_transfer_function(const TransferFunction& tf) override;
   void set_lighting(const Lighting& lighting) override;
   void set_effects(const Effects& effects) override;
+  void set_grid_cache(const std::string& stem,
+                      std::function<void(const std::string&)> note) override;
   Frame render(const Camera& camera, int width, int height) override;
 
   // render(), and also each ray's iterations, row-major, for tests of the iteration bound.
@@ -47,6 +50,11 @@ class SoftwareRenderer final : public Renderer {
  private:
   SoftwareRenderer(const RendererOptions& options, const ParamDict& params);
   void prepare();
+  // set_volume's and prepare()'s grids: mapped from the grid cache when it holds them, else
+  // built (and then kept there when a cache is set).
+  PaddedVolume volume_grids(const Volume& volume);
+  PaddedDistance distance_grid(const DistanceField& field, double unit_mm);
+  void grid_note(const std::string& line) const;
   Frame render_impl(const Camera& camera, int width, int height, std::vector<uint32_t>* iterations);
   // render_impl's steps.
   struct LeapTimes {
@@ -70,6 +78,8 @@ class SoftwareRenderer final : public Renderer {
   ZbufferOptions zbuffer_options_;
   tbb::task_arena arena_;
 
+  std::string grid_cache_;  // set_grid_cache()'s stem; empty: none
+  std::function<void(const std::string&)> grid_note_;
   std::shared_ptr<const Volume> volume_;
   PaddedVolume voxels_;
   bool sobel_records_ = false;  // voxels_' difference lanes hold Sobel differences
@@ -98,7 +108,13 @@ class SoftwareRenderer final : public Renderer {
   struct CellDistance {
     int transparent_max = -2;
     GridVector<uint8_t> field;
+    std::shared_ptr<const MappedGrid> mapped;  // from the grid cache; `field` is then empty
+    const uint8_t* data() const { return mapped ? mapped->data<uint8_t>() : field.data(); }
   };
+  // Only the first transparent prefix of a volume is kept in the grid cache (a one-shot render,
+  // or the viewer's opening TF): every prefix of an interactive edit would write a file each.
+  bool cell_distance_kept_ = false;
+  uint64_t volume_source_ = 0;  // content_hash of the volume's values, when a grid cache is set
   static constexpr size_t kCellDistanceCache = 3;
   bool exact_cell_distance_ = false;  // params "cell_distance"
   std::vector<CellDistance> cell_dists_;

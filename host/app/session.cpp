@@ -1,6 +1,7 @@
 #include "session.hpp"
 
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 
 #include "leapcast/io/memory_budget.hpp"
@@ -69,6 +70,20 @@ LoadedScene load_scene_data(const scene::Scene& s, Progress& progress, int threa
     co.tissue_hu = s.cleanse.tissue_hu;
     out.volume = std::make_shared<Volume>(prep::cleanse_volume(*out.volume, co, &out.cleansed));
     progress.finish("cleanse");
+  }
+  if (s.volume.phantom.empty() && !filtered) {
+    const char* env = std::getenv("LEAPCAST_GRID_CACHE");
+    const std::string mode = env ? env : "auto";
+    if (mode != "auto" && mode != "on" && mode != "off") {
+      throw InputError("LEAPCAST_GRID_CACHE must be auto, on or off, got '" + mode + "'");
+    }
+    const size_t voxels = out.volume->hu.size();
+    if (mode == "on" || (mode == "auto" && voxels >= kGridCacheMinVoxels)) {
+      std::string ds =
+          prep::cache_paths(s.cleanse.on ? cleansed_cache_name(s.volume.path) : s.volume.path)
+              .distance_field;
+      out.grid_cache = ds.substr(0, ds.size() - std::string(".ds.nrrd").size());
+    }
   }
   const bool leaps = s.effects.leap != LeapMode::kPure && s.effects.leap != LeapMode::kZbuffer;
   // A scene's explicit Ds describes the volume as read, not the cleansed or resampled one. A
@@ -147,6 +162,9 @@ void configure_renderer(Renderer& r, const LoadedScene& s,
       io::grid_bytes(d + glm::ivec3(4), render_bytes_per_voxel(r.name(), params, leaps)),
       "the " + r.name() + " renderer for a " + std::to_string(d.x) + "x" + std::to_string(d.y) +
           "x" + std::to_string(d.z) + " volume");
+  r.set_grid_cache(s.grid_cache, [](const std::string& line) {
+    std::fprintf(stderr, "leapcast: %s\n", line.c_str());
+  });
   r.set_volume(s.volume);
   r.set_distance_field(s.field);
   r.set_transfer_function(s.scene.transfer_function);

@@ -19,7 +19,14 @@ struct LoadedScene {
   std::shared_ptr<const DistanceField> field;
   std::string field_source;     // "file", "cache", "computed" or "none"
   prep::CleanseStats cleansed;  // what cleansing changed, when the scene asks for it
+  // The prep cache's path stem (<dir>/<name>) where the renderer may keep its grids as mapped
+  // files (Renderer::set_grid_cache); empty for phantoms, filtered volumes and small volumes.
+  std::string grid_cache;
 };
+
+// Volumes with fewer voxels than this build their grids in a few milliseconds and do not get a
+// grid cache, unless LEAPCAST_GRID_CACHE=on (off: never).
+inline constexpr size_t kGridCacheMinVoxels = size_t(1) << 24;
 
 // Loads the scene's volume (reading the file or generating the phantom) and its Ds: the scene's
 // explicit field, else the prep cache beside the volume, else computed now (and cached when the

@@ -1,6 +1,7 @@
 // The Renderer API: the one interface every backend implements and every host program uses.
 #pragma once
 
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -56,6 +57,13 @@ class Renderer {
   virtual void set_transfer_function(const TransferFunction& tf) = 0;
   virtual void set_lighting(const Lighting& lighting) = 0;
   virtual void set_effects(const Effects& effects) = 0;
+  // Optional: a path stem (the prep cache's <dir>/<name>) under which the backend may keep the
+  // grids it derives from the volume and Ds as checked files that later processes map instead of
+  // building (software: docs/preprocessing.md). `note` gets one line whenever a kept file is
+  // rejected and rebuilt, or cannot be written. Call before set_volume(); an empty stem turns it
+  // off. Backends without such grids ignore it.
+  virtual void set_grid_cache(const std::string& /*stem*/,
+                              std::function<void(const std::string&)> /*note*/) {}
 
   // Renders one frame. Throws InputError for an invalid camera or size, std::logic_error if no
   // volume was set.
