@@ -610,6 +610,11 @@ uint64_t content_hash(const void* data, size_t bytes) {
   return combine(part);
 }
 
+uint64_t field_key(const DistanceField& field) {
+  if (field.content_key != 0) return field.content_key;
+  return XXH3_64bits(field.ds_mm.data(), field.ds_mm.size() * sizeof(float));
+}
+
 MappedGrid::~MappedGrid() {
   munmap(const_cast<void*>(base_), map_bytes_);
 }

@@ -137,7 +137,13 @@ struct alignas(8) VoxelRecord {
 // grid is and what it was built from, the data's checksum) followed by the grid exactly as in
 // memory; docs/preprocessing.md has the layout.
 struct GridFileKey {
-  enum Kind : uint32_t { kRecords = 1, kCellMax = 2, kDsUnits = 3, kCellDistance = 4 };
+  enum Kind : uint32_t {
+    kRecords = 1,
+    kCellMax = 2,
+    kDsUnits = 3,
+    kCellDistance = 4,
+    kFieldCheck = 5
+  };
   Kind kind = kRecords;
   glm::ivec3 dims{0, 0, 0};  // of the data, without padding
   GridOrder order = GridOrder::kRows;
@@ -167,6 +173,8 @@ class MappedGrid {
 // XXH3-64 of `bytes`, in 8 MiB chunks hashed in parallel and then hashed together (the files'
 // checksum and the grids' source keys).
 uint64_t content_hash(const void* data, size_t bytes);
+// DistanceField::content_key, or when it is 0 the XXH3-64 of ds_mm's bytes (the same value).
+uint64_t field_key(const DistanceField& field);
 // Maps `path` if its header is `key`'s and its data's checksum is right. Otherwise null, with
 // *why saying what was wrong (empty when there is no file). The checksum is computed from chunks
 // read with pread into a small buffer, so verifying does not make the mapping resident.

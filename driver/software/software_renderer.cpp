@@ -494,6 +494,8 @@ void SoftwareRenderer::grid_note(const std::string& line) const {
 // Only the default grids are kept: row order with central differences, what every one-shot
 // render of a scene uses. Bricks and Sobel lanes are built in memory as before.
 PaddedVolume SoftwareRenderer::volume_grids(const Volume& volume) {
+  volume_source_ =
+      grid_cache_.empty() ? 0 : content_hash(volume.hu.data(), volume.hu.size() * sizeof(int16_t));
   if (grid_cache_.empty() || grid_order() != GridOrder::kRows || sobel_records_) {
     return pad_volume(volume, grid_order(), brick_log2_, sobel_records_);
   }
@@ -503,8 +505,7 @@ PaddedVolume SoftwareRenderer::volume_grids(const Volume& volume) {
   rk.dims = volume.dims;
   rk.elem_size = sizeof(VoxelRecord);
   rk.count = L.size();
-  rk.source = content_hash(volume.hu.data(), volume.hu.size() * sizeof(int16_t));
-  volume_source_ = rk.source;
+  rk.source = volume_source_;
   GridFileKey ck = rk;
   ck.kind = GridFileKey::kCellMax;
   ck.elem_size = sizeof(uint16_t);
@@ -540,7 +541,7 @@ PaddedDistance SoftwareRenderer::distance_grid(const DistanceField& field, doubl
   key.dims = field.dims;
   key.elem_size = sizeof(uint16_t);
   key.count = L.size();
-  key.source = content_hash(field.ds_mm.data(), field.ds_mm.size() * sizeof(float));
+  key.source = field_key(field);
   key.unit_mm = unit_mm;
   const std::string path = grid_cache_ + ".dsunits.grid";
   std::string why;
@@ -553,6 +554,7 @@ PaddedDistance SoftwareRenderer::distance_grid(const DistanceField& field, doubl
     d.max_mm = 65535.0 * unit_mm;
     return d;
   }
+  if (field.deferred()) return PaddedDistance{};  // the caller loads the field first
   d = pad_distance(field, unit_mm, GridOrder::kRows, brick_log2_);
   try {
     write_grid_file(path, key, d.units.data());
@@ -562,11 +564,81 @@ PaddedDistance SoftwareRenderer::distance_grid(const DistanceField& field, doubl
   return d;
 }
 
+namespace {
+
+// The check's verdict as the grid cache keeps it (only a passing one is kept).
+struct KeptVerdict {
+  uint64_t lumen_voxels, beyond_margin;
+  double margin_mm;
+  float max_ds_mm;
+  uint32_t ok;
+};
+
+}  // namespace
+
+GridFileKey SoftwareRenderer::verdict_key(const DistanceField& field) const {
+  GridFileKey key;
+  key.kind = GridFileKey::kFieldCheck;
+  key.dims = field.dims;
+  key.elem_size = sizeof(KeptVerdict);
+  key.count = 1;
+  // The check compares Ds with the volume's values, so the verdict belongs to both.
+  const uint64_t pair[2] = {field_key(field), volume_source_};
+  key.source = content_hash(pair, sizeof pair);
+  return key;
+}
+
+// A deferred field (DistanceField::load) is rendered from the kept Ds units and check verdict
+// when both are there for this step; otherwise it is loaded now and handled like any field.
+void SoftwareRenderer::resolve_deferred_field() {
+  if (effects_.leap == LeapMode::kPure || effects_.leap == LeapMode::kZbuffer) return;
+  const double unit = effects_.step_mm / kDsUnitsPerStep;
+  if (!grid_cache_.empty() && volume_source_ != 0 && grid_order() == GridOrder::kRows) {
+    const std::string path = grid_cache_ + ".fieldcheck.grid";
+    std::string why;
+    const auto kept = map_grid_file(path, verdict_key(*field_), &why);
+    if (!why.empty()) grid_note(path + ": " + why + "; checking the field again");
+    if (kept && kept->data<KeptVerdict>()->ok == 1) {
+      PaddedDistance d = distance_grid(*field_, unit);
+      if (d.mapped) {
+        const KeptVerdict& v = *kept->data<KeptVerdict>();
+        leap_cache_.checked = field_;
+        leap_cache_.verdict = FieldCheck{};
+        leap_cache_.verdict.ok = true;
+        leap_cache_.verdict.lumen_voxels = size_t(v.lumen_voxels);
+        leap_cache_.verdict.beyond_margin = size_t(v.beyond_margin);
+        leap_cache_.verdict.margin_mm = v.margin_mm;
+        leap_cache_.verdict.max_ds_mm = v.max_ds_mm;
+        padded_ds_ = std::move(d);
+        padded_ds_source_ = field_.get();
+        padded_ds_step_ = effects_.step_mm;
+        return;
+      }
+    }
+  }
+  field_ = std::make_shared<const DistanceField>(field_->load());
+}
+
+void SoftwareRenderer::keep_verdict() {
+  const FieldCheck& v = leap_cache_.verdict;
+  if (grid_cache_.empty() || volume_source_ == 0 || !v.ok || plan_.check_ms <= 0.0 ||
+      leap_cache_.checked != plan_.field || !plan_.field || plan_.field->deferred()) {
+    return;
+  }
+  const KeptVerdict kept{uint64_t(v.lumen_voxels), uint64_t(v.beyond_margin), v.margin_mm,
+                         v.max_ds_mm, 1u};
+  try {
+    write_grid_file(grid_cache_ + ".fieldcheck.grid", verdict_key(*plan_.field), &kept);
+  } catch (const std::runtime_error& e) {
+    grid_note(std::string(e.what()) + "; the check's verdict is not kept");
+  }
+}
+
 void SoftwareRenderer::set_distance_field(std::shared_ptr<const DistanceField> field) {
   if (field) {
     const size_t n = size_t(field->dims.x) * size_t(field->dims.y) * size_t(field->dims.z);
     if (field->dims.x <= 0 || field->dims.y <= 0 || field->dims.z <= 0 ||
-        field->ds_mm.size() != n) {
+        (field->ds_mm.size() != n && !field->deferred())) {
       throw InputError("software: distance field has " + std::to_string(field->ds_mm.size()) +
                        " values for its dimensions");
     }
@@ -629,7 +701,9 @@ void SoftwareRenderer::prepare() {
   plan_.check_ms = 0.0;  // a kept plan checked nothing this frame
   ds_pad_ms_ = 0.0;
   if (plan_dirty_) {
+    if (field_ && field_->deferred()) resolve_deferred_field();
     plan_ = plan_leap(effects_, tf_, *volume_, field_, &leap_cache_);
+    keep_verdict();
     // Ds is stored in fractions of a step, so a new step re-quantises it.
     if (plan_.mode != LeapMode::kPure &&
         (plan_.field.get() != padded_ds_source_ || padded_ds_step_ != effects_.step_mm)) {

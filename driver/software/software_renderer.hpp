@@ -55,6 +55,9 @@ class SoftwareRenderer final : public Renderer {
   PaddedVolume volume_grids(const Volume& volume);
   PaddedDistance distance_grid(const DistanceField& field, double unit_mm);
   void grid_note(const std::string& line) const;
+  GridFileKey verdict_key(const DistanceField& field) const;
+  void resolve_deferred_field();
+  void keep_verdict();
   Frame render_impl(const Camera& camera, int width, int height, std::vector<uint32_t>* iterations);
   // render_impl's steps.
   struct LeapTimes {

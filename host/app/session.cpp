@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <optional>
 #include <string>
 
 #include "leapcast/io/memory_budget.hpp"
@@ -88,7 +89,18 @@ LoadedScene load_scene_data(const scene::Scene& s, Progress& progress, int threa
   const bool leaps = s.effects.leap != LeapMode::kPure && s.effects.leap != LeapMode::kZbuffer;
   // A scene's explicit Ds describes the volume as read, not the cleansed or resampled one. A
   // caller that only renders without leaping does not read it (it is twice the volume's bytes).
-  if (!s.distance_field.empty() && !s.cleanse.on && !resampled && (leaps || need_field)) {
+  // A one-shot render that keeps its grids leaves a prep-cache Ds unread: the renderer maps the
+  // grids built from it (Renderer::set_grid_cache) and loads it only when they are not there.
+  if (!s.distance_field.empty() && !s.cleanse.on && !resampled && leaps && !need_field &&
+      !out.grid_cache.empty()) {
+    std::optional<DistanceField> d = prep::deferred_cached_field(s.distance_field);
+    if (d && d->dims == out.volume->dims) {
+      out.field = std::make_shared<DistanceField>(std::move(*d));
+      out.field_source = "file";
+    }
+  }
+  if (!out.field && !s.distance_field.empty() && !s.cleanse.on && !resampled &&
+      (leaps || need_field)) {
     auto f = std::make_shared<DistanceField>(io::read_distance_field(s.distance_field));
     if (f->dims != out.volume->dims) {
       throw InputError(s.distance_field + ": distance field is " + std::to_string(f->dims.x) + "x" +
@@ -100,6 +112,8 @@ LoadedScene load_scene_data(const scene::Scene& s, Progress& progress, int threa
     // A field prep wrote is checked against its manifest; a bad one is rebuilt below.
     const std::string bad = prep::check_cached_field(s.distance_field, *f);
     if (bad.empty()) {
+      if (auto header = prep::deferred_cached_field(s.distance_field))
+        f->content_key = header->content_key;  // verified just now by check_cached_field
       out.field = f;
       out.field_source = "file";
     } else {
@@ -166,7 +180,12 @@ void configure_renderer(Renderer& r, const LoadedScene& s,
     std::fprintf(stderr, "leapcast: %s\n", line.c_str());
   });
   r.set_volume(s.volume);
-  r.set_distance_field(s.field);
+  std::shared_ptr<const DistanceField> field = s.field;
+  // Only the software backend renders a deferred field from its kept grids.
+  if (field && field->deferred() && (r.name() != "software" || s.grid_cache.empty())) {
+    field = std::make_shared<DistanceField>(field->load());
+  }
+  r.set_distance_field(field);
   r.set_transfer_function(s.scene.transfer_function);
   r.set_lighting(s.scene.lighting);
   r.set_effects(s.scene.effects);

@@ -288,6 +288,44 @@ std::string check_cached_field(const std::string& ds_path, const DistanceField& 
   return "";
 }
 
+std::optional<DistanceField> deferred_cached_field(const std::string& ds_path) {
+  const std::string suffix = ".ds.nrrd";
+  if (ds_path.size() <= suffix.size() ||
+      ds_path.compare(ds_path.size() - suffix.size(), suffix.size(), suffix) != 0) {
+    return std::nullopt;
+  }
+  const std::string manifest = ds_path.substr(0, ds_path.size() - suffix.size()) + ".prep.json";
+  std::error_code ec;
+  if (!fs::is_regular_file(manifest, ec) || !fs::is_regular_file(ds_path, ec)) return std::nullopt;
+  DistanceField f;
+  std::string sum;
+  try {
+    std::ifstream in(manifest);
+    const nlohmann::json m = nlohmann::json::parse(in);
+    if (m.at("leapcast_prep_manifest").get<int>() != kManifestVersion) return std::nullopt;
+    f.dims = ivec(m.at("dims"));
+    f.spacing_mm = dvec(m.at("spacing_mm"));
+    f.lumen_max_hu = m.at("lumen").at("max_hu").get<int>();
+    f.lumen_threshold_hu = m.at("lumen_options").at("threshold_hu").get<int>();
+    sum = m.at("content_xxh3").at("distance_field").get<std::string>();
+    f.content_key = std::stoull(sum, nullptr, 16);
+  } catch (const std::exception&) {
+    return std::nullopt;  // the caller reads the file and reports what is wrong with it
+  }
+  f.kind = "lumen";
+  f.load = [ds_path, manifest, sum, header = f] {
+    DistanceField full = io::read_distance_field(ds_path);
+    if (checksum(full.ds_mm) != sum || full.dims != header.dims ||
+        full.lumen_max_hu != header.lumen_max_hu) {
+      throw InputError(ds_path + ": it changed since " + manifest +
+                       " was written; run leapcast prep again");
+    }
+    full.content_key = header.content_key;
+    return full;
+  };
+  return f;
+}
+
 PrepResult prepare_cached(const std::string& volume_path, const Volume& volume,
                           const PrepOptions& options, const std::string& cache_dir,
                           const StageProgressFn& progress) {

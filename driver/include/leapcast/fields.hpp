@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -29,6 +30,13 @@ struct DistanceField {
   // Where the field came from: "lumen" (prep: connected lumen) or "transparent" (rebuilt by a
   // renderer for a TF: every voxel the TF makes transparent).
   std::string kind = "lumen";
+
+  // XXH3-64 of ds_mm's bytes when known (the prep manifest records it), else 0.
+  uint64_t content_key = 0;
+  // A deferred field: ds_mm is empty and load() reads it. Renderer::set_grid_cache's grids for
+  // content_key let a backend render without the values; every other use loads it first.
+  std::function<DistanceField()> load;
+  bool deferred() const { return ds_mm.empty() && static_cast<bool>(load); }
 
   float at(int x, int y, int z) const {
     return ds_mm[(static_cast<size_t>(z) * dims.y + y) * dims.x + x];

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -82,5 +83,9 @@ PrepResult prepare_cached(const std::string& volume_path, const Volume& volume,
 // if the manifest beside it, <stem>.prep.json, records another content checksum for it or cannot
 // be read; empty if the checksum matches, or if there is no manifest to compare with.
 std::string check_cached_field(const std::string& ds_path, const DistanceField& field);
+// The field at a prep cache's <stem>.ds.nrrd as a deferred DistanceField (its header and
+// content_key from the manifest, load() reading and verifying the file), or nullopt when there is
+// no readable manifest of this version. load() throws InputError if the file no longer matches.
+std::optional<DistanceField> deferred_cached_field(const std::string& ds_path);
 
 }  // namespace leapcast::prep
