@@ -4,6 +4,9 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -217,6 +220,119 @@ TEST(PaddedGrid, BricksHoldTheRowOrderGridsAtEveryCorner) {
   EXPECT_EQ(brick_sizes(), "2, 4, 8, 16 or 32");
   EXPECT_THROW(PaddedLayout(v.dims, GridOrder::kBricks, kMinBrickLog2 - 1), std::invalid_argument);
   EXPECT_THROW(PaddedLayout(v.dims, GridOrder::kBricks, kMaxBrickLog2 + 1), std::invalid_argument);
+}
+
+// A scratch directory removed at the end of the test.
+struct ScratchDir {
+  std::filesystem::path path;
+  ScratchDir() {
+    std::string t = (std::filesystem::temp_directory_path() / "leapcast-grid-XXXXXX").string();
+    if (::mkdtemp(t.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
+    path = t;
+  }
+  ~ScratchDir() { std::filesystem::remove_all(path); }
+};
+
+GridFileKey key_of(const PaddedVolume& g, uint64_t source) {
+  GridFileKey k;
+  k.kind = GridFileKey::kRecords;
+  k.dims = g.layout.dims;
+  k.elem_size = sizeof(VoxelRecord);
+  k.count = g.layout.size();
+  k.source = source;
+  return k;
+}
+
+PaddedVolume small_grid() {
+  Volume v;
+  v.dims = {9, 7, 5};
+  v.hu.resize(size_t(9 * 7 * 5));
+  for (size_t i = 0; i < v.hu.size(); ++i) v.hu[i] = int16_t(int(i * 37 % 3000) - 1024);
+  return pad_volume(v);
+}
+
+bool same_records(const VoxelRecord* a, const VoxelRecord* b, size_t n) {
+  return std::memcmp(a, b, n * sizeof(VoxelRecord)) == 0;
+}
+
+TEST(GridFile, RoundTripsAndLeavesNoTemporary) {
+  ScratchDir dir;
+  const PaddedVolume g = small_grid();
+  const std::string path = (dir.path / "v.records.grid").string();
+  const GridFileKey key = key_of(g, 42);
+  std::string why;
+  EXPECT_EQ(map_grid_file(path, key, &why), nullptr);
+  EXPECT_EQ(why, "");  // no file is not a fault
+  write_grid_file(path, key, g.records.data());
+  const auto m = map_grid_file(path, key, &why);
+  ASSERT_NE(m, nullptr) << why;
+  EXPECT_TRUE(same_records(m->data<VoxelRecord>(), g.records.data(), g.records.size()));
+  EXPECT_EQ(reinterpret_cast<uintptr_t>(m->data<VoxelRecord>()) % alignof(VoxelRecord), 0u);
+  size_t files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir.path)) {
+    EXPECT_EQ(e.path().filename(), "v.records.grid");
+    ++files;
+  }
+  EXPECT_EQ(files, 1u);
+  // A rewrite replaces the file while the old mapping stays valid.
+  write_grid_file(path, key, g.records.data());
+  EXPECT_TRUE(same_records(m->data<VoxelRecord>(), g.records.data(), g.records.size()));
+}
+
+TEST(GridFile, RefusesStaleCorruptAndTruncatedFiles) {
+  ScratchDir dir;
+  const PaddedVolume g = small_grid();
+  const std::string path = (dir.path / "v.records.grid").string();
+  const GridFileKey key = key_of(g, 42);
+  write_grid_file(path, key, g.records.data());
+  std::string why;
+  GridFileKey other = key;
+  other.source = 43;
+  EXPECT_EQ(map_grid_file(path, other, &why), nullptr);
+  EXPECT_NE(why.find("stale"), std::string::npos) << why;
+  other = key;
+  other.kind = GridFileKey::kCellMax;
+  EXPECT_EQ(map_grid_file(path, other, &why), nullptr);
+  EXPECT_NE(why.find("another grid layout"), std::string::npos) << why;
+  other = key;
+  other.unit_mm = 0.125;
+  EXPECT_EQ(map_grid_file(path, other, &why), nullptr);
+  EXPECT_FALSE(why.empty());
+
+  const auto size = std::filesystem::file_size(path);
+  {  // one flipped bit in the data
+    std::fstream f(path, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekg(std::streamoff(size - 20));
+    char c = 0;
+    f.get(c);
+    f.seekp(std::streamoff(size - 20));
+    f.put(char(c ^ 0x10));
+  }
+  EXPECT_EQ(map_grid_file(path, key, &why), nullptr);
+  EXPECT_NE(why.find("corrupt"), std::string::npos) << why;
+
+  write_grid_file(path, key, g.records.data());
+  std::filesystem::resize_file(path, size - 8);
+  EXPECT_EQ(map_grid_file(path, key, &why), nullptr);
+  EXPECT_NE(why.find("truncated"), std::string::npos) << why;
+  std::filesystem::resize_file(path, 100);
+  EXPECT_EQ(map_grid_file(path, key, &why), nullptr);
+  EXPECT_NE(why.find("truncated"), std::string::npos) << why;
+
+  {
+    std::ofstream f(path, std::ios::binary | std::ios::trunc);
+    f << std::string(size, 'x');
+  }
+  EXPECT_EQ(map_grid_file(path, key, &why), nullptr);
+  EXPECT_NE(why.find("not a leapcast grid file"), std::string::npos) << why;
+}
+
+TEST(GridFile, ChecksumSpansChunksAndDependsOnEveryByte) {
+  std::vector<uint8_t> a((size_t(8) << 20) * 2 + 12345, 7);
+  const uint64_t h = content_hash(a.data(), a.size());
+  EXPECT_EQ(h, content_hash(a.data(), a.size()));
+  a.back() = 8;
+  EXPECT_NE(h, content_hash(a.data(), a.size()));
 }
 
 }  // namespace

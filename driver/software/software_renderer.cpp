@@ -487,7 +487,10 @@ void SoftwareRenderer::set_grid_cache(const std::string& stem,
   grid_note_ = std::move(note);
 }
 
-void SoftwareRenderer::grid_note(const std::string& line) const {
+void SoftwareRenderer::grid_note(const std::string& line) {
+  // A deferred field's units are looked for twice when they are rejected: say it once.
+  if (line == last_grid_note_) return;
+  last_grid_note_ = line;
   if (grid_note_) grid_note_(line);
 }
 

@@ -54,7 +54,7 @@ class SoftwareRenderer final : public Renderer {
   // built (and then kept there when a cache is set).
   PaddedVolume volume_grids(const Volume& volume);
   PaddedDistance distance_grid(const DistanceField& field, double unit_mm);
-  void grid_note(const std::string& line) const;
+  void grid_note(const std::string& line);
   GridFileKey verdict_key(const DistanceField& field) const;
   void resolve_deferred_field();
   void keep_verdict();
@@ -83,6 +83,7 @@ class SoftwareRenderer final : public Renderer {
 
   std::string grid_cache_;  // set_grid_cache()'s stem; empty: none
   std::function<void(const std::string&)> grid_note_;
+  std::string last_grid_note_;
   std::shared_ptr<const Volume> volume_;
   PaddedVolume voxels_;
   bool sobel_records_ = false;  // voxels_' difference lanes hold Sobel differences

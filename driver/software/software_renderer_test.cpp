@@ -1,6 +1,9 @@
 #include "software_renderer.hpp"
 
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <limits>
 #include <random>
 #include <stdexcept>
@@ -691,6 +694,123 @@ TEST(SoftwareRenderer, RejectsBadInput) {
 TEST(SoftwareRenderer, FactoryCreatesIt) {
   auto r = make_renderer("software");
   EXPECT_EQ(r->name(), "software");
+}
+
+// The grid cache (set_grid_cache): a render that maps what an earlier one kept gives the same
+// image as one that builds everything, and a rejected file is rebuilt with a note.
+struct GridCacheRun {
+  Frame frame;
+  std::vector<std::string> notes;
+};
+
+GridCacheRun render_cached(const std::string& stem, std::shared_ptr<const DistanceField> field,
+                           LeapMode mode = LeapMode::kLossless) {
+  SoftwareRenderer r(RendererOptions{});
+  GridCacheRun out;
+  r.set_grid_cache(stem, [&out](const std::string& line) { out.notes.push_back(line); });
+  r.set_volume(tube().volume);
+  r.set_distance_field(std::move(field));
+  r.set_transfer_function(transfer_function_preset("wall"));
+  Effects fx;
+  fx.leap = mode;
+  r.set_effects(fx);
+  Camera cam;
+  const testing::Scene& s = tube();
+  cam.position = glm::dvec3(s.axis_mm.x, s.axis_mm.y, 10.0);
+  cam.look_at = cam.position + glm::dvec3(0.2, 0.1, 1.0);
+  cam.up = glm::dvec3(0, 1, 0);
+  out.frame = r.render(cam, 40, 32);
+  return out;
+}
+
+struct CacheDir {
+  std::filesystem::path path;
+  CacheDir() {
+    std::string t = (std::filesystem::temp_directory_path() / "leapcast-gc-XXXXXX").string();
+    if (::mkdtemp(t.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
+    path = t;
+  }
+  ~CacheDir() { std::filesystem::remove_all(path); }
+  std::string stem() const { return (path / "tube").string(); }
+};
+
+TEST(SoftwareRendererGridCache, MappedGridsGiveTheBuiltImage) {
+  const CacheDir dir;
+  const GridCacheRun plain = render_cached("", tube().field);
+  const GridCacheRun first = render_cached(dir.stem(), tube().field);
+  EXPECT_TRUE(first.notes.empty());
+  EXPECT_EQ(first.frame.stats.counters.at("grid_cache_volume"), 0.0);
+  for (const char* f : {".records.grid", ".cellmax.grid", ".dsunits.grid", ".fieldcheck.grid"})
+    EXPECT_TRUE(std::filesystem::exists(dir.stem() + f)) << f;
+  const GridCacheRun second = render_cached(dir.stem(), tube().field);
+  EXPECT_TRUE(second.notes.empty());
+  EXPECT_EQ(second.frame.stats.counters.at("grid_cache_volume"), 1.0);
+  EXPECT_EQ(second.frame.stats.counters.at("grid_cache_ds"), 1.0);
+  EXPECT_EQ(second.frame.stats.leap_status, "valid");
+  EXPECT_TRUE(plain.frame.image.rgba == first.frame.image.rgba);
+  EXPECT_TRUE(plain.frame.image.rgba == second.frame.image.rgba);
+  const GridCacheRun pure = render_cached(dir.stem(), tube().field, LeapMode::kPure);
+  EXPECT_TRUE(pure.frame.image.rgba == second.frame.image.rgba);
+}
+
+TEST(SoftwareRendererGridCache, DeferredFieldIsLoadedOnlyWithoutKeptGrids) {
+  const CacheDir dir;
+  int loads = 0;
+  const auto deferred = [&loads] {
+    auto f = std::make_shared<DistanceField>(*tube().field);
+    f->ds_mm.clear();
+    const DistanceField& full = *tube().field;
+    f->content_key = field_key(full);
+    f->load = [&loads, &full] {
+      ++loads;
+      return full;
+    };
+    return f;
+  };
+  const GridCacheRun plain = render_cached("", tube().field);
+  const GridCacheRun first = render_cached(dir.stem(), deferred());
+  EXPECT_EQ(loads, 1);  // nothing kept yet: loaded, checked, and its grids kept
+  const GridCacheRun second = render_cached(dir.stem(), deferred());
+  EXPECT_EQ(loads, 1);  // rendered from the kept Ds units and verdict
+  EXPECT_EQ(second.frame.stats.leap_status, "valid");
+  EXPECT_TRUE(plain.frame.image.rgba == first.frame.image.rgba);
+  EXPECT_TRUE(plain.frame.image.rgba == second.frame.image.rgba);
+  std::filesystem::resize_file(dir.stem() + ".dsunits.grid", 5000);
+  const GridCacheRun third = render_cached(dir.stem(), deferred());
+  EXPECT_EQ(loads, 2);
+  ASSERT_EQ(third.notes.size(), 1u);
+  EXPECT_NE(third.notes[0].find("truncated"), std::string::npos) << third.notes[0];
+  EXPECT_TRUE(plain.frame.image.rgba == third.frame.image.rgba);
+}
+
+TEST(SoftwareRendererGridCache, CorruptOrStaleFilesAreRebuiltWithANote) {
+  const CacheDir dir;
+  const GridCacheRun plain = render_cached("", tube().field);
+  render_cached(dir.stem(), tube().field);
+  const std::string records = dir.stem() + ".records.grid";
+  {
+    std::fstream f(records, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(std::streamoff(std::filesystem::file_size(records) / 2));
+    f.put('\x7f');
+  }
+  const GridCacheRun corrupt = render_cached(dir.stem(), tube().field);
+  ASSERT_EQ(corrupt.notes.size(), 1u);
+  EXPECT_NE(corrupt.notes[0].find("corrupt"), std::string::npos) << corrupt.notes[0];
+  EXPECT_EQ(corrupt.frame.stats.counters.at("grid_cache_volume"), 0.0);
+  EXPECT_TRUE(plain.frame.image.rgba == corrupt.frame.image.rgba);
+  const GridCacheRun rebuilt = render_cached(dir.stem(), tube().field);
+  EXPECT_TRUE(rebuilt.notes.empty());
+  EXPECT_EQ(rebuilt.frame.stats.counters.at("grid_cache_volume"), 1.0);
+
+  // Another volume under the same name: every kept grid is stale.
+  SoftwareRenderer r(RendererOptions{});
+  std::vector<std::string> notes;
+  r.set_grid_cache(dir.stem(), [&notes](const std::string& line) { notes.push_back(line); });
+  auto other = std::make_shared<Volume>(*tube().volume);
+  other->hu[other->hu.size() / 2] += 1;
+  r.set_volume(other);
+  ASSERT_FALSE(notes.empty());
+  EXPECT_NE(notes[0].find("stale"), std::string::npos) << notes[0];
 }
 
 }  // namespace
