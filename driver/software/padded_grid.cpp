@@ -703,7 +703,10 @@ void write_grid_file(const std::string& path, const GridFileKey& key, const void
   h.checksum = content_hash(data, data_bytes);
   std::vector<char> head(MappedGrid::kGridFileHeader, 0);
   std::memcpy(head.data(), &h, sizeof h);
-  std::string tmp = path + ".tmp-XXXXXX";
+  // Hidden beside the target, as io::AtomicFile names its temporaries.
+  const size_t slash = path.find_last_of('/');
+  const size_t base = slash == std::string::npos ? 0 : slash + 1;
+  std::string tmp = path.substr(0, base) + "." + path.substr(base) + ".tmp-XXXXXX";
   Fd f;
   f.fd = ::mkstemp(tmp.data());
   if (f.fd < 0) {

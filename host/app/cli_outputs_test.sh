@@ -200,5 +200,30 @@ python3 -c "import json,sys; s=json.load(open(sys.argv[1])); s['distance_field']
 ok "$bin" render ph/no_ds.scene.json --method pure --size 16x16 -o no_ds.png
 refused "missing.ds.nrrd" "$bin" render ph/no_ds.scene.json --method leap --size 16x16 -o no_ds_leap.png
 
+# The grid cache (docs/preprocessing.md): the first render keeps the renderer's grids beside the
+# prep cache, later ones map them (and leave the scene's Ds unread); the image never changes, and
+# a corrupt or truncated file is rebuilt with one note.
+ok "$bin" prep ph/pipe.nrrd
+gscene=ph/pipe.scene.json
+grender="$bin render $gscene --method leap --size 40x40"
+ok env LEAPCAST_GRID_CACHE=off $grender -o g0.png
+absent ph/pipe.records.grid
+ok env LEAPCAST_GRID_CACHE=on $grender -o g1.png
+for f in records cellmax dsunits fieldcheck; do [ -f ph/pipe.$f.grid ] || fail "no $f grid kept"; done
+ok env LEAPCAST_GRID_CACHE=on $grender -o g2.png --stats g2.json
+grep -q '"grid_cache_ds": 1' g2.json || fail "the Ds units were not mapped: $(cat g2.json)"
+grep -q '"grid_cache_volume": 1' g2.json || fail "the records were not mapped"
+ok env LEAPCAST_GRID_CACHE=on "$bin" render "$gscene" --method pure --size 40x40 -o g2p.png
+printf 'X' | dd of=ph/pipe.records.grid bs=1 seek=9000 conv=notrunc 2>/dev/null
+truncate -s 5000 ph/pipe.dsunits.grid
+ok env LEAPCAST_GRID_CACHE=on $grender -o g3.png
+grep -q 'pipe.records.grid: .*corrupt.*rebuilding' err.txt || fail "no note on the corrupt file: $(cat err.txt)"
+grep -q 'pipe.dsunits.grid: .*truncated.*rebuilding' err.txt || fail "no note on the truncated file: $(cat err.txt)"
+ok env LEAPCAST_GRID_CACHE=on $grender -o g4.png
+if grep -q 'grid' err.txt; then fail "a rebuilt grid cache was rejected again: $(cat err.txt)"; fi
+for g in g1 g2 g2p g3 g4; do cmp -s g0.png $g.png || fail "$g.png differs from the render without a grid cache"; done
+refused "LEAPCAST_GRID_CACHE" env LEAPCAST_GRID_CACHE=bogus $grender -o g5.png
+absent g5.png
+
 no_temps
 echo "cli_outputs_test: all passed"
