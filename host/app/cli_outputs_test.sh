@@ -222,6 +222,12 @@ grep -q 'pipe.dsunits.grid: .*truncated.*rebuilding' err.txt || fail "no note on
 ok env LEAPCAST_GRID_CACHE=on $grender -o g4.png
 if grep -q 'grid' err.txt; then fail "a rebuilt grid cache was rejected again: $(cat err.txt)"; fi
 for g in g1 g2 g2p g3 g4; do cmp -s g0.png $g.png || fail "$g.png differs from the render without a grid cache"; done
+# The phantom's scene names no Ds: the prep cache's is found by the volume and left unread too.
+ok env LEAPCAST_GRID_CACHE=on "$bin" render "$scene" --method leap --size 40x40 -o g6.png --stats g6.json
+grep -q '"grid_cache_ds": 1' g6.json || fail "the prep cache's Ds units were not mapped"
+grep -q '"leap_check_ms": 0.0' g6.json || fail "the kept field check was not used"
+ok env LEAPCAST_GRID_CACHE=off "$bin" render "$scene" --method leap --size 40x40 -o g7.png
+cmp -s g6.png g7.png || fail "g6.png differs from the render without a grid cache"
 refused "LEAPCAST_GRID_CACHE" env LEAPCAST_GRID_CACHE=bogus $grender -o g5.png
 absent g5.png
 

@@ -120,6 +120,15 @@ LoadedScene load_scene_data(const scene::Scene& s, Progress& progress, int threa
       std::fprintf(stderr, "leapcast: %s; rebuilding the distance field\n", bad.c_str());
     }
   }
+  if (!out.field && leaps && !need_field && !out.grid_cache.empty() && s.volume.phantom.empty() &&
+      !filtered) {
+    std::optional<DistanceField> d = prep::deferred_prepared_field(
+        s.cleanse.on ? cleansed_cache_name(s.volume.path) : s.volume.path, *out.volume);
+    if (d) {
+      out.field = std::make_shared<DistanceField>(std::move(*d));
+      out.field_source = "cache";
+    }
+  }
   if (!out.field && leaps) {
     // The cache is keyed to the file's own voxels: a filtered volume is prepared afresh, and a
     // cleansed one has its own cache beside the file's (<stem>.cleansed.ds.nrrd and so on).

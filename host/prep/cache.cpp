@@ -326,6 +326,29 @@ std::optional<DistanceField> deferred_cached_field(const std::string& ds_path) {
   return f;
 }
 
+std::optional<DistanceField> deferred_prepared_field(const std::string& volume_path,
+                                                     const Volume& volume,
+                                                     const PrepOptions& options,
+                                                     const std::string& cache_dir) {
+  const CachePaths paths = cache_paths(volume_path, cache_dir);
+  std::error_code ec;
+  if (!fs::is_regular_file(paths.manifest, ec)) return std::nullopt;
+  try {
+    std::ifstream in(paths.manifest);
+    const nlohmann::json m = nlohmann::json::parse(in);
+    if (m.at("leapcast_prep_manifest").get<int>() != kManifestVersion ||
+        m.at("volume_hash").get<std::string>() != hex(volume_hash(volume)) ||
+        ivec(m.at("dims")) != volume.dims ||
+        !same_spacing(dvec(m.at("spacing_mm")), volume.spacing_mm) ||
+        m.at("lumen_options") != options_json(options.lumen)) {
+      return std::nullopt;
+    }
+  } catch (const nlohmann::json::exception&) {
+    return std::nullopt;
+  }
+  return deferred_cached_field(paths.distance_field);
+}
+
 PrepResult prepare_cached(const std::string& volume_path, const Volume& volume,
                           const PrepOptions& options, const std::string& cache_dir,
                           const StageProgressFn& progress) {

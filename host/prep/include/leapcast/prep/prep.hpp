@@ -87,5 +87,12 @@ std::string check_cached_field(const std::string& ds_path, const DistanceField& 
 // content_key from the manifest, load() reading and verifying the file), or nullopt when there is
 // no readable manifest of this version. load() throws InputError if the file no longer matches.
 std::optional<DistanceField> deferred_cached_field(const std::string& ds_path);
+// prepare_cached()'s field as deferred_cached_field() gives it, when the cache's manifest matches
+// this volume (its hash, dims, spacing) and these options; nullopt otherwise (then call
+// prepare_cached(), which says why it rebuilds).
+std::optional<DistanceField> deferred_prepared_field(const std::string& volume_path,
+                                                     const Volume& volume,
+                                                     const PrepOptions& options = {},
+                                                     const std::string& cache_dir = "");
 
 }  // namespace leapcast::prep
