@@ -1,6 +1,8 @@
 #include "session.hpp"
 
 #include <cstdio>
+#include <cstdlib>
+#include <optional>
 #include <string>
 
 #include "leapcast/io/memory_budget.hpp"
@@ -70,10 +72,35 @@ LoadedScene load_scene_data(const scene::Scene& s, Progress& progress, int threa
     out.volume = std::make_shared<Volume>(prep::cleanse_volume(*out.volume, co, &out.cleansed));
     progress.finish("cleanse");
   }
+  if (s.volume.phantom.empty() && !filtered) {
+    const char* env = std::getenv("LEAPCAST_GRID_CACHE");
+    const std::string mode = env ? env : "auto";
+    if (mode != "auto" && mode != "on" && mode != "off") {
+      throw InputError("LEAPCAST_GRID_CACHE must be auto, on or off, got '" + mode + "'");
+    }
+    const size_t voxels = out.volume->hu.size();
+    if (mode == "on" || (mode == "auto" && voxels >= kGridCacheMinVoxels)) {
+      std::string ds =
+          prep::cache_paths(s.cleanse.on ? cleansed_cache_name(s.volume.path) : s.volume.path)
+              .distance_field;
+      out.grid_cache = ds.substr(0, ds.size() - std::string(".ds.nrrd").size());
+    }
+  }
   const bool leaps = s.effects.leap != LeapMode::kPure && s.effects.leap != LeapMode::kZbuffer;
   // A scene's explicit Ds describes the volume as read, not the cleansed or resampled one. A
   // caller that only renders without leaping does not read it (it is twice the volume's bytes).
-  if (!s.distance_field.empty() && !s.cleanse.on && !resampled && (leaps || need_field)) {
+  // A one-shot render that keeps its grids leaves a prep-cache Ds unread: the renderer maps the
+  // grids built from it (Renderer::set_grid_cache) and loads it only when they are not there.
+  if (!s.distance_field.empty() && !s.cleanse.on && !resampled && leaps && !need_field &&
+      !out.grid_cache.empty()) {
+    std::optional<DistanceField> d = prep::deferred_cached_field(s.distance_field);
+    if (d && d->dims == out.volume->dims) {
+      out.field = std::make_shared<DistanceField>(std::move(*d));
+      out.field_source = "file";
+    }
+  }
+  if (!out.field && !s.distance_field.empty() && !s.cleanse.on && !resampled &&
+      (leaps || need_field)) {
     auto f = std::make_shared<DistanceField>(io::read_distance_field(s.distance_field));
     if (f->dims != out.volume->dims) {
       throw InputError(s.distance_field + ": distance field is " + std::to_string(f->dims.x) + "x" +
@@ -85,10 +112,21 @@ LoadedScene load_scene_data(const scene::Scene& s, Progress& progress, int threa
     // A field prep wrote is checked against its manifest; a bad one is rebuilt below.
     const std::string bad = prep::check_cached_field(s.distance_field, *f);
     if (bad.empty()) {
+      if (auto header = prep::deferred_cached_field(s.distance_field))
+        f->content_key = header->content_key;  // verified just now by check_cached_field
       out.field = f;
       out.field_source = "file";
     } else {
       std::fprintf(stderr, "leapcast: %s; rebuilding the distance field\n", bad.c_str());
+    }
+  }
+  if (!out.field && leaps && !need_field && !out.grid_cache.empty() && s.volume.phantom.empty() &&
+      !filtered) {
+    std::optional<DistanceField> d = prep::deferred_prepared_field(
+        s.cleanse.on ? cleansed_cache_name(s.volume.path) : s.volume.path, *out.volume);
+    if (d) {
+      out.field = std::make_shared<DistanceField>(std::move(*d));
+      out.field_source = "cache";
     }
   }
   if (!out.field && leaps) {
@@ -147,8 +185,16 @@ void configure_renderer(Renderer& r, const LoadedScene& s,
       io::grid_bytes(d + glm::ivec3(4), render_bytes_per_voxel(r.name(), params, leaps)),
       "the " + r.name() + " renderer for a " + std::to_string(d.x) + "x" + std::to_string(d.y) +
           "x" + std::to_string(d.z) + " volume");
+  r.set_grid_cache(s.grid_cache, [](const std::string& line) {
+    std::fprintf(stderr, "leapcast: %s\n", line.c_str());
+  });
   r.set_volume(s.volume);
-  r.set_distance_field(s.field);
+  std::shared_ptr<const DistanceField> field = s.field;
+  // Only the software backend renders a deferred field from its kept grids.
+  if (field && field->deferred() && (r.name() != "software" || s.grid_cache.empty())) {
+    field = std::make_shared<DistanceField>(field->load());
+  }
+  r.set_distance_field(field);
   r.set_transfer_function(s.scene.transfer_function);
   r.set_lighting(s.scene.lighting);
   r.set_effects(s.scene.effects);
