@@ -249,10 +249,12 @@ module leapcast_brick_cache #(
       ar[k] = r;
       aq[k] = q;
     end
-    aft_val = av;
-    aft_tag = at;
-    aft_rank = ar;
-    aft_seq = aq;
+    for (int k = 0; k < STEPS; k++) begin
+      aft_val[k] = av[k];
+      aft_tag[k] = at[k];
+      aft_rank[k] = ar[k];
+      aft_seq[k] = aq[k];
+    end
     hit_o = lookup_i && !wait_any;
   end
 

@@ -166,6 +166,7 @@ module leapcast_ray_sched #(
   end
   localparam int TF = leapcast_hw_pkg::PAPER_T_FRAC_BITS;
   localparam int VF = leapcast_hw_pkg::VALUE_FRAC_BITS;
+  localparam logic [4:0] VF5 = 5'(VF);  // unsigned: a signed port connection re-elaborates too
   localparam int ONE = 1 << leapcast_hw_pkg::POS_FRAC_BITS;
   localparam logic [10:0] SPEC_LAST = 11'(1 << leapcast_hw_pkg::SPEC_LUT_LOG2);
   localparam logic [1:0] LEAP_PURE = 2'd0, LEAP_LOSSLESS = 2'd1, LEAP_PAPER = 2'd2;
@@ -173,21 +174,21 @@ module leapcast_ray_sched #(
 
   function automatic int stage_of(logic [4:0] op);
     unique case (op)
-      OP_SETUP:                                 return ST_SETUP;
-      OP_POSITION:                              return ST_POSITION;
-      OP_SKIP_ADDR:                             return ST_SKIP;
-      OP_SKIP_DECIDE:                           return ST_SKIP_DECIDE;
-      OP_DS_READ, OP_DS_FETCH:                  return ST_DS_MEM;
-      OP_DS_ADDR, OP_ADDRESS, OP_GRAD_ADDR:     return ST_ADDRESS;
-      OP_VOX_FETCH, OP_GRAD_FETCH:              return ST_VOX_MEM;
-      OP_DS_INTERP, OP_INTERP, OP_GRAD_INTERP:  return ST_INTERP;
-      OP_CLASSIFY:                              return ST_CLASSIFY;
-      OP_GRADIENT:                              return ST_GRADIENT;
-      OP_SHADE_COS:                             return ST_SHADE_COS;
-      OP_SPEC_READ:                             return ST_SPEC;
-      OP_SHADE:                                 return ST_SHADE;
-      OP_COMPOSITE:                             return ST_COMPOSITE;
-      default:                                  return ST_PIXEL;
+      OP_SETUP:                                 stage_of = ST_SETUP;
+      OP_POSITION:                              stage_of = ST_POSITION;
+      OP_SKIP_ADDR:                             stage_of = ST_SKIP;
+      OP_SKIP_DECIDE:                           stage_of = ST_SKIP_DECIDE;
+      OP_DS_READ, OP_DS_FETCH:                  stage_of = ST_DS_MEM;
+      OP_DS_ADDR, OP_ADDRESS, OP_GRAD_ADDR:     stage_of = ST_ADDRESS;
+      OP_VOX_FETCH, OP_GRAD_FETCH:              stage_of = ST_VOX_MEM;
+      OP_DS_INTERP, OP_INTERP, OP_GRAD_INTERP:  stage_of = ST_INTERP;
+      OP_CLASSIFY:                              stage_of = ST_CLASSIFY;
+      OP_GRADIENT:                              stage_of = ST_GRADIENT;
+      OP_SHADE_COS:                             stage_of = ST_SHADE_COS;
+      OP_SPEC_READ:                             stage_of = ST_SPEC;
+      OP_SHADE:                                 stage_of = ST_SHADE;
+      OP_COMPOSITE:                             stage_of = ST_COMPOSITE;
+      default:                                  stage_of = ST_PIXEL;
     endcase
   endfunction
 
@@ -200,12 +201,13 @@ module leapcast_ray_sched #(
       bk = 3'(k) ^ parity;
       c[16*k +: 16] = bv[bk] ? data[16*int'(bk) +: 16] : 16'd0;
     end
-    return c;
+    gather = c;
   endfunction
 
   // Where neighbour value n (+x, -x, +y, -y, +z, -z) sits in the gradient's {minus, plus} input.
-  function automatic int gin_slot(logic [2:0] n);
-    return int'(n[2:1]) + (n[0] ? 3 : 0);
+  // Unsigned: Yosys 0.55 builds an invalid shift for a part-select write at a signed offset.
+  function automatic logic [2:0] gin_slot(logic [2:0] n);
+    gin_slot = {1'b0, n[2:1]} + (n[0] ? 3'd3 : 3'd0);
   endfunction
 
   // Reads of each physical bank (logical bank b lives in b mod banks).
@@ -217,7 +219,7 @@ module leapcast_ray_sched #(
       pb = 3'(b) & 3'(banks - 4'd1);
       if (bv[b]) n[5*pb +: 5] = n[5*pb +: 5] + 5'd1;
     end
-    return n;
+    cell_need = n;
   endfunction
 
   // Tiled ray order (model/sc Pipeline::next_pixel): a cursor {more, tile index, column, row}
@@ -323,8 +325,10 @@ module leapcast_ray_sched #(
   // Units and their write-back ports (valid, slot tag, results).
   // ---------------------------------------------------------------------------------------------
   logic [STAGES-1:0] iss;        // stage s issues its selected slot this cycle
-  logic [SW-1:0]     sel [STAGES];
-  logic [4:0]        sel_op [STAGES];
+  // Packed, so that a stage's slot is a plain signal where it feeds a unit's port (Yosys
+  // re-elaborates a module that connects an array word to a port, and fails on a derived one).
+  logic [STAGES-1:0][SW-1:0] sel;
+  logic [STAGES-1:0][4:0]    sel_op;
 
   // Tags through the fixed-latency units.
   logic       su_v, po_v, ka_v, kd_v, ad_v, tr_v, cx_v, cl_v, gr_v, co_v, sh_v, cm_v, px_v;
@@ -460,7 +464,7 @@ module leapcast_ray_sched #(
     .valid_i        (iss[ST_INTERP]),
     .corners_i      (tr_cor_in),
     .w_i            (tr_w_in),
-    .out_frac_bits_i(sel_op[ST_INTERP] == OP_DS_INTERP ? 5'd0 : 5'(VF)),
+    .out_frac_bits_i(sel_op[ST_INTERP] == OP_DS_INTERP ? 5'd0 : VF5),
     .valid_o        (tr_v),
     .value_o        (tr_val)
   );
@@ -502,6 +506,10 @@ module leapcast_ray_sched #(
 
   // Gradient.
   logic [6*32-1:0] gr_gin_fw;
+  logic [8*16-1:0] gr_cor;
+  logic [3*10-1:0] gr_w;
+  assign gr_cor = cor_q[sel[ST_GRADIENT]];
+  assign gr_w = w_q[sel[ST_GRADIENT]];
   logic [3*32-1:0] gr_g;
   leapcast_gradient u_gradient (
     .clk_i, .rst_ni,
@@ -509,8 +517,8 @@ module leapcast_ray_sched #(
     .mode_i   (grad_cell_i),
     .plus_i   (gr_gin_fw[0 +: 96]),
     .minus_i  (gr_gin_fw[96 +: 96]),
-    .corners_i(cor_q[sel[ST_GRADIENT]]),
-    .w_i      (w_q[sel[ST_GRADIENT]]),
+    .corners_i(gr_cor),
+    .w_i      (gr_w),
     .valid_o  (gr_v),
     .g_o      (gr_g)
   );
@@ -528,6 +536,8 @@ module leapcast_ray_sched #(
   logic [16:0]     sh_cos_fw, sh_slo_fw, sh_shi_fw;
   logic [5:0]      sh_sfrac_fw;
   logic [4*16-1:0] sh_rgba;
+  logic [4*16-1:0] sh_col;
+  assign sh_col = col_q[sel[ST_SHADE]];
   logic [3*18-1:0] co_light;
   always_comb begin
     for (int a = 0; a < 3; a++) co_light[18*a +: 18] = light_q[sel[ST_SHADE_COS]][32*a +: 18];
@@ -544,7 +554,7 @@ module leapcast_ray_sched #(
     .spec_frac_o (co_sfrac),
     .valid_i     (iss[ST_SHADE]),
     .mode_i      (shading_i),
-    .rgba_i      (col_q[sel[ST_SHADE]]),
+    .rgba_i      (sh_col),
     .cos_i       (sh_cos_fw),
     .spec_lo_i   (sh_slo_fw),
     .spec_hi_i   (sh_shi_fw),
@@ -565,13 +575,14 @@ module leapcast_ray_sched #(
 
   // Compositor: composite channel and pixel channel.
   logic [4*16-1:0] cm_col_fw;
-  logic [4*17-1:0] cm_acc, px_acc_fw;
+  logic [4*17-1:0] cm_acc, px_acc_fw, cm_acc_in;
+  assign cm_acc_in = acc_q[sel[ST_COMPOSITE]];
   logic            cm_term;
   logic [4*8-1:0]  px_pixel;
   leapcast_compositor u_compositor (
     .clk_i, .rst_ni,
     .valid_i        (iss[ST_COMPOSITE]),
-    .acc_i          (acc_q[sel[ST_COMPOSITE]]),
+    .acc_i          (cm_acc_in),
     .sample_i       (cm_col_fw),
     .ert_i,
     .ert_threshold_i(ert_threshold_i[16:0]),
@@ -766,7 +777,7 @@ module leapcast_ray_sched #(
     if (tr_v && tr_t == s) gn_ad_fw = tr_gn;
     if (cl_v && cl_t == s) gn_ad_fw = 3'd0;
     nb_pos = pos_q[s];
-    nb_pos[32*int'(gn_ad_fw[2:1]) +: 32] = pos_q[s][32*int'(gn_ad_fw[2:1]) +: 32] +
+    nb_pos[32*gn_ad_fw[2:1] +: 32] = pos_q[s][32*gn_ad_fw[2:1] +: 32] +
                                         (gn_ad_fw[0] ? -32'(ONE) : 32'(ONE));
     ad_pos_in = sel_op[ST_ADDRESS] == OP_GRAD_ADDR ? nb_pos : ad_pos_fw;
 
@@ -876,7 +887,7 @@ module leapcast_ray_sched #(
       .valid_i        (iss[ST_INTERP]),
       .corners_i      (tr_ncor_fw[128*n +: 128]),
       .w_i            (tr_nw_fw[30*n +: 30]),
-      .out_frac_bits_i(5'(VF)),
+      .out_frac_bits_i(VF5),
       .valid_o        (nb_unused_tr_v),
       .value_o        (nb_tr_val[32*n +: 32])
     );
@@ -906,9 +917,11 @@ module leapcast_ray_sched #(
   always_comb begin
     logic [31:0] best [STAGES];
     logic [3:0] st;
-    op_eff = op_q;
-    wait_eff = wait_q;
-    arr_eff = arr_q;
+    for (int k = 0; k < int'(Slots); k++) begin
+      op_eff[k] = op_q[k];
+      wait_eff[k] = wait_q[k];
+      arr_eff[k] = arr_q[k];
+    end
     if (su_v) begin op_eff[su_t] = su_next; wait_eff[su_t] = 1'b1; arr_eff[su_t] = now_i; end
     if (po_v) begin op_eff[po_t] = po_next; wait_eff[po_t] = 1'b1; arr_eff[po_t] = now_i; end
     if (ka_v) begin op_eff[ka_t] = ka_next; wait_eff[ka_t] = 1'b1; arr_eff[ka_t] = now_i; end
@@ -1020,15 +1033,17 @@ module leapcast_ray_sched #(
                                     : next_pix_q;
 
   always_comb begin
-    op_d = op_eff;
-    wait_d = wait_eff;
-    arr_d = arr_eff;
-    pix_d = pix_q;
-    filled_d = filled_q;
-    fwait_d = fwait_q;
-    need_d = need_q;
-    park_d = park_q;
-    hold_d = hold_q;
+    for (int k = 0; k < int'(Slots); k++) begin
+      op_d[k] = op_eff[k];
+      wait_d[k] = wait_eff[k];
+      arr_d[k] = arr_eff[k];
+      pix_d[k] = wave ? start_pix[k] : pix_q[k];
+      filled_d[k] = filled_q[k];
+      fwait_d[k] = fwait_q[k];
+      need_d[k] = need_q[k];
+      park_d[k] = park_q[k];
+      hold_d[k] = hold_q[k];
+    end
     for (int st = 0; st < STAGES; st++) begin
       if (iss[st]) wait_d[sel[st]] = 1'b0;
     end
@@ -1055,8 +1070,7 @@ module leapcast_ray_sched #(
       need_d[sel[ST_VOX_MEM]] = c_need;
     end
     if (iss[ST_VOX_MEM]) filled_d[sel[ST_VOX_MEM]] = 1'b0;
-    if (px_v) pix_d[px_t] = nxt_pix;
-    if (wave) pix_d = start_pix;
+    if (px_v && !wave) pix_d[px_t] = nxt_pix;
     if (start_i) begin
       for (int k = 0; k < int'(Slots); k++) begin
         op_d[k] = OP_SETUP;
@@ -1266,16 +1280,22 @@ module leapcast_ray_sched #(
   // ---------------------------------------------------------------------------------------------
   // State update.
   // ---------------------------------------------------------------------------------------------
+  // Slot by slot (Yosys takes no whole unpacked array, and Verilator no delayed assignment to
+  // one in a loop it keeps).
+  for (genvar k = 0; k < int'(Slots); k++) begin : g_slot_q
+    always_ff @(posedge clk_i) begin
+      op_q[k] <= op_d[k];
+      wait_q[k] <= wait_d[k];
+      arr_q[k] <= arr_d[k];
+      pix_q[k] <= pix_d[k];
+      filled_q[k] <= filled_d[k];
+      fwait_q[k] <= fwait_d[k];
+      need_q[k] <= need_d[k];
+      park_q[k] <= park_d[k];
+      hold_q[k] <= hold_d[k];
+    end
+  end
   always_ff @(posedge clk_i) begin
-    op_q <= op_d;
-    wait_q <= wait_d;
-    arr_q <= arr_d;
-    pix_q <= pix_d;
-    filled_q <= filled_d;
-    fwait_q <= fwait_d;
-    need_q <= need_d;
-    park_q <= park_d;
-    hold_q <= hold_d;
     if (start_i) begin
       next_pix_q <= 32'(pipe_i) + 32'(slots_i) * 32'(pipes_i);
       cur_q <= start_cur;

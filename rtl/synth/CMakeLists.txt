@@ -14,9 +14,16 @@ set(synth_sources "${LEAPCAST_HW_SV_INCLUDE_DIR}/leapcast_hw_params.svh"
     "${PROJECT_SOURCE_DIR}/rtl/leapcast_assert.svh" ${LEAPCAST_SYNTH_SOURCES})
 list(FILTER synth_sources EXCLUDE REGEX "leapcast_latency_check\\.sv$")
 list(JOIN synth_sources "," synth_sources_arg)
+# The report also reads the ray scheduler and its brick cache (LEAPCAST_SYNTH_REPORT_UNITS).
+set(report_sources "${LEAPCAST_HW_SV_INCLUDE_DIR}/leapcast_hw_params.svh"
+    "${PROJECT_SOURCE_DIR}/rtl/leapcast_assert.svh" ${LEAPCAST_SYNTH_REPORT_SOURCES})
+list(FILTER report_sources EXCLUDE REGEX "leapcast_latency_check\\.sv$")
+list(JOIN report_sources "," report_sources_arg)
 set(results "${CMAKE_CURRENT_SOURCE_DIR}/results.json")
 set(synth_cmd ${LEAPCAST_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/synth.mjs
     --prefix ${LEAPCAST_YOSYS_PREFIX} --sources ${synth_sources_arg} --results ${results})
+set(report_cmd ${LEAPCAST_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/synth.mjs
+    --prefix ${LEAPCAST_YOSYS_PREFIX} --sources ${report_sources_arg} --results ${results})
 
 # Installs the pinned Yosys once per build tree; quick when it is there.
 add_test(NAME synth_setup
@@ -30,9 +37,10 @@ foreach(unit IN LISTS LEAPCAST_SYNTH_UNITS)
                        TIMEOUT 1500)
 endforeach()
 
-# Regenerates results.json (generic and ECP5 synthesis of every unit, about 10 CPU minutes).
+# Regenerates results.json (generic and ECP5 synthesis of every unit, about 10 CPU minutes, and
+# the ray scheduler's more than 10 besides).
 add_custom_target(synth_report
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/setup.sh ${LEAPCAST_YOSYS_PREFIX}
-    COMMAND ${synth_cmd} report ${LEAPCAST_SYNTH_UNITS}
+    COMMAND ${report_cmd} report ${LEAPCAST_SYNTH_REPORT_UNITS}
     COMMENT "Synthesizing every RTL unit into rtl/synth/results.json"
     VERBATIM USES_TERMINAL)

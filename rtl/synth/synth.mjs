@@ -55,6 +55,43 @@ const PIPE_MODULES = ['leapcast_pipe_top', 'leapcast_skip_unit', 'leapcast_ray_s
                       'leapcast_position'];
 const SHARED_MODULES = ['leapcast_bank_arb', 'leapcast_bank_arb'];
 
+// Units synthesized at parameters of their own and with the units they instantiate as black boxes
+// (each of those has its own row, or is not synthesized): the ray scheduler's slot state and
+// oldest-slot selection grow with Slots, so it is synthesized at the smallest count that still has
+// a choice to make, and its datapath units, set-up, position and brick cache are left out.
+const UNIT_SETUP = {
+  leapcast_ray_sched: {
+    params: { Slots: 2 },
+    blackbox: ['leapcast_skip_unit', 'leapcast_sample_addr', 'leapcast_trilinear',
+               'leapcast_gradient', 'leapcast_classifier', 'leapcast_shader',
+               'leapcast_compositor', 'leapcast_ray_setup', 'leapcast_position',
+               '*leapcast_brick_cache*'],
+  },
+};
+
+// The commands that elaborate a unit. With a setup, hierarchy derives the top at its parameters,
+// the black boxes are made after that (read_verilog -lib trips Yosys 0.55's re-elaboration of a
+// derived top), and a second hierarchy drops the modules only they used.
+function elaborate(unit) {
+  const s = UNIT_SETUP[unit];
+  if (!s) return [`hierarchy -check -top ${unit}`];
+  const chparam = Object.entries(s.params).map(([k, v]) => ` -chparam ${k} ${v}`).join('');
+  return [`hierarchy -check -top ${unit}${chparam}`, `blackbox ${s.blackbox.join(' ')}`,
+          'hierarchy'];
+}
+// The derived top keeps the `top` attribute, so synth needs no -top (its name carries the
+// parameters).
+const topArg = (unit) => (UNIT_SETUP[unit] ? '' : ` -top ${unit}`);
+// The top's entry in `stat -json` (black boxes are not listed, but a flattened unit has one).
+const topKey = (modules, unit) =>
+    Object.keys(modules).find((k) => k.includes(unit)) ?? Object.keys(modules)[0];
+const setupText = (unit) => {
+  const s = UNIT_SETUP[unit];
+  if (!s) return undefined;
+  return Object.entries(s.params).map(([k, v]) => `${k}=${v}`).join(' ') +
+         `; black boxes: ${s.blackbox.join(' ')}`;
+};
+
 const fmax = (depth) => 1e6 / (depth * TECH.gate_delay_ps + TECH.flop_overhead_ps);
 const round = (x, digits) => Number(x.toFixed(digits));
 
@@ -215,8 +252,8 @@ async function generic(unit) {
   const t0 = process.hrtime.bigint();
   const out = await yosys([
     readCmd,
-    `hierarchy -check -top ${unit}`,
-    `synth -flatten -top ${unit}`,
+    ...elaborate(unit),
+    `synth -flatten${topArg(unit)}`,
     'tee -q -o stat.json stat -json',
     // Enable and synchronous-reset flops become plain flops plus their gates: the enable mux
     // then counts as the gate level it is, and every cell has a transistor count.
@@ -225,7 +262,7 @@ async function generic(unit) {
     'tee -q -o ltp.txt ltp -noff',
   ].join('\n'), `${unit}.generic`);
   const seconds = Number(process.hrtime.bigint() - t0) / 1e9;
-  const key = Object.keys(JSON.parse(text(out['stat.json'])).modules)[0];
+  const key = topKey(JSON.parse(text(out['stat.json'])).modules, unit);
   const stat = cellsOnly(JSON.parse(text(out['stat.json'])).modules[key].num_cells_by_type);
   const legal = cellsOnly(JSON.parse(text(out['legal.json'])).modules[key].num_cells_by_type);
   let transistors = 0;
@@ -244,12 +281,12 @@ async function fpga(unit) {
   const t0 = process.hrtime.bigint();
   const out = await yosys([
     readCmd,
-    `hierarchy -check -top ${unit}`,
-    `synth_ecp5 -top ${unit}`,
+    ...elaborate(unit),
+    `synth_ecp5${topArg(unit)}`,
     'tee -q -o stat.json stat -json',
   ].join('\n'), `${unit}.ecp5`);
   const seconds = Number(process.hrtime.bigint() - t0) / 1e9;
-  const key = Object.keys(JSON.parse(text(out['stat.json'])).modules)[0];
+  const key = topKey(JSON.parse(text(out['stat.json'])).modules, unit);
   const stat = JSON.parse(text(out['stat.json'])).modules[key].num_cells_by_type;
   const n = (t) => stat[t] ?? 0;
   return [seconds, {
@@ -323,6 +360,7 @@ for (const unit of opts.units) {
     logic_depth: g.depth,
     fmax_mhz: round(fmax(g.depth), 1),
     critical_path: { from: g.path.from, to: g.path.to },
+    ...(setupText(unit) ? { setup: setupText(unit) } : {}),
     fpga: f,
   };
   // Run times depend on the machine's load, so they are printed, not written: the file holds
