@@ -37,8 +37,8 @@ foreach(unit IN LISTS LEAPCAST_SYNTH_UNITS)
                        TIMEOUT 1500)
 endforeach()
 
-# Regenerates results.json (generic and ECP5 synthesis of every unit, about 10 CPU minutes, and
-# the ray scheduler's more than 10 besides).
+# Regenerates results.json (generic and ECP5 synthesis of every unit, about 10 CPU minutes; with
+# -DLEAPCAST_SYNTH_RAY_SCHED=ON the ray scheduler too, which has not finished in 35).
 add_custom_target(synth_report
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/setup.sh ${LEAPCAST_YOSYS_PREFIX}
     COMMAND ${report_cmd} report ${LEAPCAST_SYNTH_REPORT_UNITS}
