@@ -126,20 +126,11 @@ QualityView quality_view(const std::string& name, const AccuracyArgs& a) {
     q.po.lumen = prep::airway_options();
     q.view = "trachea";
   } else {
-    prep::PhantomOptions ph;
-    ph.kind = name;
-    const glm::ivec3 d = prep::default_phantom_dims(name);
-    ph.dims = {d.x / 2, d.y / 2, d.z / 2};
-    ph.threads = a.threads;
-    if (a.noise_sigma_hu >= 0.0) ph.noise_sigma_hu = a.noise_sigma_hu;
-    ph.scanner_psf_mm = parse_scanner_psf(a.scanner_psf);
-    prep::Phantom phantom = prep::make_phantom(ph);
-    const std::vector<NamedView> views = phantom_views(name, phantom);
-    const NamedView& nv = name == "pipe" ? views.front() : views.at(1);
-    q.view = nv.name;
-    q.camera = nv.camera;
-    q.raw = std::move(phantom.volume);
-    q.continuous = std::move(phantom.hu_at);
+    StudyPhantom sp = study_phantom(name, false, a.threads, a.noise_sigma_hu, a.scanner_psf);
+    q.view = sp.view.name;
+    q.camera = sp.view.camera;
+    q.raw = std::move(sp.phantom.volume);
+    q.continuous = std::move(sp.phantom.hu_at);
   }
   return q;
 }

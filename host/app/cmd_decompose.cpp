@@ -140,19 +140,11 @@ int run_decompose(const AccuracyArgs& a) {
                        "(valid: pipe, colon)");
     }
     progress.update("scene " + name, 0.0);
-    prep::PhantomOptions ph;
-    ph.kind = name;
-    const glm::ivec3 d = prep::default_phantom_dims(name);
-    ph.dims = a.full_size ? d : glm::ivec3{d.x / 2, d.y / 2, d.z / 2};
-    ph.threads = a.threads;
-    if (a.noise_sigma_hu >= 0.0) ph.noise_sigma_hu = a.noise_sigma_hu;
-    ph.scanner_psf_mm = parse_scanner_psf(a.scanner_psf);
-    prep::Phantom phantom = prep::make_phantom(ph);
-    const std::vector<NamedView> views = phantom_views(name, phantom);
-    const NamedView& nv = name == "pipe" ? views.front() : views.at(1);
+    StudyPhantom sp = study_phantom(name, a.full_size, a.threads, a.noise_sigma_hu, a.scanner_psf);
+    const NamedView& nv = sp.view;
     const std::string view = nv.name;
-    const auto vol = std::make_shared<const Volume>(std::move(phantom.volume));
-    const accuracy::HuField truth_field = phantom.hu_at;
+    const auto vol = std::make_shared<const Volume>(std::move(sp.phantom.volume));
+    const accuracy::HuField truth_field = sp.phantom.hu_at;
     progress.finish("scene " + name);
 
     const Effects base;

@@ -5,6 +5,8 @@
 
 #include <glm/geometric.hpp>
 
+#include "commands.hpp"
+
 namespace leapcast::app {
 
 Camera camera_on_path(const std::vector<glm::dvec3>& path, double f, double ahead_mm) {
@@ -52,6 +54,21 @@ PreparedPhantom prepare_phantom(const std::string& kind, bool half, int threads,
   out.lumen = r.lumen;
   out.volume = std::make_shared<const Volume>(out.phantom.volume);
   out.field = std::make_shared<const DistanceField>(std::move(r.field));
+  return out;
+}
+
+StudyPhantom study_phantom(const std::string& kind, bool full_size, int threads,
+                           double noise_sigma_hu, const std::string& scanner_psf) {
+  prep::PhantomOptions ph;
+  ph.kind = kind;
+  const glm::ivec3 d = prep::default_phantom_dims(kind);
+  ph.dims = full_size ? d : glm::ivec3{d.x / 2, d.y / 2, d.z / 2};
+  ph.threads = threads;
+  if (noise_sigma_hu >= 0.0) ph.noise_sigma_hu = noise_sigma_hu;
+  ph.scanner_psf_mm = parse_scanner_psf(scanner_psf);
+  StudyPhantom out{prep::make_phantom(ph), {}};
+  const std::vector<NamedView> views = phantom_views(kind, out.phantom);
+  out.view = kind == "pipe" ? views.front() : views.at(1);
   return out;
 }
 

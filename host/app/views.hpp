@@ -38,4 +38,13 @@ struct PreparedPhantom {
 PreparedPhantom prepare_phantom(const std::string& kind, bool half, int threads,
                                 Progress& progress);
 
+// The image-quality study's phantom (half size unless `full_size`; noise_sigma_hu < 0 keeps the
+// phantom's noise, scanner_psf as parse_scanner_psf takes it) and the view it is judged from.
+struct StudyPhantom {
+  prep::Phantom phantom;
+  NamedView view;
+};
+StudyPhantom study_phantom(const std::string& kind, bool full_size, int threads,
+                           double noise_sigma_hu, const std::string& scanner_psf);
+
 }  // namespace leapcast::app

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -256,6 +257,20 @@ struct QuadratureError {
   }
 };
 
+// How far along u from c the lumen's surface lies (midway between air and the wall's 45 HU), by a
+// 0.25 mm march and bisection within 30 mm; none when the march leaves the lumen nowhere.
+std::optional<double> surface_distance(const Phantom& p, const glm::dvec3& c, const glm::dvec3& u) {
+  double lo = 0.0, hi = 0.0;
+  while (hi < 30.0 && p.hu_at(c + hi * u) < -477.5) hi += 0.25;
+  if (hi >= 30.0) return std::nullopt;
+  lo = hi - 0.25;
+  for (int it = 0; it < 40; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (p.hu_at(c + mid * u) < -477.5 ? lo : hi) = mid;
+  }
+  return lo;
+}
+
 QuadratureError quadrature_error(const std::string& kind, const std::vector<glm::dvec3>& points) {
   PhantomOptions o = small(kind, 3);
   o.noise_sigma_hu = 0.0;
@@ -327,16 +342,9 @@ TEST(BandLimitedPhantom, ColonMatchesAQuadratureOfTheSharpObject) {
         glm::normalize(band.lumen_path_mm[i + 1] - band.lumen_path_mm[i - 1]);
     glm::dvec3 u = glm::normalize(glm::cross(tangent, glm::dvec3{0.0, 0.0, 1.0}));
     for (int side = 0; side < 2; ++side, u = glm::normalize(glm::cross(tangent, u))) {
-      // Midway between air and the wall (45 HU): the lumen's surface.
-      double lo = 0.0, hi = 0.0;
-      while (hi < 30.0 && band.hu_at(c + hi * u) < -477.5) hi += 0.25;
-      if (hi >= 30.0) continue;
-      lo = hi - 0.25;
-      for (int it = 0; it < 40; ++it) {
-        const double mid = 0.5 * (lo + hi);
-        (band.hu_at(c + mid * u) < -477.5 ? lo : hi) = mid;
-      }
-      for (double t : {-1.0, 0.0, 1.0}) pts.push_back(c + (lo + t * s.x) * u);
+      const std::optional<double> at = surface_distance(band, c, u);
+      if (!at) continue;
+      for (double t : {-1.0, 0.0, 1.0}) pts.push_back(c + (*at + t * s.x) * u);
     }
   }
   ASSERT_GE(pts.size(), 18u);
@@ -376,15 +384,9 @@ TEST(BandLimitedPhantom, ColonFoldFlanksMatchAQuadratureOfTheSharpObject) {
       const glm::dvec3 tangent =
           glm::normalize(band.lumen_path_mm[i + 1] - band.lumen_path_mm[i - 1]);
       const glm::dvec3 u = glm::normalize(glm::cross(tangent, glm::dvec3{0.0, 0.0, 1.0}));
-      double lo = 0.0, hi = 0.0;
-      while (hi < 30.0 && band.hu_at(c + hi * u) < -477.5) hi += 0.25;
-      if (hi >= 30.0) continue;
-      lo = hi - 0.25;
-      for (int it = 0; it < 40; ++it) {
-        const double mid = 0.5 * (lo + hi);
-        (band.hu_at(c + mid * u) < -477.5 ? lo : hi) = mid;
-      }
-      for (double t : {-1.0, 0.0, 1.0}) pts.push_back(c + (lo + t * s.x) * u);
+      const std::optional<double> d = surface_distance(band, c, u);
+      if (!d) continue;
+      for (double t : {-1.0, 0.0, 1.0}) pts.push_back(c + (*d + t * s.x) * u);
     }
   }
   ASSERT_GE(pts.size(), 9u);
