@@ -544,7 +544,10 @@ PaddedDistance pad_distance(const DistanceField& field, double unit_mm, GridOrde
 namespace {
 
 constexpr char kGridMagic[8] = {'L', 'C', 'G', 'R', 'I', 'D', '\r', '\n'};
-// 1: the first layout (this header, the data at 4096, XXH3 of 8 MiB chunks).
+// 1: the first layout (this header, the data at 4096, XXH3 of 8 MiB chunks). A file is keyed by
+// what its grid was built from, not by the code that built it, so a change to what a grid holds
+// (pad_volume's records or cell_max, the Ds units' rounding, the cell distance) must bump this
+// too, or files an older build kept would be mapped as if they were this build's.
 constexpr uint32_t kGridFileVersion = 1;
 constexpr size_t kHashChunk = size_t(8) << 20;
 
