@@ -153,6 +153,17 @@ struct GridFileKey {
   uint64_t source = 0;   // content_hash() of what the grid was built from (volume or Ds)
   double unit_mm = 0.0;  // Ds units only
   uint32_t flags = 0;    // cell distance: its transparent prefix + 1, bit 31 when exact
+  // A row-order grid of `count` elements of `elem_size` bytes over `dims`, built from `source`.
+  static GridFileKey rows(Kind kind, glm::ivec3 dims, uint32_t elem_size, uint64_t count,
+                          uint64_t source) {
+    GridFileKey k;
+    k.kind = kind;
+    k.dims = dims;
+    k.elem_size = elem_size;
+    k.count = count;
+    k.source = source;
+    return k;
+  }
 };
 class MappedGrid {
  public:

@@ -503,15 +503,10 @@ PaddedVolume SoftwareRenderer::volume_grids(const Volume& volume) {
     return pad_volume(volume, grid_order(), brick_log2_, sobel_records_);
   }
   const PaddedLayout L(volume.dims);
-  GridFileKey rk;
-  rk.kind = GridFileKey::kRecords;
-  rk.dims = volume.dims;
-  rk.elem_size = sizeof(VoxelRecord);
-  rk.count = L.size();
-  rk.source = volume_source_;
-  GridFileKey ck = rk;
-  ck.kind = GridFileKey::kCellMax;
-  ck.elem_size = sizeof(uint16_t);
+  const GridFileKey rk = GridFileKey::rows(GridFileKey::kRecords, volume.dims, sizeof(VoxelRecord),
+                                           L.size(), volume_source_);
+  const GridFileKey ck = GridFileKey::rows(GridFileKey::kCellMax, volume.dims, sizeof(uint16_t),
+                                           L.size(), volume_source_);
   const std::string rpath = grid_cache_ + ".records.grid", cpath = grid_cache_ + ".cellmax.grid";
   std::string why;
   PaddedVolume out;
@@ -539,12 +534,8 @@ PaddedDistance SoftwareRenderer::distance_grid(const DistanceField& field, doubl
     return pad_distance(field, unit_mm, grid_order(), brick_log2_);
   }
   const PaddedLayout L(field.dims);
-  GridFileKey key;
-  key.kind = GridFileKey::kDsUnits;
-  key.dims = field.dims;
-  key.elem_size = sizeof(uint16_t);
-  key.count = L.size();
-  key.source = field_key(field);
+  GridFileKey key = GridFileKey::rows(GridFileKey::kDsUnits, field.dims, sizeof(uint16_t), L.size(),
+                                      field_key(field));
   key.unit_mm = unit_mm;
   const std::string path = grid_cache_ + ".dsunits.grid";
   std::string why;
@@ -580,15 +571,10 @@ struct KeptVerdict {
 }  // namespace
 
 GridFileKey SoftwareRenderer::verdict_key(const DistanceField& field) const {
-  GridFileKey key;
-  key.kind = GridFileKey::kFieldCheck;
-  key.dims = field.dims;
-  key.elem_size = sizeof(KeptVerdict);
-  key.count = 1;
   // The check compares Ds with the volume's values, so the verdict belongs to both.
   const uint64_t pair[2] = {field_key(field), volume_source_};
-  key.source = content_hash(pair, sizeof pair);
-  return key;
+  return GridFileKey::rows(GridFileKey::kFieldCheck, field.dims, sizeof(KeptVerdict), 1,
+                           content_hash(pair, sizeof pair));
 }
 
 // A deferred field (DistanceField::load) is rendered from the kept Ds units and check verdict
@@ -848,12 +834,8 @@ const uint8_t* SoftwareRenderer::frame_cell_distance(LeapTimes& times) {
     // The first prefix of a volume with mapped grids is kept in the grid cache too.
     const bool kept = voxels_.mapped_records && !cell_distance_kept_;
     cell_distance_kept_ = true;
-    GridFileKey key;
-    key.kind = GridFileKey::kCellDistance;
-    key.dims = voxels_.layout.dims;
-    key.elem_size = 1;
-    key.count = voxels_.layout.size();
-    key.source = volume_source_;
+    GridFileKey key = GridFileKey::rows(GridFileKey::kCellDistance, voxels_.layout.dims, 1,
+                                        voxels_.layout.size(), volume_source_);
     key.flags = uint32_t(transparent_max_ + 1) | (exact_cell_distance_ ? 1u << 31 : 0u);
     const std::string path = grid_cache_ + ".celldist-" +
                              (exact_cell_distance_ ? "exact-" : "bricks-") +

@@ -271,10 +271,24 @@ std::optional<double> surface_distance(const Phantom& p, const glm::dvec3& c, co
   return lo;
 }
 
-QuadratureError quadrature_error(const std::string& kind, const std::vector<glm::dvec3>& points) {
+// A small noiseless phantom, band-limited by the scanner's PSF at its spacing.
+PhantomOptions noiseless_band(const std::string& kind) {
   PhantomOptions o = small(kind, 3);
   o.noise_sigma_hu = 0.0;
   o.scanner_psf_mm = glm::dvec3{0.0};
+  return o;
+}
+
+// The arc length at each vertex of a polyline, from its first.
+std::vector<double> arc_lengths(const std::vector<glm::dvec3>& path) {
+  std::vector<double> arc{0.0};
+  for (size_t i = 1; i < path.size(); ++i)
+    arc.push_back(arc.back() + glm::length(path[i] - path[i - 1]));
+  return arc;
+}
+
+QuadratureError quadrature_error(const std::string& kind, const std::vector<glm::dvec3>& points) {
+  PhantomOptions o = noiseless_band(kind);
   const Phantom band = make_phantom(o);
   o.scanner_psf_mm = glm::dvec3{1e-6};
   const Phantom sharp = make_phantom(o);
@@ -318,17 +332,12 @@ TEST(BandLimitedPhantom, PipeMatchesAQuadratureOfTheSharpObject) {
 // crest, whose radius of curvature is about sigma, the planar approximation does not hold: there
 // the erf profile is up to ~160 HU off the quadrature (docs/image-quality.md).
 TEST(BandLimitedPhantom, ColonMatchesAQuadratureOfTheSharpObject) {
-  PhantomOptions o = small("colon", 3);
-  o.noise_sigma_hu = 0.0;
-  o.scanner_psf_mm = glm::dvec3{0.0};
-  const Phantom band = make_phantom(o);
+  const Phantom band = make_phantom(noiseless_band("colon"));
   const glm::dvec3 s = default_sigma("colon");
   const auto& folds = band.sidecar.at("folds");
   const double first = folds.at("first_arc_mm"), period = folds.at("period_mm");
   const double length = band.sidecar.at("lumen").at("length_mm");
-  std::vector<double> arc{0.0};
-  for (size_t i = 1; i < band.lumen_path_mm.size(); ++i)
-    arc.push_back(arc.back() + glm::length(band.lumen_path_mm[i] - band.lumen_path_mm[i - 1]));
+  const std::vector<double> arc = arc_lengths(band.lumen_path_mm);
   std::vector<size_t> sites;
   for (int k = 0; first + (k + 0.25) * period < 0.9 * length; k += 3) {
     const double at = first + (k + 0.25) * period;
@@ -360,18 +369,13 @@ TEST(BandLimitedPhantom, ColonMatchesAQuadratureOfTheSharpObject) {
 // many times less than the PSF. Seen: up to 83 HU off the quadrature with the division (the
 // slope changes within a sigma there, which the first-order distance ignores), 182 HU without.
 TEST(BandLimitedPhantom, ColonFoldFlanksMatchAQuadratureOfTheSharpObject) {
-  PhantomOptions o = small("colon", 3);
-  o.noise_sigma_hu = 0.0;
-  o.scanner_psf_mm = glm::dvec3{0.0};
-  const Phantom band = make_phantom(o);
+  const Phantom band = make_phantom(noiseless_band("colon"));
   const glm::dvec3 s = default_sigma("colon");
   const auto& folds = band.sidecar.at("folds");
   const double first = folds.at("first_arc_mm"), period = folds.at("period_mm");
   const double half = folds.at("half_width_mm");
   const double length = band.sidecar.at("lumen").at("length_mm");
-  std::vector<double> arc{0.0};
-  for (size_t i = 1; i < band.lumen_path_mm.size(); ++i)
-    arc.push_back(arc.back() + glm::length(band.lumen_path_mm[i] - band.lumen_path_mm[i - 1]));
+  const std::vector<double> arc = arc_lengths(band.lumen_path_mm);
   std::vector<glm::dvec3> pts;
   for (int k = 0; first + k * period < 0.9 * length; k += 3) {
     for (double side : {-0.5, 0.5}) {
