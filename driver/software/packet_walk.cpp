@@ -270,15 +270,13 @@ void PacketWalkT(const FrameConstants& f, const float* eye, bool ert, WalkBatch&
   WriteResults(log, ert, f.ert, batch);
 }
 
-void RayDirections(const RaySetup& s, const int32_t* xs, const int32_t* ys, int n, WalkBatch& b,
+void RayDirections(const RaySetup& s, const double* sxs, const double* sys, int n, WalkBatch& b,
                    double* tmin_out, double* tmax_out, int32_t* settled_out) {
   const hn::ScalableTag<double> dd;
   const hn::Rebind<int32_t, decltype(dd)> di32;
   const hn::Rebind<float, decltype(dd)> df32;
   const size_t lanes = hn::Lanes(dd);
-  const auto half = hn::Set(dd, 0.5), two = hn::Set(dd, 2.0), one = hn::Set(dd, 1.0);
-  const auto width = hn::Set(dd, s.width), height = hn::Set(dd, s.height);
-  const auto tan = hn::Set(dd, s.tan_half_fov), aspect = hn::Set(dd, s.aspect);
+  const auto one = hn::Set(dd, 1.0);
   const auto zero = hn::Zero(dd);
   const auto inf = hn::Set(dd, std::numeric_limits<double>::infinity());
   const auto inv_step = hn::Set(dd, 1.0 / double(s.step));
@@ -286,11 +284,8 @@ void RayDirections(const RaySetup& s, const int32_t* xs, const int32_t* ys, int 
   const auto max_i32 = hn::Set(di32, s.max_index);
   const auto step32 = hn::Set(df32, s.step);
   for (size_t k = 0; k < size_t(n); k += lanes) {
-    const auto x = hn::PromoteTo(dd, hn::Load(di32, xs + k));
-    const auto y = hn::PromoteTo(dd, hn::Load(di32, ys + k));
-    const auto sx =
-        hn::Mul(hn::Mul(hn::Sub(hn::Div(hn::Mul(two, hn::Add(x, half)), width), one), tan), aspect);
-    const auto sy = hn::Mul(hn::Sub(one, hn::Div(hn::Mul(two, hn::Add(y, half)), height)), tan);
+    const auto sx = hn::Load(dd, sxs + k);
+    const auto sy = hn::Load(dd, sys + k);
     hn::Vec<decltype(dd)> w[3];
     hn::Vec<decltype(df32)> d32s[3];
     for (int a = 0; a < 3; ++a) {
@@ -408,9 +403,9 @@ size_t packet_walk_lanes() {
   return HWY_DYNAMIC_DISPATCH(PacketWalkLanes)();
 }
 
-void ray_directions(const RaySetup& s, const int32_t* x, const int32_t* y, int n, WalkBatch& b,
+void ray_directions(const RaySetup& s, const double* sx, const double* sy, int n, WalkBatch& b,
                     double* tmin, double* tmax, int32_t* settled) {
-  HWY_DYNAMIC_DISPATCH(RayDirections)(s, x, y, n, b, tmin, tmax, settled);
+  HWY_DYNAMIC_DISPATCH(RayDirections)(s, sx, sy, n, b, tmin, tmax, settled);
 }
 
 void packet_walk(const FrameConstants& f, const float eye[3], Shading shading, bool ert,

@@ -44,21 +44,22 @@ struct WalkBatch {
 struct RaySetup {
   double forward[3], right[3], up[3];
   double inv_spacing[3];
-  double width = 1, height = 1, tan_half_fov = 1, aspect = 1;
   float eye[3];  // padded index space, as the rays store it
   float lo[3], hi[3];
   float step = 0.25f;
   int max_index = 1 << 24;
 };
 
-// The part of make_ray before settle_indices for the pixels (x[k], y[k]), k < n, in SIMD lanes of
-// doubles: each ray's direction (b.dx.., b.wx..), its inv_axis_advance (b.inv_x..) and its cut
-// [tmin, tmax] of the support box, empty (tmin > tmax) when a zero direction component leaves the
-// ray outside. The same IEEE double operations in the same order as make_ray, so the rays are the
-// same. Where settle_indices would end at its first tests (both rounded ends inside, their outer
-// neighbours not), it also writes b.i0, b.i1 and settled[k] = 1; the other rays are left to
-// settle_indices. x and y are read in whole vectors: pad them to a multiple of 8 (kWalkBatch is).
-void ray_directions(const RaySetup& s, const int32_t* x, const int32_t* y, int n, WalkBatch& b,
+// The part of make_ray before settle_indices for the rays whose screen coordinates are (sx[k],
+// sy[k]), k < n (detail::screen_x and screen_y of their pixels, which the caller keeps in
+// per-column and per-row tables), in SIMD lanes of doubles: each ray's direction (b.dx.., b.wx..),
+// its inv_axis_advance (b.inv_x..) and its cut [tmin, tmax] of the support box, empty (tmin > tmax)
+// when a zero direction component leaves the ray outside. The same IEEE double operations in the
+// same order as make_ray, so the rays are the same. Where settle_indices would end at its first
+// tests (both rounded ends inside, their outer neighbours not), it also writes b.i0, b.i1 and
+// settled[k] = 1; the other rays are left to settle_indices. sx and sy are read in whole vectors:
+// pad them to a multiple of 8 (kWalkBatch is).
+void ray_directions(const RaySetup& s, const double* sx, const double* sy, int n, WalkBatch& b,
                     double* tmin, double* tmax, int32_t* settled);
 
 // Walks every ray of the batch as RayWalker<S, Gradient::kCentral, M, ert> would, M being

@@ -83,12 +83,25 @@ struct RayStats : RayCounts {
     RayCounts::add_ray(ray_iterations, ray_samples, ray_shaded, ray_leaps, terminated, hit);
     skipped += ray_skipped;
     ds_leaps += ray_ds_leaps;
-    if (hit) {
-      // In fixed point of 1/65536 step, so that the sum is exact and independent of the order
-      // in which rays finish.
-      // hit_t >= 0, so adding 0.5 and truncating rounds like llround, without its libm call.
-      hit_distance_fixed += uint64_t(double(hit_t) / double(step) * 65536.0 + 0.5);
-    }
+    if (hit) hit_distance_fixed += hit_fixed(hit_t, step);
+  }
+
+  // A hit distance in fixed point of 1/65536 step, so that the sum is exact and independent of
+  // the order in which rays finish. hit_t >= 0, so adding 0.5 and truncating rounds like llround,
+  // without its libm call.
+  static uint64_t hit_fixed(float hit_t, float step) {
+    return uint64_t(double(hit_t) / double(step) * 65536.0 + 0.5);
+  }
+  // 65536 / step if step is a power of two, else 0. Then hit_fixed's division and its scaling by
+  // 65536 are exact in double (a float times a power of two stays far inside double's range), so
+  // double(hit_t) * scale is the same double and hit_fixed_scaled the same count, without the
+  // division (the frame's steps are usually 2^-k mm).
+  static double exact_hit_scale(float step) {
+    int e = 0;
+    return step > 0.0f && std::frexp(step, &e) == 0.5f ? 65536.0 / double(step) : 0.0;
+  }
+  static uint64_t hit_fixed_scaled(float hit_t, float step, double scale) {
+    return scale > 0.0 ? uint64_t(double(hit_t) * scale + 0.5) : hit_fixed(hit_t, step);
   }
 
   RayStats& operator+=(const RayStats& o) {
@@ -116,6 +129,16 @@ struct RayResult {
 };
 
 namespace detail {
+
+// make_ray's screen coordinates (perspective) of pixel column x and row y, written once: the
+// SIMD ray set-up takes them from per-column and per-row tables of these values, so its rays are
+// make_ray's, bit for bit.
+inline double screen_x(int x, int width, double tan_half_fov, double aspect) {
+  return (2.0 * (x + 0.5) / width - 1.0) * tan_half_fov * aspect;
+}
+inline double screen_y(int y, int height, double tan_half_fov) {
+  return (1.0 - 2.0 * (y + 0.5) / height) * tan_half_fov;
+}
 
 // Sample position i: p_i = eye + (i * step) * d, evaluated the same way by every method so that
 // leap and pure see bit-identical positions.

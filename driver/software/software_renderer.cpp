@@ -1,9 +1,11 @@
 #include "software_renderer.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cfloat>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <stdexcept>
 
@@ -95,6 +97,11 @@ struct FrameJob {
   bool packets = false;  // lossless leap: the leap trips of 16 rays at a time in SIMD lanes
   bool walk = false;     // leap and cell-test pure: whole rays in SIMD lanes (packet_walk.hpp)
   RaySetup rays;         // for ray_directions, with walk
+  // With walk: detail::screen_x of every pixel column and screen_y of every row (width and
+  // height entries), and RayStats::exact_hit_scale of the step.
+  const double* screen_x = nullptr;
+  const double* screen_y = nullptr;
+  double hit_scale = 0.0;
 };
 
 namespace {
@@ -142,8 +149,8 @@ Ray make_ray(const FrameJob& job, int x, int y) {
     dw = job.basis.forward;
     eye += sx * job.ortho_right + sy * job.ortho_up;
   } else {
-    const double sx = (2.0 * (x + 0.5) / job.width - 1.0) * job.basis.tan_half_fov * aspect;
-    const double sy = (1.0 - 2.0 * (y + 0.5) / job.height) * job.basis.tan_half_fov;
+    const double sx = detail::screen_x(x, job.width, job.basis.tan_half_fov, aspect);
+    const double sy = detail::screen_y(y, job.height, job.basis.tan_half_fov);
     dw = glm::normalize(job.basis.forward + sx * job.basis.right + sy * job.basis.up);
   }
   const glm::dvec3 di = dw * job.inv_spacing;
@@ -190,6 +197,48 @@ void write_pixel(const FrameJob& job, int x, int y, const RayResult& res, RaySta
   if (job.first_dense) job.first_dense[pix] = res.first_dense;
 }
 
+// write_pixel for the rays of a batch: the same quantisation (v * 255 + 0.5, 0 at or below 0, 255
+// at or above 255, else truncated; single precision, no fused multiply-add) in SIMD lanes of the
+// build's static target, four channels packed into one word, then one 32-bit store per pixel.
+void write_batch(const FrameJob& job, const WalkBatch& b, const int32_t* px, const int32_t* py,
+                 RayStats& st) {
+  namespace hn = hwy::HWY_NAMESPACE;
+  const hn::ScalableTag<float> df;
+  const hn::RebindToSigned<decltype(df)> di;
+  const size_t lanes = hn::Lanes(df);
+  alignas(64) int32_t word[kWalkBatch];
+  alignas(64) int32_t finite[kWalkBatch];
+  const float* const channel[4] = {b.r, b.g, b.b, b.a};
+  const auto scale = hn::Set(df, 255.0f), half = hn::Set(df, 0.5f);
+  const auto lo = hn::Zero(df), hi = hn::Set(df, 255.0f);
+  for (size_t k = 0; k < size_t(b.n); k += lanes) {
+    auto w = hn::Zero(di);
+    auto ok = hn::FirstN(df, lanes);
+    for (int c = 0; c < 4; ++c) {
+      const auto v = hn::Load(df, channel[c] + k);
+      ok = hn::And(ok, hn::IsFinite(v));
+      // Clamping first leaves (0, 255) to the truncation, as quantise() does; s <= 0 gives +-0.
+      const auto q = hn::ConvertTo(di, hn::Min(hn::Max(hn::Add(hn::Mul(v, scale), half), lo), hi));
+      // Image::rgba holds r, g, b, a at increasing addresses.
+      const int shift = std::endian::native == std::endian::little ? 8 * c : 24 - 8 * c;
+      w = hn::Or(w, hn::ShiftLeftSame(q, shift));
+    }
+    hn::Store(w, di, word + k);
+    hn::Store(hn::VecFromMask(di, hn::RebindMask(di, ok)), di, finite + k);
+  }
+  uint8_t* const rgba = job.image->rgba.data();
+  for (int k = 0; k < b.n; ++k) {
+    const size_t pix = size_t(py[k]) * size_t(job.width) + size_t(px[k]);
+    if (finite[k]) {
+      std::memcpy(rgba + 4 * pix, &word[k], 4);
+    } else {
+      ++st.nonfinite;
+    }
+    if (job.iterations) job.iterations[pix] = uint32_t(b.iterations[k]);
+    if (job.first_dense) job.first_dense[pix] = b.first_dense[k];
+  }
+}
+
 // A task's rays through packet_walk, kWalkBatch at a time: set up in lanes (ray_directions, with
 // settle_indices for the rare ray it leaves), walked in lanes, then written and counted here as
 // RayWalker::result does.
@@ -198,6 +247,7 @@ void walk_task(const FrameJob& job, const PixelSet& ps, RayStats& st) {
   const float* eye = job.rays.eye;
   WalkBatch b;
   alignas(64) int32_t px[kWalkBatch] = {}, py[kWalkBatch] = {};
+  alignas(64) double sx[kWalkBatch], sy[kWalkBatch];
   alignas(64) double tmin[kWalkBatch], tmax[kWalkBatch];
   alignas(64) int32_t settled[kWalkBatch];
   int next_x = ps.x0, next_y = ps.y0;
@@ -207,13 +257,21 @@ void walk_task(const FrameJob& job, const PixelSet& ps, RayStats& st) {
       const int k = b.n++;
       px[k] = next_x;
       py[k] = next_y;
+      sx[k] = job.screen_x[next_x];
+      sy[k] = job.screen_y[next_y];
       next_x += ps.step_x;
       if (next_x >= ps.x1) {
         next_x = ps.x0;
         next_y += ps.step_y;
       }
     }
-    ray_directions(job.rays, px, py, b.n, b, tmin, tmax, settled);
+    // ray_directions reads whole vectors of 8: the lanes past n get the pixels px and py hold
+    // there, as when it read px and py.
+    for (int k = b.n; k < (b.n + 7) / 8 * 8; ++k) {
+      sx[k] = job.screen_x[px[k]];
+      sy[k] = job.screen_y[py[k]];
+    }
+    ray_directions(job.rays, sx, sy, b.n, b, tmin, tmax, settled);
     for (int k = 0; k < b.n; ++k) {
       if (!settled[k]) {
         Ray ray;
@@ -258,18 +316,16 @@ void walk_task(const FrameJob& job, const PixelSet& ps, RayStats& st) {
     st.trips_shade += b.trips_shade;
     st.corner_vectors += b.corner_vectors;
     for (int k = 0; k < b.n; ++k) {
-      st.add_ray(uint32_t(b.iterations[k]), uint32_t(b.samples[k]), uint32_t(b.shaded[k]),
-                 uint32_t(b.leaps[k]), uint32_t(b.ds_leaps[k]), uint32_t(b.skipped[k]),
-                 b.terminated[k] != 0, b.hit[k] != 0, b.hit_t[k], job.f.step);
-      RayResult res;
-      res.rgba[0] = b.r[k];
-      res.rgba[1] = b.g[k];
-      res.rgba[2] = b.b[k];
-      res.rgba[3] = b.a[k];
-      res.iterations = uint32_t(b.iterations[k]);
-      res.first_dense = b.first_dense[k];
-      write_pixel(job, px[k], py[k], res, st);
+      st.RayCounts::add_ray(uint32_t(b.iterations[k]), uint32_t(b.samples[k]),
+                            uint32_t(b.shaded[k]), uint32_t(b.leaps[k]), b.terminated[k] != 0,
+                            b.hit[k] != 0);
+      st.skipped += uint32_t(b.skipped[k]);
+      st.ds_leaps += uint32_t(b.ds_leaps[k]);
+      if (b.hit[k]) {
+        st.hit_distance_fixed += RayStats::hit_fixed_scaled(b.hit_t[k], job.f.step, job.hit_scale);
+      }
     }
+    write_batch(job, b, px, py, st);
   }
 }
 
@@ -780,12 +836,26 @@ void SoftwareRenderer::set_up_job(const Camera& camera, const CameraBasis& basis
     rs.lo[a] = f.lo[a];
     rs.hi[a] = f.hi[a];
   }
-  rs.width = width;
-  rs.height = height;
-  rs.tan_half_fov = basis.tan_half_fov;
-  rs.aspect = double(width) / double(height);
   rs.step = f.step;
   rs.max_index = f.max_index;
+}
+
+// The walk's per-column and per-row screen coordinates (make_ray's, see detail::screen_x), and
+// its exact hit-distance scale.
+void SoftwareRenderer::set_up_screen(const CameraBasis& basis, int width, int height,
+                                     FrameJob& job) {
+  const double aspect = double(width) / double(height);
+  screen_x_.resize(size_t(width));
+  screen_y_.resize(size_t(height));
+  for (int x = 0; x < width; ++x) {
+    screen_x_[size_t(x)] = detail::screen_x(x, width, basis.tan_half_fov, aspect);
+  }
+  for (int y = 0; y < height; ++y) {
+    screen_y_[size_t(y)] = detail::screen_y(y, height, basis.tan_half_fov);
+  }
+  job.screen_x = screen_x_.data();
+  job.screen_y = screen_y_.data();
+  job.hit_scale = RayStats::exact_hit_scale(job.f.step);
 }
 
 // The leap's constants: Ds and its margin, and for the lossless leap the cell distance of the
@@ -933,6 +1003,7 @@ Frame SoftwareRenderer::render_impl(const Camera& camera, int width, int height,
 
   FrameJob job;
   set_up_job(camera, basis, width, height, job);
+  if (job.walk) set_up_screen(basis, width, height, job);
   const LeapMode mode = plan_.mode;
   LeapTimes leap_times;
   if (mode != LeapMode::kPure) set_up_leap(job, width, height, leap_times);
@@ -948,7 +1019,8 @@ Frame SoftwareRenderer::render_impl(const Camera& camera, int width, int height,
              k.step_mm == effects_.step_mm && k.volume == volume_.get() && k.camera == camera &&
              transparent_max_ >= k.transparent_max;
   }
-  std::vector<int> next_first_dense;
+  // The previous frame's spare buffer, so that a stream of frames does not allocate it anew.
+  std::vector<int> next_first_dense = std::move(first_dense_spare_);
   if (reuse_wanted) {
     next_first_dense.assign(npix, -1);
     job.first_dense = next_first_dense.data();
@@ -976,8 +1048,14 @@ Frame SoftwareRenderer::render_impl(const Camera& camera, int width, int height,
 
   const bool ert = effects_.early_termination < 1.0;
   const TaskFn kernel = pick_kernel(effects_.shading, effects_.gradient, mode, ert, occupancy_);
-  const std::vector<PixelSet> tasks = partition_image(partition_, width, height);
-  std::vector<RayStats> task_stats(tasks.size());
+  if (width != tasks_width_ || height != tasks_height_) {
+    tasks_ = partition_image(partition_, width, height);
+    tasks_width_ = width;
+    tasks_height_ = height;
+  }
+  const std::vector<PixelSet>& tasks = tasks_;
+  std::vector<RayStats>& task_stats = task_stats_;
+  task_stats.assign(tasks.size(), RayStats{});
   arena_.execute([&] {
     tbb::parallel_for(tbb::blocked_range<size_t>(0, tasks.size(), 1),
                       [&](const tbb::blocked_range<size_t>& r) {
@@ -990,6 +1068,7 @@ Frame SoftwareRenderer::render_impl(const Camera& camera, int width, int height,
   for (const RayStats& s : task_stats) total += s;
 
   if (reuse_wanted) {
+    first_dense_spare_ = std::move(first_dense_);
     first_dense_ = std::move(next_first_dense);
     reuse_key_ = {camera, width, height, effects_.step_mm, volume_.get(), transparent_max_};
   }

@@ -67,6 +67,7 @@ class SoftwareRenderer final : public Renderer {
   };
   void set_up_job(const Camera& camera, const CameraBasis& basis, int width, int height,
                   FrameJob& job) const;
+  void set_up_screen(const CameraBasis& basis, int width, int height, FrameJob& job);
   void set_up_leap(FrameJob& job, int width, int height, LeapTimes& times);
   const uint8_t* frame_cell_distance(LeapTimes& times);
   void fill_stats(const FrameJob& job, const RayStats& total, const LeapTimes& lt,
@@ -135,6 +136,15 @@ class SoftwareRenderer final : public Renderer {
   };
   ReuseKey reuse_key_;
   std::vector<int> first_dense_;
+
+  // The frame's set-up, kept so that a steady stream of frames allocates nothing here: the SIMD
+  // walk's screen coordinates per pixel column and row (set_up_screen), the image's tasks for
+  // its size, their counts, and the spare first-dense buffer of biopsy reuse.
+  std::vector<double> screen_x_, screen_y_;
+  std::vector<PixelSet> tasks_;
+  int tasks_width_ = 0, tasks_height_ = 0;
+  std::vector<RayStats> task_stats_;
+  std::vector<int> first_dense_spare_;
 
   Zbuffer zbuffer_;  // method zbuffer: the surface and its depth image, kept across frames
 };

@@ -1,5 +1,6 @@
 #include "software_renderer.hpp"
 
+#include <bit>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -15,6 +16,7 @@
 
 #include "leap_packet.hpp"
 #include "leapcast/volume.hpp"
+#include "packet_walk.hpp"
 #include "test_volumes.hpp"
 
 namespace leapcast::software {
@@ -414,6 +416,113 @@ TEST(SoftwareRenderer, LeapPacketsAndPlainSamplingDoNotChangeTheFrame) {
   }
   EXPECT_THROW(SoftwareRenderer({0, {{"packets", "maybe"}}}), InputError);
   EXPECT_THROW(SoftwareRenderer({0, {{"occupancy", "2"}}}), InputError);
+}
+
+// The SIMD ray set-up takes each ray's screen coordinates from per-column and per-row tables
+// (detail::screen_x, screen_y); every ray must be the one computed from its pixel directly, the
+// way make_ray does and ray_directions did before the tables: the same doubles and floats, bit
+// for bit, for several cameras and image shapes.
+TEST(SoftwareRenderer, RayDirectionsFromScreenTablesAreThePixelsRays) {
+  const Volume& vol = *tube().volume;
+  auto cams = lumen_poses(23, 4);
+  cams.resize(6);
+  const int sizes[3][2] = {{37, 29}, {64, 64}, {129, 17}};
+  size_t rays = 0;
+  int tested = 0;
+  for (int64_t target : hwy::SupportedAndGeneratedTargets()) {
+    hwy::SetSupportedTargetsForTest(target);
+    if (std::string(leap_packet_target()) != hwy::TargetName(target)) continue;
+    ++tested;
+    SCOPED_TRACE(hwy::TargetName(target));
+    for (size_t c = 0; c < cams.size(); ++c) {
+      for (const auto& size : sizes) {
+        const int w = size[0], h = size[1];
+        SCOPED_TRACE("camera " + std::to_string(c) + ", " + std::to_string(w) + "x" +
+                     std::to_string(h));
+        const CameraBasis basis = camera_basis(cams[c]);
+        const double aspect = double(w) / double(h);
+        const glm::dvec3 inv_spacing = 1.0 / vol.spacing_mm;
+        const glm::dvec3 eye = vol.index_of_world(cams[c].position) + glm::dvec3(kPad);
+        RaySetup rs;
+        FrameConstants f;
+        for (int a = 0; a < 3; ++a) {
+          rs.forward[a] = basis.forward[a];
+          rs.right[a] = basis.right[a];
+          rs.up[a] = basis.up[a];
+          rs.inv_spacing[a] = inv_spacing[a];
+          rs.eye[a] = float(eye[a]);
+          rs.lo[a] = f.lo[a] = float(kPad - 1);
+          rs.hi[a] = f.hi[a] = float(vol.dims[a] + kPad);
+        }
+        std::vector<double> col(static_cast<size_t>(w)), row(static_cast<size_t>(h));
+        for (int x = 0; x < w; ++x)
+          col[size_t(x)] = detail::screen_x(x, w, basis.tan_half_fov, aspect);
+        for (int y = 0; y < h; ++y) row[size_t(y)] = detail::screen_y(y, h, basis.tan_half_fov);
+        WalkBatch b;
+        alignas(64) double sx[kWalkBatch] = {}, sy[kWalkBatch] = {};
+        alignas(64) double tmin[kWalkBatch], tmax[kWalkBatch];
+        alignas(64) int32_t settled[kWalkBatch];
+        int px[kWalkBatch], py[kWalkBatch];
+        for (int first = 0; first < w * h; first += kWalkBatch) {
+          b.n = std::min(kWalkBatch, w * h - first);
+          for (int k = 0; k < b.n; ++k) {
+            px[k] = (first + k) % w;
+            py[k] = (first + k) / w;
+            sx[k] = col[size_t(px[k])];
+            sy[k] = row[size_t(py[k])];
+          }
+          ray_directions(rs, sx, sy, b.n, b, tmin, tmax, settled);
+          for (int k = 0; k < b.n; ++k) {
+            // The pixel's ray as written before the tables existed.
+            const double dsx = (2.0 * (px[k] + 0.5) / w - 1.0) * basis.tan_half_fov * aspect;
+            const double dsy = (1.0 - 2.0 * (py[k] + 0.5) / h) * basis.tan_half_fov;
+            const glm::dvec3 dw =
+                glm::normalize(basis.forward + dsx * basis.right + dsy * basis.up);
+            const glm::dvec3 di = dw * inv_spacing;
+            Ray r;
+            double t0 = 0.0, t1 = std::numeric_limits<double>::infinity();
+            bool miss = false;
+            for (int a = 0; a < 3; ++a) {
+              r.d[a] = float(di[a]);
+              const double e = rs.eye[a], d = r.d[a];
+              if (d == 0.0) {
+                miss = miss || !(e > f.lo[a] && e < f.hi[a]);
+                continue;
+              }
+              const double inv = 1.0 / d;
+              double u1 = (f.lo[a] - e) * inv, u2 = (f.hi[a] - e) * inv;
+              if (u1 > u2) std::swap(u1, u2);
+              t0 = std::max(t0, u1);
+              t1 = std::min(t1, u2);
+            }
+            float inv[3];
+            detail::inv_axis_advance(f, r, inv);
+            const float got_d[3] = {b.dx[k], b.dy[k], b.dz[k]};
+            const float got_w[3] = {b.wx[k], b.wy[k], b.wz[k]};
+            const float got_inv[3] = {b.inv_x[k], b.inv_y[k], b.inv_z[k]};
+            for (int a = 0; a < 3; ++a) {
+              ASSERT_EQ(std::bit_cast<uint32_t>(got_d[a]), std::bit_cast<uint32_t>(r.d[a]))
+                  << px[k] << "," << py[k] << " axis " << a;
+              ASSERT_EQ(std::bit_cast<uint32_t>(got_w[a]), std::bit_cast<uint32_t>(float(dw[a])))
+                  << px[k] << "," << py[k] << " axis " << a;
+              ASSERT_EQ(std::bit_cast<uint32_t>(got_inv[a]), std::bit_cast<uint32_t>(inv[a]))
+                  << px[k] << "," << py[k] << " axis " << a;
+            }
+            if (!miss) {
+              ASSERT_EQ(std::bit_cast<uint64_t>(tmin[k]), std::bit_cast<uint64_t>(t0));
+              ASSERT_EQ(std::bit_cast<uint64_t>(tmax[k]), std::bit_cast<uint64_t>(t1));
+            } else {
+              ASSERT_GT(tmin[k], tmax[k]);
+            }
+            ++rays;
+          }
+        }
+      }
+    }
+  }
+  hwy::SetSupportedTargetsForTest(0);
+  EXPECT_GE(tested, 1);
+  EXPECT_EQ(rays, size_t(tested) * 6u * (37 * 29 + 64 * 64 + 129 * 17));
 }
 
 // The SIMD kernels are compiled for several instruction sets and the CPU picks one; each one this
