@@ -239,6 +239,46 @@ void write_batch(const FrameJob& job, const WalkBatch& b, const int32_t* px, con
   }
 }
 
+// RayStats::add_ray for every ray of a batch, as sums over the batch (the counts are integers,
+// so their order does not matter) that need no branch per ray.
+void count_batch(const FrameJob& job, const WalkBatch& b, RayStats& st) {
+  const int n = b.n;
+  uint64_t iterations = 0, samples = 0, shaded = 0, leaps = 0, ds_leaps = 0, skipped = 0;
+  uint64_t terminated = 0, hit = 0;
+  for (int k = 0; k < n; ++k) {
+    iterations += uint32_t(b.iterations[k]);
+    samples += uint32_t(b.samples[k]);
+    shaded += uint32_t(b.shaded[k]);
+    leaps += uint32_t(b.leaps[k]);
+    ds_leaps += uint32_t(b.ds_leaps[k]);
+    skipped += uint32_t(b.skipped[k]);
+    terminated += b.terminated[k] != 0 ? 1 : 0;
+    hit += b.hit[k] != 0 ? 1 : 0;
+  }
+  st.rays += uint64_t(n);
+  st.iterations += iterations;
+  st.samples += samples;
+  st.shaded += shaded;
+  st.leaps += leaps;
+  st.ds_leaps += ds_leaps;
+  st.skipped += skipped;
+  st.terminated_early += terminated;
+  st.rays_hit += hit;
+  uint64_t distance = 0;
+  if (job.hit_scale > 0.0) {
+    // A ray without a hit adds the count of distance 0, which is 0.
+    for (int k = 0; k < n; ++k) {
+      const float t = b.hit[k] != 0 ? b.hit_t[k] : 0.0f;
+      distance += RayStats::hit_fixed_scaled(t, job.f.step, job.hit_scale);
+    }
+  } else {
+    for (int k = 0; k < n; ++k) {
+      if (b.hit[k]) distance += RayStats::hit_fixed(b.hit_t[k], job.f.step);
+    }
+  }
+  st.hit_distance_fixed += distance;
+}
+
 // A task's rays through packet_walk, kWalkBatch at a time: set up in lanes (ray_directions, with
 // settle_indices for the rare ray it leaves), walked in lanes, then written and counted here as
 // RayWalker::result does.
@@ -315,16 +355,7 @@ void walk_task(const FrameJob& job, const PixelSet& ps, RayStats& st) {
     st.trips_dense += b.trips_dense;
     st.trips_shade += b.trips_shade;
     st.corner_vectors += b.corner_vectors;
-    for (int k = 0; k < b.n; ++k) {
-      st.RayCounts::add_ray(uint32_t(b.iterations[k]), uint32_t(b.samples[k]),
-                            uint32_t(b.shaded[k]), uint32_t(b.leaps[k]), b.terminated[k] != 0,
-                            b.hit[k] != 0);
-      st.skipped += uint32_t(b.skipped[k]);
-      st.ds_leaps += uint32_t(b.ds_leaps[k]);
-      if (b.hit[k]) {
-        st.hit_distance_fixed += RayStats::hit_fixed_scaled(b.hit_t[k], job.f.step, job.hit_scale);
-      }
-    }
+    count_batch(job, b, st);
     write_batch(job, b, px, py, st);
   }
 }
