@@ -240,7 +240,8 @@ void write_batch(const FrameJob& job, const WalkBatch& b, const int32_t* px, con
 }
 
 // RayStats::add_ray for every ray of a batch, as sums over the batch (the counts are integers,
-// so their order does not matter) that need no branch per ray.
+// so their order does not matter): the compiler vectorises the counts' loop, and the hit
+// distance's loop tests the power-of-two scale once, not per ray.
 void count_batch(const FrameJob& job, const WalkBatch& b, RayStats& st) {
   const int n = b.n;
   uint64_t iterations = 0, samples = 0, shaded = 0, leaps = 0, ds_leaps = 0, skipped = 0;
