@@ -136,6 +136,10 @@ struct alignas(8) VoxelRecord {
 // walls it sees, and nothing is built. The file is a 4096-byte header (magic, version, what the
 // grid is and what it was built from, the data's checksum) followed by the grid exactly as in
 // memory; docs/preprocessing.md has the layout.
+// A hash of the sources that build and lay out a grid of this kind (GridFileKey::Kind), made
+// at build time (grid_code.cmake): a file that other code built is stale even when its source
+// volume or field is the same, so a change to what a grid holds cannot be mapped by mistake.
+uint64_t grid_code(uint32_t kind);
 struct GridFileKey {
   enum Kind : uint32_t {
     kRecords = 1,
@@ -153,7 +157,9 @@ struct GridFileKey {
   uint64_t source = 0;   // content_hash() of what the grid was built from (volume or Ds)
   double unit_mm = 0.0;  // Ds units only
   uint32_t flags = 0;    // cell distance: its transparent prefix + 1, bit 31 when exact
-  // A row-order grid of `count` elements of `elem_size` bytes over `dims`, built from `source`.
+  uint64_t code = 0;     // grid_code(kind) of the build that wrote it
+  // A row-order grid of `count` elements of `elem_size` bytes over `dims`, built from `source`
+  // by this build's code.
   static GridFileKey rows(Kind kind, glm::ivec3 dims, uint32_t elem_size, uint64_t count,
                           uint64_t source) {
     GridFileKey k;
@@ -162,8 +168,35 @@ struct GridFileKey {
     k.elem_size = elem_size;
     k.count = count;
     k.source = source;
+    k.code = grid_code(kind);
     return k;
   }
+  // The grid cache's files (docs/preprocessing.md), so the renderer that maps them and prep that
+  // writes them agree on every key.
+  static GridFileKey records(glm::ivec3 dims, uint64_t volume_source);
+  static GridFileKey cell_max(glm::ivec3 dims, uint64_t volume_source);
+  static GridFileKey ds_units(glm::ivec3 dims, uint64_t field_source, double unit_mm);
+  static GridFileKey cell_distance(glm::ivec3 dims, uint64_t volume_source, int transparent_max,
+                                   bool exact);
+  static GridFileKey field_check(glm::ivec3 dims, uint64_t field_source, uint64_t volume_source);
+};
+// The grid cache's file names under a prep-cache stem.
+struct GridFileNames {
+  static std::string records(const std::string& stem) { return stem + ".records.grid"; }
+  static std::string cell_max(const std::string& stem) { return stem + ".cellmax.grid"; }
+  static std::string ds_units(const std::string& stem) { return stem + ".dsunits.grid"; }
+  static std::string field_check(const std::string& stem) { return stem + ".fieldcheck.grid"; }
+  static std::string cell_distance(const std::string& stem, int transparent_max, bool exact) {
+    return stem + ".celldist-" + (exact ? "exact-" : "bricks-") + std::to_string(transparent_max) +
+           ".grid";
+  }
+};
+// check_distance_field()'s passing verdict as the field-check file holds it.
+struct KeptFieldCheck {
+  uint64_t lumen_voxels, beyond_margin;
+  double margin_mm;
+  float max_ds_mm;
+  uint32_t ok;
 };
 class MappedGrid {
  public:
@@ -194,6 +227,27 @@ std::shared_ptr<const MappedGrid> map_grid_file(const std::string& path, const G
 // Writes the grid under a temporary name beside `path` and renames it there, so a reader never
 // sees a half-written file. Throws std::runtime_error naming the path on failure.
 void write_grid_file(const std::string& path, const GridFileKey& key, const void* data);
+// The same, with the data given in pieces, in order (a grid built a few slices at a time): the
+// checksum is taken as the pieces pass. commit() renames the file into place once all of
+// key.count elements came; a writer destroyed before that removes its temporary.
+class GridFileWriter {
+ public:
+  GridFileWriter(const std::string& path, const GridFileKey& key);
+  GridFileWriter(const GridFileWriter&) = delete;
+  GridFileWriter& operator=(const GridFileWriter&) = delete;
+  ~GridFileWriter();
+  void append(const void* data, size_t bytes);
+  void commit();
+
+ private:
+  void fail(const std::string& what);
+  std::string path_, tmp_;
+  GridFileKey key_;
+  int fd_ = -1;
+  size_t total_ = 0, written_ = 0;
+  std::vector<uint64_t> parts_;  // the checksum's chunk hashes so far
+  void* state_ = nullptr;        // XXH3 state of the chunk being filled
+};
 
 struct PaddedVolume {
   PaddedLayout layout;
@@ -268,5 +322,13 @@ struct PaddedDistance {
 };
 PaddedDistance pad_distance(const DistanceField& field, double unit_mm,
                             GridOrder order = GridOrder::kRows, int brick_log2 = kDefaultBrickLog2);
+
+// The grid cache's records and cell_max files of `volume` (row order, central differences) and
+// its Ds units file, written a few slices at a time: byte for byte what write_grid_file() of
+// pad_volume()'s and pad_distance()'s grids writes, without holding either grid. `source` is
+// content_hash() of the volume's values.
+void write_volume_grid_files(const std::string& records_path, const std::string& cell_max_path,
+                             const Volume& volume, uint64_t source);
+void write_ds_units_grid_file(const std::string& path, const DistanceField& field, double unit_mm);
 
 }  // namespace leapcast::software

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -325,6 +326,92 @@ TEST(GridFile, RefusesStaleCorruptAndTruncatedFiles) {
   }
   EXPECT_EQ(map_grid_file(path, key, &why), nullptr);
   EXPECT_NE(why.find("not a leapcast grid file"), std::string::npos) << why;
+}
+
+std::string file_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+// What prep streams into the grid cache is what the renderer would build and write itself.
+TEST(GridFile, StreamedGridsAreTheBuiltOnesByteForByte) {
+  ScratchDir dir;
+  Volume v;
+  v.dims = {11, 6, 21};  // more z than one slab of the writer
+  v.hu.resize(size_t(v.dims.x) * size_t(v.dims.y) * size_t(v.dims.z));
+  std::mt19937 rng(7);
+  for (auto& h : v.hu) h = int16_t(int(rng() % 5200) - 1100);  // clamped values too
+  const PaddedVolume g = pad_volume(v);
+  const auto p = [&dir](const char* name) { return (dir.path / name).string(); };
+  write_volume_grid_files(p("s.records"), p("s.cellmax"), v, 99);
+  write_grid_file(p("b.records"), GridFileKey::records(v.dims, 99), g.records.data());
+  write_grid_file(p("b.cellmax"), GridFileKey::cell_max(v.dims, 99), g.cell_max.data());
+  EXPECT_EQ(file_bytes(p("s.records")), file_bytes(p("b.records")));
+  EXPECT_EQ(file_bytes(p("s.cellmax")), file_bytes(p("b.cellmax")));
+
+  DistanceField f;
+  f.dims = v.dims;
+  f.ds_mm.resize(v.hu.size());
+  for (auto& d : f.ds_mm) d = float(rng() % 4000) * 0.01f - 5.0f;  // negatives are wall
+  f.ds_mm[3] = std::nanf("");
+  f.ds_mm[4] = 1e9f;  // saturates
+  const double unit = 0.25 / 128;
+  write_ds_units_grid_file(p("s.units"), f, unit);
+  write_grid_file(p("b.units"), GridFileKey::ds_units(f.dims, field_key(f), unit),
+                  pad_distance(f, unit).units.data());
+  EXPECT_EQ(file_bytes(p("s.units")), file_bytes(p("b.units")));
+  std::string why;
+  EXPECT_NE(map_grid_file(p("s.units"), GridFileKey::ds_units(f.dims, field_key(f), unit), &why),
+            nullptr)
+      << why;
+}
+
+// A file is keyed by the code that built it too (grid_code.cmake): another build's is stale.
+TEST(GridFile, AnotherCodeHashIsStale) {
+  ScratchDir dir;
+  const PaddedVolume g = small_grid();
+  const std::string path = (dir.path / "v.records.grid").string();
+  const GridFileKey key = GridFileKey::records(g.layout.dims, 42);
+  EXPECT_EQ(key.code, grid_code(GridFileKey::kRecords));
+  EXPECT_NE(key.code, 0u);
+  EXPECT_NE(grid_code(GridFileKey::kRecords), grid_code(GridFileKey::kFieldCheck));
+  write_grid_file(path, key, g.records.data());
+  std::string why;
+  GridFileKey other = key;
+  other.code ^= 1;
+  EXPECT_EQ(map_grid_file(path, other, &why), nullptr);
+  EXPECT_NE(why.find("another version of the grid code (stale)"), std::string::npos) << why;
+  EXPECT_NE(map_grid_file(path, key, &why), nullptr) << why;
+}
+
+// A writer that does not get all its data leaves nothing behind, not even its temporary.
+TEST(GridFile, AnUnfinishedWriterLeavesNoFile) {
+  ScratchDir dir;
+  const PaddedVolume g = small_grid();
+  const std::string path = (dir.path / "v.records.grid").string();
+  const GridFileKey key = GridFileKey::records(g.layout.dims, 42);
+  const size_t bytes = g.records.size() * sizeof(VoxelRecord);
+  {
+    GridFileWriter w(path, key);
+    w.append(g.records.data(), bytes / 2);
+  }
+  {
+    GridFileWriter w(path, key);
+    w.append(g.records.data(), bytes - 8);
+    EXPECT_THROW(w.commit(), std::runtime_error);
+  }
+  {
+    GridFileWriter w(path, key);
+    w.append(g.records.data(), bytes);
+    EXPECT_THROW(w.append(g.records.data(), 1), std::runtime_error);
+  }
+  EXPECT_TRUE(std::filesystem::is_empty(dir.path));
+  GridFileWriter w(path, key);
+  w.append(g.records.data(), 100);
+  w.append(reinterpret_cast<const char*>(g.records.data()) + 100, bytes - 100);
+  w.commit();
+  std::string why;
+  EXPECT_NE(map_grid_file(path, key, &why), nullptr) << why;
 }
 
 TEST(GridFile, ChecksumSpansChunksAndDependsOnEveryByte) {

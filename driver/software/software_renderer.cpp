@@ -503,11 +503,10 @@ PaddedVolume SoftwareRenderer::volume_grids(const Volume& volume) {
     return pad_volume(volume, grid_order(), brick_log2_, sobel_records_);
   }
   const PaddedLayout L(volume.dims);
-  const GridFileKey rk = GridFileKey::rows(GridFileKey::kRecords, volume.dims, sizeof(VoxelRecord),
-                                           L.size(), volume_source_);
-  const GridFileKey ck = GridFileKey::rows(GridFileKey::kCellMax, volume.dims, sizeof(uint16_t),
-                                           L.size(), volume_source_);
-  const std::string rpath = grid_cache_ + ".records.grid", cpath = grid_cache_ + ".cellmax.grid";
+  const GridFileKey rk = GridFileKey::records(volume.dims, volume_source_);
+  const GridFileKey ck = GridFileKey::cell_max(volume.dims, volume_source_);
+  const std::string rpath = GridFileNames::records(grid_cache_);
+  const std::string cpath = GridFileNames::cell_max(grid_cache_);
   std::string why;
   PaddedVolume out;
   out.layout = L;
@@ -534,10 +533,8 @@ PaddedDistance SoftwareRenderer::distance_grid(const DistanceField& field, doubl
     return pad_distance(field, unit_mm, grid_order(), brick_log2_);
   }
   const PaddedLayout L(field.dims);
-  GridFileKey key = GridFileKey::rows(GridFileKey::kDsUnits, field.dims, sizeof(uint16_t), L.size(),
-                                      field_key(field));
-  key.unit_mm = unit_mm;
-  const std::string path = grid_cache_ + ".dsunits.grid";
+  const GridFileKey key = GridFileKey::ds_units(field.dims, field_key(field), unit_mm);
+  const std::string path = GridFileNames::ds_units(grid_cache_);
   std::string why;
   PaddedDistance d;
   d.mapped = map_grid_file(path, key, &why);
@@ -558,23 +555,8 @@ PaddedDistance SoftwareRenderer::distance_grid(const DistanceField& field, doubl
   return d;
 }
 
-namespace {
-
-// The check's verdict as the grid cache keeps it (only a passing one is kept).
-struct KeptVerdict {
-  uint64_t lumen_voxels, beyond_margin;
-  double margin_mm;
-  float max_ds_mm;
-  uint32_t ok;
-};
-
-}  // namespace
-
 GridFileKey SoftwareRenderer::verdict_key(const DistanceField& field) const {
-  // The check compares Ds with the volume's values, so the verdict belongs to both.
-  const uint64_t pair[2] = {field_key(field), volume_source_};
-  return GridFileKey::rows(GridFileKey::kFieldCheck, field.dims, sizeof(KeptVerdict), 1,
-                           content_hash(pair, sizeof pair));
+  return GridFileKey::field_check(field.dims, field_key(field), volume_source_);
 }
 
 // A deferred field (DistanceField::load) is rendered from the kept Ds units and check verdict
@@ -583,14 +565,14 @@ void SoftwareRenderer::resolve_deferred_field() {
   if (effects_.leap == LeapMode::kPure || effects_.leap == LeapMode::kZbuffer) return;
   const double unit = effects_.step_mm / kDsUnitsPerStep;
   if (!grid_cache_.empty() && volume_source_ != 0 && grid_order() == GridOrder::kRows) {
-    const std::string path = grid_cache_ + ".fieldcheck.grid";
+    const std::string path = GridFileNames::field_check(grid_cache_);
     std::string why;
     const auto kept = map_grid_file(path, verdict_key(*field_), &why);
     if (!why.empty()) grid_note(path + ": " + why + "; checking the field again");
-    if (kept && kept->data<KeptVerdict>()->ok == 1) {
+    if (kept && kept->data<KeptFieldCheck>()->ok == 1) {
       PaddedDistance d = distance_grid(*field_, unit);
       if (d.mapped) {
-        const KeptVerdict& v = *kept->data<KeptVerdict>();
+        const KeptFieldCheck& v = *kept->data<KeptFieldCheck>();
         leap_cache_.checked = field_;
         leap_cache_.verdict = FieldCheck{};
         leap_cache_.verdict.ok = true;
@@ -614,10 +596,10 @@ void SoftwareRenderer::keep_verdict() {
       leap_cache_.checked != plan_.field || !plan_.field || plan_.field->deferred()) {
     return;
   }
-  const KeptVerdict kept{uint64_t(v.lumen_voxels), uint64_t(v.beyond_margin), v.margin_mm,
-                         v.max_ds_mm, 1u};
+  const KeptFieldCheck kept{uint64_t(v.lumen_voxels), uint64_t(v.beyond_margin), v.margin_mm,
+                            v.max_ds_mm, 1u};
   try {
-    write_grid_file(grid_cache_ + ".fieldcheck.grid", verdict_key(*plan_.field), &kept);
+    write_grid_file(GridFileNames::field_check(grid_cache_), verdict_key(*plan_.field), &kept);
   } catch (const std::runtime_error& e) {
     grid_note(std::string(e.what()) + "; the check's verdict is not kept");
   }
@@ -834,12 +816,10 @@ const uint8_t* SoftwareRenderer::frame_cell_distance(LeapTimes& times) {
     // The first prefix of a volume with mapped grids is kept in the grid cache too.
     const bool kept = voxels_.mapped_records && !cell_distance_kept_;
     cell_distance_kept_ = true;
-    GridFileKey key = GridFileKey::rows(GridFileKey::kCellDistance, voxels_.layout.dims, 1,
-                                        voxels_.layout.size(), volume_source_);
-    key.flags = uint32_t(transparent_max_ + 1) | (exact_cell_distance_ ? 1u << 31 : 0u);
-    const std::string path = grid_cache_ + ".celldist-" +
-                             (exact_cell_distance_ ? "exact-" : "bricks-") +
-                             std::to_string(transparent_max_) + ".grid";
+    const GridFileKey key = GridFileKey::cell_distance(voxels_.layout.dims, volume_source_,
+                                                       transparent_max_, exact_cell_distance_);
+    const std::string path =
+        GridFileNames::cell_distance(grid_cache_, transparent_max_, exact_cell_distance_);
     if (kept) {
       std::string why;
       next.mapped = map_grid_file(path, key, &why);

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -14,6 +15,7 @@
 #include <glm/geometric.hpp>
 
 #include "leap_packet.hpp"
+#include "leapcast/grid_cache.hpp"
 #include "leapcast/volume.hpp"
 #include "test_volumes.hpp"
 
@@ -781,6 +783,39 @@ TEST(SoftwareRendererGridCache, DeferredFieldIsLoadedOnlyWithoutKeptGrids) {
   ASSERT_EQ(third.notes.size(), 1u);
   EXPECT_NE(third.notes[0].find("truncated"), std::string::npos) << third.notes[0];
   EXPECT_TRUE(plain.frame.image.rgba == third.frame.image.rgba);
+}
+
+// Grids written ahead by prep (write_grid_cache) are mapped by the first render, which then builds,
+// loads and writes nothing and gives the image of a render without a cache.
+TEST(SoftwareRendererGridCache, GridsWrittenByPrepAreMappedByTheFirstRender) {
+  const CacheDir dir;
+  const GridCacheRun plain = render_cached("", tube().field);
+  const GridCacheWritten w = write_grid_cache(dir.stem(), *tube().volume, *tube().field,
+                                              transfer_function_preset("wall"), Effects{}.step_mm);
+  EXPECT_EQ(w.note, "");
+  EXPECT_EQ(w.files.size(), 5u);
+  std::map<std::string, std::filesystem::file_time_type> before;
+  for (const auto& e : std::filesystem::directory_iterator(dir.path))
+    before[e.path().string()] = e.last_write_time();
+  int loads = 0;
+  auto f = std::make_shared<DistanceField>(*tube().field);
+  f->ds_mm.clear();
+  f->content_key = field_key(*tube().field);
+  f->load = [&loads] {
+    ++loads;
+    return *tube().field;
+  };
+  const GridCacheRun first = render_cached(dir.stem(), f);
+  EXPECT_TRUE(first.notes.empty());
+  EXPECT_EQ(loads, 0);
+  EXPECT_EQ(first.frame.stats.counters.at("grid_cache_volume"), 1.0);
+  EXPECT_EQ(first.frame.stats.counters.at("grid_cache_ds"), 1.0);
+  EXPECT_EQ(first.frame.stats.leap_status, "valid");
+  EXPECT_TRUE(plain.frame.image.rgba == first.frame.image.rgba);
+  std::map<std::string, std::filesystem::file_time_type> after;
+  for (const auto& e : std::filesystem::directory_iterator(dir.path))
+    after[e.path().string()] = e.last_write_time();
+  EXPECT_EQ(before, after);  // nothing written or replaced
 }
 
 TEST(SoftwareRendererGridCache, CorruptOrStaleFilesAreRebuiltWithANote) {

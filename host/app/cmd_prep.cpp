@@ -2,11 +2,13 @@
 #include <filesystem>
 
 #include "commands.hpp"
+#include "leapcast/grid_cache.hpp"
 #include "leapcast/io/output_file.hpp"
 #include "leapcast/io/volume_io.hpp"
 #include "leapcast/prep/prep.hpp"
 #include "leapcast/scene/scene.hpp"
 #include "progress.hpp"
+#include "session.hpp"
 
 namespace leapcast::app {
 
@@ -43,7 +45,7 @@ int run_prep(const PrepArgs& a) {
     fs::remove(paths.manifest, ec);
   }
   const auto t0 = std::chrono::steady_clock::now();
-  const prep::PrepResult r = prep::prepare_cached(
+  prep::PrepResult r = prep::prepare_cached(
       a.volume, v, opt, a.out_dir, [&](const std::string& s, double f) { progress.update(s, f); });
   progress.finish("prep");
   if (!r.cache_note.empty()) std::fprintf(stderr, "leapcast: %s; rebuilt\n", r.cache_note.c_str());
@@ -57,6 +59,32 @@ int run_prep(const PrepArgs& a) {
   scene::save_scene(s, scene_path);
   outputs.keep();
 
+  // The renderer's grids for this scene, so that its first render maps them instead of building
+  // and writing 13 bytes per voxel itself. Only where a render of the scene looks for them: the
+  // stem beside the volume, so not when the prep cache went to another folder.
+  const std::string grids = grid_cache_stem(s.volume.path, false, v.hu.size());
+  std::string grid_line;
+  if (!grids.empty() && fs::path(grids).lexically_normal() ==
+                            (fs::absolute(ds).parent_path() / stem).lexically_normal()) {
+    r.mask = decltype(r.mask)();  // the mask is on disk; the grids need only the volume and Ds
+    const auto g0 = std::chrono::steady_clock::now();
+    try {
+      const GridCacheWritten w =
+          write_grid_cache(grids, v, std::move(r.field), s.transfer_function, s.effects.step_mm,
+                           [&](double f) { progress.update("grid cache", f); });
+      progress.finish("grid cache");
+      if (!w.note.empty()) std::fprintf(stderr, "leapcast: grid cache: %s\n", w.note.c_str());
+      char buf[96];
+      std::snprintf(buf, sizeof buf, "grid cache: %zu files, %.2f GB in %.2f s: ", w.files.size(),
+                    double(w.bytes) / 1e9,
+                    std::chrono::duration<double>(std::chrono::steady_clock::now() - g0).count());
+      grid_line = buf + grids + ".*.grid\n";
+    } catch (const std::runtime_error& e) {
+      progress.finish("grid cache");
+      std::fprintf(stderr, "leapcast: %s; the first render builds the grids\n", e.what());
+    }
+  }
+
   std::printf(
       "%s: %dx%dx%d, lumen %zu voxels (threshold %d HU, max %d HU), bbox %d..%d, %d..%d, %d..%d\n",
       a.volume.c_str(), v.dims.x, v.dims.y, v.dims.z, r.lumen.voxels, r.lumen.threshold_hu,
@@ -65,6 +93,7 @@ int run_prep(const PrepArgs& a) {
   std::printf("prep %s in %.2f s: %s, %s\n", r.from_cache ? "reused from cache" : "computed", secs,
               paths.distance_field.c_str(), paths.lumen_mask.c_str());
   std::printf("scene: %s\n", scene_path.c_str());
+  if (!grid_line.empty()) std::fputs(grid_line.c_str(), stdout);
   return 0;
 }
 

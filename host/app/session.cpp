@@ -25,7 +25,25 @@ std::string cleansed_cache_name(const std::string& volume_path) {
   return ds + ".cleansed.nrrd";
 }
 
+const char* const kDsSuffix = ".ds.nrrd";
+
+// cache_paths()'s stem: the Ds file's path without its suffix.
+std::string stem_of(const std::string& ds) {
+  return ds.substr(0, ds.size() - std::string(kDsSuffix).size());
+}
+
 }  // namespace
+
+std::string grid_cache_stem(const std::string& volume_path, bool cleansed, size_t voxels) {
+  const char* env = std::getenv("LEAPCAST_GRID_CACHE");
+  const std::string mode = env ? env : "auto";
+  if (mode != "auto" && mode != "on" && mode != "off") {
+    throw InputError("LEAPCAST_GRID_CACHE must be auto, on or off, got '" + mode + "'");
+  }
+  if (mode == "off" || (mode == "auto" && voxels < kGridCacheMinVoxels)) return "";
+  return stem_of(
+      prep::cache_paths(cleansed ? cleansed_cache_name(volume_path) : volume_path).distance_field);
+}
 
 LoadedScene load_scene_data(const scene::Scene& s, Progress& progress, int threads,
                             bool need_field) {
@@ -72,19 +90,12 @@ LoadedScene load_scene_data(const scene::Scene& s, Progress& progress, int threa
     out.volume = std::make_shared<Volume>(prep::cleanse_volume(*out.volume, co, &out.cleansed));
     progress.finish("cleanse");
   }
+  // The name the prep cache of this file (or of its cleansed volume) goes by, worked out once.
+  const std::string cache_name =
+      s.volume.phantom.empty() ? (s.cleanse.on ? cleansed_cache_name(s.volume.path) : s.volume.path)
+                               : std::string();
   if (s.volume.phantom.empty() && !filtered) {
-    const char* env = std::getenv("LEAPCAST_GRID_CACHE");
-    const std::string mode = env ? env : "auto";
-    if (mode != "auto" && mode != "on" && mode != "off") {
-      throw InputError("LEAPCAST_GRID_CACHE must be auto, on or off, got '" + mode + "'");
-    }
-    const size_t voxels = out.volume->hu.size();
-    if (mode == "on" || (mode == "auto" && voxels >= kGridCacheMinVoxels)) {
-      std::string ds =
-          prep::cache_paths(s.cleanse.on ? cleansed_cache_name(s.volume.path) : s.volume.path)
-              .distance_field;
-      out.grid_cache = ds.substr(0, ds.size() - std::string(".ds.nrrd").size());
-    }
+    out.grid_cache = grid_cache_stem(s.volume.path, s.cleanse.on, out.volume->hu.size());
   }
   const bool leaps = s.effects.leap != LeapMode::kPure && s.effects.leap != LeapMode::kZbuffer;
   // A scene's explicit Ds describes the volume as read, not the cleansed or resampled one. A
@@ -122,8 +133,7 @@ LoadedScene load_scene_data(const scene::Scene& s, Progress& progress, int threa
   }
   if (!out.field && leaps && !need_field && !out.grid_cache.empty() && s.volume.phantom.empty() &&
       !filtered) {
-    std::optional<DistanceField> d = prep::deferred_prepared_field(
-        s.cleanse.on ? cleansed_cache_name(s.volume.path) : s.volume.path, *out.volume);
+    std::optional<DistanceField> d = prep::deferred_prepared_field(cache_name, *out.volume);
     if (d) {
       out.field = std::make_shared<DistanceField>(std::move(*d));
       out.field_source = "cache";
@@ -132,12 +142,9 @@ LoadedScene load_scene_data(const scene::Scene& s, Progress& progress, int threa
   if (!out.field && leaps) {
     // The cache is keyed to the file's own voxels: a filtered volume is prepared afresh, and a
     // cleansed one has its own cache beside the file's (<stem>.cleansed.ds.nrrd and so on).
-    prep::PrepResult r =
-        s.volume.phantom.empty() && !filtered
-            ? prep::prepare_cached(
-                  s.cleanse.on ? cleansed_cache_name(s.volume.path) : s.volume.path, *out.volume,
-                  {}, "", stage)
-            : prep::prepare(*out.volume, {}, stage);
+    prep::PrepResult r = s.volume.phantom.empty() && !filtered
+                             ? prep::prepare_cached(cache_name, *out.volume, {}, "", stage)
+                             : prep::prepare(*out.volume, {}, stage);
     progress.finish("prep");
     if (!r.cache_note.empty())
       std::fprintf(stderr, "leapcast: %s; rebuilt\n", r.cache_note.c_str());

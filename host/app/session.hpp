@@ -28,6 +28,12 @@ struct LoadedScene {
 // grid cache, unless LEAPCAST_GRID_CACHE=on (off: never).
 inline constexpr size_t kGridCacheMinVoxels = size_t(1) << 24;
 
+// The prep-cache stem under which a volume file of `voxels` voxels keeps its grid cache (the
+// cleansed volume's under its own), or "" when it gets none: fewer than kGridCacheMinVoxels, or
+// LEAPCAST_GRID_CACHE (auto, on or off; anything else is an InputError) says so. The renderer
+// maps and `leapcast prep` writes the files under it.
+std::string grid_cache_stem(const std::string& volume_path, bool cleansed, size_t voxels);
+
 // Loads the scene's volume (reading the file or generating the phantom) and its Ds: the scene's
 // explicit field, else the prep cache beside the volume, else computed now (and cached when the
 // volume is a file). Phantoms are cached too, in `cache_dir` when it is given. need_field false:
