@@ -27,7 +27,7 @@ GridCacheWritten write_grid_cache(const std::string& stem, const Volume& volume,
   };
   report(0.0);
   // Keys as the renderer computes them: its volume_grids() and distance_grid().
-  const uint64_t source = content_hash(volume.hu.data(), volume.hu.size() * sizeof(int16_t));
+  const uint64_t source = volume_content_key(volume);
   const uint64_t fkey = field_key(field);
   const std::string units = GridFileNames::ds_units(stem);
   write_ds_units_grid_file(units, field, step_mm / kDsUnitsPerStep);

@@ -10,12 +10,14 @@
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
+#include <memory>
 #include <new>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 #include <xxhash.h>
 
@@ -611,19 +613,6 @@ struct Fd {
 
 }  // namespace
 
-uint64_t content_hash(const void* data, size_t bytes) {
-  const size_t chunks = (bytes + kHashChunk - 1) / kHashChunk;
-  std::vector<uint64_t> part(chunks);
-  const auto* p = static_cast<const unsigned char*>(data);
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, chunks, 1), [&](const auto& r) {
-    for (size_t c = r.begin(); c != r.end(); ++c) {
-      const size_t b = c * kHashChunk;
-      part[c] = XXH3_64bits(p + b, std::min(kHashChunk, bytes - b));
-    }
-  });
-  return combine(part);
-}
-
 uint64_t field_key(const DistanceField& field) {
   if (field.content_key != 0) return field.content_key;
   return XXH3_64bits(field.ds_mm.data(), field.ds_mm.size() * sizeof(float));
@@ -681,19 +670,33 @@ std::shared_ptr<const MappedGrid> map_grid_file(const std::string& path, const G
   const size_t chunks = (data_bytes + kHashChunk - 1) / kHashChunk;
   std::vector<uint64_t> part(chunks);
   std::vector<char> failed(chunks, 0);
+  // Each chunk is read in pieces that stay in the core's cache while they are hashed, into one
+  // buffer per thread: a buffer per chunk would cost the kernel a fresh, zeroed 8 MiB each time.
+  constexpr size_t kPiece = size_t(256) << 10;
+  tbb::enumerable_thread_specific<std::unique_ptr<unsigned char[]>> buffers(
+      [] { return std::unique_ptr<unsigned char[]>(new unsigned char[kPiece]); });
+  tbb::enumerable_thread_specific<std::unique_ptr<XXH3_state_t, decltype(&XXH3_freeState)>> states(
+      [] {
+        return std::unique_ptr<XXH3_state_t, decltype(&XXH3_freeState)>(XXH3_createState(),
+                                                                        &XXH3_freeState);
+      });
   tbb::parallel_for(tbb::blocked_range<size_t>(0, chunks, 1), [&](const auto& r) {
-    std::vector<unsigned char> buf(kHashChunk);
+    unsigned char* buf = buffers.local().get();
+    XXH3_state_t* state = states.local().get();
     for (size_t c = r.begin(); c != r.end(); ++c) {
       const size_t b = c * kHashChunk, n = std::min(kHashChunk, data_bytes - b);
-      size_t got = 0;
-      while (got < n) {
-        const ssize_t k =
-            ::pread(f.fd, buf.data() + got, n - got, off_t(MappedGrid::kGridFileHeader + b + got));
-        if (k <= 0) break;
+      XXH3_64bits_reset(state);
+      for (size_t got = 0; got < n;) {
+        const size_t want = std::min(kPiece, n - got);
+        const ssize_t k = ::pread(f.fd, buf, want, off_t(MappedGrid::kGridFileHeader + b + got));
+        if (k <= 0) {
+          failed[c] = 1;
+          break;
+        }
+        XXH3_64bits_update(state, buf, size_t(k));
         got += size_t(k);
       }
-      if (got != n) failed[c] = 1;
-      part[c] = XXH3_64bits(buf.data(), n);
+      part[c] = XXH3_64bits_digest(state);
     }
   });
   if (std::find(failed.begin(), failed.end(), 1) != failed.end()) {

@@ -10,6 +10,7 @@
 
 #include <glm/vec3.hpp>
 
+#include "leapcast/content_hash.hpp"
 #include "leapcast/fields.hpp"
 #include "leapcast/volume.hpp"
 
@@ -214,9 +215,8 @@ class MappedGrid {
   const void* base_;
   size_t map_bytes_;
 };
-// XXH3-64 of `bytes`, in 8 MiB chunks hashed in parallel and then hashed together (the files'
-// checksum and the grids' source keys).
-uint64_t content_hash(const void* data, size_t bytes);
+// The files' checksum and the grids' source keys (leapcast/content_hash.hpp).
+using leapcast::content_hash;
 // DistanceField::content_key, or when it is 0 the XXH3-64 of ds_mm's bytes (the same value).
 uint64_t field_key(const DistanceField& field);
 // Maps `path` if its header is `key`'s and its data's checksum is right. Otherwise null, with

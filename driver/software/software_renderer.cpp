@@ -482,8 +482,10 @@ void SoftwareRenderer::set_volume(std::shared_ptr<const Volume> volume) {
 }
 
 void SoftwareRenderer::set_grid_cache(const std::string& stem,
-                                      std::function<void(const std::string&)> note) {
+                                      std::function<void(const std::string&)> note,
+                                      uint64_t volume_key) {
   grid_cache_ = stem;
+  grid_volume_key_ = volume_key;
   grid_note_ = std::move(note);
 }
 
@@ -497,8 +499,10 @@ void SoftwareRenderer::grid_note(const std::string& line) {
 // Only the default grids are kept: row order with central differences, what every one-shot
 // render of a scene uses. Bricks and Sobel lanes are built in memory as before.
 PaddedVolume SoftwareRenderer::volume_grids(const Volume& volume) {
-  volume_source_ =
-      grid_cache_.empty() ? 0 : content_hash(volume.hu.data(), volume.hu.size() * sizeof(int16_t));
+  volume_source_ = grid_cache_.empty()     ? 0
+                   : grid_volume_key_ != 0 ? grid_volume_key_
+                                           : volume_content_key(volume);
+  grid_volume_key_ = 0;  // it names that one volume only
   if (grid_cache_.empty() || grid_order() != GridOrder::kRows || sobel_records_) {
     return pad_volume(volume, grid_order(), brick_log2_, sobel_records_);
   }

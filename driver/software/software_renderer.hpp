@@ -32,8 +32,8 @@ class SoftwareRenderer final : public Renderer {
   void set_transfer_function(const TransferFunction& tf) override;
   void set_lighting(const Lighting& lighting) override;
   void set_effects(const Effects& effects) override;
-  void set_grid_cache(const std::string& stem,
-                      std::function<void(const std::string&)> note) override;
+  void set_grid_cache(const std::string& stem, std::function<void(const std::string&)> note,
+                      uint64_t volume_key) override;
   Frame render(const Camera& camera, int width, int height) override;
 
   // render(), and also each ray's iterations, row-major, for tests of the iteration bound.
@@ -81,7 +81,8 @@ class SoftwareRenderer final : public Renderer {
   ZbufferOptions zbuffer_options_;
   tbb::task_arena arena_;
 
-  std::string grid_cache_;  // set_grid_cache()'s stem; empty: none
+  std::string grid_cache_;        // set_grid_cache()'s stem; empty: none
+  uint64_t grid_volume_key_ = 0;  // set_grid_cache()'s volume key, for the next set_volume()
   std::function<void(const std::string&)> grid_note_;
   std::string last_grid_note_;
   std::shared_ptr<const Volume> volume_;

@@ -709,7 +709,8 @@ GridCacheRun render_cached(const std::string& stem, std::shared_ptr<const Distan
                            LeapMode mode = LeapMode::kLossless) {
   SoftwareRenderer r(RendererOptions{});
   GridCacheRun out;
-  r.set_grid_cache(stem, [&out](const std::string& line) { out.notes.push_back(line); });
+  r.set_grid_cache(
+      stem, [&out](const std::string& line) { out.notes.push_back(line); }, 0);
   r.set_volume(tube().volume);
   r.set_distance_field(std::move(field));
   r.set_transfer_function(transfer_function_preset("wall"));
@@ -840,7 +841,8 @@ TEST(SoftwareRendererGridCache, CorruptOrStaleFilesAreRebuiltWithANote) {
   // Another volume under the same name: every kept grid is stale.
   SoftwareRenderer r(RendererOptions{});
   std::vector<std::string> notes;
-  r.set_grid_cache(dir.stem(), [&notes](const std::string& line) { notes.push_back(line); });
+  r.set_grid_cache(
+      dir.stem(), [&notes](const std::string& line) { notes.push_back(line); }, 0);
   auto other = std::make_shared<Volume>(*tube().volume);
   other->hu[other->hu.size() / 2] += 1;
   r.set_volume(other);

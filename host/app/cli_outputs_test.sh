@@ -230,6 +230,22 @@ ok env LEAPCAST_GRID_CACHE=off "$bin" render "$scene" --method leap --size 40x40
 cmp -s g6.png g7.png || fail "g6.png differs from the render without a grid cache"
 refused "LEAPCAST_GRID_CACHE" env LEAPCAST_GRID_CACHE=bogus $grender -o g5.png
 absent g5.png
+# prep writes the grid cache itself (the pipe is below the size rule, so only when asked): the
+# first render after it maps every file and writes or replaces none (rename makes a new inode).
+rm -f ph/pipe.*.grid
+ok "$bin" prep ph/pipe.nrrd
+absent ph/pipe.records.grid
+ok env LEAPCAST_GRID_CACHE=on "$bin" prep ph/pipe.nrrd
+grep -q '^grid cache: 5 files' out.txt || fail "prep did not report its grid cache: $(cat out.txt)"
+for f in records cellmax dsunits fieldcheck celldist-bricks-424; do
+  [ -f ph/pipe.$f.grid ] || fail "prep kept no $f grid"
+done
+kept=$(stat -c '%n %i %s %Y' ph/pipe.*.grid)
+ok env LEAPCAST_GRID_CACHE=on $grender -o g8.png --stats g8.json
+grep -q '"grid_cache_volume": 1' g8.json || fail "the records prep wrote were not mapped"
+grep -q '"grid_cache_ds": 1' g8.json || fail "the Ds units prep wrote were not mapped"
+[ "$kept" = "$(stat -c '%n %i %s %Y' ph/pipe.*.grid)" ] || fail "the first render after prep wrote grid files"
+cmp -s g0.png g8.png || fail "g8.png differs from the render without a grid cache"
 
 no_temps
 echo "cli_outputs_test: all passed"

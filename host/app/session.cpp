@@ -2,9 +2,11 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <optional>
 #include <string>
 
+#include "leapcast/content_hash.hpp"
 #include "leapcast/io/memory_budget.hpp"
 #include "leapcast/io/volume_io.hpp"
 #include "leapcast/prep/cleanse.hpp"
@@ -133,7 +135,10 @@ LoadedScene load_scene_data(const scene::Scene& s, Progress& progress, int threa
   }
   if (!out.field && leaps && !need_field && !out.grid_cache.empty() && s.volume.phantom.empty() &&
       !filtered) {
-    std::optional<DistanceField> d = prep::deferred_prepared_field(cache_name, *out.volume);
+    // The volume is final here (cleansed, never filtered): its key serves the grid cache too.
+    out.volume_key = volume_content_key(*out.volume);
+    std::optional<DistanceField> d =
+        prep::deferred_prepared_field(cache_name, *out.volume, out.volume_key);
     if (d) {
       out.field = std::make_shared<DistanceField>(std::move(*d));
       out.field_source = "cache";
@@ -166,16 +171,29 @@ namespace {
 // keeps cell_max in row order too (2), plus the cell distance's row-order copy when leaping (1).
 // exact, systemc and rtl: the 12-bit voxel and Ds images 2 + 2, their banked device copies 2 + 2
 // and the padded banks 2 + 2.
+// Grids the software renderer will map from the grid cache (`grid_cache`, row order, central
+// differences) cost no memory of their own: only the pages a frame touches, which the kernel can
+// drop again. A file that is there but then rejected is rebuilt beyond this estimate.
 double render_bytes_per_voxel(const std::string& backend,
-                              const std::map<std::string, std::string>& params, bool leaps) {
+                              const std::map<std::string, std::string>& params, bool leaps,
+                              const std::string& grid_cache, bool sobel) {
   if (backend != "software") return 12.0;
   const auto param = [&params](const std::string& name) {
     const auto it = params.find(name);
     return it == params.end() ? std::string() : it->second;
   };
   const bool bricks = param("layout").rfind("bricks", 0) == 0;
-  double b = 10.0;
-  if (leaps) b += 3.0 + (param("cell_distance") == "exact" ? 2.0 : 0.0);
+  const bool cached = !grid_cache.empty() && !bricks;
+  const auto kept = [&](const char* suffix) {
+    std::error_code ec;
+    return cached && std::filesystem::is_regular_file(grid_cache + suffix, ec);
+  };
+  const bool mapped_volume = !sobel && kept(".records.grid") && kept(".cellmax.grid");
+  double b = mapped_volume ? 0.0 : 10.0;
+  if (leaps) {
+    b +=
+        (kept(".dsunits.grid") ? 0.0 : 2.0) + 1.0 + (param("cell_distance") == "exact" ? 2.0 : 0.0);
+  }
   if (bricks) b += 10.0 + (leaps ? 1.0 : 0.0);
   return b;
 }
@@ -189,12 +207,15 @@ void configure_renderer(Renderer& r, const LoadedScene& s,
   const bool leaps = m != LeapMode::kPure && m != LeapMode::kZbuffer;
   // The grids are padded by an apron of up to two voxels on each side.
   io::check_memory(
-      io::grid_bytes(d + glm::ivec3(4), render_bytes_per_voxel(r.name(), params, leaps)),
+      io::grid_bytes(d + glm::ivec3(4),
+                     render_bytes_per_voxel(r.name(), params, leaps, s.grid_cache,
+                                            s.scene.effects.gradient == Gradient::kSobel)),
       "the " + r.name() + " renderer for a " + std::to_string(d.x) + "x" + std::to_string(d.y) +
           "x" + std::to_string(d.z) + " volume");
-  r.set_grid_cache(s.grid_cache, [](const std::string& line) {
-    std::fprintf(stderr, "leapcast: %s\n", line.c_str());
-  });
+  r.set_grid_cache(
+      s.grid_cache,
+      [](const std::string& line) { std::fprintf(stderr, "leapcast: %s\n", line.c_str()); },
+      s.volume_key);
   r.set_volume(s.volume);
   std::shared_ptr<const DistanceField> field = s.field;
   // Only the software backend renders a deferred field from its kept grids.

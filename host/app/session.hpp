@@ -22,6 +22,9 @@ struct LoadedScene {
   // The prep cache's path stem (<dir>/<name>) where the renderer may keep its grids as mapped
   // files (Renderer::set_grid_cache); empty for phantoms, filtered volumes and small volumes.
   std::string grid_cache;
+  // volume_content_key(*volume) when loading computed it (to find the prep cache), else 0: the
+  // renderer then hashes the volume itself for its grid cache.
+  uint64_t volume_key = 0;
 };
 
 // Volumes with fewer voxels than this build their grids in a few milliseconds and do not get a

@@ -16,6 +16,7 @@
 #include <xxhash.h>
 #include <nlohmann/json.hpp>
 
+#include "leapcast/content_hash.hpp"
 #include "leapcast/io/output_file.hpp"
 #include "leapcast/io/volume_io.hpp"
 #include "leapcast/prep/prep.hpp"
@@ -91,6 +92,7 @@ nlohmann::json manifest_of(const Volume& v, uint64_t hash, const LumenOptions& o
   const LumenStats& s = r.lumen;
   return {{"leapcast_prep_manifest", kManifestVersion},
           {"volume_hash", hex(hash)},
+          {"volume_xxh3", hex(volume_content_key(v))},
           {"dims", vec(v.dims)},
           {"spacing_mm", vec(v.spacing_mm)},
           {"origin_mm", vec(v.origin_mm)},
@@ -327,7 +329,7 @@ std::optional<DistanceField> deferred_cached_field(const std::string& ds_path) {
 }
 
 std::optional<DistanceField> deferred_prepared_field(const std::string& volume_path,
-                                                     const Volume& volume,
+                                                     const Volume& volume, uint64_t volume_key,
                                                      const PrepOptions& options,
                                                      const std::string& cache_dir) {
   const CachePaths paths = cache_paths(volume_path, cache_dir);
@@ -336,8 +338,12 @@ std::optional<DistanceField> deferred_prepared_field(const std::string& volume_p
   try {
     std::ifstream in(paths.manifest);
     const nlohmann::json m = nlohmann::json::parse(in);
-    if (m.at("leapcast_prep_manifest").get<int>() != kManifestVersion ||
-        m.at("volume_hash").get<std::string>() != hex(volume_hash(volume)) ||
+    // The manifest's own hash of the volume: the XXH3 key the caller has, or else the older one.
+    const bool same_volume =
+        m.contains("volume_xxh3")
+            ? m.at("volume_xxh3").get<std::string>() == hex(volume_key)
+            : m.at("volume_hash").get<std::string>() == hex(volume_hash(volume));
+    if (m.at("leapcast_prep_manifest").get<int>() != kManifestVersion || !same_volume ||
         ivec(m.at("dims")) != volume.dims ||
         !same_spacing(dvec(m.at("spacing_mm")), volume.spacing_mm) ||
         m.at("lumen_options") != options_json(options.lumen)) {
@@ -361,6 +367,17 @@ PrepResult prepare_cached(const std::string& volume_path, const Volume& volume,
   PrepResult cached;
   std::string why;
   if (try_load(volume, hash, options.lumen, paths, cached, why)) {
+    // A manifest from before "volume_xxh3" gets it, so that later renders hash the volume once.
+    bool has_key = true;
+    try {
+      std::ifstream in(paths.manifest);
+      has_key = nlohmann::json::parse(in).contains("volume_xxh3");
+    } catch (const nlohmann::json::exception&) {
+    }
+    if (!has_key) {
+      io::write_file(paths.manifest,
+                     manifest_of(volume, hash, options.lumen, cached, paths).dump(2) + "\n");
+    }
     report(1.0);
     return cached;
   }

@@ -1,6 +1,7 @@
 // The Renderer API: the one interface every backend implements and every host program uses.
 #pragma once
 
+#include <cstdint>
 #include <functional>
 #include <map>
 #include <memory>
@@ -62,8 +63,11 @@ class Renderer {
   // building (software: docs/preprocessing.md). `note` gets one line whenever a kept file is
   // rejected and rebuilt, or cannot be written. Call before set_volume(); an empty stem turns it
   // off. Backends without such grids ignore it.
+  // `volume_key`, when not 0, is volume_content_key() (leapcast/content_hash.hpp) of the volume
+  // the next set_volume() gets, which the caller computed already: it is not hashed again.
   virtual void set_grid_cache(const std::string& /*stem*/,
-                              std::function<void(const std::string&)> /*note*/) {}
+                              std::function<void(const std::string&)> /*note*/,
+                              uint64_t /*volume_key*/) {}
 
   // Renders one frame. Throws InputError for an invalid camera or size, std::logic_error if no
   // volume was set.

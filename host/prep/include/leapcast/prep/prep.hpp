@@ -89,9 +89,12 @@ std::string check_cached_field(const std::string& ds_path, const DistanceField& 
 std::optional<DistanceField> deferred_cached_field(const std::string& ds_path);
 // prepare_cached()'s field as deferred_cached_field() gives it, when the cache's manifest matches
 // this volume (its hash, dims, spacing) and these options; nullopt otherwise (then call
-// prepare_cached(), which says why it rebuilds).
+// prepare_cached(), which says why it rebuilds). `volume_key` is volume_content_key(volume)
+// (leapcast/content_hash.hpp), which a manifest records as "volume_xxh3" so that a caller that
+// hashed the volume for the renderer's grid cache does not hash it a second way; a manifest
+// without it is checked by volume_hash().
 std::optional<DistanceField> deferred_prepared_field(const std::string& volume_path,
-                                                     const Volume& volume,
+                                                     const Volume& volume, uint64_t volume_key,
                                                      const PrepOptions& options = {},
                                                      const std::string& cache_dir = "");
 
