@@ -246,6 +246,15 @@ grep -q '"grid_cache_volume": 1' g8.json || fail "the records prep wrote were no
 grep -q '"grid_cache_ds": 1' g8.json || fail "the Ds units prep wrote were not mapped"
 [ "$kept" = "$(stat -c '%n %i %s %Y' ph/pipe.*.grid)" ] || fail "the first render after prep wrote grid files"
 cmp -s g0.png g8.png || fail "g8.png differs from the render without a grid cache"
+# So does `phantom --prep`, for the scene it writes.
+ok env LEAPCAST_GRID_CACHE=on "$bin" phantom pipe -o phg --size 64x64x48 --prep
+grep -q '^grid cache: 5 files' out.txt || fail "phantom --prep did not report its grid cache: $(cat out.txt)"
+kept=$(stat -c '%n %i %s %Y' phg/pipe.*.grid)
+ok env LEAPCAST_GRID_CACHE=on "$bin" render phg/scene.json --method leap --size 40x40 -o g9.png --stats g9.json
+grep -q '"grid_cache_volume": 1' g9.json || fail "the records phantom --prep wrote were not mapped"
+[ "$kept" = "$(stat -c '%n %i %s %Y' phg/pipe.*.grid)" ] || fail "the first render after phantom --prep wrote grid files"
+ok env LEAPCAST_GRID_CACHE=off "$bin" render phg/scene.json --method leap --size 40x40 -o g10.png
+cmp -s g9.png g10.png || fail "g9.png differs from the render without a grid cache"
 
 no_temps
 echo "cli_outputs_test: all passed"

@@ -1,5 +1,6 @@
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <sstream>
 #include <vector>
 
@@ -12,6 +13,7 @@
 #include "leapcast/prep/prep.hpp"
 #include "leapcast/scene/scene.hpp"
 #include "progress.hpp"
+#include "session.hpp"
 
 namespace leapcast::app {
 
@@ -84,9 +86,10 @@ int run_phantom(const PhantomArgs& a) {
   io::write_volume(ph.volume, vol_path);
   progress.finish("write volume");
   imageio::write_text_file(sidecar_path, ph.sidecar.dump(2) + "\n");
+  std::optional<prep::PrepResult> prepared;
   if (a.prep) {
-    prep::prepare_cached(vol_path, ph.volume, {}, "",
-                         [&](const std::string& s, double f) { progress.update(s, f); });
+    prepared = prep::prepare_cached(vol_path, ph.volume, {}, "",
+                                    [&](const std::string& s, double f) { progress.update(s, f); });
     progress.finish("prep");
   }
   scene::Scene s;
@@ -94,8 +97,15 @@ int run_phantom(const PhantomArgs& a) {
   s.camera = ph.camera;
   scene::save_scene(s, scene_path);
   outputs.keep();
+  // As `leapcast prep` does: the first render of the scene maps its grids.
+  std::string grid_line;
+  if (prepared) {
+    const std::string grids = grid_cache_stem(s.volume.path, false, ph.volume.hu.size());
+    if (!grids.empty()) grid_line = write_prep_grid_cache(grids, ph.volume, *prepared, s, progress);
+  }
   std::printf("wrote %s (%dx%dx%d), %s.json and %s\n", vol_path.c_str(), ph.volume.dims.x,
               ph.volume.dims.y, ph.volume.dims.z, a.kind.c_str(), scene_path.c_str());
+  if (!grid_line.empty()) std::fputs(grid_line.c_str(), stdout);
   return 0;
 }
 

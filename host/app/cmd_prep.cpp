@@ -2,7 +2,6 @@
 #include <filesystem>
 
 #include "commands.hpp"
-#include "leapcast/grid_cache.hpp"
 #include "leapcast/io/output_file.hpp"
 #include "leapcast/io/volume_io.hpp"
 #include "leapcast/prep/prep.hpp"
@@ -66,23 +65,7 @@ int run_prep(const PrepArgs& a) {
   std::string grid_line;
   if (!grids.empty() && fs::path(grids).lexically_normal() ==
                             (fs::absolute(ds).parent_path() / stem).lexically_normal()) {
-    r.mask = decltype(r.mask)();  // the mask is on disk; the grids need only the volume and Ds
-    const auto g0 = std::chrono::steady_clock::now();
-    try {
-      const GridCacheWritten w =
-          write_grid_cache(grids, v, std::move(r.field), s.transfer_function, s.effects.step_mm,
-                           [&](double f) { progress.update("grid cache", f); });
-      progress.finish("grid cache");
-      if (!w.note.empty()) std::fprintf(stderr, "leapcast: grid cache: %s\n", w.note.c_str());
-      char buf[96];
-      std::snprintf(buf, sizeof buf, "grid cache: %zu files, %.2f GB in %.2f s: ", w.files.size(),
-                    double(w.bytes) / 1e9,
-                    std::chrono::duration<double>(std::chrono::steady_clock::now() - g0).count());
-      grid_line = buf + grids + ".*.grid\n";
-    } catch (const std::runtime_error& e) {
-      progress.finish("grid cache");
-      std::fprintf(stderr, "leapcast: %s; the first render builds the grids\n", e.what());
-    }
+    grid_line = write_prep_grid_cache(grids, v, r, s, progress);
   }
 
   std::printf(

@@ -1,5 +1,6 @@
 #include "session.hpp"
 
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -7,6 +8,7 @@
 #include <string>
 
 #include "leapcast/content_hash.hpp"
+#include "leapcast/grid_cache.hpp"
 #include "leapcast/io/memory_budget.hpp"
 #include "leapcast/io/volume_io.hpp"
 #include "leapcast/prep/cleanse.hpp"
@@ -45,6 +47,29 @@ std::string grid_cache_stem(const std::string& volume_path, bool cleansed, size_
   if (mode == "off" || (mode == "auto" && voxels < kGridCacheMinVoxels)) return "";
   return stem_of(
       prep::cache_paths(cleansed ? cleansed_cache_name(volume_path) : volume_path).distance_field);
+}
+
+std::string write_prep_grid_cache(const std::string& stem, const Volume& volume,
+                                  prep::PrepResult& prepared, const scene::Scene& scene,
+                                  Progress& progress) {
+  prepared.mask = decltype(prepared.mask)();  // on disk already; the grids need volume and Ds
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    const GridCacheWritten w = write_grid_cache(
+        stem, volume, std::move(prepared.field), scene.transfer_function, scene.effects.step_mm,
+        [&](double f) { progress.update("grid cache", f); });
+    progress.finish("grid cache");
+    if (!w.note.empty()) std::fprintf(stderr, "leapcast: grid cache: %s\n", w.note.c_str());
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "grid cache: %zu files, %.2f GB in %.2f s: ", w.files.size(),
+                  double(w.bytes) / 1e9,
+                  std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    return buf + stem + ".*.grid\n";
+  } catch (const std::runtime_error& e) {
+    progress.finish("grid cache");
+    std::fprintf(stderr, "leapcast: %s; the first render builds the grids\n", e.what());
+    return "";
+  }
 }
 
 LoadedScene load_scene_data(const scene::Scene& s, Progress& progress, int threads,

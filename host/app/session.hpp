@@ -7,6 +7,7 @@
 #include <string>
 
 #include "leapcast/prep/cleanse.hpp"
+#include "leapcast/prep/prep.hpp"
 #include "leapcast/renderer.hpp"
 #include "leapcast/scene/scene.hpp"
 #include "progress.hpp"
@@ -36,6 +37,14 @@ inline constexpr size_t kGridCacheMinVoxels = size_t(1) << 24;
 // LEAPCAST_GRID_CACHE (auto, on or off; anything else is an InputError) says so. The renderer
 // maps and `leapcast prep` writes the files under it.
 std::string grid_cache_stem(const std::string& volume_path, bool cleansed, size_t voxels);
+
+// After prep: writes the grid cache under `stem` for a render of `scene` (its TF and step), from
+// the prep result, whose mask and field it releases (write_grid_cache, leapcast/grid_cache.hpp).
+// Returns the line to print ("grid cache: 5 files, ..."), or "" after a one-line note on stderr
+// when a file could not be written (the first render then builds the grids).
+std::string write_prep_grid_cache(const std::string& stem, const Volume& volume,
+                                  prep::PrepResult& prepared, const scene::Scene& scene,
+                                  Progress& progress);
 
 // Loads the scene's volume (reading the file or generating the phantom) and its Ds: the scene's
 // explicit field, else the prep cache beside the volume, else computed now (and cached when the
