@@ -255,6 +255,10 @@ grep -q '"grid_cache_volume": 1' g9.json || fail "the records phantom --prep wro
 [ "$kept" = "$(stat -c '%n %i %s %Y' phg/pipe.*.grid)" ] || fail "the first render after phantom --prep wrote grid files"
 ok env LEAPCAST_GRID_CACHE=off "$bin" render phg/scene.json --method leap --size 40x40 -o g10.png
 cmp -s g9.png g10.png || fail "g9.png differs from the render without a grid cache"
+# The memory check counts no grid that will be mapped: 2 MiB is enough with the files, not without.
+ok env LEAPCAST_MEMORY_LIMIT=2M LEAPCAST_GRID_CACHE=on "$bin" render phg/scene.json --method leap --size 40x40 -o g11.png
+refused "the software renderer" env LEAPCAST_MEMORY_LIMIT=2M LEAPCAST_GRID_CACHE=off "$bin" render phg/scene.json --method leap --size 40x40 -o g12.png
+absent g12.png
 
 no_temps
 echo "cli_outputs_test: all passed"
