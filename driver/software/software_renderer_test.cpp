@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -15,6 +16,7 @@
 #include <glm/geometric.hpp>
 
 #include "leap_packet.hpp"
+#include "leapcast/grid_cache.hpp"
 #include "leapcast/volume.hpp"
 #include "packet_walk.hpp"
 #include "test_volumes.hpp"
@@ -816,7 +818,8 @@ GridCacheRun render_cached(const std::string& stem, std::shared_ptr<const Distan
                            LeapMode mode = LeapMode::kLossless) {
   SoftwareRenderer r(RendererOptions{});
   GridCacheRun out;
-  r.set_grid_cache(stem, [&out](const std::string& line) { out.notes.push_back(line); });
+  r.set_grid_cache(
+      stem, [&out](const std::string& line) { out.notes.push_back(line); }, 0);
   r.set_volume(tube().volume);
   r.set_distance_field(std::move(field));
   r.set_transfer_function(transfer_function_preset("wall"));
@@ -892,6 +895,39 @@ TEST(SoftwareRendererGridCache, DeferredFieldIsLoadedOnlyWithoutKeptGrids) {
   EXPECT_TRUE(plain.frame.image.rgba == third.frame.image.rgba);
 }
 
+// Grids written ahead by prep (write_grid_cache) are mapped by the first render, which then builds,
+// loads and writes nothing and gives the image of a render without a cache.
+TEST(SoftwareRendererGridCache, GridsWrittenByPrepAreMappedByTheFirstRender) {
+  const CacheDir dir;
+  const GridCacheRun plain = render_cached("", tube().field);
+  const GridCacheWritten w = write_grid_cache(dir.stem(), *tube().volume, *tube().field,
+                                              transfer_function_preset("wall"), Effects{}.step_mm);
+  EXPECT_EQ(w.note, "");
+  EXPECT_EQ(w.files.size(), 5u);
+  std::map<std::string, std::filesystem::file_time_type> before;
+  for (const auto& e : std::filesystem::directory_iterator(dir.path))
+    before[e.path().string()] = e.last_write_time();
+  int loads = 0;
+  auto f = std::make_shared<DistanceField>(*tube().field);
+  f->ds_mm.clear();
+  f->content_key = field_key(*tube().field);
+  f->load = [&loads] {
+    ++loads;
+    return *tube().field;
+  };
+  const GridCacheRun first = render_cached(dir.stem(), f);
+  EXPECT_TRUE(first.notes.empty());
+  EXPECT_EQ(loads, 0);
+  EXPECT_EQ(first.frame.stats.counters.at("grid_cache_volume"), 1.0);
+  EXPECT_EQ(first.frame.stats.counters.at("grid_cache_ds"), 1.0);
+  EXPECT_EQ(first.frame.stats.leap_status, "valid");
+  EXPECT_TRUE(plain.frame.image.rgba == first.frame.image.rgba);
+  std::map<std::string, std::filesystem::file_time_type> after;
+  for (const auto& e : std::filesystem::directory_iterator(dir.path))
+    after[e.path().string()] = e.last_write_time();
+  EXPECT_EQ(before, after);  // nothing written or replaced
+}
+
 TEST(SoftwareRendererGridCache, CorruptOrStaleFilesAreRebuiltWithANote) {
   const CacheDir dir;
   const GridCacheRun plain = render_cached("", tube().field);
@@ -914,7 +950,8 @@ TEST(SoftwareRendererGridCache, CorruptOrStaleFilesAreRebuiltWithANote) {
   // Another volume under the same name: every kept grid is stale.
   SoftwareRenderer r(RendererOptions{});
   std::vector<std::string> notes;
-  r.set_grid_cache(dir.stem(), [&notes](const std::string& line) { notes.push_back(line); });
+  r.set_grid_cache(
+      dir.stem(), [&notes](const std::string& line) { notes.push_back(line); }, 0);
   auto other = std::make_shared<Volume>(*tube().volume);
   other->hu[other->hu.size() / 2] += 1;
   r.set_volume(other);

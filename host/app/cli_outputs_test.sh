@@ -230,6 +230,35 @@ ok env LEAPCAST_GRID_CACHE=off "$bin" render "$scene" --method leap --size 40x40
 cmp -s g6.png g7.png || fail "g6.png differs from the render without a grid cache"
 refused "LEAPCAST_GRID_CACHE" env LEAPCAST_GRID_CACHE=bogus $grender -o g5.png
 absent g5.png
+# prep writes the grid cache itself (the pipe is below the size rule, so only when asked): the
+# first render after it maps every file and writes or replaces none (rename makes a new inode).
+rm -f ph/pipe.*.grid
+ok "$bin" prep ph/pipe.nrrd
+absent ph/pipe.records.grid
+ok env LEAPCAST_GRID_CACHE=on "$bin" prep ph/pipe.nrrd
+grep -q '^grid cache: 5 files' out.txt || fail "prep did not report its grid cache: $(cat out.txt)"
+for f in records cellmax dsunits fieldcheck celldist-bricks-424; do
+  [ -f ph/pipe.$f.grid ] || fail "prep kept no $f grid"
+done
+kept=$(stat -c '%n %i %s %Y' ph/pipe.*.grid)
+ok env LEAPCAST_GRID_CACHE=on $grender -o g8.png --stats g8.json
+grep -q '"grid_cache_volume": 1' g8.json || fail "the records prep wrote were not mapped"
+grep -q '"grid_cache_ds": 1' g8.json || fail "the Ds units prep wrote were not mapped"
+[ "$kept" = "$(stat -c '%n %i %s %Y' ph/pipe.*.grid)" ] || fail "the first render after prep wrote grid files"
+cmp -s g0.png g8.png || fail "g8.png differs from the render without a grid cache"
+# So does `phantom --prep`, for the scene it writes.
+ok env LEAPCAST_GRID_CACHE=on "$bin" phantom pipe -o phg --size 64x64x48 --prep
+grep -q '^grid cache: 5 files' out.txt || fail "phantom --prep did not report its grid cache: $(cat out.txt)"
+kept=$(stat -c '%n %i %s %Y' phg/pipe.*.grid)
+ok env LEAPCAST_GRID_CACHE=on "$bin" render phg/scene.json --method leap --size 40x40 -o g9.png --stats g9.json
+grep -q '"grid_cache_volume": 1' g9.json || fail "the records phantom --prep wrote were not mapped"
+[ "$kept" = "$(stat -c '%n %i %s %Y' phg/pipe.*.grid)" ] || fail "the first render after phantom --prep wrote grid files"
+ok env LEAPCAST_GRID_CACHE=off "$bin" render phg/scene.json --method leap --size 40x40 -o g10.png
+cmp -s g9.png g10.png || fail "g9.png differs from the render without a grid cache"
+# The memory check counts no grid that will be mapped: 2 MiB is enough with the files, not without.
+ok env LEAPCAST_MEMORY_LIMIT=2M LEAPCAST_GRID_CACHE=on "$bin" render phg/scene.json --method leap --size 40x40 -o g11.png
+refused "the software renderer" env LEAPCAST_MEMORY_LIMIT=2M LEAPCAST_GRID_CACHE=off "$bin" render phg/scene.json --method leap --size 40x40 -o g12.png
+absent g12.png
 
 no_temps
 echo "cli_outputs_test: all passed"

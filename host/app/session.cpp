@@ -1,10 +1,14 @@
 #include "session.hpp"
 
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <optional>
 #include <string>
 
+#include "leapcast/content_hash.hpp"
+#include "leapcast/grid_cache.hpp"
 #include "leapcast/io/memory_budget.hpp"
 #include "leapcast/io/volume_io.hpp"
 #include "leapcast/prep/cleanse.hpp"
@@ -25,7 +29,48 @@ std::string cleansed_cache_name(const std::string& volume_path) {
   return ds + ".cleansed.nrrd";
 }
 
+const char* const kDsSuffix = ".ds.nrrd";
+
+// cache_paths()'s stem: the Ds file's path without its suffix.
+std::string stem_of(const std::string& ds) {
+  return ds.substr(0, ds.size() - std::string(kDsSuffix).size());
+}
+
 }  // namespace
+
+std::string grid_cache_stem(const std::string& volume_path, bool cleansed, size_t voxels) {
+  const char* env = std::getenv("LEAPCAST_GRID_CACHE");
+  const std::string mode = env ? env : "auto";
+  if (mode != "auto" && mode != "on" && mode != "off") {
+    throw InputError("LEAPCAST_GRID_CACHE must be auto, on or off, got '" + mode + "'");
+  }
+  if (mode == "off" || (mode == "auto" && voxels < kGridCacheMinVoxels)) return "";
+  return stem_of(
+      prep::cache_paths(cleansed ? cleansed_cache_name(volume_path) : volume_path).distance_field);
+}
+
+std::string write_prep_grid_cache(const std::string& stem, const Volume& volume,
+                                  prep::PrepResult& prepared, const scene::Scene& scene,
+                                  Progress& progress) {
+  prepared.mask = decltype(prepared.mask)();  // on disk already; the grids need volume and Ds
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    const GridCacheWritten w = write_grid_cache(
+        stem, volume, std::move(prepared.field), scene.transfer_function, scene.effects.step_mm,
+        [&](double f) { progress.update("grid cache", f); });
+    progress.finish("grid cache");
+    if (!w.note.empty()) std::fprintf(stderr, "leapcast: grid cache: %s\n", w.note.c_str());
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "grid cache: %zu files, %.2f GB in %.2f s: ", w.files.size(),
+                  double(w.bytes) / 1e9,
+                  std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    return buf + stem + ".*.grid\n";
+  } catch (const std::runtime_error& e) {
+    progress.finish("grid cache");
+    std::fprintf(stderr, "leapcast: %s; the first render builds the grids\n", e.what());
+    return "";
+  }
+}
 
 LoadedScene load_scene_data(const scene::Scene& s, Progress& progress, int threads,
                             bool need_field) {
@@ -72,19 +117,12 @@ LoadedScene load_scene_data(const scene::Scene& s, Progress& progress, int threa
     out.volume = std::make_shared<Volume>(prep::cleanse_volume(*out.volume, co, &out.cleansed));
     progress.finish("cleanse");
   }
+  // The name the prep cache of this file (or of its cleansed volume) goes by, worked out once.
+  const std::string cache_name =
+      s.volume.phantom.empty() ? (s.cleanse.on ? cleansed_cache_name(s.volume.path) : s.volume.path)
+                               : std::string();
   if (s.volume.phantom.empty() && !filtered) {
-    const char* env = std::getenv("LEAPCAST_GRID_CACHE");
-    const std::string mode = env ? env : "auto";
-    if (mode != "auto" && mode != "on" && mode != "off") {
-      throw InputError("LEAPCAST_GRID_CACHE must be auto, on or off, got '" + mode + "'");
-    }
-    const size_t voxels = out.volume->hu.size();
-    if (mode == "on" || (mode == "auto" && voxels >= kGridCacheMinVoxels)) {
-      std::string ds =
-          prep::cache_paths(s.cleanse.on ? cleansed_cache_name(s.volume.path) : s.volume.path)
-              .distance_field;
-      out.grid_cache = ds.substr(0, ds.size() - std::string(".ds.nrrd").size());
-    }
+    out.grid_cache = grid_cache_stem(s.volume.path, s.cleanse.on, out.volume->hu.size());
   }
   const bool leaps = s.effects.leap != LeapMode::kPure && s.effects.leap != LeapMode::kZbuffer;
   // A scene's explicit Ds describes the volume as read, not the cleansed or resampled one. A
@@ -122,8 +160,10 @@ LoadedScene load_scene_data(const scene::Scene& s, Progress& progress, int threa
   }
   if (!out.field && leaps && !need_field && !out.grid_cache.empty() && s.volume.phantom.empty() &&
       !filtered) {
-    std::optional<DistanceField> d = prep::deferred_prepared_field(
-        s.cleanse.on ? cleansed_cache_name(s.volume.path) : s.volume.path, *out.volume);
+    // The volume is final here (cleansed, never filtered): its key serves the grid cache too.
+    out.volume_key = volume_content_key(*out.volume);
+    std::optional<DistanceField> d =
+        prep::deferred_prepared_field(cache_name, *out.volume, out.volume_key);
     if (d) {
       out.field = std::make_shared<DistanceField>(std::move(*d));
       out.field_source = "cache";
@@ -132,12 +172,9 @@ LoadedScene load_scene_data(const scene::Scene& s, Progress& progress, int threa
   if (!out.field && leaps) {
     // The cache is keyed to the file's own voxels: a filtered volume is prepared afresh, and a
     // cleansed one has its own cache beside the file's (<stem>.cleansed.ds.nrrd and so on).
-    prep::PrepResult r =
-        s.volume.phantom.empty() && !filtered
-            ? prep::prepare_cached(
-                  s.cleanse.on ? cleansed_cache_name(s.volume.path) : s.volume.path, *out.volume,
-                  {}, "", stage)
-            : prep::prepare(*out.volume, {}, stage);
+    prep::PrepResult r = s.volume.phantom.empty() && !filtered
+                             ? prep::prepare_cached(cache_name, *out.volume, {}, "", stage)
+                             : prep::prepare(*out.volume, {}, stage);
     progress.finish("prep");
     if (!r.cache_note.empty())
       std::fprintf(stderr, "leapcast: %s; rebuilt\n", r.cache_note.c_str());
@@ -159,16 +196,29 @@ namespace {
 // keeps cell_max in row order too (2), plus the cell distance's row-order copy when leaping (1).
 // exact, systemc and rtl: the 12-bit voxel and Ds images 2 + 2, their banked device copies 2 + 2
 // and the padded banks 2 + 2.
+// Grids the software renderer will map from the grid cache (`grid_cache`, row order, central
+// differences) cost no memory of their own: only the pages a frame touches, which the kernel can
+// drop again. A file that is there but then rejected is rebuilt beyond this estimate.
 double render_bytes_per_voxel(const std::string& backend,
-                              const std::map<std::string, std::string>& params, bool leaps) {
+                              const std::map<std::string, std::string>& params, bool leaps,
+                              const std::string& grid_cache, bool sobel) {
   if (backend != "software") return 12.0;
   const auto param = [&params](const std::string& name) {
     const auto it = params.find(name);
     return it == params.end() ? std::string() : it->second;
   };
   const bool bricks = param("layout").rfind("bricks", 0) == 0;
-  double b = 10.0;
-  if (leaps) b += 3.0 + (param("cell_distance") == "exact" ? 2.0 : 0.0);
+  const bool cached = !grid_cache.empty() && !bricks;
+  const auto kept = [&](const char* suffix) {
+    std::error_code ec;
+    return cached && std::filesystem::is_regular_file(grid_cache + suffix, ec);
+  };
+  const bool mapped_volume = !sobel && kept(".records.grid") && kept(".cellmax.grid");
+  double b = mapped_volume ? 0.0 : 10.0;
+  if (leaps) {
+    b +=
+        (kept(".dsunits.grid") ? 0.0 : 2.0) + 1.0 + (param("cell_distance") == "exact" ? 2.0 : 0.0);
+  }
   if (bricks) b += 10.0 + (leaps ? 1.0 : 0.0);
   return b;
 }
@@ -182,12 +232,15 @@ void configure_renderer(Renderer& r, const LoadedScene& s,
   const bool leaps = m != LeapMode::kPure && m != LeapMode::kZbuffer;
   // The grids are padded by an apron of up to two voxels on each side.
   io::check_memory(
-      io::grid_bytes(d + glm::ivec3(4), render_bytes_per_voxel(r.name(), params, leaps)),
+      io::grid_bytes(d + glm::ivec3(4),
+                     render_bytes_per_voxel(r.name(), params, leaps, s.grid_cache,
+                                            s.scene.effects.gradient == Gradient::kSobel)),
       "the " + r.name() + " renderer for a " + std::to_string(d.x) + "x" + std::to_string(d.y) +
           "x" + std::to_string(d.z) + " volume");
-  r.set_grid_cache(s.grid_cache, [](const std::string& line) {
-    std::fprintf(stderr, "leapcast: %s\n", line.c_str());
-  });
+  r.set_grid_cache(
+      s.grid_cache,
+      [](const std::string& line) { std::fprintf(stderr, "leapcast: %s\n", line.c_str()); },
+      s.volume_key);
   r.set_volume(s.volume);
   std::shared_ptr<const DistanceField> field = s.field;
   // Only the software backend renders a deferred field from its kept grids.

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "leapcast/prep/cleanse.hpp"
+#include "leapcast/prep/prep.hpp"
 #include "leapcast/renderer.hpp"
 #include "leapcast/scene/scene.hpp"
 #include "progress.hpp"
@@ -22,11 +23,28 @@ struct LoadedScene {
   // The prep cache's path stem (<dir>/<name>) where the renderer may keep its grids as mapped
   // files (Renderer::set_grid_cache); empty for phantoms, filtered volumes and small volumes.
   std::string grid_cache;
+  // volume_content_key(*volume) when loading computed it (to find the prep cache), else 0: the
+  // renderer then hashes the volume itself for its grid cache.
+  uint64_t volume_key = 0;
 };
 
 // Volumes with fewer voxels than this build their grids in a few milliseconds and do not get a
 // grid cache, unless LEAPCAST_GRID_CACHE=on (off: never).
 inline constexpr size_t kGridCacheMinVoxels = size_t(1) << 24;
+
+// The prep-cache stem under which a volume file of `voxels` voxels keeps its grid cache (the
+// cleansed volume's under its own), or "" when it gets none: fewer than kGridCacheMinVoxels, or
+// LEAPCAST_GRID_CACHE (auto, on or off; anything else is an InputError) says so. The renderer
+// maps and `leapcast prep` writes the files under it.
+std::string grid_cache_stem(const std::string& volume_path, bool cleansed, size_t voxels);
+
+// After prep: writes the grid cache under `stem` for a render of `scene` (its TF and step), from
+// the prep result, whose mask and field it releases (write_grid_cache, leapcast/grid_cache.hpp).
+// Returns the line to print ("grid cache: 5 files, ..."), or "" after a one-line note on stderr
+// when a file could not be written (the first render then builds the grids).
+std::string write_prep_grid_cache(const std::string& stem, const Volume& volume,
+                                  prep::PrepResult& prepared, const scene::Scene& scene,
+                                  Progress& progress);
 
 // Loads the scene's volume (reading the file or generating the phantom) and its Ds: the scene's
 // explicit field, else the prep cache beside the volume, else computed now (and cached when the
