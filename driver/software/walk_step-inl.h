@@ -437,18 +437,32 @@ struct CellRegister {
     // and eight one-word loads per lane cost less than a gather's eight lanes of address work.
     // The same words a gather would return; the count is the gathers' vector count as before
     // (one vector of up to eight cells), the roofline's measure of the register's reloads.
+    // The changed lanes' cells packed in lane order (a register compress: Zen 4's compressing
+    // store is microcoded), so that the loop below walks them with one running index, and each
+    // lane's one-lane mask is the lowest bit left (blsi), without its lane number.
     alignas(64) int32_t cells[16];
-    _mm512_store_si512(cells, at);
+    _mm512_store_si512(cells, _mm512_maskz_compress_epi32(changed, at));
+    // Corner c + 1 is the word after corner c: the x edges' first words, so that a corner's
+    // address is one of four base registers plus the cell (and 8 bytes).
+    const int64_t *const e0 = records + corner[0], *const e1 = records + corner[2];
+    const int64_t *const e2 = records + corner[4], *const e3 = records + corner[6];
+    int j = 0;
     for (int h = 0; h < 2; ++h) {
       const uint32_t half = (changed >> (8 * h)) & 0xFF;
       if (half == 0) continue;
       __m512i w[8];
       for (int c = 0; c < 8; ++c) w[c] = words[c][h];
-      for (uint32_t m = half; m != 0; m &= m - 1) {
-        const int l = __builtin_ctz(m);
-        const int64_t* p = records + cells[8 * h + l];
-        const __mmask8 k = __mmask8(1u << l);
-        for (int c = 0; c < 8; ++c) w[c] = _mm512_mask_set1_epi64(w[c], k, p[corner[c]]);
+      for (uint32_t m = half; m != 0; m &= m - 1, ++j) {
+        const int64_t at_cell = cells[j];
+        const __mmask8 k = __mmask8(m & (0u - m));
+        w[0] = _mm512_mask_set1_epi64(w[0], k, e0[at_cell]);
+        w[1] = _mm512_mask_set1_epi64(w[1], k, e0[at_cell + 1]);
+        w[2] = _mm512_mask_set1_epi64(w[2], k, e1[at_cell]);
+        w[3] = _mm512_mask_set1_epi64(w[3], k, e1[at_cell + 1]);
+        w[4] = _mm512_mask_set1_epi64(w[4], k, e2[at_cell]);
+        w[5] = _mm512_mask_set1_epi64(w[5], k, e2[at_cell + 1]);
+        w[6] = _mm512_mask_set1_epi64(w[6], k, e3[at_cell]);
+        w[7] = _mm512_mask_set1_epi64(w[7], k, e3[at_cell + 1]);
       }
       for (int c = 0; c < 8; ++c) words[c][h] = w[c];
     }
