@@ -437,9 +437,12 @@ struct CellRegister {
     // and eight one-word loads per lane cost less than a gather's eight lanes of address work.
     // The same words a gather would return; the count is the gathers' vector count as before
     // (one vector of up to eight cells), the roofline's measure of the register's reloads.
-    // The changed lanes' cells packed in lane order (a register compress: Zen 4's compressing
-    // store is microcoded), so that the loop below walks them with one running index, and each
-    // lane's one-lane mask is the lowest bit left (blsi), without its lane number.
+    // On this machine a masked gather of a half's changed lanes was slower even with 5 of its 8
+    // lanes changed (docs/performance.md). The changed lanes' cells are packed in lane order (a
+    // register compress: Zen 4's compressing store is microcoded), so that the loop below walks
+    // them with one running index, each lane's one-lane mask the lowest bit left: 17
+    // instructions a changed lane where the lane number's extraction and seven address sums
+    // made 22.
     alignas(64) int32_t cells[16];
     _mm512_store_si512(cells, _mm512_maskz_compress_epi32(changed, at));
     // Corner c + 1 is the word after corner c: the x edges' first words, so that a corner's
