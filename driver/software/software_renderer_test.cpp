@@ -420,6 +420,24 @@ TEST(SoftwareRenderer, LeapPacketsAndPlainSamplingDoNotChangeTheFrame) {
   EXPECT_THROW(SoftwareRenderer({0, {{"occupancy", "2"}}}), InputError);
 }
 
+// Runs body once for each SIMD target that the kernels were compiled for and this CPU has, with
+// the dispatcher held to it, and returns how many ran. This file may know targets (the scalar one)
+// that the kernels, built for x86-64-v2, were not compiled for; the dispatcher would pick another,
+// already covered.
+template <class Body>
+int for_each_kernel_target(Body&& body) {
+  int tested = 0;
+  for (int64_t target : hwy::SupportedAndGeneratedTargets()) {
+    hwy::SetSupportedTargetsForTest(target);
+    if (std::string(leap_packet_target()) != hwy::TargetName(target)) continue;
+    ++tested;
+    SCOPED_TRACE(hwy::TargetName(target));
+    body();
+  }
+  hwy::SetSupportedTargetsForTest(0);
+  return tested;
+}
+
 // The SIMD ray set-up takes each ray's screen coordinates from per-column and per-row tables
 // (detail::screen_x, screen_y); every ray must be the one computed from its pixel directly, the
 // way make_ray does and ray_directions did before the tables: the same doubles and floats, bit
@@ -430,12 +448,7 @@ TEST(SoftwareRenderer, RayDirectionsFromScreenTablesAreThePixelsRays) {
   cams.resize(6);
   const int sizes[3][2] = {{37, 29}, {64, 64}, {129, 17}};
   size_t rays = 0;
-  int tested = 0;
-  for (int64_t target : hwy::SupportedAndGeneratedTargets()) {
-    hwy::SetSupportedTargetsForTest(target);
-    if (std::string(leap_packet_target()) != hwy::TargetName(target)) continue;
-    ++tested;
-    SCOPED_TRACE(hwy::TargetName(target));
+  const int tested = for_each_kernel_target([&] {
     for (size_t c = 0; c < cams.size(); ++c) {
       for (const auto& size : sizes) {
         const int w = size[0], h = size[1];
@@ -521,8 +534,7 @@ TEST(SoftwareRenderer, RayDirectionsFromScreenTablesAreThePixelsRays) {
         }
       }
     }
-  }
-  hwy::SetSupportedTargetsForTest(0);
+  });
   EXPECT_GE(tested, 1);
   EXPECT_EQ(rays, size_t(tested) * 6u * (37 * 29 + 64 * 64 + 129 * 17));
 }
@@ -546,14 +558,7 @@ TEST(SoftwareRenderer, EverySimdTargetGivesTheScalarFrame) {
       }
     }
   }
-  int tested = 0;
-  for (int64_t target : hwy::SupportedAndGeneratedTargets()) {
-    hwy::SetSupportedTargetsForTest(target);
-    // This file may know targets (the scalar one) that the kernels, built for x86-64-v2, were
-    // not compiled for; the dispatcher then picks another, already tested.
-    if (std::string(leap_packet_target()) != hwy::TargetName(target)) continue;
-    ++tested;
-    SCOPED_TRACE(hwy::TargetName(target));
+  const int tested = for_each_kernel_target([&] {
     size_t e = 0;
     for (const Camera& cam : cams) {
       for (const Effects& fx : effects) {
@@ -568,8 +573,7 @@ TEST(SoftwareRenderer, EverySimdTargetGivesTheScalarFrame) {
         }
       }
     }
-  }
-  hwy::SetSupportedTargetsForTest(0);
+  });
   EXPECT_GE(tested, 1);
 }
 
