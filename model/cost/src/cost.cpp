@@ -103,9 +103,12 @@ MemoryArea memory_area(const MemoryConfig& m) {
     const double cache = double(m.pipelines) * m.cache_bytes;
     a.items.push_back({"voxel_cache", cache, sram_mm2(cache), true});
   }
+  // A miss slot is no table entry: a parked ray's state is in its ray slot (priced above), and
+  // cache_miss_slots only bounds how many slots may be parked. The bound's setting is all it adds,
+  // per pipeline and independent of the number of miss slots.
   if (m.cache_miss_slots > 0) {
-    const double b = double(m.pipelines) * m.cache_miss_slots * hw::memory_cost::kMissSlotBytes;
-    a.items.push_back({"cache_miss_slots", b, sram_mm2(b), true});
+    const double b = double(m.pipelines) * hw::memory_cost::kMissCountBits / 8.0;
+    a.items.push_back({"cache_miss_bound", b, sram_mm2(b), true});
   }
   for (const MemoryItem& i : a.items) {
     if (i.on_chip) {

@@ -136,13 +136,17 @@ TEST(MemoryArea, SizesFromTheConfiguration) {
   EXPECT_EQ(c.items.back().name, "voxel_cache");
   EXPECT_DOUBLE_EQ(c.items.back().bytes, 4.0 * 64 * 1024);
   EXPECT_NEAR(c.on_chip_mm2 - a.on_chip_mm2, 4.0 * 64 * 1024 * 8 * 0.494e-6, 1e-9);
-  // Miss slots are priced per slot and pipeline.
+  // Miss slots hold their rays' state in the ray slots: only the bound's 7 bits per pipeline are
+  // added, however many miss slots there are.
   with_cache.cache_miss_slots = 8;
   const MemoryArea ms = memory_area(with_cache);
   ASSERT_EQ(ms.items.size(), 8u);
-  EXPECT_EQ(ms.items.back().name, "cache_miss_slots");
-  EXPECT_DOUBLE_EQ(ms.items.back().bytes, 4.0 * 8 * hw::memory_cost::kMissSlotBytes);
-  EXPECT_GT(ms.on_chip_mm2, c.on_chip_mm2);
+  EXPECT_EQ(ms.items.back().name, "cache_miss_bound");
+  EXPECT_DOUBLE_EQ(hw::memory_cost::kMissCountBits, 7.0);
+  EXPECT_DOUBLE_EQ(ms.items.back().bytes, 4.0 * 7 / 8);
+  EXPECT_NEAR(ms.on_chip_mm2 - c.on_chip_mm2, 4.0 * 7 * 0.494e-6, 1e-12);
+  with_cache.cache_miss_slots = 64;
+  EXPECT_DOUBLE_EQ(memory_area(with_cache).on_chip_mm2, ms.on_chip_mm2);
   EXPECT_DOUBLE_EQ(item("lut").bytes, 4096 * 8);
   EXPECT_DOUBLE_EQ(item("spec_lut").bytes, 1025 * 4);
   EXPECT_DOUBLE_EQ(item("ray_slots").bytes, 4 * 64 * hw::memory_cost::kSlotBytes);

@@ -49,11 +49,11 @@ struct MemoryConfig {
   int rays_in_flight = 1;  // per pipeline
   int image_w = 0, image_h = 0;
   double cache_bytes = 0;    // memory=cache: each pipeline's brick cache (0 with memory=banks)
-  int cache_miss_slots = 0;  // memory=cache: each pipeline's miss slots (cache_miss_slots)
+  int cache_miss_slots = 0;  // memory=cache: each pipeline's miss slots (> 0: the bound's bits)
 };
 struct MemoryItem {
   std::string name;  // voxel_banks, distance_banks, lut, spec_lut, ray_slots, frame_buffer,
-                     // voxel_cache, cache_miss_slots
+                     // voxel_cache, cache_miss_bound
   double bytes = 0;
   double sram_mm2 = 0;
   bool on_chip = true;
