@@ -222,38 +222,126 @@ module leapcast_ray_sched #(
     cell_need = n;
   endfunction
 
-  // Tiled ray order (model/sc Pipeline::next_pixel): a cursor {more, tile index, column, row}
-  // walks this pipeline's tiles (pipe_i, pipe_i + pipes_i, ...) of t x th pixels in row order
-  // within each, past the parts of the edge tiles that lie outside the image.
-  function automatic logic [50:0] tile_next(logic [49:0] c, logic [15:0] w, logic [15:0] h,
-                                            logic [8:0] t, logic [8:0] th, logic [7:0] pipes);
-    logic [31:0] tix, tiles_x, tiles, x0, y0;
+  // Tiled ray order (model/sc Pipeline::next_pixel): a cursor walks this pipeline's tiles
+  // (pipe_i, pipe_i + pipes_i, ...) of t x th pixels in row order within each, past the parts of
+  // the edge tiles that lie outside the image. It steps without dividing: it keeps the tile's
+  // origin (x0 < the tiles' padded width, y0) and the pixel index itself, and moves to the next
+  // tile by the frame's constant step (tile_step_t), carrying once from x into y.
+  typedef struct packed {
+    logic [16:0] x0;    // the tile's left column
+    logic [31:0] y0;    // its top row (past the image's bottom edge once the tiles run out)
+    logic [8:0]  ix;    // column within the tile
+    logic [8:0]  iy;    // row within the tile
+    logic [31:0] tb;    // y0 x image width (mod 2^32, as the pixel index)
+    logic [31:0] pix;   // the pixel: (y0 + iy) x width + x0 + ix
+  } tile_cur_t;
+  // Per frame: the tiles' padded width (tiles_x x t), and the step of pipes_i tiles as whole tile
+  // rows (q) and a remainder (r): x0 advances by r x t, y0 by q x th, tb by q x th x width.
+  typedef struct packed {
+    logic [16:0] wp;     // tiles_x x t
+    logic [16:0] rx;     // r x t
+    logic [31:0] qy;     // q x th
+    logic [31:0] qtb;    // q x th x width
+    logic [31:0] thw;    // th x width
+  } tile_step_t;
+  // Shift-subtract quotient and remainder of an 8-bit count by a tile count: only the frame's
+  // constants divide (tiles of pipes_i and pipe_i), never the cursor.
+  function automatic logic [15:0] divmod8(logic [7:0] n, logic [16:0] d);
+    logic [17:0] rem;
+    logic [7:0] q;
+    rem = '0;
+    q = '0;
+    for (int i = 7; i >= 0; i--) begin
+      rem = {rem[16:0], n[i]};
+      if (rem >= 18'(d)) begin
+        rem = rem - 18'(d);
+        q[i] = 1'b1;
+      end
+    end
+    divmod8 = {q, rem[7:0]};
+  endfunction
+  // ceil(w / t) for a 16-bit width and a 9-bit tile, by shift and subtract.
+  function automatic logic [16:0] tiles_across(logic [15:0] w, logic [8:0] t);
+    logic [16:0] n, q;
+    logic [9:0] rem;
+    n = 17'(w) + 17'(t) - 17'd1;
+    rem = '0;
+    q = '0;
+    for (int i = 16; i >= 0; i--) begin
+      rem = {rem[8:0], n[i]};
+      if (rem >= 10'(t)) begin
+        rem = rem - 10'(t);
+        q[i] = 1'b1;
+      end
+    end
+    tiles_across = q;
+  endfunction
+  // (Yosys 0.55 infers latches for struct members assigned in a function's branches, so these
+  // build their results from locals and assign them whole.)
+  function automatic tile_step_t tile_step(logic [15:0] w, logic [8:0] t, logic [8:0] th,
+                                           logic [7:0] pipes);
+    logic [16:0] tiles_x;
+    logic [15:0] qr;
+    logic [31:0] thw;
+    tiles_x = tiles_across(w, t);
+    qr = divmod8(pipes, tiles_x);
+    thw = 32'(th) * 32'(w);
+    tile_step = {17'(tiles_x * 17'(t)), 17'(qr[7:0]) * 17'(t), 32'(qr[15:8]) * 32'(th),
+                 32'(qr[15:8]) * thw, thw};
+  endfunction
+  // The frame's first cursor: tile pipe_i, its top-left pixel.
+  function automatic tile_cur_t tile_first(logic [15:0] w, logic [8:0] t, logic [8:0] th,
+                                           logic [7:0] pipe);
+    logic [15:0] qr;
+    logic [16:0] x0;
+    logic [31:0] y0, tb;
+    qr = divmod8(pipe, tiles_across(w, t));
+    x0 = 17'(qr[7:0]) * 17'(t);
+    y0 = 32'(qr[15:8]) * 32'(th);
+    tb = y0 * 32'(w);
+    tile_first = {x0, y0, 9'd0, 9'd0, tb, tb + 32'(x0)};
+  endfunction
+  // Whether the cursor is on a tile: its tile row y0 / th < the tile rows, i.e. y0 < the image
+  // height (and no tiles at all in an image of width 0).
+  function automatic logic tile_more(logic [31:0] y0, logic [15:0] w, logic [15:0] h);
+    tile_more = y0 < 32'(h) && w != '0;
+  endfunction
+  function automatic tile_cur_t tile_next(tile_cur_t c, tile_step_t k, logic [15:0] w,
+                                          logic [15:0] h, logic [8:0] t, logic [8:0] th);
+    logic [17:0] xs;
+    logic [16:0] x0;
+    logic [31:0] y0, tb, pix;
     logic [8:0] ix, iy;
-    tix = c[49:18];
-    ix = c[17:9];
-    iy = c[8:0];
-    tiles_x = (32'(w) + 32'(t) - 32'd1) / 32'(t);
-    tiles = tiles_x * ((32'(h) + 32'(th) - 32'd1) / 32'(th));
-    x0 = (tix % tiles_x) * 32'(t);
-    y0 = (tix / tiles_x) * 32'(th);
-    if (32'(ix) + 32'd1 < 32'(t) && x0 + 32'(ix) + 32'd1 < 32'(w)) begin
-      ix = ix + 9'd1;
-    end else if (32'(iy) + 32'd1 < 32'(th) && y0 + 32'(iy) + 32'd1 < 32'(h)) begin
+    x0 = c.x0;
+    y0 = c.y0;
+    ix = c.ix;
+    iy = c.iy;
+    tb = c.tb;
+    pix = c.pix;
+    xs = 18'(c.x0) + 18'(k.rx);
+    if (32'(c.ix) + 32'd1 < 32'(t) && 32'(c.x0) + 32'(c.ix) + 32'd1 < 32'(w)) begin
+      ix = c.ix + 9'd1;
+      pix = c.pix + 32'd1;
+    end else if (32'(c.iy) + 32'd1 < 32'(th) && c.y0 + 32'(c.iy) + 32'd1 < 32'(h)) begin
       ix = '0;
-      iy = iy + 9'd1;
+      iy = c.iy + 9'd1;
+      pix = c.pix - 32'(c.ix) + 32'(w);
     end else begin
+      // pipes_i tiles on: q whole tile rows and r tiles across, carrying into y once at most.
       ix = '0;
       iy = '0;
-      tix = tix + 32'(pipes);
+      if (xs >= 18'(k.wp)) begin
+        x0 = 17'(xs - 18'(k.wp));
+        y0 = c.y0 + k.qy + 32'(th);
+        tb = c.tb + k.qtb + k.thw;
+      end else begin
+        x0 = 17'(xs);
+        y0 = c.y0 + k.qy;
+        tb = c.tb + k.qtb;
+      end
+      pix = tb + 32'(x0);
     end
-    tile_next = {tix < tiles, tix, ix, iy};
-  endfunction
-  function automatic logic [31:0] tile_pix(logic [49:0] c, logic [15:0] w, logic [8:0] t,
-                                           logic [8:0] th);
-    logic [31:0] tiles_x;
-    tiles_x = (32'(w) + 32'(t) - 32'd1) / 32'(t);
-    tile_pix = ((c[49:18] / tiles_x) * 32'(th) + 32'(c[8:0])) * 32'(w) +
-               (c[49:18] % tiles_x) * 32'(t) + 32'(c[17:9]);
+    tile_next = {x0, y0, ix, iy, tb, pix};
   endfunction
 
   // ---------------------------------------------------------------------------------------------
@@ -312,7 +400,7 @@ module leapcast_ray_sched #(
   logic              park_q  [Slots];  // memory=cache: in a miss slot, its fill not yet arrived
   logic              hold_q  [Slots];  // parked, its voxel data back, waiting for that fill
   logic [31:0]       next_pix_q;
-  logic [50:0]       cur_q;            // ray_tile_i > 0: the cursor of the next pixel
+  tile_cur_t         cur_q;            // ray_tile_i > 0: the cursor of the next pixel
   logic [31:0]       nxt_pix;          // the pixel the next ray takes
   // memory=cache with a central gradient: the six neighbour cells are addressed with the sample
   // cell, fetched with it in one cache access and interpolated with it (model/sc fused_gradient).
@@ -710,7 +798,8 @@ module leapcast_ray_sched #(
     cm_idx  = idx_q[cm_t] + step;
     cm_next = (ert_i && cm_term)                           ? OP_PIXEL :
               ray_end_early_i && cm_idx > end_q[cm_t]        ? OP_PIXEL : OP_POSITION;
-    new_ray = ray_tile_i != '0 ? cur_q[50] : next_pix_q < pix_count;
+    new_ray = ray_tile_i != '0 ? tile_more(cur_q.y0, img_w_i, img_h_i)
+                               : next_pix_q < pix_count;
   end
 
   // ---------------------------------------------------------------------------------------------
@@ -992,20 +1081,20 @@ module leapcast_ray_sched #(
   // The frame's first pixels: slot k takes the pipeline's k-th; the cursor after them.
   logic [31:0] start_pix [Slots];
   logic        start_ok  [Slots];
-  logic [50:0] start_cur;
+  tile_cur_t   start_cur;
   logic [8:0]  n_take;     // slots that take a ray at START or at a wave's start
   // The tile's width and height, 1 when pixels interleave (no division by zero).
   logic [8:0]  tile_t, tile_h;
   assign tile_t = ray_tile_i == '0 ? 9'd1 : ray_tile_i;
   assign tile_h = ray_tile_i == '0 ? 9'd1 : ray_tile_rows_i == '0 ? ray_tile_i : ray_tile_rows_i;
+  tile_step_t  tstep;
+  assign tstep = tile_step(img_w_i, tile_t, tile_h, pipes_i);
   // The same at a wave's start (ray_wave_sync): slot k takes the k-th pixel from the cursor.
   // Computed only then: the cursor moves with every ray.
   always_comb begin
-    logic [31:0] tiles, pix0;
-    logic [50:0] cur;
-    tiles = ((32'(img_w_i) + 32'(tile_t) - 32'd1) / 32'(tile_t)) *
-            ((32'(img_h_i) + 32'(tile_h) - 32'd1) / 32'(tile_h));
-    cur = start_i ? {32'(pipe_i) < tiles, 32'(pipe_i), 9'd0, 9'd0} : cur_q;
+    logic [31:0] pix0;
+    tile_cur_t cur;
+    cur = start_i ? tile_first(img_w_i, tile_t, tile_h, pipe_i) : cur_q;
     pix0 = start_i ? 32'(pipe_i) : next_pix_q;
     n_take = '0;
     for (int k = 0; k < int'(Slots); k++) begin
@@ -1018,10 +1107,10 @@ module leapcast_ray_sched #(
           start_pix[k] = pix0 + 32'(k) * 32'(pipes_i);
           start_ok[k] = start_pix[k] < pix_count;
         end else begin
-          start_pix[k] = tile_pix(cur[49:0], img_w_i, tile_t, tile_h);
-          start_ok[k] = cur[50];
+          start_pix[k] = cur.pix;
+          start_ok[k] = tile_more(cur.y0, img_w_i, img_h_i);
           if (k < int'(slots_i)) begin
-            cur = tile_next(cur[49:0], img_w_i, img_h_i, tile_t, tile_h, pipes_i);
+            cur = tile_next(cur, tstep, img_w_i, img_h_i, tile_t, tile_h);
           end
         end
         if (k < int'(slots_i) && start_ok[k]) n_take = n_take + 9'd1;
@@ -1029,8 +1118,7 @@ module leapcast_ray_sched #(
     end
     start_cur = cur;
   end
-  assign nxt_pix = ray_tile_i != '0 ? tile_pix(cur_q[49:0], img_w_i, tile_t, tile_h)
-                                    : next_pix_q;
+  assign nxt_pix = ray_tile_i != '0 ? cur_q.pix : next_pix_q;
 
   always_comb begin
     for (int k = 0; k < int'(Slots); k++) begin
@@ -1430,7 +1518,7 @@ module leapcast_ray_sched #(
       end else if (px_v) begin
         if (new_ray && !ray_wave_sync_i) begin
           next_pix_q <= next_pix_q + 32'(pipes_i);
-          cur_q <= tile_next(cur_q[49:0], img_w_i, img_h_i, tile_t, tile_h, pipes_i);
+          cur_q <= tile_next(cur_q, tstep, img_w_i, img_h_i, tile_t, tile_h);
         end else begin
           live_q <= live_q - 9'd1;
         end

@@ -436,6 +436,17 @@ TEST(RtlFrame, BanksPipeTiles4) {
   compare({"pipe", fx(Shading::kPhong, LeapMode::kLossless), "wall", 30, d, {}});
 }
 
+// The tile cursor's carries: 16 x 4 tiles on a 10-pixel image are one tile across, so the step
+// of 4 pipelines is 4 whole tile rows; of the 3 tiles pipeline 3 gets none, and the waves start
+// each pipeline's rays from the cursor in one cycle.
+TEST(RtlFrame, BanksTilesWiderThanImageIdlePipelineWaves) {
+  rtl::FrameTopConfig d = dev(4, 16);
+  d.ray_tile = 16;
+  d.ray_tile_rows = 4;
+  d.ray_wave_sync = true;
+  compare({"pipe", fx(Shading::kDiffuse, LeapMode::kLossless), "wall", 10, d, {}});
+}
+
 // ray_end_early: the loop test in the write-backs of set-up, skip decision, classification
 // and compositing; each path that can end a ray meets it (leaps past the end, transparent last
 // samples, composited last samples), and the frames must still match cycle for cycle.
