@@ -152,6 +152,22 @@ template GridVector<uint8_t> reorder(const GridVector<uint8_t>&, const PaddedLay
 
 namespace {
 
+// A record's central differences and a cell's maximum from the values around row index i, which
+// value(j) reads (row strides sy, sz): the one formula of pad_volume() and of the streamed grid
+// files (write_volume_grid_files), whose bytes must be the same.
+template <class Value>
+void central_differences(const Value& value, ptrdiff_t i, ptrdiff_t sy, ptrdiff_t sz,
+                         VoxelRecord& r) {
+  r.dx = int16_t(value(i + 1) - value(i - 1));
+  r.dy = int16_t(value(i + sy) - value(i - sy));
+  r.dz = int16_t(value(i + sz) - value(i - sz));
+}
+template <class Value>
+uint16_t cell_maximum(const Value& value, ptrdiff_t i, ptrdiff_t sy, ptrdiff_t sz) {
+  return std::max({value(i), value(i + 1), value(i + sy), value(i + sy + 1), value(i + sz),
+                   value(i + sz + 1), value(i + sz + sy), value(i + sz + sy + 1)});
+}
+
 // The records' difference lanes and cell_max from the values in row order, which `value(i)`
 // reads at row index i (zero in the padding). dst_index(run_dst, i) is where the record of row
 // index i goes. Only the difference lanes are written, so `value` may read the records' own value
@@ -162,11 +178,6 @@ void fill_differences(const Value& value, const PaddedLayout& L, PaddedVolume& o
   const ptrdiff_t sy = L.address.sy, sz = L.address.sz;
   // Neighbours beyond the padded grid are zeros too, and so is everything next to them: only
   // voxels at least one voxel inside the padded grid get a non-zero record.
-  const auto central = [&](ptrdiff_t i, VoxelRecord& r) {
-    r.dx = int16_t(value(i + 1) - value(i - 1));
-    r.dy = int16_t(value(i + sy) - value(i - sy));
-    r.dz = int16_t(value(i + sz) - value(i - sz));
-  };
   // Integer weights 1 2 1 across each of the two other axes sum to 16; halved, the lane is
   // kSobelLaneScale times the normalised Sobel difference.
   const auto smoothed = [&](ptrdiff_t i, ptrdiff_t along, ptrdiff_t u, ptrdiff_t w) {
@@ -180,7 +191,7 @@ void fill_differences(const Value& value, const PaddedLayout& L, PaddedVolume& o
     return int16_t(sum >= 0 ? (sum + 1) / 2 : -((-sum + 1) / 2));
   };
   const auto record = [&](ptrdiff_t i, VoxelRecord& r) {
-    if (!sobel) return central(i, r);
+    if (!sobel) return central_differences(value, i, sy, sz, r);
     r.dx = smoothed(i, 1, sy, sz);
     r.dy = smoothed(i, sy, 1, sz);
     r.dz = smoothed(i, sz, 1, sy);
@@ -200,9 +211,7 @@ void fill_differences(const Value& value, const PaddedLayout& L, PaddedVolume& o
     for (int y = 0; y < n.y - 1; ++y) {
       for (int x = 0; x < n.x - 1; ++x) {
         const ptrdiff_t i = z * sz + y * sy + x;
-        cell_max[i] =
-            std::max({value(i), value(i + 1), value(i + sy), value(i + sy + 1), value(i + sz),
-                      value(i + sz + 1), value(i + sz + sy), value(i + sz + sy + 1)});
+        cell_max[i] = cell_maximum(value, i, sy, sz);
       }
     }
   });
@@ -860,6 +869,7 @@ void write_volume_grid_files(const std::string& records_path, const std::string&
     for_slices(nz, [&](int k) {
       const int pz = z0 + k;
       const uint16_t* v = &val[size_t(k + 1) * slice];
+      const auto value = [v](ptrdiff_t i) { return v[i]; };
       VoxelRecord* ro = &r[size_t(k) * slice];
       uint16_t* co = &c[size_t(k) * slice];
       const bool inner_z = pz >= 1 && pz <= n.z - 2;
@@ -868,16 +878,10 @@ void write_volume_grid_files(const std::string& records_path, const std::string&
         for (int px = 0; px < n.x; ++px) {
           const ptrdiff_t i = ptrdiff_t(py) * sy + px;
           VoxelRecord q{int16_t(v[i]), 0, 0, 0};
-          if (inner && px >= 1 && px <= n.x - 2) {
-            q.dx = int16_t(v[i + 1] - v[i - 1]);
-            q.dy = int16_t(v[i + sy] - v[i - sy]);
-            q.dz = int16_t(v[i + sz] - v[i - sz]);
-          }
+          if (inner && px >= 1 && px <= n.x - 2) central_differences(value, i, sy, sz, q);
           ro[i] = q;
-          co[i] = pz < n.z - 1 && py < n.y - 1 && px < n.x - 1
-                      ? std::max({v[i], v[i + 1], v[i + sy], v[i + sy + 1], v[i + sz],
-                                  v[i + sz + 1], v[i + sz + sy], v[i + sz + sy + 1]})
-                      : uint16_t(0);
+          co[i] = pz < n.z - 1 && py < n.y - 1 && px < n.x - 1 ? cell_maximum(value, i, sy, sz)
+                                                               : uint16_t(0);
         }
       }
     });
