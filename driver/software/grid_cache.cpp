@@ -66,6 +66,7 @@ GridCacheWritten write_grid_cache(const std::string& stem, const Volume& volume,
     write_grid_file(path, GridFileKey::cell_distance(volume.dims, source, transparent_max, false),
                     dist.data());
     wrote(path);
+    evict_cell_distance_files(stem);
   }
   report(1.0);
   return out;

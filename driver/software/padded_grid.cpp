@@ -1,16 +1,20 @@
 #include "padded_grid.hpp"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <memory>
+#include <mutex>
 #include <new>
 #include <stdexcept>
 #include <string>
@@ -620,6 +624,94 @@ struct Fd {
   }
 };
 
+// The SIGBUS handler's view of the mapped grids and of the writers' temporaries. A handler may
+// only call async-signal-safe functions, so both live in fixed buffers claimed with atomics, as
+// io::AtomicFile keeps its temporaries for SIGINT and SIGTERM.
+constexpr int kFaultSlots = 64;
+constexpr size_t kFaultPath = 1024;
+struct MappedRange {
+  std::atomic<int> state{0};  // 0 free, 1 being filled, 2 live
+  std::atomic<uintptr_t> begin{0}, end{0};
+  char path[kFaultPath];
+};
+struct LiveTemp {
+  std::atomic<int> state{0};
+  char path[kFaultPath];
+};
+MappedRange g_mapped[kFaultSlots];
+LiveTemp g_temps[kFaultSlots];
+struct sigaction g_previous_bus;
+
+void put(const char* s) {
+  size_t n = std::strlen(s);
+  while (n > 0) {
+    const ssize_t k = ::write(2, s, n);
+    if (k <= 0) return;
+    s += k;
+    n -= size_t(k);
+  }
+}
+
+void on_sigbus(int sig, siginfo_t* info, void* context) {
+  const uintptr_t at = reinterpret_cast<uintptr_t>(info->si_addr);
+  // si_addr is a faulting address only for a signal the kernel raised, not for kill or raise.
+  for (MappedRange& m : g_mapped) {
+    if (info->si_code <= 0 || m.state.load(std::memory_order_acquire) != 2) continue;
+    if (at < m.begin.load(std::memory_order_relaxed) || at >= m.end.load(std::memory_order_relaxed))
+      continue;
+    for (LiveTemp& t : g_temps) {
+      if (t.state.load(std::memory_order_acquire) == 2) ::unlink(t.path);
+    }
+    put("leapcast: error: ");
+    put(m.path);
+    put(": the grid file was truncated or rewritten while this process had it mapped; run again "
+        "to rebuild it\n");
+    ::_exit(2);
+  }
+  // Not ours: whoever had SIGBUS before, or death by it as if this handler had never been here
+  // (the signal raised again stays blocked until the handler returns, and then kills).
+  if (g_previous_bus.sa_flags & SA_SIGINFO) {
+    if (g_previous_bus.sa_sigaction != nullptr) {
+      g_previous_bus.sa_sigaction(sig, info, context);
+      return;
+    }
+  } else if (g_previous_bus.sa_handler != SIG_DFL && g_previous_bus.sa_handler != SIG_IGN) {
+    g_previous_bus.sa_handler(sig);
+    return;
+  }
+  ::signal(sig, SIG_DFL);
+  ::raise(sig);
+}
+
+void install_sigbus_handler() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    if (::sigaction(SIGBUS, nullptr, &g_previous_bus) != 0) return;
+    struct sigaction act {};
+    act.sa_sigaction = on_sigbus;
+    act.sa_flags = SA_SIGINFO;
+    sigemptyset(&act.sa_mask);
+    ::sigaction(SIGBUS, &act, nullptr);
+  });
+}
+
+template <class Slot>
+int claim(Slot (&slots)[kFaultSlots], const std::string& path) {
+  if (path.size() >= kFaultPath) return -1;
+  install_sigbus_handler();
+  for (int i = 0; i < kFaultSlots; ++i) {
+    int expected = 0;
+    if (slots[i].state.compare_exchange_strong(expected, 1, std::memory_order_acq_rel)) {
+      std::memcpy(slots[i].path, path.c_str(), path.size() + 1);
+      return i;  // the caller fills the rest and publishes it
+    }
+  }
+  return -1;  // more than there are slots: it works, a fault in it is just not reported
+}
+
+// Whether the data after the header of the open file `fd` hashes to `checksum`; else *why says.
+bool checksum_matches(int fd, size_t data_bytes, uint64_t checksum, std::string* why);
+
 }  // namespace
 
 uint64_t field_key(const DistanceField& field) {
@@ -627,12 +719,24 @@ uint64_t field_key(const DistanceField& field) {
   return XXH3_64bits(field.ds_mm.data(), field.ds_mm.size() * sizeof(float));
 }
 
+MappedGrid::MappedGrid(const void* base, size_t map_bytes, const std::string& path)
+    : base_(base), map_bytes_(map_bytes) {
+  if (path.empty()) return;
+  slot_ = claim(g_mapped, path);
+  if (slot_ < 0) return;
+  MappedRange& m = g_mapped[slot_];
+  m.begin.store(reinterpret_cast<uintptr_t>(base), std::memory_order_relaxed);
+  m.end.store(reinterpret_cast<uintptr_t>(base) + map_bytes, std::memory_order_relaxed);
+  m.state.store(2, std::memory_order_release);
+}
+
 MappedGrid::~MappedGrid() {
+  if (slot_ >= 0) g_mapped[slot_].state.store(0, std::memory_order_release);
   munmap(const_cast<void*>(base_), map_bytes_);
 }
 
 std::shared_ptr<const MappedGrid> map_grid_file(const std::string& path, const GridFileKey& key,
-                                                std::string* why) {
+                                                std::string* why, bool verify_checksum) {
   why->clear();
   Fd f;
   f.fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
@@ -674,6 +778,18 @@ std::shared_ptr<const MappedGrid> map_grid_file(const std::string& path, const G
            std::to_string(total);
     return nullptr;
   }
+  if (verify_checksum && !checksum_matches(f.fd, data_bytes, h.checksum, why)) return nullptr;
+  void* base = mmap(nullptr, total, PROT_READ, MAP_SHARED, f.fd, 0);
+  if (base == MAP_FAILED) {
+    *why = "cannot map it (" + std::string(std::strerror(errno)) + ")";
+    return nullptr;
+  }
+  return std::make_shared<const MappedGrid>(base, total, path);
+}
+
+namespace {
+
+bool checksum_matches(int fd, size_t data_bytes, uint64_t checksum, std::string* why) {
   // pread copies from the page cache into a small buffer per thread: the checksum is verified
   // without the grid's pages entering this process's resident set.
   const size_t chunks = (data_bytes + kHashChunk - 1) / kHashChunk;
@@ -697,7 +813,7 @@ std::shared_ptr<const MappedGrid> map_grid_file(const std::string& path, const G
       XXH3_64bits_reset(state);
       for (size_t got = 0; got < n;) {
         const size_t want = std::min(kPiece, n - got);
-        const ssize_t k = ::pread(f.fd, buf, want, off_t(MappedGrid::kGridFileHeader + b + got));
+        const ssize_t k = ::pread(fd, buf, want, off_t(MappedGrid::kGridFileHeader + b + got));
         if (k <= 0) {
           failed[c] = 1;
           break;
@@ -710,19 +826,16 @@ std::shared_ptr<const MappedGrid> map_grid_file(const std::string& path, const G
   });
   if (std::find(failed.begin(), failed.end(), 1) != failed.end()) {
     *why = "read error";
-    return nullptr;
+    return false;
   }
-  if (combine(part) != h.checksum) {
+  if (combine(part) != checksum) {
     *why = "its checksum does not match its data (corrupt)";
-    return nullptr;
+    return false;
   }
-  void* base = mmap(nullptr, total, PROT_READ, MAP_SHARED, f.fd, 0);
-  if (base == MAP_FAILED) {
-    *why = "cannot map it (" + std::string(std::strerror(errno)) + ")";
-    return nullptr;
-  }
-  return std::make_shared<const MappedGrid>(base, total);
+  return true;
 }
+
+}  // namespace
 
 GridFileWriter::GridFileWriter(const std::string& path, const GridFileKey& key)
     : path_(path), key_(key), total_(size_t(key.count) * key.elem_size) {
@@ -735,6 +848,8 @@ GridFileWriter::GridFileWriter(const std::string& path, const GridFileKey& key)
     throw std::runtime_error(path + ": cannot create a grid file (" + std::strerror(errno) + ")");
   }
   tmp_ = tmp;
+  slot_ = claim(g_temps, tmp_);
+  if (slot_ >= 0) g_temps[slot_].state.store(2, std::memory_order_release);
   ::fchmod(fd_, 0644);  // mkstemp's 0600 would hide the cache from other users of the data
   // The header goes in last, once the checksum is known: until then the file is not a grid.
   if (::lseek(fd_, off_t(MappedGrid::kGridFileHeader), SEEK_SET) < 0) fail(std::strerror(errno));
@@ -746,6 +861,7 @@ GridFileWriter::GridFileWriter(const std::string& path, const GridFileKey& key)
 GridFileWriter::~GridFileWriter() {
   if (fd_ >= 0) ::close(fd_);
   if (!tmp_.empty()) ::unlink(tmp_.c_str());
+  if (slot_ >= 0) g_temps[slot_].state.store(0, std::memory_order_release);
   XXH3_freeState(static_cast<XXH3_state_t*>(state_));
 }
 
@@ -791,12 +907,47 @@ void GridFileWriter::commit() {
   fd_ = -1;
   if (!ok || ::rename(tmp_.c_str(), path_.c_str()) != 0) fail(std::strerror(errno));
   tmp_.clear();
+  if (slot_ >= 0) g_temps[slot_].state.store(0, std::memory_order_release);
+  slot_ = -1;
 }
 
 void write_grid_file(const std::string& path, const GridFileKey& key, const void* data) {
   GridFileWriter w(path, key);
   w.append(data, size_t(key.count) * key.elem_size);
   w.commit();
+}
+
+void mark_grid_file_used(const std::string& path) {
+  const struct timespec times[2] = {{0, UTIME_NOW}, {0, UTIME_OMIT}};
+  ::utimensat(AT_FDCWD, path.c_str(), times, 0);  // a cache that cannot be touched just ages
+}
+
+size_t evict_cell_distance_files(const std::string& stem, size_t keep) {
+  namespace fs = std::filesystem;
+  const fs::path s(stem);
+  const fs::path dir = s.has_parent_path() ? s.parent_path() : fs::path(".");
+  const std::string prefix = s.filename().string() + ".celldist-";
+  std::vector<std::pair<struct timespec, std::string>> files;
+  std::error_code ec;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name.size() <= prefix.size() + 5 || name.compare(0, prefix.size(), prefix) != 0 ||
+        name.compare(name.size() - 5, 5, ".grid") != 0) {
+      continue;
+    }
+    struct stat st {};
+    if (::stat(it->path().c_str(), &st) == 0 && S_ISREG(st.st_mode))
+      files.emplace_back(st.st_atim, it->path().string());
+  }
+  if (files.size() <= keep) return 0;
+  std::sort(files.begin(), files.end(), [](const auto& a, const auto& b) {
+    if (a.first.tv_sec != b.first.tv_sec) return a.first.tv_sec > b.first.tv_sec;
+    if (a.first.tv_nsec != b.first.tv_nsec) return a.first.tv_nsec > b.first.tv_nsec;
+    return a.second < b.second;
+  });
+  size_t removed = 0;
+  for (size_t i = keep; i < files.size(); ++i) removed += ::unlink(files[i].second.c_str()) == 0;
+  return removed;
 }
 
 uint64_t grid_code(uint32_t kind) {

@@ -192,6 +192,14 @@ struct GridFileNames {
            ".grid";
   }
 };
+// A grid cache keeps a cell-distance file per transparent prefix it has seen; these bound them.
+// mark_grid_file_used() sets a file's access time to now (not its modification time, which says
+// when it was written), and evict_cell_distance_files() removes all but the `keep` most recently
+// used cell-distance files under `stem` (of either method), returning how many it removed. A
+// file removed while another process has it mapped stays valid there.
+inline constexpr size_t kCellDistanceFilesKept = 8;
+void mark_grid_file_used(const std::string& path);
+size_t evict_cell_distance_files(const std::string& stem, size_t keep = kCellDistanceFilesKept);
 // check_distance_field()'s passing verdict as the field-check file holds it.
 struct KeptFieldCheck {
   uint64_t lumen_voxels, beyond_margin;
@@ -199,9 +207,15 @@ struct KeptFieldCheck {
   float max_ds_mm;
   uint32_t ok;
 };
+// A mapping of a grid file. While it lives, its address range is in a registry that the process's
+// SIGBUS handler reads: a file truncated or rewritten in place under the mapping (by another
+// program; the cache itself only ever renames new files in) makes the next touch of a lost page
+// fault, and the handler then prints "leapcast: error: <path>: ..." and exits with status 2
+// instead of dying of the signal, after removing the temporaries of live GridFileWriters. A
+// SIGBUS at any other address goes on to the handler there was before, or kills as before.
 class MappedGrid {
  public:
-  MappedGrid(const void* base, size_t map_bytes) : base_(base), map_bytes_(map_bytes) {}
+  MappedGrid(const void* base, size_t map_bytes, const std::string& path = std::string());
   MappedGrid(const MappedGrid&) = delete;
   MappedGrid& operator=(const MappedGrid&) = delete;
   ~MappedGrid();
@@ -214,6 +228,7 @@ class MappedGrid {
  private:
   const void* base_;
   size_t map_bytes_;
+  int slot_ = -1;  // in the SIGBUS registry, or -1 when it was full
 };
 // The files' checksum and the grids' source keys (leapcast/content_hash.hpp).
 using leapcast::content_hash;
@@ -222,8 +237,10 @@ uint64_t field_key(const DistanceField& field);
 // Maps `path` if its header is `key`'s and its data's checksum is right. Otherwise null, with
 // *why saying what was wrong (empty when there is no file). The checksum is computed from chunks
 // read with pread into a small buffer, so verifying does not make the mapping resident.
+// verify_checksum false skips that pass (the header and size are still checked): for a file this
+// process has just written with GridFileWriter, whose data it hashed on the way out.
 std::shared_ptr<const MappedGrid> map_grid_file(const std::string& path, const GridFileKey& key,
-                                                std::string* why);
+                                                std::string* why, bool verify_checksum = true);
 // Writes the grid under a temporary name beside `path` and renames it there, so a reader never
 // sees a half-written file. Throws std::runtime_error naming the path on failure.
 void write_grid_file(const std::string& path, const GridFileKey& key, const void* data);
@@ -247,6 +264,7 @@ class GridFileWriter {
   size_t total_ = 0, written_ = 0;
   std::vector<uint64_t> parts_;  // the checksum's chunk hashes so far
   void* state_ = nullptr;        // XXH3 state of the chunk being filled
+  int slot_ = -1;                // the temporary in the SIGBUS handler's clean-up list
 };
 
 struct PaddedVolume {

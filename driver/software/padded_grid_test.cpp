@@ -13,6 +13,11 @@
 #include <string>
 #include <type_traits>
 
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
 namespace leapcast::software {
@@ -412,6 +417,69 @@ TEST(GridFile, AnUnfinishedWriterLeavesNoFile) {
   w.commit();
   std::string why;
   EXPECT_NE(map_grid_file(path, key, &why), nullptr) << why;
+}
+
+// A grid file truncated under its mapping (another program; the cache only renames files in)
+// ends the process with one line naming the file and status 2, not a SIGBUS, and removes the
+// temporary of a writer that was under way. A SIGBUS that is not a fault in a grid still kills.
+TEST(GridFileDeathTest, TruncatedUnderItsMappingExitsWithALineNamingIt) {
+  ScratchDir dir;
+  const std::string path = (dir.path / "v.cellmax.grid").string();
+  const std::vector<uint16_t> data(size_t(1) << 16, 7);
+  const GridFileKey key = GridFileKey::rows(GridFileKey::kCellMax, glm::ivec3(16, 16, 256),
+                                            sizeof(uint16_t), data.size(), 42);
+  write_grid_file(path, key, data.data());
+  const auto touch_after_truncating = [&] {
+    std::string why;
+    const auto m = map_grid_file(path, key, &why, false);
+    if (!m) std::_Exit(10);
+    GridFileWriter live((dir.path / "w.records.grid").string(), key);
+    live.append(data.data(), 1000);
+    if (::truncate(path.c_str(), off_t(MappedGrid::kGridFileHeader)) != 0) std::_Exit(11);
+    volatile uint16_t v = m->data<uint16_t>()[data.size() / 2];
+    std::_Exit(v == 7 ? 12 : 13);
+  };
+  EXPECT_EXIT(touch_after_truncating(), ::testing::ExitedWithCode(2),
+              "^leapcast: error: " + path + ": the grid file was truncated or rewritten");
+  for (const auto& e : std::filesystem::directory_iterator(dir.path))
+    EXPECT_EQ(e.path().filename(), "v.cellmax.grid");  // the writer's temporary is gone
+  write_grid_file(path, key, data.data());
+  const auto raise_elsewhere = [&] {
+    std::string why;
+    const auto m = map_grid_file(path, key, &why, false);
+    if (!m) std::_Exit(10);
+    ::raise(SIGBUS);
+    std::_Exit(0);
+  };
+  EXPECT_EXIT(raise_elsewhere(), ::testing::KilledBySignal(SIGBUS), "");
+}
+
+// One cell-distance file per transparent prefix ever used would pile up: only the most recently
+// used ones under a stem are kept, and nothing else is touched.
+TEST(GridFile, OnlyTheMostRecentlyUsedCellDistanceFilesAreKept) {
+  ScratchDir dir;
+  const std::string stem = (dir.path / "v").string();
+  const auto make = [](const std::string& path, time_t atime) {
+    std::ofstream(path) << "x";
+    const struct timespec t[2] = {{atime, 0}, {0, UTIME_OMIT}};
+    ASSERT_EQ(::utimensat(AT_FDCWD, path.c_str(), t, 0), 0);
+  };
+  for (int i = 0; i < 10; ++i) {
+    make(GridFileNames::cell_distance(stem, 100 + i, i % 2 == 1), 1000000 + i);
+  }
+  make(GridFileNames::records(stem), 1);
+  make((dir.path / "w.celldist-bricks-7.grid").string(), 1);            // another stem's
+  mark_grid_file_used(GridFileNames::cell_distance(stem, 100, false));  // the oldest, used now
+  EXPECT_EQ(evict_cell_distance_files(stem, 8), 2u);
+  EXPECT_TRUE(std::filesystem::exists(GridFileNames::cell_distance(stem, 100, false)));
+  EXPECT_FALSE(std::filesystem::exists(GridFileNames::cell_distance(stem, 101, true)));
+  EXPECT_FALSE(std::filesystem::exists(GridFileNames::cell_distance(stem, 102, false)));
+  for (int i = 3; i < 10; ++i) {
+    EXPECT_TRUE(std::filesystem::exists(GridFileNames::cell_distance(stem, 100 + i, i % 2 == 1)));
+  }
+  EXPECT_TRUE(std::filesystem::exists(GridFileNames::records(stem)));
+  EXPECT_TRUE(std::filesystem::exists(dir.path / "w.celldist-bricks-7.grid"));
+  EXPECT_EQ(evict_cell_distance_files(stem, 8), 0u);
 }
 
 TEST(GridFile, ChecksumSpansChunksAndDependsOnEveryByte) {

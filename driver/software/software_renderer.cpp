@@ -609,15 +609,22 @@ PaddedVolume SoftwareRenderer::volume_grids(const Volume& volume) {
     if (!why.empty()) grid_note(cpath + ": " + why + "; rebuilding it");
     if (out.mapped_cell_max) return out;
   }
+  // Streamed onto the files as prep writes them, then mapped: built in memory they would hold
+  // 10 bytes per padded voxel beside the volume. Only a cache that cannot be written gets them
+  // built in memory.
   out = PaddedVolume{};
-  out = pad_volume(volume, GridOrder::kRows, brick_log2_, false);
+  out.layout = L;
   try {
-    write_grid_file(rpath, rk, out.records.data());
-    write_grid_file(cpath, ck, out.cell_max.data());
+    write_volume_grid_files(rpath, cpath, volume, volume_source_);
+    out.mapped_records = map_grid_file(rpath, rk, &why, false);
+    if (out.mapped_records) out.mapped_cell_max = map_grid_file(cpath, ck, &why, false);
+    if (out.mapped_cell_max) return out;
+    grid_note(rpath + ": " + why + " after writing it; the grids are built in memory");
   } catch (const std::runtime_error& e) {
     grid_note(std::string(e.what()) + "; the grids are not kept");
   }
-  return out;
+  out = PaddedVolume{};
+  return pad_volume(volume, GridOrder::kRows, brick_log2_, false);
 }
 
 PaddedDistance SoftwareRenderer::distance_grid(const DistanceField& field, double unit_mm) {
@@ -638,13 +645,21 @@ PaddedDistance SoftwareRenderer::distance_grid(const DistanceField& field, doubl
     return d;
   }
   if (field.deferred()) return PaddedDistance{};  // the caller loads the field first
-  d = pad_distance(field, unit_mm, GridOrder::kRows, brick_log2_);
+  // Streamed and mapped, as the volume's grids (volume_grids).
   try {
-    write_grid_file(path, key, d.units.data());
+    write_ds_units_grid_file(path, field, unit_mm);
+    d.mapped = map_grid_file(path, key, &why, false);
+    if (d.mapped) {
+      d.layout = L;
+      d.unit_mm = unit_mm;
+      d.max_mm = 65535.0 * unit_mm;
+      return d;
+    }
+    grid_note(path + ": " + why + " after writing it; the grid is built in memory");
   } catch (const std::runtime_error& e) {
     grid_note(std::string(e.what()) + "; the grid is not kept");
   }
-  return d;
+  return pad_distance(field, unit_mm, GridOrder::kRows, brick_log2_);
 }
 
 GridFileKey SoftwareRenderer::verdict_key(const DistanceField& field) const {
@@ -930,6 +945,7 @@ const uint8_t* SoftwareRenderer::frame_cell_distance(LeapTimes& times) {
       std::string why;
       next.mapped = map_grid_file(path, key, &why);
       if (!why.empty()) grid_note(path + ": " + why + "; rebuilding it");
+      if (next.mapped) mark_grid_file_used(path);  // for evict_cell_distance_files
     }
     if (next.mapped) {
       next.field = GridVector<uint8_t>{};
@@ -950,6 +966,7 @@ const uint8_t* SoftwareRenderer::frame_cell_distance(LeapTimes& times) {
     if (kept && !next.mapped) {
       try {
         write_grid_file(path, key, next.field.data());
+        evict_cell_distance_files(grid_cache_);
       } catch (const std::runtime_error& e) {
         grid_note(std::string(e.what()) + "; the grid is not kept");
       }

@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <map>
 #include <random>
@@ -855,7 +856,9 @@ TEST(SoftwareRendererGridCache, MappedGridsGiveTheBuiltImage) {
   const GridCacheRun plain = render_cached("", tube().field);
   const GridCacheRun first = render_cached(dir.stem(), tube().field);
   EXPECT_TRUE(first.notes.empty());
-  EXPECT_EQ(first.frame.stats.counters.at("grid_cache_volume"), 0.0);
+  // Built onto their files and mapped from them, not held in memory.
+  EXPECT_EQ(first.frame.stats.counters.at("grid_cache_volume"), 1.0);
+  EXPECT_EQ(first.frame.stats.counters.at("grid_cache_ds"), 1.0);
   for (const char* f : {".records.grid", ".cellmax.grid", ".dsunits.grid", ".fieldcheck.grid"})
     EXPECT_TRUE(std::filesystem::exists(dir.stem() + f)) << f;
   const GridCacheRun second = render_cached(dir.stem(), tube().field);
@@ -932,6 +935,39 @@ TEST(SoftwareRendererGridCache, GridsWrittenByPrepAreMappedByTheFirstRender) {
   EXPECT_EQ(before, after);  // nothing written or replaced
 }
 
+std::map<std::string, std::string> file_bytes(const std::filesystem::path& dir) {
+  std::map<std::string, std::string> out;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    std::ifstream in(e.path(), std::ios::binary);
+    out[e.path().filename().string()] = std::string(std::istreambuf_iterator<char>(in), {});
+  }
+  return out;
+}
+
+// A render that finds no grid files streams them with prep's writer: the five files it leaves
+// are byte for byte those write_grid_cache() writes, whether the field comes loaded or deferred.
+TEST(SoftwareRendererGridCache, GridsARenderBuildsAreWhatPrepWrites) {
+  const CacheDir by_prep;
+  write_grid_cache(by_prep.stem(), *tube().volume, *tube().field, transfer_function_preset("wall"),
+                   Effects{}.step_mm);
+  const auto want = file_bytes(by_prep.path);
+  ASSERT_EQ(want.size(), 5u);
+  const CacheDir by_render;
+  const GridCacheRun plain = render_cached("", tube().field);
+  const GridCacheRun built = render_cached(by_render.stem(), tube().field);
+  EXPECT_TRUE(built.notes.empty());
+  EXPECT_TRUE(built.frame.image.rgba == plain.frame.image.rgba);
+  EXPECT_TRUE(file_bytes(by_render.path) == want);
+  const CacheDir deferred_dir;
+  auto f = std::make_shared<DistanceField>(*tube().field);
+  f->ds_mm.clear();
+  f->content_key = field_key(*tube().field);
+  f->load = [] { return *tube().field; };
+  const GridCacheRun deferred = render_cached(deferred_dir.stem(), f);
+  EXPECT_TRUE(deferred.frame.image.rgba == plain.frame.image.rgba);
+  EXPECT_TRUE(file_bytes(deferred_dir.path) == want);
+}
+
 TEST(SoftwareRendererGridCache, CorruptOrStaleFilesAreRebuiltWithANote) {
   const CacheDir dir;
   const GridCacheRun plain = render_cached("", tube().field);
@@ -945,7 +981,7 @@ TEST(SoftwareRendererGridCache, CorruptOrStaleFilesAreRebuiltWithANote) {
   const GridCacheRun corrupt = render_cached(dir.stem(), tube().field);
   ASSERT_EQ(corrupt.notes.size(), 1u);
   EXPECT_NE(corrupt.notes[0].find("corrupt"), std::string::npos) << corrupt.notes[0];
-  EXPECT_EQ(corrupt.frame.stats.counters.at("grid_cache_volume"), 0.0);
+  EXPECT_EQ(corrupt.frame.stats.counters.at("grid_cache_volume"), 1.0);  // rewritten, mapped
   EXPECT_TRUE(plain.frame.image.rgba == corrupt.frame.image.rgba);
   const GridCacheRun rebuilt = render_cached(dir.stem(), tube().field);
   EXPECT_TRUE(rebuilt.notes.empty());

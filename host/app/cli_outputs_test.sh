@@ -259,6 +259,31 @@ cmp -s g9.png g10.png || fail "g9.png differs from the render without a grid cac
 ok env LEAPCAST_MEMORY_LIMIT=2M LEAPCAST_GRID_CACHE=on "$bin" render phg/scene.json --method leap --size 40x40 -o g11.png
 refused "the software renderer" env LEAPCAST_MEMORY_LIMIT=2M LEAPCAST_GRID_CACHE=off "$bin" render phg/scene.json --method leap --size 40x40 -o g12.png
 absent g12.png
+# A render that finds the files missing streams them onto the cache and maps them, so the check
+# counts nothing for them then either (the deferred Ds it now loads counts its 4 bytes).
+rm -f phg/pipe.*.grid
+ok env LEAPCAST_MEMORY_LIMIT=2M LEAPCAST_GRID_CACHE=on "$bin" render phg/scene.json --method leap --size 40x40 -o g13.png --stats g13.json
+grep -q '"grid_cache_volume": 1' g13.json || fail "the records built by the render were not mapped"
+for f in records cellmax dsunits fieldcheck celldist-bricks-424; do
+  [ -f phg/pipe.$f.grid ] || fail "the render kept no $f grid"
+done
+cmp -s g9.png g13.png || fail "g13.png differs from the render of the grids phantom --prep wrote"
+
+# prep --out DIR puts the grid cache beside the prep cache it writes there, which is where a
+# render of the scene it writes looks for it: the volume's folder gets none.
+rm -f ph/pipe.*.grid
+ok env LEAPCAST_GRID_CACHE=on "$bin" prep ph/pipe.nrrd --out pout
+grep -q '^grid cache: 5 files' out.txt || fail "prep --out did not report its grid cache: $(cat out.txt)"
+for f in records cellmax dsunits fieldcheck celldist-bricks-424; do
+  [ -f pout/pipe.$f.grid ] || fail "prep --out kept no $f grid"
+done
+kept=$(stat -c '%n %i %s %Y' pout/pipe.*.grid)
+ok env LEAPCAST_GRID_CACHE=on "$bin" render pout/pipe.scene.json --method leap --size 40x40 -o g14.png --stats g14.json
+grep -q '"grid_cache_volume": 1' g14.json || fail "the records prep --out wrote were not mapped"
+grep -q '"grid_cache_ds": 1' g14.json || fail "the Ds units prep --out wrote were not mapped"
+[ "$kept" = "$(stat -c '%n %i %s %Y' pout/pipe.*.grid)" ] || fail "the first render after prep --out wrote grid files"
+for f in ph/pipe.*.grid; do absent "$f"; done
+cmp -s g0.png g14.png || fail "g14.png differs from the render without a grid cache"
 
 no_temps
 echo "cli_outputs_test: all passed"

@@ -59,14 +59,11 @@ int run_prep(const PrepArgs& a) {
   outputs.keep();
 
   // The renderer's grids for this scene, so that its first render maps them instead of building
-  // and writing 13 bytes per voxel itself. Only where a render of the scene looks for them: the
-  // stem beside the volume, so not when the prep cache went to another folder.
-  const std::string grids = grid_cache_stem(s.volume.path, false, v.hu.size());
+  // and writing them itself: beside the prep cache, in --out's folder too, where a render of the
+  // scene looks for them (grid_cache_stem, from the scene's Ds).
+  const std::string grids = grid_cache_stem(s.volume.path, false, v.hu.size(), s.distance_field);
   std::string grid_line;
-  if (!grids.empty() && fs::path(grids).lexically_normal() ==
-                            (fs::absolute(ds).parent_path() / stem).lexically_normal()) {
-    grid_line = write_prep_grid_cache(grids, v, r, s, progress);
-  }
+  if (!grids.empty()) grid_line = write_prep_grid_cache(grids, v, r, s, progress);
 
   std::printf(
       "%s: %dx%dx%d, lumen %zu voxels (threshold %d HU, max %d HU), bbox %d..%d, %d..%d, %d..%d\n",

@@ -1,5 +1,7 @@
 #include "session.hpp"
 
+#include <unistd.h>
+
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -38,13 +40,22 @@ std::string stem_of(const std::string& ds) {
 
 }  // namespace
 
-std::string grid_cache_stem(const std::string& volume_path, bool cleansed, size_t voxels) {
+std::string grid_cache_stem(const std::string& volume_path, bool cleansed, size_t voxels,
+                            const std::string& distance_field) {
   const char* env = std::getenv("LEAPCAST_GRID_CACHE");
   const std::string mode = env ? env : "auto";
   if (mode != "auto" && mode != "on" && mode != "off") {
     throw InputError("LEAPCAST_GRID_CACHE must be auto, on or off, got '" + mode + "'");
   }
   if (mode == "off" || (mode == "auto" && voxels < kGridCacheMinVoxels)) return "";
+  // Beside the prep cache the scene's Ds comes from, which `prep --out` puts in another folder.
+  const size_t suffix = std::string(kDsSuffix).size();
+  std::error_code ec;
+  if (!cleansed && distance_field.size() > suffix &&
+      distance_field.compare(distance_field.size() - suffix, suffix, kDsSuffix) == 0 &&
+      std::filesystem::is_regular_file(stem_of(distance_field) + ".prep.json", ec)) {
+    return stem_of(distance_field);
+  }
   return stem_of(
       prep::cache_paths(cleansed ? cleansed_cache_name(volume_path) : volume_path).distance_field);
 }
@@ -122,7 +133,8 @@ LoadedScene load_scene_data(const scene::Scene& s, Progress& progress, int threa
       s.volume.phantom.empty() ? (s.cleanse.on ? cleansed_cache_name(s.volume.path) : s.volume.path)
                                : std::string();
   if (s.volume.phantom.empty() && !filtered) {
-    out.grid_cache = grid_cache_stem(s.volume.path, s.cleanse.on, out.volume->hu.size());
+    out.grid_cache =
+        grid_cache_stem(s.volume.path, s.cleanse.on, out.volume->hu.size(), s.distance_field);
   }
   const bool leaps = s.effects.leap != LeapMode::kPure && s.effects.leap != LeapMode::kZbuffer;
   // A scene's explicit Ds describes the volume as read, not the cleansed or resampled one. A
@@ -196,12 +208,17 @@ namespace {
 // keeps cell_max in row order too (2), plus the cell distance's row-order copy when leaping (1).
 // exact, systemc and rtl: the 12-bit voxel and Ds images 2 + 2, their banked device copies 2 + 2
 // and the padded banks 2 + 2.
-// Grids the software renderer will map from the grid cache (`grid_cache`, row order, central
+// Grids the software renderer keeps in the grid cache (`grid_cache`, row order, central
 // differences) cost no memory of their own: only the pages a frame touches, which the kernel can
-// drop again. A file that is there but then rejected is rebuilt beyond this estimate.
+// drop again. That holds whether a file is there and accepted or missing or rejected, since the
+// renderer then streams it onto its file and maps that (SoftwareRenderer::volume_grids), as long
+// as the cache's folder takes new files; one that does not gets them built in memory, counted
+// here when a file is missing (a present one there is trusted: telling whether it will be
+// accepted would take its checksum pass). A deferred Ds (`deferred_field`) is loaded, 4 bytes
+// per voxel, when its Ds units or check verdict are missing from the cache.
 double render_bytes_per_voxel(const std::string& backend,
                               const std::map<std::string, std::string>& params, bool leaps,
-                              const std::string& grid_cache, bool sobel) {
+                              const std::string& grid_cache, bool sobel, bool deferred_field) {
   if (backend != "software") return 12.0;
   const auto param = [&params](const std::string& name) {
     const auto it = params.find(name);
@@ -209,15 +226,20 @@ double render_bytes_per_voxel(const std::string& backend,
   };
   const bool bricks = param("layout").rfind("bricks", 0) == 0;
   const bool cached = !grid_cache.empty() && !bricks;
-  const auto kept = [&](const char* suffix) {
+  const auto present = [&](const char* suffix) {
     std::error_code ec;
     return cached && std::filesystem::is_regular_file(grid_cache + suffix, ec);
   };
+  const std::filesystem::path folder = std::filesystem::path(grid_cache).parent_path();
+  const bool writable =
+      cached && ::access(folder.empty() ? "." : folder.c_str(), W_OK | X_OK) == 0;
+  const auto kept = [&](const char* suffix) { return writable || present(suffix); };
   const bool mapped_volume = !sobel && kept(".records.grid") && kept(".cellmax.grid");
   double b = mapped_volume ? 0.0 : 10.0;
   if (leaps) {
     b +=
         (kept(".dsunits.grid") ? 0.0 : 2.0) + 1.0 + (param("cell_distance") == "exact" ? 2.0 : 0.0);
+    if (deferred_field && !(present(".dsunits.grid") && present(".fieldcheck.grid"))) b += 4.0;
   }
   if (bricks) b += 10.0 + (leaps ? 1.0 : 0.0);
   return b;
@@ -234,7 +256,8 @@ void configure_renderer(Renderer& r, const LoadedScene& s,
   io::check_memory(
       io::grid_bytes(d + glm::ivec3(4),
                      render_bytes_per_voxel(r.name(), params, leaps, s.grid_cache,
-                                            s.scene.effects.gradient == Gradient::kSobel)),
+                                            s.scene.effects.gradient == Gradient::kSobel,
+                                            s.field && s.field->deferred())),
       "the " + r.name() + " renderer for a " + std::to_string(d.x) + "x" + std::to_string(d.y) +
           "x" + std::to_string(d.z) + " volume");
   r.set_grid_cache(

@@ -35,8 +35,11 @@ inline constexpr size_t kGridCacheMinVoxels = size_t(1) << 24;
 // The prep-cache stem under which a volume file of `voxels` voxels keeps its grid cache (the
 // cleansed volume's under its own), or "" when it gets none: fewer than kGridCacheMinVoxels, or
 // LEAPCAST_GRID_CACHE (auto, on or off; anything else is an InputError) says so. The renderer
-// maps and `leapcast prep` writes the files under it.
-std::string grid_cache_stem(const std::string& volume_path, bool cleansed, size_t voxels);
+// maps and `leapcast prep` writes the files under it. When the scene's `distance_field` is a
+// prep cache (<stem>.ds.nrrd with its <stem>.prep.json), that stem, wherever `prep --out` put
+// it; otherwise the stem of the prep cache beside the volume.
+std::string grid_cache_stem(const std::string& volume_path, bool cleansed, size_t voxels,
+                            const std::string& distance_field = std::string());
 
 // After prep: writes the grid cache under `stem` for a render of `scene` (its TF and step), from
 // the prep result, whose mask and field it releases (write_grid_cache, leapcast/grid_cache.hpp).
