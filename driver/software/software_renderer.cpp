@@ -668,13 +668,20 @@ GridFileKey SoftwareRenderer::verdict_key(const DistanceField& field) const {
 
 // A deferred field (DistanceField::load) is rendered from the kept Ds units and check verdict
 // when both are there for this step; otherwise it is loaded now and handled like any field.
+// When they are missing or rejected, the field is loaded just long enough to write both (the
+// check and the streamed units, as prep does) and is then rendered from them too: the 4 bytes per
+// voxel of float Ds are not held through the rest of the set-up and the frames.
 void SoftwareRenderer::resolve_deferred_field() {
   if (effects_.leap == LeapMode::kPure || effects_.leap == LeapMode::kZbuffer) return;
   const double unit = effects_.step_mm / kDsUnitsPerStep;
-  if (!grid_cache_.empty() && volume_source_ != 0 && grid_order() == GridOrder::kRows) {
+  if (grid_cache_.empty() || volume_source_ == 0 || grid_order() != GridOrder::kRows) {
+    field_ = std::make_shared<const DistanceField>(field_->load());
+    return;
+  }
+  for (int attempt = 0; attempt < 2; ++attempt) {
     const std::string path = GridFileNames::field_check(grid_cache_);
     std::string why;
-    const auto kept = map_grid_file(path, verdict_key(*field_), &why);
+    const auto kept = map_grid_file(path, verdict_key(*field_), &why, attempt == 0);
     if (!why.empty()) grid_note(path + ": " + why + "; checking the field again");
     if (kept && kept->data<KeptFieldCheck>()->ok == 1) {
       PaddedDistance d = distance_grid(*field_, unit);
@@ -692,6 +699,26 @@ void SoftwareRenderer::resolve_deferred_field() {
         padded_ds_step_ = effects_.step_mm;
         return;
       }
+    }
+    if (attempt == 1) break;
+    auto loaded = std::make_shared<const DistanceField>(field_->load());
+    const FieldCheck check = check_distance_field(*loaded, *volume_);
+    if (!check.ok || loaded->dims != volume_->dims || field_key(*loaded) != field_key(*field_)) {
+      field_ = std::move(loaded);  // planned as any field: the check's verdict comes from there
+      return;
+    }
+    try {
+      const KeptFieldCheck v{uint64_t(check.lumen_voxels), uint64_t(check.beyond_margin),
+                             check.margin_mm, check.max_ds_mm, 1u};
+      write_grid_file(path, verdict_key(*field_), &v);
+      if (!map_grid_file(GridFileNames::ds_units(grid_cache_),
+                         GridFileKey::ds_units(field_->dims, field_key(*field_), unit), &why)) {
+        write_ds_units_grid_file(GridFileNames::ds_units(grid_cache_), *loaded, unit);
+      }
+    } catch (const std::runtime_error& e) {
+      grid_note(std::string(e.what()) + "; the field is held in memory");
+      field_ = std::move(loaded);
+      return;
     }
   }
   field_ = std::make_shared<const DistanceField>(field_->load());
