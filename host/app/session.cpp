@@ -231,8 +231,7 @@ double render_bytes_per_voxel(const std::string& backend,
     return cached && std::filesystem::is_regular_file(grid_cache + suffix, ec);
   };
   const std::filesystem::path folder = std::filesystem::path(grid_cache).parent_path();
-  const bool writable =
-      cached && ::access(folder.empty() ? "." : folder.c_str(), W_OK | X_OK) == 0;
+  const bool writable = cached && ::access(folder.empty() ? "." : folder.c_str(), W_OK | X_OK) == 0;
   const auto kept = [&](const char* suffix) { return writable || present(suffix); };
   const bool mapped_volume = !sobel && kept(".records.grid") && kept(".cellmax.grid");
   double b = mapped_volume ? 0.0 : 10.0;
