@@ -260,7 +260,7 @@ ok env LEAPCAST_MEMORY_LIMIT=2M LEAPCAST_GRID_CACHE=on "$bin" render phg/scene.j
 refused "the software renderer" env LEAPCAST_MEMORY_LIMIT=2M LEAPCAST_GRID_CACHE=off "$bin" render phg/scene.json --method leap --size 40x40 -o g12.png
 absent g12.png
 # A render that finds the files missing streams them onto the cache and maps them, so the check
-# counts nothing for them then either (the deferred Ds it now loads counts its 4 bytes).
+# counts nothing for them then either (the deferred Ds it may load counts its 4 bytes).
 rm -f phg/pipe.*.grid
 ok env LEAPCAST_MEMORY_LIMIT=2M LEAPCAST_GRID_CACHE=on "$bin" render phg/scene.json --method leap --size 40x40 -o g13.png --stats g13.json
 grep -q '"grid_cache_volume": 1' g13.json || fail "the records built by the render were not mapped"

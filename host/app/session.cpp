@@ -214,8 +214,9 @@ namespace {
 // renderer then streams it onto its file and maps that (SoftwareRenderer::volume_grids), as long
 // as the cache's folder takes new files; one that does not gets them built in memory, counted
 // here when a file is missing (a present one there is trusted: telling whether it will be
-// accepted would take its checksum pass). A deferred Ds (`deferred_field`) is loaded, 4 bytes
-// per voxel, when its Ds units or check verdict are missing from the cache.
+// accepted would take its checksum pass). A deferred Ds (`deferred_field`) counts its 4 bytes
+// per voxel: it is loaded for a moment when its Ds units or check verdict are missing or
+// rejected, which only the checksum pass would tell apart.
 double render_bytes_per_voxel(const std::string& backend,
                               const std::map<std::string, std::string>& params, bool leaps,
                               const std::string& grid_cache, bool sobel, bool deferred_field) {
@@ -238,7 +239,7 @@ double render_bytes_per_voxel(const std::string& backend,
   if (leaps) {
     b +=
         (kept(".dsunits.grid") ? 0.0 : 2.0) + 1.0 + (param("cell_distance") == "exact" ? 2.0 : 0.0);
-    if (deferred_field && !(present(".dsunits.grid") && present(".fieldcheck.grid"))) b += 4.0;
+    if (deferred_field) b += 4.0;
   }
   if (bricks) b += 10.0 + (leaps ? 1.0 : 0.0);
   return b;
