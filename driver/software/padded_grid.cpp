@@ -640,7 +640,7 @@ struct LiveTemp {
 };
 MappedRange g_mapped[kFaultSlots];
 LiveTemp g_temps[kFaultSlots];
-struct sigaction g_previous_bus;
+struct sigaction g_previous_bus, g_previous_int, g_previous_term;
 
 void put(const char* s) {
   size_t n = std::strlen(s);
@@ -683,15 +683,41 @@ void on_sigbus(int sig, siginfo_t* info, void* context) {
   ::raise(sig);
 }
 
+// SIGINT and SIGTERM remove the writers' temporaries (gigabytes at full size) and go on as before,
+// in io::AtomicFile's way, whose handler can chain to this one as this one to it.
+extern "C" void remove_grid_temps_and_reraise(int sig) {
+  for (LiveTemp& t : g_temps) {
+    if (t.state.load(std::memory_order_acquire) == 2) ::unlink(t.path);
+  }
+  const struct sigaction& prev = sig == SIGINT ? g_previous_int : g_previous_term;
+  if (!(prev.sa_flags & SA_SIGINFO) && prev.sa_handler != SIG_DFL && prev.sa_handler != SIG_IGN) {
+    prev.sa_handler(sig);
+    return;
+  }
+  ::signal(sig, SIG_DFL);
+  ::raise(sig);
+}
+
 void install_sigbus_handler() {
   static std::once_flag once;
   std::call_once(once, [] {
-    if (::sigaction(SIGBUS, nullptr, &g_previous_bus) != 0) return;
-    struct sigaction act {};
-    act.sa_sigaction = on_sigbus;
-    act.sa_flags = SA_SIGINFO;
-    sigemptyset(&act.sa_mask);
-    ::sigaction(SIGBUS, &act, nullptr);
+    if (::sigaction(SIGBUS, nullptr, &g_previous_bus) == 0) {
+      struct sigaction act {};
+      act.sa_sigaction = on_sigbus;
+      act.sa_flags = SA_SIGINFO;
+      sigemptyset(&act.sa_mask);
+      ::sigaction(SIGBUS, &act, nullptr);
+    }
+    for (int sig : {SIGINT, SIGTERM}) {
+      struct sigaction& prev = sig == SIGINT ? g_previous_int : g_previous_term;
+      if (::sigaction(sig, nullptr, &prev) != 0) continue;
+      if (!(prev.sa_flags & SA_SIGINFO) && prev.sa_handler == SIG_IGN) continue;  // nohup
+      struct sigaction act {};
+      act.sa_handler = remove_grid_temps_and_reraise;
+      sigemptyset(&act.sa_mask);
+      act.sa_flags = SA_RESTART;
+      ::sigaction(sig, &act, nullptr);
+    }
   });
 }
 

@@ -454,6 +454,22 @@ TEST(GridFileDeathTest, TruncatedUnderItsMappingExitsWithALineNamingIt) {
   EXPECT_EXIT(raise_elsewhere(), ::testing::KilledBySignal(SIGBUS), "");
 }
 
+// SIGTERM (and SIGINT) during a write removes the temporary, then kills as before.
+TEST(GridFileDeathTest, TerminatedWriterLeavesNoTemporary) {
+  ScratchDir dir;
+  const std::vector<uint16_t> data(size_t(1) << 16, 7);
+  const GridFileKey key = GridFileKey::rows(GridFileKey::kCellMax, glm::ivec3(16, 16, 256),
+                                            sizeof(uint16_t), data.size(), 42);
+  const auto terminated = [&] {
+    GridFileWriter live((dir.path / "w.cellmax.grid").string(), key);
+    live.append(data.data(), 1000);
+    ::raise(SIGTERM);
+    std::_Exit(0);
+  };
+  EXPECT_EXIT(terminated(), ::testing::KilledBySignal(SIGTERM), "");
+  EXPECT_TRUE(std::filesystem::is_empty(dir.path));
+}
+
 // One cell-distance file per transparent prefix ever used would pile up: only the most recently
 // used ones under a stem are kept, and nothing else is touched.
 TEST(GridFile, OnlyTheMostRecentlyUsedCellDistanceFilesAreKept) {
