@@ -609,15 +609,22 @@ PaddedVolume SoftwareRenderer::volume_grids(const Volume& volume) {
     if (!why.empty()) grid_note(cpath + ": " + why + "; rebuilding it");
     if (out.mapped_cell_max) return out;
   }
+  // Streamed onto the files as prep writes them, then mapped: built in memory they would hold
+  // 10 bytes per padded voxel beside the volume. Only a cache that cannot be written gets them
+  // built in memory.
   out = PaddedVolume{};
-  out = pad_volume(volume, GridOrder::kRows, brick_log2_, false);
+  out.layout = L;
   try {
-    write_grid_file(rpath, rk, out.records.data());
-    write_grid_file(cpath, ck, out.cell_max.data());
+    write_volume_grid_files(rpath, cpath, volume, volume_source_);
+    out.mapped_records = map_grid_file(rpath, rk, &why, false);
+    if (out.mapped_records) out.mapped_cell_max = map_grid_file(cpath, ck, &why, false);
+    if (out.mapped_cell_max) return out;
+    grid_note(rpath + ": " + why + " after writing it; the grids are built in memory");
   } catch (const std::runtime_error& e) {
     grid_note(std::string(e.what()) + "; the grids are not kept");
   }
-  return out;
+  out = PaddedVolume{};
+  return pad_volume(volume, GridOrder::kRows, brick_log2_, false);
 }
 
 PaddedDistance SoftwareRenderer::distance_grid(const DistanceField& field, double unit_mm) {
@@ -638,13 +645,21 @@ PaddedDistance SoftwareRenderer::distance_grid(const DistanceField& field, doubl
     return d;
   }
   if (field.deferred()) return PaddedDistance{};  // the caller loads the field first
-  d = pad_distance(field, unit_mm, GridOrder::kRows, brick_log2_);
+  // Streamed and mapped, as the volume's grids (volume_grids).
   try {
-    write_grid_file(path, key, d.units.data());
+    write_ds_units_grid_file(path, field, unit_mm);
+    d.mapped = map_grid_file(path, key, &why, false);
+    if (d.mapped) {
+      d.layout = L;
+      d.unit_mm = unit_mm;
+      d.max_mm = 65535.0 * unit_mm;
+      return d;
+    }
+    grid_note(path + ": " + why + " after writing it; the grid is built in memory");
   } catch (const std::runtime_error& e) {
     grid_note(std::string(e.what()) + "; the grid is not kept");
   }
-  return d;
+  return pad_distance(field, unit_mm, GridOrder::kRows, brick_log2_);
 }
 
 GridFileKey SoftwareRenderer::verdict_key(const DistanceField& field) const {
@@ -653,13 +668,20 @@ GridFileKey SoftwareRenderer::verdict_key(const DistanceField& field) const {
 
 // A deferred field (DistanceField::load) is rendered from the kept Ds units and check verdict
 // when both are there for this step; otherwise it is loaded now and handled like any field.
+// When they are missing or rejected, the field is loaded just long enough to write both (the
+// check and the streamed units, as prep does) and is then rendered from them too: the 4 bytes per
+// voxel of float Ds are not held through the rest of the set-up and the frames.
 void SoftwareRenderer::resolve_deferred_field() {
   if (effects_.leap == LeapMode::kPure || effects_.leap == LeapMode::kZbuffer) return;
   const double unit = effects_.step_mm / kDsUnitsPerStep;
-  if (!grid_cache_.empty() && volume_source_ != 0 && grid_order() == GridOrder::kRows) {
+  if (grid_cache_.empty() || volume_source_ == 0 || grid_order() != GridOrder::kRows) {
+    field_ = std::make_shared<const DistanceField>(field_->load());
+    return;
+  }
+  for (int attempt = 0; attempt < 2; ++attempt) {
     const std::string path = GridFileNames::field_check(grid_cache_);
     std::string why;
-    const auto kept = map_grid_file(path, verdict_key(*field_), &why);
+    const auto kept = map_grid_file(path, verdict_key(*field_), &why, attempt == 0);
     if (!why.empty()) grid_note(path + ": " + why + "; checking the field again");
     if (kept && kept->data<KeptFieldCheck>()->ok == 1) {
       PaddedDistance d = distance_grid(*field_, unit);
@@ -677,6 +699,26 @@ void SoftwareRenderer::resolve_deferred_field() {
         padded_ds_step_ = effects_.step_mm;
         return;
       }
+    }
+    if (attempt == 1) break;
+    auto loaded = std::make_shared<const DistanceField>(field_->load());
+    const FieldCheck check = check_distance_field(*loaded, *volume_);
+    if (!check.ok || loaded->dims != volume_->dims || field_key(*loaded) != field_key(*field_)) {
+      field_ = std::move(loaded);  // planned as any field: the check's verdict comes from there
+      return;
+    }
+    try {
+      const KeptFieldCheck v{uint64_t(check.lumen_voxels), uint64_t(check.beyond_margin),
+                             check.margin_mm, check.max_ds_mm, 1u};
+      write_grid_file(path, verdict_key(*field_), &v);
+      if (!map_grid_file(GridFileNames::ds_units(grid_cache_),
+                         GridFileKey::ds_units(field_->dims, field_key(*field_), unit), &why)) {
+        write_ds_units_grid_file(GridFileNames::ds_units(grid_cache_), *loaded, unit);
+      }
+    } catch (const std::runtime_error& e) {
+      grid_note(std::string(e.what()) + "; the field is held in memory");
+      field_ = std::move(loaded);
+      return;
     }
   }
   field_ = std::make_shared<const DistanceField>(field_->load());
@@ -930,6 +972,7 @@ const uint8_t* SoftwareRenderer::frame_cell_distance(LeapTimes& times) {
       std::string why;
       next.mapped = map_grid_file(path, key, &why);
       if (!why.empty()) grid_note(path + ": " + why + "; rebuilding it");
+      if (next.mapped) mark_grid_file_used(path);  // for evict_cell_distance_files
     }
     if (next.mapped) {
       next.field = GridVector<uint8_t>{};
@@ -950,6 +993,7 @@ const uint8_t* SoftwareRenderer::frame_cell_distance(LeapTimes& times) {
     if (kept && !next.mapped) {
       try {
         write_grid_file(path, key, next.field.data());
+        evict_cell_distance_files(grid_cache_);
       } catch (const std::runtime_error& e) {
         grid_note(std::string(e.what()) + "; the grid is not kept");
       }
