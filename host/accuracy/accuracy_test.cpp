@@ -166,6 +166,60 @@ TEST(Continuous, RecordsWhereEachRaysOpacityReachesAHalf) {
     }
 }
 
+// A segment of constant value is the post-classified sample: the TF's colour and its opacity
+// corrected for the step.
+TEST(Preintegration, AConstantSegmentIsThePostClassifiedSample) {
+  const TransferFunction tf = transfer_function_preset("wall");
+  for (double v : {-700.0, -500.0, -400.0, 0.0, 500.0}) {
+    const SegmentColour s = preintegrate_segment(tf, v, v, 0.25);
+    const TfPoint p = tf.evaluate(v);
+    const double a = p.alpha >= 1.0 ? 1.0 : 1.0 - std::pow(1.0 - p.alpha, 0.25);
+    EXPECT_NEAR(s.alpha, a, 1e-12) << v;
+    if (a > 0.0) {
+      EXPECT_NEAR(s.r, p.r, 1e-12);
+      EXPECT_NEAR(s.g, p.g, 1e-12);
+      EXPECT_NEAR(s.b, p.b, 1e-12);
+    }
+  }
+}
+
+// Where the per-mm opacity is constant over the value range, the segment's opacity does not
+// depend on how the value runs along it; where it is a band narrower than the value change
+// between the samples, both samples are transparent but the segment is not (the band a
+// post-classified ray steps over), and its opacity is the band's share of the segment.
+TEST(Preintegration, IntegratesTheTransferFunctionAlongTheSegment) {
+  const TransferFunction flat({{-2000, 0.2, 0.4, 0.6, 0.3}, {3071, 0.2, 0.4, 0.6, 0.3}});
+  for (auto [f, b] : {std::pair{-1000.0, 1000.0}, {1000.0, -1000.0}, {5.0, 6.5}}) {
+    EXPECT_NEAR(preintegrate_segment(flat, f, b, 0.25).alpha, 1.0 - std::pow(0.7, 0.25), 1e-12);
+  }
+  // Opacity 0.5 per mm from 100 to 120 HU (ramps of 1 HU on either side).
+  const TransferFunction band(
+      {{99, 1, 1, 1, 0.0}, {100, 1, 1, 1, 0.5}, {120, 1, 1, 1, 0.5}, {121, 1, 1, 1, 0.0}});
+  EXPECT_EQ(band.evaluate(-1000).alpha, 0.0);
+  EXPECT_EQ(band.evaluate(1000).alpha, 0.0);
+  const double share = 21.0 / 2000.0;  // the band's width over the segment's value change
+  const double expect = 1.0 - std::pow(0.5, 0.25 * share);
+  for (auto [f, b] : {std::pair{-1000.0, 1000.0}, {1000.0, -1000.0}}) {
+    const double a = preintegrate_segment(band, f, b, 0.25).alpha;
+    EXPECT_GT(a, 0.0);
+    EXPECT_NEAR(a, expect, 0.05 * expect);
+  }
+  EXPECT_EQ(preintegrate_segment(band, -1000.0, 99.0, 0.25).alpha, 0.0);
+  EXPECT_EQ(max_alpha_between(band, -1000.0, 99.0), 0.0);
+  EXPECT_EQ(max_alpha_between(band, 1000.0, -1000.0), 0.5);
+  EXPECT_EQ(max_alpha_between(band, 110.0, 110.0), 0.5);
+}
+
+// Front to back: a segment running from a red opaque value into a blue one is red.
+TEST(Preintegration, TheFrontOfAnOpaqueSegmentHidesItsBack) {
+  const TransferFunction tf({{0, 1, 0, 0, 1.0}, {1000, 0, 0, 1, 1.0}});
+  const SegmentColour s = preintegrate_segment(tf, 0.0, 1000.0, 0.25);
+  EXPECT_DOUBLE_EQ(s.alpha, 1.0);
+  EXPECT_GT(s.r, 0.99);
+  const SegmentColour t = preintegrate_segment(tf, 1000.0, 0.0, 0.25);
+  EXPECT_GT(t.b, 0.99);
+}
+
 TEST(Metrics, ParetoFrontKeepsOnlyUndominatedPoints) {
   // cost, error: (1,5) (2,3) (3,4) dominated by (2,3), (4,1), (4,2) dominated.
   const std::vector<double> cost{1, 2, 3, 4, 4}, err{5, 3, 4, 1, 2};

@@ -36,6 +36,7 @@ struct Rendering {
   accuracy::HuField value;
   accuracy::GradientField gradient;
   double step_mm = 0.25;
+  accuracy::Classification classification = accuracy::Classification::kPost;
 };
 
 struct Rendered {
@@ -209,6 +210,34 @@ int run_decompose(const AccuracyArgs& a) {
                     "fine" + std::to_string(f), fg.value,
                     accuracy::central_gradient(fg.value, fg.spacing_mm), st});
     }
+    // Pre-integrated classification (docs/image-quality.md, "Pre-integrated classification"):
+    // the segment between two samples integrated through the TF, against the step's rings.
+    constexpr auto kPre = accuracy::Classification::kPreintegratedBack;
+    constexpr auto kPreMid = accuracy::Classification::kPreintegratedMid;
+    const auto bs_c = accuracy::central_gradient(bs, vol->spacing_mm);
+    for (Rendering r : std::vector<Rendering>{
+             {"truth at today's step, pre-integrated (ceiling)", "truth_step_pi", truth_field,
+              truth_gradient, st, kPre},
+             {"truth at today's step, pre-integrated, mid gradient", "truth_step_pi_mid",
+              truth_field, truth_gradient, st, kPreMid},
+             {"voxels: trilinear + central, pre-integrated", "voxels_pi", tri, tri_g, st, kPre},
+             {"voxels: trilinear + central, pre-integrated, mid gradient", "voxels_pi_mid", tri,
+              tri_g, st, kPreMid},
+             {"voxel geometry, true normals, pre-integrated", "voxel_geometry_pi", tri,
+              truth_gradient, st, kPre},
+             {"b-spline (prefiltered) + central, pre-integrated", "bspline_pi", bs, bs_c, st, kPre},
+             {"b-spline (prefiltered) + its derivative, pre-integrated", "bspline_d_pi", bs, bs_d,
+              st, kPre},
+             {"catmull-rom + its derivative, pre-integrated", "catmull_rom_d_pi", cr, cr_d, st,
+              kPre},
+             {"trilinear, b-spline derivative normals, pre-integrated", "tri_bspline_d_pi", tri,
+              bs_d, st, kPre},
+             {"trilinear, catmull-rom derivative normals, pre-integrated", "tri_catmull_rom_d_pi",
+              tri, cr_d, st, kPre},
+             {"object voxelised 1/2 spacing, no noise, pre-integrated", "fine2_pi", fine[1].value,
+              accuracy::central_gradient(fine[1].value, fine[1].spacing_mm), st, kPre},
+         })
+      rs.push_back(std::move(r));
     // Past the step's ceiling: the object and the 2x grid at half today's step.
     rs.push_back(
         {"truth at half today's step", "truth_half_step", truth_field, truth_gradient, st / 2});
@@ -222,6 +251,7 @@ int run_decompose(const AccuracyArgs& a) {
       accuracy::ContinuousOptions co;
       co.step_mm = rs[i].step_mm;
       co.gradient = rs[i].gradient;
+      co.classification = rs[i].classification;
       co.early_termination = base.early_termination;
       co.threads = a.threads;
       co.hits = &out[i].hits;

@@ -22,6 +22,35 @@ uint8_t quantise(double v) {
 
 }  // namespace
 
+double max_alpha_between(const TransferFunction& tf, double a, double b) {
+  const double lo = std::min(a, b), hi = std::max(a, b);
+  double m = std::max(tf.evaluate(lo).alpha, tf.evaluate(hi).alpha);
+  for (const TfPoint& p : tf.points())
+    if (p.hu > lo && p.hu < hi) m = std::max(m, p.alpha);
+  return m;
+}
+
+SegmentColour preintegrate_segment(const TransferFunction& tf, double front, double back,
+                                   double step_mm) {
+  SegmentColour s;
+  if (!(max_alpha_between(tf, front, back) > 0.0)) return s;
+  const int m =
+      int(std::clamp(std::ceil(std::abs(back - front)), 1.0, double(kMaxPreintegrationSubsteps)));
+  const double d = step_mm / double(m);
+  double c[3] = {0, 0, 0}, a = 0.0;
+  for (int k = 0; k < m && a < 1.0; ++k) {
+    // Midpoint of sub-step k along the segment, front to back.
+    const TfPoint p = tf.evaluate(front + (back - front) * ((double(k) + 0.5) / double(m)));
+    if (!(p.alpha > 0.0)) continue;
+    const double al = p.alpha >= 1.0 ? 1.0 : 1.0 - std::pow(1.0 - p.alpha, d);
+    const double w = (1.0 - a) * al;
+    c[0] += w * p.r, c[1] += w * p.g, c[2] += w * p.b;
+    a += w;
+  }
+  if (a > 0.0) s = SegmentColour{c[0] / a, c[1] / a, c[2] / a, std::min(a, 1.0)};
+  return s;
+}
+
 Image render_continuous(const HuField& hu, const Volume& grid, const Camera& camera,
                         const TransferFunction& tf, const Lighting& li, const Effects& fx,
                         int width, int height, const ContinuousOptions& o) {
@@ -53,23 +82,37 @@ Image render_continuous(const HuField& hu, const Volume& grid, const Camera& cam
     const int64_t i0 = steps.first, i1 = steps.last;
     double C[3] = {0, 0, 0}, A = 0.0;
     RayHit* hit = o.hits ? &(*o.hits)[size_t(py) * size_t(width) + size_t(px)] : nullptr;
+    const bool pre = o.classification != Classification::kPost;
+    double prev = 0.0;  // the previous sample's value (pre-integration's segment front)
+    const auto gradient_at = [&](const glm::dvec3& w) {
+      if (o.gradient) return o.gradient(w);
+      glm::dvec3 g(0.0);
+      for (int a = 0; a < 3; ++a) {
+        glm::dvec3 e(0.0);
+        e[a] = h;
+        g[a] = (value(w + e) - value(w - e)) / (2.0 * h);
+      }
+      return g;
+    };
     for (int64_t i = i0; i <= i1 && A < stop_at; ++i) {
       const glm::dvec3 w = ray.origin + (double(i) * step) * dw;
-      const TfPoint p = tf.evaluate(value(w));
-      if (!(p.alpha > 0.0)) continue;
-      const double alpha = p.alpha >= 1.0 ? 1.0 : 1.0 - std::pow(1.0 - p.alpha, step);
-      double rgb[3] = {p.r, p.g, p.b};
+      const double v = value(w);
+      double rgb[3], alpha;
+      if (pre) {
+        const SegmentColour s = preintegrate_segment(tf, i == i0 ? v : prev, v, step);
+        prev = v;
+        if (!(s.alpha > 0.0)) continue;
+        rgb[0] = s.r, rgb[1] = s.g, rgb[2] = s.b, alpha = s.alpha;
+      } else {
+        const TfPoint p = tf.evaluate(v);
+        if (!(p.alpha > 0.0)) continue;
+        alpha = p.alpha >= 1.0 ? 1.0 : 1.0 - std::pow(1.0 - p.alpha, step);
+        rgb[0] = p.r, rgb[1] = p.g, rgb[2] = p.b;
+      }
       glm::dvec3 g(0.0);
       if (fx.shading != Shading::kNone || hit) {
-        if (o.gradient) {
-          g = o.gradient(w);
-        } else {
-          for (int a = 0; a < 3; ++a) {
-            glm::dvec3 e(0.0);
-            e[a] = h;
-            g[a] = (value(w + e) - value(w - e)) / (2.0 * h);
-          }
-        }
+        const bool mid = o.classification == Classification::kPreintegratedMid && i > i0;
+        g = gradient_at(mid ? ray.origin + ((double(i) - 0.5) * step) * dw : w);
       }
       if (fx.shading != Shading::kNone) shade_headlight(g, dw, li, fx.shading, rgb);
       const double wgt = (1.0 - A) * alpha;

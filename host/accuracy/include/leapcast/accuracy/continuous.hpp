@@ -26,6 +26,35 @@ struct RayHit {
   bool hit = false;
 };
 
+// Pre-integrated classification (Engel, Kraus, Ertl 2001): the ray segment of length step_mm
+// between two samples, the value linear between `front` (nearer the eye) and `back`, absorbs
+// and emits as the TF integrated along it, with the same per-mm opacity as post-classification
+// (a sample of step d has alpha_d = 1 - (1 - alpha)^(d / 1 mm)). Returned: the segment's opacity
+// and its colour, not premultiplied (the emitted colour divided by the opacity), so that
+// compositing it exactly as one post-classified sample (C += (1 - A) alpha rgb) renders the
+// segment. front == back gives the post-classified sample exactly. Evaluated by compositing the
+// segment in sub-steps of at most 1 HU of value change (at most kMaxPreintegrationSubsteps),
+// which converges to the integral; a segment over which the TF is transparent returns alpha 0.
+struct SegmentColour {
+  double r = 0.0, g = 0.0, b = 0.0, alpha = 0.0;
+};
+constexpr int kMaxPreintegrationSubsteps = 2048;
+SegmentColour preintegrate_segment(const TransferFunction& tf, double front, double back,
+                                   double step_mm);
+
+// The highest per-mm opacity the TF reaches for a value in [min(a, b), max(a, b)]: it is
+// piecewise linear, so the maximum is at an end or at a control point between them.
+double max_alpha_between(const TransferFunction& tf, double a, double b);
+
+enum class Classification {
+  kPost,  // classify each sample (today's rule)
+  // Pre-integrate each segment between consecutive samples (the first sample's segment is
+  // constant at its value) and shade it with the back sample's gradient.
+  kPreintegratedBack,
+  // As kPreintegratedBack, shaded with the gradient at the segment's midpoint.
+  kPreintegratedMid,
+};
+
 struct ContinuousOptions {
   double step_mm = 0.03125;
   // Gradients are central differences of the field itself at +-h mm along each world axis.
@@ -36,6 +65,7 @@ struct ContinuousOptions {
   // Set: the shading's gradient comes from here instead of differences of the field, so a
   // rendering can take its geometry from one field and its normals from another.
   GradientField gradient;
+  Classification classification = Classification::kPost;
   // Set: filled with one RayHit per pixel, row-major.
   std::vector<RayHit>* hits = nullptr;
 };
