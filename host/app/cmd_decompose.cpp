@@ -245,6 +245,20 @@ int run_decompose(const AccuracyArgs& a) {
                   fine[1].value, accuracy::central_gradient(fine[1].value, fine[1].spacing_mm),
                   st / 2});
 
+    if (!a.decompose_rows.empty()) {
+      std::vector<std::string> keep;
+      std::stringstream ss(a.decompose_rows);
+      for (std::string t; std::getline(ss, t, ',');) keep.push_back(t);
+      for (const std::string& k : keep) {
+        if (std::none_of(rs.begin(), rs.end(), [&](const Rendering& r) { return r.stem == k; })) {
+          throw InputError("accuracy --rows: no row '" + k + "'");
+        }
+      }
+      std::erase_if(rs, [&](const Rendering& r) {
+        return !r.stem.empty() && r.stem != "voxels" &&
+               std::find(keep.begin(), keep.end(), r.stem) == keep.end();
+      });
+    }
     std::vector<Rendered> out(rs.size());
     for (size_t i = 0; i < rs.size(); ++i) {
       progress.update(view + ": " + rs[i].name, double(i) / double(rs.size()));
