@@ -190,7 +190,11 @@ TEST(Preintegration, AConstantSegmentIsThePostClassifiedSample) {
 TEST(Preintegration, IntegratesTheTransferFunctionAlongTheSegment) {
   const TransferFunction flat({{-2000, 0.2, 0.4, 0.6, 0.3}, {3071, 0.2, 0.4, 0.6, 0.3}});
   for (auto [f, b] : {std::pair{-1000.0, 1000.0}, {1000.0, -1000.0}, {5.0, 6.5}}) {
-    EXPECT_NEAR(preintegrate_segment(flat, f, b, 0.25).alpha, 1.0 - std::pow(0.7, 0.25), 1e-12);
+    const SegmentColour s = preintegrate_segment(flat, f, b, 0.25);
+    EXPECT_NEAR(s.alpha, 1.0 - std::pow(0.7, 0.25), 1e-12);
+    // Half of it is reached where 1 - 0.7^(0.25 u) = alpha / 2 (to a sub-step).
+    const double u = std::log(1.0 - 0.5 * s.alpha) / std::log(0.7) / 0.25;
+    EXPECT_NEAR(s.half_at, u, 1.0 / std::ceil(std::abs(b - f))) << f;
   }
   // Opacity 0.5 per mm from 100 to 120 HU (ramps of 1 HU on either side).
   const TransferFunction band(

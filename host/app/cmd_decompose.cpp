@@ -214,15 +214,13 @@ int run_decompose(const AccuracyArgs& a) {
     // the segment between two samples integrated through the TF, against the step's rings.
     constexpr auto kPre = accuracy::Classification::kPreintegratedBack;
     constexpr auto kPreMid = accuracy::Classification::kPreintegratedMid;
+    constexpr auto kPreHalf = accuracy::Classification::kPreintegratedHalf;
+    size_t pi_row = 0;
     const auto bs_c = accuracy::central_gradient(bs, vol->spacing_mm);
     for (Rendering r : std::vector<Rendering>{
-             {"truth at today's step, pre-integrated (ceiling)", "truth_step_pi", truth_field,
-              truth_gradient, st, kPre},
-             {"truth at today's step, pre-integrated, mid gradient", "truth_step_pi_mid",
-              truth_field, truth_gradient, st, kPreMid},
+             {"truth at today's step, pre-integrated", "truth_step_pi", truth_field, truth_gradient,
+              st, kPre},
              {"voxels: trilinear + central, pre-integrated", "voxels_pi", tri, tri_g, st, kPre},
-             {"voxels: trilinear + central, pre-integrated, mid gradient", "voxels_pi_mid", tri,
-              tri_g, st, kPreMid},
              {"voxel geometry, true normals, pre-integrated", "voxel_geometry_pi", tri,
               truth_gradient, st, kPre},
              {"b-spline (prefiltered) + central, pre-integrated", "bspline_pi", bs, bs_c, st, kPre},
@@ -236,8 +234,21 @@ int run_decompose(const AccuracyArgs& a) {
               tri, cr_d, st, kPre},
              {"object voxelised 1/2 spacing, no noise, pre-integrated", "fine2_pi", fine[1].value,
               accuracy::central_gradient(fine[1].value, fine[1].spacing_mm), st, kPre},
-         })
+         }) {
+      // Each also shaded at the segment's midpoint instead of its back sample.
+      Rendering m = r;
+      m.name += ", mid gradient";
+      m.stem += "_mid";
+      m.classification = kPreMid;
+      // The first five also where the segment's opacity reaches half its total.
+      Rendering hf = r;
+      hf.name += ", half-opacity gradient";
+      hf.stem += "_half";
+      hf.classification = kPreHalf;
       rs.push_back(std::move(r));
+      rs.push_back(std::move(m));
+      if (pi_row++ < 5) rs.push_back(std::move(hf));
+    }
     // Past the step's ceiling: the object and the 2x grid at half today's step.
     rs.push_back(
         {"truth at half today's step", "truth_half_step", truth_field, truth_gradient, st / 2});

@@ -38,6 +38,8 @@ SegmentColour preintegrate_segment(const TransferFunction& tf, double front, dou
       int(std::clamp(std::ceil(std::abs(back - front)), 1.0, double(kMaxPreintegrationSubsteps)));
   const double d = step_mm / double(m);
   double c[3] = {0, 0, 0}, a = 0.0;
+  std::vector<double> after(size_t(m), 0.0);  // the opacity after each sub-step
+  int last = 0;
   for (int k = 0; k < m && a < 1.0; ++k) {
     // Midpoint of sub-step k along the segment, front to back.
     const TfPoint p = tf.evaluate(front + (back - front) * ((double(k) + 0.5) / double(m)));
@@ -46,8 +48,24 @@ SegmentColour preintegrate_segment(const TransferFunction& tf, double front, dou
     const double w = (1.0 - a) * al;
     c[0] += w * p.r, c[1] += w * p.g, c[2] += w * p.b;
     a += w;
+    after[size_t(k)] = a;
+    last = k;
   }
-  if (a > 0.0) s = SegmentColour{c[0] / a, c[1] / a, c[2] / a, std::min(a, 1.0)};
+  if (a > 0.0) {
+    s = SegmentColour{c[0] / a, c[1] / a, c[2] / a, std::min(a, 1.0), 1.0};
+    // Sub-steps that added nothing hold 0; the first whose opacity reaches a / 2, interpolated
+    // within it.
+    double before = 0.0;
+    for (int k = 0; k <= last; ++k) {
+      const double now = after[size_t(k)] > 0.0 ? after[size_t(k)] : before;
+      if (now >= 0.5 * a) {
+        const double f = now > before ? (0.5 * a - before) / (now - before) : 0.0;
+        s.half_at = (double(k) + f) / double(m);
+        break;
+      }
+      before = now;
+    }
+  }
   return s;
 }
 
@@ -97,11 +115,15 @@ Image render_continuous(const HuField& hu, const Volume& grid, const Camera& cam
     for (int64_t i = i0; i <= i1 && A < stop_at; ++i) {
       const glm::dvec3 w = ray.origin + (double(i) * step) * dw;
       const double v = value(w);
-      double rgb[3], alpha;
+      double rgb[3], alpha, at = 0.0;  // at: steps before sample i where the shading's gradient is
       if (pre) {
         const SegmentColour s = preintegrate_segment(tf, i == i0 ? v : prev, v, step);
         prev = v;
         if (!(s.alpha > 0.0)) continue;
+        at = i == i0                                                  ? 0.0
+             : o.classification == Classification::kPreintegratedMid  ? 0.5
+             : o.classification == Classification::kPreintegratedHalf ? 1.0 - s.half_at
+                                                                      : 0.0;
         rgb[0] = s.r, rgb[1] = s.g, rgb[2] = s.b, alpha = s.alpha;
       } else {
         const TfPoint p = tf.evaluate(v);
@@ -111,8 +133,7 @@ Image render_continuous(const HuField& hu, const Volume& grid, const Camera& cam
       }
       glm::dvec3 g(0.0);
       if (fx.shading != Shading::kNone || hit) {
-        const bool mid = o.classification == Classification::kPreintegratedMid && i > i0;
-        g = gradient_at(mid ? ray.origin + ((double(i) - 0.5) * step) * dw : w);
+        g = gradient_at(at > 0.0 ? ray.origin + ((double(i) - at) * step) * dw : w);
       }
       if (fx.shading != Shading::kNone) shade_headlight(g, dw, li, fx.shading, rgb);
       const double wgt = (1.0 - A) * alpha;

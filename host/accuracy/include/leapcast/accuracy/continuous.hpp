@@ -37,6 +37,8 @@ struct RayHit {
 // which converges to the integral; a segment over which the TF is transparent returns alpha 0.
 struct SegmentColour {
   double r = 0.0, g = 0.0, b = 0.0, alpha = 0.0;
+  // Where along the segment (0: front, 1: back) its opacity reaches half of `alpha`.
+  double half_at = 1.0;
 };
 constexpr int kMaxPreintegrationSubsteps = 2048;
 SegmentColour preintegrate_segment(const TransferFunction& tf, double front, double back,
@@ -53,6 +55,9 @@ enum class Classification {
   kPreintegratedBack,
   // As kPreintegratedBack, shaded with the gradient at the segment's midpoint.
   kPreintegratedMid,
+  // As kPreintegratedBack, shaded with the gradient where the segment's opacity reaches half of
+  // its total (SegmentColour::half_at): where it shows its surface.
+  kPreintegratedHalf,
 };
 
 struct ContinuousOptions {
