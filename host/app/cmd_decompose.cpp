@@ -215,6 +215,7 @@ int run_decompose(const AccuracyArgs& a) {
     constexpr auto kPre = accuracy::Classification::kPreintegratedBack;
     constexpr auto kPreMid = accuracy::Classification::kPreintegratedMid;
     constexpr auto kPreHalf = accuracy::Classification::kPreintegratedHalf;
+    constexpr auto kPreLit = accuracy::Classification::kPreintegratedLit;
     size_t pi_row = 0;
     const auto bs_c = accuracy::central_gradient(bs, vol->spacing_mm);
     for (Rendering r : std::vector<Rendering>{
@@ -245,9 +246,15 @@ int run_decompose(const AccuracyArgs& a) {
       hf.name += ", half-opacity gradient";
       hf.stem += "_half";
       hf.classification = kPreHalf;
+      // The first three also lit along the segment.
+      Rendering lt = r;
+      lt.name += ", lit along the segment";
+      lt.stem += "_lit";
+      lt.classification = kPreLit;
       rs.push_back(std::move(r));
       rs.push_back(std::move(m));
-      if (pi_row++ < 5) rs.push_back(std::move(hf));
+      if (pi_row < 5) rs.push_back(std::move(hf));
+      if (pi_row++ < 3) rs.push_back(std::move(lt));
     }
     // Past the step's ceiling: the object and the 2x grid at half today's step.
     rs.push_back(

@@ -31,7 +31,7 @@ double max_alpha_between(const TransferFunction& tf, double a, double b) {
 }
 
 SegmentColour preintegrate_segment(const TransferFunction& tf, double front, double back,
-                                   double step_mm) {
+                                   double step_mm, const SubstepLight* light) {
   SegmentColour s;
   if (!(max_alpha_between(tf, front, back) > 0.0)) return s;
   const int m =
@@ -42,11 +42,14 @@ SegmentColour preintegrate_segment(const TransferFunction& tf, double front, dou
   int last = 0;
   for (int k = 0; k < m && a < 1.0; ++k) {
     // Midpoint of sub-step k along the segment, front to back.
-    const TfPoint p = tf.evaluate(front + (back - front) * ((double(k) + 0.5) / double(m)));
+    const double along = (double(k) + 0.5) / double(m);
+    const TfPoint p = tf.evaluate(front + (back - front) * along);
     if (!(p.alpha > 0.0)) continue;
     const double al = p.alpha >= 1.0 ? 1.0 : 1.0 - std::pow(1.0 - p.alpha, d);
     const double w = (1.0 - a) * al;
-    c[0] += w * p.r, c[1] += w * p.g, c[2] += w * p.b;
+    double rgb[3] = {p.r, p.g, p.b};
+    if (light) (*light)(along, rgb);
+    c[0] += w * rgb[0], c[1] += w * rgb[1], c[2] += w * rgb[2];
     a += w;
     after[size_t(k)] = a;
     last = k;
@@ -102,6 +105,8 @@ Image render_continuous(const HuField& hu, const Volume& grid, const Camera& cam
     RayHit* hit = o.hits ? &(*o.hits)[size_t(py) * size_t(width) + size_t(px)] : nullptr;
     const bool pre = o.classification != Classification::kPost;
     double prev = 0.0;  // the previous sample's value (pre-integration's segment front)
+    const bool lit = o.classification == Classification::kPreintegratedLit;
+    glm::dvec3 prev_g(0.0);  // kPreintegratedLit: the previous sample's gradient
     const auto gradient_at = [&](const glm::dvec3& w) {
       if (o.gradient) return o.gradient(w);
       glm::dvec3 g(0.0);
@@ -117,7 +122,20 @@ Image render_continuous(const HuField& hu, const Volume& grid, const Camera& cam
       const double v = value(w);
       double rgb[3], alpha, at = 0.0;  // at: steps before sample i where the shading's gradient is
       if (pre) {
-        const SegmentColour s = preintegrate_segment(tf, i == i0 ? v : prev, v, step);
+        SegmentColour s;
+        if (lit) {
+          // Every sample's gradient: the next segment's front needs it.
+          const glm::dvec3 gb = gradient_at(w), gf = i == i0 ? gb : prev_g;
+          prev_g = gb;
+          const SubstepLight light = [&](double along, double c[3]) {
+            if (fx.shading != Shading::kNone) {
+              shade_headlight(gf + (gb - gf) * along, dw, li, fx.shading, c);
+            }
+          };
+          s = preintegrate_segment(tf, i == i0 ? v : prev, v, step, &light);
+        } else {
+          s = preintegrate_segment(tf, i == i0 ? v : prev, v, step);
+        }
         prev = v;
         if (!(s.alpha > 0.0)) continue;
         at = i == i0                                                  ? 0.0
@@ -135,7 +153,7 @@ Image render_continuous(const HuField& hu, const Volume& grid, const Camera& cam
       if (fx.shading != Shading::kNone || hit) {
         g = gradient_at(at > 0.0 ? ray.origin + ((double(i) - at) * step) * dw : w);
       }
-      if (fx.shading != Shading::kNone) shade_headlight(g, dw, li, fx.shading, rgb);
+      if (fx.shading != Shading::kNone && !lit) shade_headlight(g, dw, li, fx.shading, rgb);
       const double wgt = (1.0 - A) * alpha;
       for (int k = 0; k < 3; ++k) C[k] += wgt * rgb[k];
       A += wgt;

@@ -41,8 +41,12 @@ struct SegmentColour {
   double half_at = 1.0;
 };
 constexpr int kMaxPreintegrationSubsteps = 2048;
+// With `light`, each sub-step's colour is passed to it (with the sub-step's position along the
+// segment, 0 front to 1 back) and lit there before it is composited, so the segment comes out
+// lit (no single gradient).
+using SubstepLight = std::function<void(double along, double rgb[3])>;
 SegmentColour preintegrate_segment(const TransferFunction& tf, double front, double back,
-                                   double step_mm);
+                                   double step_mm, const SubstepLight* light = nullptr);
 
 // The highest per-mm opacity the TF reaches for a value in [min(a, b), max(a, b)]: it is
 // piecewise linear, so the maximum is at an end or at a control point between them.
@@ -58,6 +62,10 @@ enum class Classification {
   // As kPreintegratedBack, shaded with the gradient where the segment's opacity reaches half of
   // its total (SegmentColour::half_at): where it shows its surface.
   kPreintegratedHalf,
+  // Each sub-step lit with the gradient interpolated linearly between the segment's front and
+  // back samples' (the interpolated pre-integrated lighting of Lum, Wilson, Ma 2004), computed
+  // here rather than tabulated: whether the lighting's sampling is what remains.
+  kPreintegratedLit,
 };
 
 struct ContinuousOptions {
