@@ -36,6 +36,7 @@ struct Rendering {
   accuracy::HuField value;
   accuracy::GradientField gradient;
   double step_mm = 0.25;
+  accuracy::Classification classification = accuracy::Classification::kPost;
 };
 
 struct Rendered {
@@ -209,6 +210,52 @@ int run_decompose(const AccuracyArgs& a) {
                     "fine" + std::to_string(f), fg.value,
                     accuracy::central_gradient(fg.value, fg.spacing_mm), st});
     }
+    // Pre-integrated classification (docs/image-quality.md, "Pre-integrated classification"):
+    // the segment between two samples integrated through the TF, against the step's rings.
+    constexpr auto kPre = accuracy::Classification::kPreintegratedBack;
+    constexpr auto kPreMid = accuracy::Classification::kPreintegratedMid;
+    constexpr auto kPreHalf = accuracy::Classification::kPreintegratedHalf;
+    constexpr auto kPreLit = accuracy::Classification::kPreintegratedLit;
+    size_t pi_row = 0;
+    const auto bs_c = accuracy::central_gradient(bs, vol->spacing_mm);
+    for (Rendering r : std::vector<Rendering>{
+             {"truth at today's step, pre-integrated", "truth_step_pi", truth_field, truth_gradient,
+              st, kPre},
+             {"voxels: trilinear + central, pre-integrated", "voxels_pi", tri, tri_g, st, kPre},
+             {"voxel geometry, true normals, pre-integrated", "voxel_geometry_pi", tri,
+              truth_gradient, st, kPre},
+             {"b-spline (prefiltered) + central, pre-integrated", "bspline_pi", bs, bs_c, st, kPre},
+             {"b-spline (prefiltered) + its derivative, pre-integrated", "bspline_d_pi", bs, bs_d,
+              st, kPre},
+             {"catmull-rom + its derivative, pre-integrated", "catmull_rom_d_pi", cr, cr_d, st,
+              kPre},
+             {"trilinear, b-spline derivative normals, pre-integrated", "tri_bspline_d_pi", tri,
+              bs_d, st, kPre},
+             {"trilinear, catmull-rom derivative normals, pre-integrated", "tri_catmull_rom_d_pi",
+              tri, cr_d, st, kPre},
+             {"object voxelised 1/2 spacing, no noise, pre-integrated", "fine2_pi", fine[1].value,
+              accuracy::central_gradient(fine[1].value, fine[1].spacing_mm), st, kPre},
+         }) {
+      // Each also shaded at the segment's midpoint instead of its back sample.
+      Rendering m = r;
+      m.name += ", mid gradient";
+      m.stem += "_mid";
+      m.classification = kPreMid;
+      // The first five also where the segment's opacity reaches half its total.
+      Rendering hf = r;
+      hf.name += ", half-opacity gradient";
+      hf.stem += "_half";
+      hf.classification = kPreHalf;
+      // The first three also lit along the segment.
+      Rendering lt = r;
+      lt.name += ", lit along the segment";
+      lt.stem += "_lit";
+      lt.classification = kPreLit;
+      rs.push_back(std::move(r));
+      rs.push_back(std::move(m));
+      if (pi_row < 5) rs.push_back(std::move(hf));
+      if (pi_row++ < 3) rs.push_back(std::move(lt));
+    }
     // Past the step's ceiling: the object and the 2x grid at half today's step.
     rs.push_back(
         {"truth at half today's step", "truth_half_step", truth_field, truth_gradient, st / 2});
@@ -216,12 +263,27 @@ int run_decompose(const AccuracyArgs& a) {
                   fine[1].value, accuracy::central_gradient(fine[1].value, fine[1].spacing_mm),
                   st / 2});
 
+    if (!a.decompose_rows.empty()) {
+      std::vector<std::string> keep;
+      std::stringstream ss(a.decompose_rows);
+      for (std::string t; std::getline(ss, t, ',');) keep.push_back(t);
+      for (const std::string& k : keep) {
+        if (std::none_of(rs.begin(), rs.end(), [&](const Rendering& r) { return r.stem == k; })) {
+          throw InputError("accuracy --rows: no row '" + k + "'");
+        }
+      }
+      std::erase_if(rs, [&](const Rendering& r) {
+        return !r.stem.empty() && r.stem != "voxels" &&
+               std::find(keep.begin(), keep.end(), r.stem) == keep.end();
+      });
+    }
     std::vector<Rendered> out(rs.size());
     for (size_t i = 0; i < rs.size(); ++i) {
       progress.update(view + ": " + rs[i].name, double(i) / double(rs.size()));
       accuracy::ContinuousOptions co;
       co.step_mm = rs[i].step_mm;
       co.gradient = rs[i].gradient;
+      co.classification = rs[i].classification;
       co.early_termination = base.early_termination;
       co.threads = a.threads;
       co.hits = &out[i].hits;
