@@ -264,7 +264,7 @@ class GridFileWriter {
   size_t total_ = 0, written_ = 0;
   std::vector<uint64_t> parts_;  // the checksum's chunk hashes so far
   void* state_ = nullptr;        // XXH3 state of the chunk being filled
-  int slot_ = -1;                // the temporary in the SIGBUS handler's clean-up list
+  int slot_ = -1;                // the temporary in leapcast/temp_files.hpp's registry
 };
 
 struct PaddedVolume {
