@@ -56,7 +56,7 @@ struct LeapLanes {
                      hn::Add(ez, hn::Mul(t, dz))};
     // q > 0 inside the support box, so truncation is floor. Lanes that are done may be
     // anywhere; they read cell 0.
-    const VI cb[3] = {hn::ConvertTo(di, q[0]), hn::ConvertTo(di, q[1]), hn::ConvertTo(di, q[2])};
+    const VI cb[3] = {ConvertInRange(di, q[0]), ConvertInRange(di, q[1]), ConvertInRange(di, q[2])};
     const auto cell = hn::IfThenElseZero(live, GridAt(di, f.grid, cb[0], cb[1], cb[2]));
     const LeapTrip<DF> lt(df, f, live, q, cb, cell, up, inv, &ds_leaps);
     const auto leap = hn::And(live, hn::Gt(lt.k, one));

@@ -182,6 +182,22 @@ HWY_INLINE float BitCast(OneRay, int32_t v) {
   return f;
 }
 
+// Truncation toward zero of floats known to lie in int32_t's range (a position inside the support
+// box, a LUT or specular table index). Highway's ConvertTo also saturates positive overflow to
+// INT32_MAX, four more instructions a 16-lane vector on the trip's longest chains; in range the
+// integers are the same. Lanes whose result is not used may hold anything.
+template <class DI, class VF>
+HWY_INLINE auto ConvertInRange(DI di, VF v) {
+  if constexpr (std::is_same_v<DI, OneRayI>) {
+    return ConvertTo(di, v);
+  } else {
+#if HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL
+    if constexpr (hn::MaxLanes(DI()) == 16) return hn::Vec<DI>{_mm512_cvttps_epi32(v.raw)};
+#endif
+    return ConvertTo(di, v);
+  }
+}
+
 // The 64-bit words at `at` (word indices, or byte offsets if `bytes`), split into their low and
 // high 32-bit halves, lane for lane. Two 64-bit gathers, not one of 32-bit lanes: on the machine
 // this was tuned on (AMD Zen 4) one 8 x 64-bit gather takes about 2.5 ns and one 16 x 32-bit
@@ -229,16 +245,21 @@ HWY_INLINE int32_t Gather32(OneRayI, const int32_t* base, int32_t at) {
 constexpr bool kLutRows = true;
 template <class VI, class VF>
 HWY_INLINE void LutRows16(const LutEntry* lut, VI si, VF out[8]) {
+  static_assert(sizeof(LutEntry) == 16);
   alignas(64) int32_t at[16];
-  _mm512_store_si512(at, si.raw);
+  // Byte offsets, so that each row's address is the base plus one reloaded index (a scaled index
+  // was two more scalar instructions a row).
+  _mm512_store_si512(at, _mm512_slli_epi32(si.raw, 4));
   // Read back through memory: GCC would otherwise take the indices out of the vector register by
   // lane extracts, two-uop moves that cost more than a store and 16 reloads.
   asm("" : "+m"(at));
-  const float* base = &lut[0].r;
+  const char* base = reinterpret_cast<const char*>(lut);
+  const auto row = [&](int l) {
+    return _mm256_loadu_ps(reinterpret_cast<const float*>(base + at[l]));
+  };
   __m512 v[8];
   for (int j = 0; j < 8; ++j) {
-    v[j] = _mm512_insertf32x8(_mm512_castps256_ps512(_mm256_loadu_ps(base + 4 * at[j])),
-                              _mm256_loadu_ps(base + 4 * at[j + 8]), 1);
+    v[j] = _mm512_insertf32x8(_mm512_castps256_ps512(row(j)), row(j + 8), 1);
   }
   __m512 t[8], u[8];
   for (int j = 0; j < 4; ++j) {
@@ -377,7 +398,10 @@ struct LeapTrip {
       x[a] = Mul(Add(room, base), inv[a]);
     }
     const VF xm = Min(Min(x[0], x[1]), x[2]);
-    k = IfThenElseZero(RebindMask(di, Ge(xm, Set(df, 1.0f))), Add(ConvertTo(di, xm), one));
+    k = IfThenElseZero(RebindMask(di, Ge(xm, Set(df, 1.0f))), Add(ConvertInRange(di, xm), one));
+    // (xm is bounded by the axis the ray advances most along. Were it past INT32_MAX, ConvertTo's
+    // saturation and the plain truncation would both make k negative: no leap, and no Ds leap
+    // either, whose steps are positive.)
     const MI at_cap = And(live, Eq(c, Set(di, kCellDistanceCap)));
     if (!AllFalse(di, at_cap)) [[unlikely]] {
       // Deep in empty space the cell distance saturates and Ds may reach further. Integer from
@@ -626,7 +650,7 @@ struct WalkLanes {
     }
     const VF q[3] = {Add(ex, Mul(t, dx)), Add(ey, Mul(t, dy)), Add(ez, Mul(t, dz))};
     // q > 0 inside the support box, so truncation is floor. Empty lanes read cell 0.
-    const VI b[3] = {ConvertTo(di, q[0]), ConvertTo(di, q[1]), ConvertTo(di, q[2])};
+    const VI b[3] = {ConvertInRange(di, q[0]), ConvertInRange(di, q[1]), ConvertInRange(di, q[2])};
     const VI cell = IfThenElseZero(live, GridAt(di, f.grid, b[0], b[1], b[2]));
     const VF fx = Sub(q[0], ConvertTo(df, b[0]));
     Corners<DF, S> corners;
@@ -730,7 +754,7 @@ struct WalkLanes {
     const auto lerp = [](VF a, VF b, VF x) { return Add(a, Mul(x, Sub(b, a))); };
     MI stop = Lt(zero, zero);
     const VF s = Min(Max(corners.value(), zero_f), ConvertTo(df, corners.vmax));
-    const VI si = IfThenElseZero(classify, ConvertTo(di, s));
+    const VI si = IfThenElseZero(classify, ConvertInRange(di, s));
     const VF sf = Sub(s, ConvertTo(df, si));
     const VI si4 = ShiftLeft<2>(si);
     VF alpha;
@@ -796,7 +820,8 @@ struct WalkLanes {
       if constexpr (S == Shading::kPhong) {
         // ks * c^shininess from a fine table: pow per sample would cost more than the rest.
         const VF xs = Mul(cosine, Set(df, float(kSpecularTable)));
-        const VI j = IfThenElseZero(shade, Min(ConvertTo(di, xs), Set(di, kSpecularTable - 1)));
+        const VI j =
+            IfThenElseZero(shade, Min(ConvertInRange(di, xs), Set(di, kSpecularTable - 1)));
         VI s0, s1;  // entries j and j + 1
         if constexpr (kRows) {
           Words64Of16(di, f.specular, ShiftLeft<2>(j), &s0, &s1);
