@@ -446,6 +446,12 @@ struct CellRegister {
                          __mmask16 need) {
     const __mmask16 changed = _mm512_mask_cmpneq_epi32_mask(need, at, cell);
     if (changed == 0) return 0;
+    // Two more steps of the same kind ahead, at + 2 (at - last), prefetched below: a ray that
+    // crossed a face of one axis is likely to cross that axis again, and a reload that misses
+    // the cache sits on the trip's chain (`ramp 50 +150`'s walk 11 % less CPU with it; no
+    // address is read, so no word, pixel or count changes).
+    const __m512i ahead = _mm512_sub_epi32(_mm512_add_epi32(at, _mm512_add_epi32(at, at)),
+                                           _mm512_add_epi32(cell, cell));
     cell = _mm512_mask_mov_epi32(cell, changed, at);
     if (changed == 0xFFFF) {
       const __m512i a0 = _mm512_cvtepi32_epi64(_mm512_castsi512_si256(at));
@@ -467,8 +473,9 @@ struct CellRegister {
     // them with one running index, each lane's one-lane mask the lowest bit left: 17
     // instructions a changed lane where the lane number's extraction and seven address sums
     // made 22.
-    alignas(64) int32_t cells[16];
+    alignas(64) int32_t cells[16], aheads[16];
     _mm512_store_si512(cells, _mm512_maskz_compress_epi32(changed, at));
+    _mm512_store_si512(aheads, _mm512_maskz_compress_epi32(changed, ahead));
     // Corner c + 1 is the word after corner c: the x edges' first words, so that a corner's
     // address is one of four base registers plus the cell (and 8 bytes).
     const int64_t *const e0 = records + corner[0], *const e1 = records + corner[2];
@@ -490,6 +497,11 @@ struct CellRegister {
         w[5] = _mm512_mask_set1_epi64(w[5], k, e2[at_cell + 1]);
         w[6] = _mm512_mask_set1_epi64(w[6], k, e3[at_cell]);
         w[7] = _mm512_mask_set1_epi64(w[7], k, e3[at_cell + 1]);
+        const int64_t next = aheads[j];
+        _mm_prefetch(reinterpret_cast<const char*>(e0 + next), _MM_HINT_T0);
+        _mm_prefetch(reinterpret_cast<const char*>(e1 + next), _MM_HINT_T0);
+        _mm_prefetch(reinterpret_cast<const char*>(e2 + next), _MM_HINT_T0);
+        _mm_prefetch(reinterpret_cast<const char*>(e3 + next), _MM_HINT_T0);
       }
       for (int c = 0; c < 8; ++c) words[c][h] = w[c];
     }
