@@ -448,8 +448,8 @@ struct CellRegister {
     if (changed == 0) return 0;
     // Two more steps of the same kind ahead, at + 2 (at - last), prefetched below: a ray that
     // crossed a face of one axis is likely to cross that axis again, and a reload that misses
-    // the cache sits on the trip's chain (`ramp 50 +150`'s walk 11 % less CPU with it; no
-    // address is read, so no word, pixel or count changes).
+    // the cache sits on the trip's chain (`ramp 50 +150`'s walk 11 % less CPU with it). Nothing
+    // prefetched is read here, so no word, pixel or count changes.
     const __m512i ahead = _mm512_sub_epi32(_mm512_add_epi32(at, _mm512_add_epi32(at, at)),
                                            _mm512_add_epi32(cell, cell));
     cell = _mm512_mask_mov_epi32(cell, changed, at);
@@ -497,11 +497,17 @@ struct CellRegister {
         w[5] = _mm512_mask_set1_epi64(w[5], k, e2[at_cell + 1]);
         w[6] = _mm512_mask_set1_epi64(w[6], k, e3[at_cell]);
         w[7] = _mm512_mask_set1_epi64(w[7], k, e3[at_cell + 1]);
-        const int64_t next = aheads[j];
-        _mm_prefetch(reinterpret_cast<const char*>(e0 + next), _MM_HINT_T0);
-        _mm_prefetch(reinterpret_cast<const char*>(e1 + next), _MM_HINT_T0);
-        _mm_prefetch(reinterpret_cast<const char*>(e2 + next), _MM_HINT_T0);
-        _mm_prefetch(reinterpret_cast<const char*>(e3 + next), _MM_HINT_T0);
+        // As an integer: the guess may lie outside the grid (after a leap, or a lane's first
+        // cell), where a pointer could not point; a prefetch of any address is harmless.
+        const uintptr_t next = uintptr_t(int64_t(aheads[j]) * int64_t(sizeof *e0));
+        // (By asm: GCC dropped _mm_prefetch of an address made from an integer.)
+        const auto ahead_of = [&](const int64_t* e) {
+          asm volatile("prefetcht0 (%0)" : : "r"(reinterpret_cast<uintptr_t>(e) + next));
+        };
+        ahead_of(e0);
+        ahead_of(e1);
+        ahead_of(e2);
+        ahead_of(e3);
       }
       for (int c = 0; c < 8; ++c) words[c][h] = w[c];
     }
