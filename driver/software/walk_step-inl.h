@@ -472,7 +472,7 @@ struct CellRegister {
     // register compress: Zen 4's compressing store is microcoded), so that the loop below walks
     // them with one running index, each lane's one-lane mask the lowest bit left: 17
     // instructions a changed lane where the lane number's extraction and seven address sums
-    // made 22.
+    // made 22 (26 with the prefetch, which pays at the deep translucent frames).
     alignas(64) int32_t cells[16], aheads[16];
     _mm512_store_si512(cells, _mm512_maskz_compress_epi32(changed, at));
     _mm512_store_si512(aheads, _mm512_maskz_compress_epi32(changed, ahead));
