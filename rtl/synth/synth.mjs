@@ -6,6 +6,9 @@
 //                                     depth must match
 //                  report <unit>...   generic + FPGA synthesis of every unit; writes results.json
 //                                     (--only generic|fpga: one of the two, for a merge)
+//     --keep <dir>    writes each Yosys log there when Yosys exits
+//     --trace <dir>   streams each Yosys log there while it runs (<unit>.generic.trace), every
+//                     line stamped [wall seconds, CPU seconds] since Yosys started
 //   node synth.mjs --results <results.json> table
 //                  prints the per-unit table of docs/synthesis.md from results.json
 //   node synth.mjs --results <results.json> merge <part.json>...
@@ -25,7 +28,7 @@
 // Exit status: 0 success, 1 a figure differs or Yosys failed, 2 bad arguments or input.
 import fs from 'node:fs';
 import path from 'node:path';
-import { pathToFileURL } from 'node:url';
+import { loadYosys } from './load_yosys.mjs';
 
 // The technology the estimates assume; docs/synthesis.md cites every figure.
 const TECH = {
@@ -79,6 +82,16 @@ function elaborate(unit) {
   return [`hierarchy -check -top ${unit}${chparam}`, `blackbox ${s.blackbox.join(' ')}`,
           'hierarchy'];
 }
+// Before `ltp`: a black box is a cell with every input feeding every output, so the paths of a
+// unit that feeds its own inputs back through one (the scheduler's issue into a datapath unit,
+// the result back to the write-back) would be loops. The units register their outputs, so their
+// cells are deleted: an output starts a path at level 0, and a path into an input ends there
+// (the unit's own input stage is in its row). The brick cache's lookup is combinational, so the
+// scheduler's depth then stops at the cache's ports (docs/synthesis.md).
+const cutBlackboxes = (unit) => {
+  const s = UNIT_SETUP[unit];
+  return s ? [`delete ${s.blackbox.map((b) => `t:${b}`).join(' ')}`] : [];
+};
 // The derived top keeps the `top` attribute, so synth needs no -top (its name carries the
 // parameters).
 const topArg = (unit) => (UNIT_SETUP[unit] ? '' : ` -top ${unit}`);
@@ -89,7 +102,7 @@ const setupText = (unit) => {
   const s = UNIT_SETUP[unit];
   if (!s) return undefined;
   return Object.entries(s.params).map(([k, v]) => `${k}=${v}`).join(' ') +
-         `; black boxes: ${s.blackbox.join(' ')}`;
+         `; black boxes: ${s.blackbox.join(' ')} (deleted before ltp)`;
 };
 
 const fmax = (depth) => 1e6 / (depth * TECH.gate_delay_ps + TECH.flop_overhead_ps);
@@ -104,7 +117,7 @@ function parseArgs(argv) {
   const opts = { units: [] };
   for (let i = 0; i < argv.length; i++) {
     const a = argv[i];
-    if (['--prefix', '--sources', '--results', '--keep', '--only'].includes(a)) {
+    if (['--prefix', '--sources', '--results', '--keep', '--only', '--trace'].includes(a)) {
       if (i + 1 >= argv.length) fail(2, `${a} needs a value`);
       opts[a.slice(2)] = argv[++i];
     } else if (a.startsWith('--')) {
@@ -182,9 +195,12 @@ if (opts.mode === 'merge') {
   process.exit(0);
 }
 
-const bundle = path.join(opts.prefix, 'node_modules', '@yowasp', 'yosys', 'gen', 'bundle.js');
-if (!fs.existsSync(bundle)) fail(2, `no @yowasp/yosys under ${opts.prefix} (rtl/synth/setup.sh)`);
-const { runYosys } = await import(pathToFileURL(bundle).href);
+let runYosys;
+try {
+  ({ runYosys } = await loadYosys(opts.prefix));
+} catch (e) {
+  fail(2, e.message);
+}
 
 // The sources, flat in the virtual file system, so `include "x.svh"` finds its file.
 const sources = opts.sources.split(/[;,]/).filter((s) => s.length > 0);
@@ -197,13 +213,36 @@ const svFiles = sources.map((s) => path.basename(s)).filter((n) => n.endsWith('.
 
 async function yosys(script, name) {
   let log = '';
-  const sink = (bytes) => { if (bytes) log += Buffer.from(bytes).toString(); };
+  let sink = (bytes) => { if (bytes) log += Buffer.from(bytes).toString(); };
+  let args = ['-q', '-l', 'run.log', '-s', 'run.ys'];
+  // The log file reaches the host only when Yosys exits; --trace streams the whole log, every
+  // line stamped with the wall and CPU seconds since Yosys started (Yosys's own -t would stamp
+  // the files `tee -o` writes too), so a long run shows the pass it is in and what each took.
+  let traceFd;
+  if (opts.trace) {
+    fs.mkdirSync(opts.trace, { recursive: true });
+    traceFd = fs.openSync(path.join(opts.trace, `${name}.trace`), 'w');
+    const t0 = process.hrtime.bigint();
+    const c0 = process.cpuUsage();
+    let partial = '';
+    sink = (bytes) => {
+      if (!bytes) return;
+      const lines = (partial + Buffer.from(bytes).toString()).split('\n');
+      partial = lines.pop();
+      const wall = (Number(process.hrtime.bigint() - t0) / 1e9).toFixed(1);
+      const c = process.cpuUsage(c0);
+      const cpu = ((c.user + c.system) / 1e6).toFixed(1);
+      for (const l of lines) fs.writeSync(traceFd, `[${wall} ${cpu}] ${l}\n`);
+    };
+    args = ['-l', 'run.log', '-s', 'run.ys'];
+  }
   const tree = { ...files, 'run.ys': script };
   let out;
   try {
-    out = await runYosys(['-q', '-l', 'run.log', '-s', 'run.ys'], tree,
-                         { stdout: sink, stderr: sink, decodeASCII: false });
+    out = await runYosys(args, tree, { stdout: sink, stderr: sink, decodeASCII: false });
+    if (traceFd !== undefined) fs.closeSync(traceFd);
   } catch (e) {
+    if (traceFd !== undefined) fs.closeSync(traceFd);
     const detail = e && e.files && e.files['run.log'] ? Buffer.from(e.files['run.log']).toString()
                                                        : log || String(e);
     if (opts.keep) {
@@ -259,6 +298,7 @@ async function generic(unit) {
     // then counts as the gate level it is, and every cell has a transistor count.
     'dfflegalize -cell $_DFF_P_ 01 -cell $_DFF_PN0_ 01',
     'tee -q -o legal.json stat -json',
+    ...cutBlackboxes(unit),
     'tee -q -o ltp.txt ltp -noff',
   ].join('\n'), `${unit}.generic`);
   const seconds = Number(process.hrtime.bigint() - t0) / 1e9;

@@ -7,16 +7,11 @@
 // Exit status: Yosys's own (0 on success).
 import fs from 'node:fs';
 import path from 'node:path';
-import { pathToFileURL } from 'node:url';
+import { loadYosys } from './load_yosys.mjs';
 
 const [prefix, workdir, ...args] = process.argv.slice(2);
 if (!prefix || !workdir) {
   process.stderr.write('usage: node yosys.mjs <npm prefix> <workdir> <yosys args...>\n');
-  process.exit(2);
-}
-const bundle = path.join(prefix, 'node_modules', '@yowasp', 'yosys', 'gen', 'bundle.js');
-if (!fs.existsSync(bundle)) {
-  process.stderr.write(`yosys.mjs: no @yowasp/yosys under ${prefix} (run rtl/synth/setup.sh)\n`);
   process.exit(2);
 }
 if (!fs.statSync(workdir, { throwIfNoEntry: false })?.isDirectory()) {
@@ -50,7 +45,13 @@ function writeTree(dir, tree, before) {
   }
 }
 
-const { runYosys } = await import(pathToFileURL(bundle).href);
+let runYosys;
+try {
+  ({ runYosys } = await loadYosys(prefix));
+} catch (e) {
+  process.stderr.write(`yosys.mjs: ${e.message}\n`);
+  process.exit(2);
+}
 const input = readTree(workdir);
 const out = (stream) => (bytes) => { if (bytes) stream.write(bytes); };
 let files;
