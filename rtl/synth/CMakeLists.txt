@@ -1,5 +1,5 @@
 # Synthesis with the pinned WebAssembly Yosys (npm @yowasp/yosys, see docs/synthesis.md): every
-# unit of LEAPCAST_SYNTH_UNITS must synthesize and reproduce the committed results.json.
+# unit of LEAPCAST_SYNTH_TEST_UNITS must synthesize and reproduce the committed results.json.
 find_program(LEAPCAST_NODE node)
 if(NOT LEAPCAST_NODE)
   message(STATUS "leapcast: node not found, no synthesis tests (Debian package nodejs)")
@@ -31,7 +31,7 @@ add_test(NAME synth_setup
 set_tests_properties(synth_setup PROPERTIES LABELS synth FIXTURES_SETUP yosys)
 
 # One test per unit, so that CTest runs them in parallel; the pipe top takes the longest.
-foreach(unit IN LISTS LEAPCAST_SYNTH_UNITS)
+foreach(unit IN LISTS LEAPCAST_SYNTH_TEST_UNITS)
   add_test(NAME synth_${unit} COMMAND ${synth_cmd} check ${unit})
   set_tests_properties(synth_${unit} PROPERTIES LABELS synth FIXTURES_REQUIRED yosys
                        TIMEOUT 1500)

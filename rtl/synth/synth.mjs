@@ -255,6 +255,10 @@ async function yosys(script, name) {
   if (opts.keep) {
     fs.mkdirSync(opts.keep, { recursive: true });
     fs.writeFileSync(path.join(opts.keep, `${name}.log`), Buffer.from(out['run.log']));
+    // The reports too, so that a figure can be re-derived without running Yosys again.
+    for (const f of ['stat.json', 'legal.json', 'ltp.txt']) {
+      if (out[f]) fs.writeFileSync(path.join(opts.keep, `${name}.${f}`), Buffer.from(out[f]));
+    }
   }
   return out;
 }
@@ -270,6 +274,15 @@ function countCells(stat, match) {
 // `flatten` leaves $scopeinfo cells that record the hierarchy; they are no hardware.
 const cellsOnly = (byType) =>
     Object.fromEntries(Object.entries(byType).filter(([type]) => type !== '$scopeinfo'));
+
+// A unit's own cells: the instances of its black boxes (UNIT_SETUP) are other rows' logic.
+const glob = (pattern) =>
+    new RegExp('^' + pattern.replace(/[.+?^${}()|[\]\\]/g, '\\$&').replace(/\*/g, '.*') + '$');
+function unitCells(unit) {
+  const boxes = (UNIT_SETUP[unit]?.blackbox ?? []).map(glob);
+  return (byType) => Object.fromEntries(
+      Object.entries(byType).filter(([type]) => !boxes.some((b) => b.test(type))));
+}
 
 // `ltp -noff`: the longest path between flops or ports, in cells, with the net it starts from
 // (line 0) and the register or port it ends in (the `ff:` line, else the last net).
@@ -303,8 +316,9 @@ async function generic(unit) {
   ].join('\n'), `${unit}.generic`);
   const seconds = Number(process.hrtime.bigint() - t0) / 1e9;
   const key = topKey(JSON.parse(text(out['stat.json'])).modules, unit);
-  const stat = cellsOnly(JSON.parse(text(out['stat.json'])).modules[key].num_cells_by_type);
-  const legal = cellsOnly(JSON.parse(text(out['legal.json'])).modules[key].num_cells_by_type);
+  const own = unitCells(unit);
+  const stat = own(cellsOnly(JSON.parse(text(out['stat.json'])).modules[key].num_cells_by_type));
+  const legal = own(cellsOnly(JSON.parse(text(out['legal.json'])).modules[key].num_cells_by_type));
   let transistors = 0;
   for (const [type, count] of Object.entries(legal)) {
     if (!(type in CMOS_TRANSISTORS)) fail(1, `${unit}: no transistor count for cell ${type}`);
