@@ -178,7 +178,10 @@ if (opts.mode === 'merge') {
   for (const part of opts.units) {
     if (!fs.existsSync(part)) fail(2, `part file ${part} does not exist`);
     const other = JSON.parse(fs.readFileSync(part, 'utf8'));
-    if (other.tool !== results.tool || other.flow !== results.flow) {
+    // The files read may differ (the report reads the scheduler's two files as well); what
+    // must match is the tool and the passes after the read.
+    const passes = (flow) => flow.replace(/^read_verilog -sv [^;]*; /, '');
+    if (other.tool !== results.tool || passes(other.flow) !== passes(results.flow)) {
       fail(2, `${part} comes from another tool or flow than ${opts.results}`);
     }
     for (const [name, unit] of Object.entries(other.units ?? {})) {
