@@ -52,7 +52,8 @@ const CMOS_TRANSISTORS = {
 
 // One pipeline: the datapath (pipe top), the skip unit beside it, and the frame RTL's per-ray
 // units (set-up, position). The bank arbiters (voxel and distance) are shared by all pipelines, so
-// they are priced once, in `shared`. The ray scheduler's slot logic is not synthesized
+// they are priced once, in `shared`. The ray scheduler is synthesized at 2 slots (UNIT_SETUP) but
+// not summed: its slots are priced as memory, and 2 slots are not the design point's
 // (docs/synthesis.md).
 const PIPE_MODULES = ['leapcast_pipe_top', 'leapcast_skip_unit', 'leapcast_ray_setup',
                       'leapcast_position'];
