@@ -38,7 +38,7 @@ foreach(unit IN LISTS LEAPCAST_SYNTH_TEST_UNITS)
 endforeach()
 
 # Regenerates results.json (generic and ECP5 synthesis of every unit, about 10 CPU minutes; with
-# -DLEAPCAST_SYNTH_RAY_SCHED=ON the ray scheduler too, which has not finished in 35).
+# -DLEAPCAST_SYNTH_RAY_SCHED=ON the ray scheduler too, whose ECP5 run has not been tried).
 add_custom_target(synth_report
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/setup.sh ${LEAPCAST_YOSYS_PREFIX}
     COMMAND ${report_cmd} report ${LEAPCAST_SYNTH_REPORT_UNITS}
