@@ -1,5 +1,5 @@
 # Synthesis with the pinned WebAssembly Yosys (npm @yowasp/yosys, see docs/synthesis.md): every
-# unit of LEAPCAST_SYNTH_UNITS must synthesize and reproduce the committed results.json.
+# unit of LEAPCAST_SYNTH_TEST_UNITS must synthesize and reproduce the committed results.json.
 find_program(LEAPCAST_NODE node)
 if(NOT LEAPCAST_NODE)
   message(STATUS "leapcast: node not found, no synthesis tests (Debian package nodejs)")
@@ -31,14 +31,14 @@ add_test(NAME synth_setup
 set_tests_properties(synth_setup PROPERTIES LABELS synth FIXTURES_SETUP yosys)
 
 # One test per unit, so that CTest runs them in parallel; the pipe top takes the longest.
-foreach(unit IN LISTS LEAPCAST_SYNTH_UNITS)
+foreach(unit IN LISTS LEAPCAST_SYNTH_TEST_UNITS)
   add_test(NAME synth_${unit} COMMAND ${synth_cmd} check ${unit})
   set_tests_properties(synth_${unit} PROPERTIES LABELS synth FIXTURES_REQUIRED yosys
                        TIMEOUT 1500)
 endforeach()
 
 # Regenerates results.json (generic and ECP5 synthesis of every unit, about 10 CPU minutes; with
-# -DLEAPCAST_SYNTH_RAY_SCHED=ON the ray scheduler too, which has not finished in 35).
+# -DLEAPCAST_SYNTH_RAY_SCHED=ON the ray scheduler too, whose ECP5 run has not been tried).
 add_custom_target(synth_report
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/setup.sh ${LEAPCAST_YOSYS_PREFIX}
     COMMAND ${report_cmd} report ${LEAPCAST_SYNTH_REPORT_UNITS}

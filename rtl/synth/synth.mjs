@@ -6,6 +6,9 @@
 //                                     depth must match
 //                  report <unit>...   generic + FPGA synthesis of every unit; writes results.json
 //                                     (--only generic|fpga: one of the two, for a merge)
+//     --keep <dir>    writes each Yosys log there when Yosys exits
+//     --trace <dir>   streams each Yosys log there while it runs (<unit>.generic.trace), every
+//                     line stamped [wall seconds, CPU seconds] since Yosys started
 //   node synth.mjs --results <results.json> table
 //                  prints the per-unit table of docs/synthesis.md from results.json
 //   node synth.mjs --results <results.json> merge <part.json>...
@@ -25,7 +28,7 @@
 // Exit status: 0 success, 1 a figure differs or Yosys failed, 2 bad arguments or input.
 import fs from 'node:fs';
 import path from 'node:path';
-import { pathToFileURL } from 'node:url';
+import { loadYosys } from './load_yosys.mjs';
 
 // The technology the estimates assume; docs/synthesis.md cites every figure.
 const TECH = {
@@ -49,7 +52,8 @@ const CMOS_TRANSISTORS = {
 
 // One pipeline: the datapath (pipe top), the skip unit beside it, and the frame RTL's per-ray
 // units (set-up, position). The bank arbiters (voxel and distance) are shared by all pipelines, so
-// they are priced once, in `shared`. The ray scheduler's slot logic is not synthesized
+// they are priced once, in `shared`. The ray scheduler is synthesized at 2 slots (UNIT_SETUP) but
+// not summed: its slots are priced as memory, and 2 slots are not the design point's
 // (docs/synthesis.md).
 const PIPE_MODULES = ['leapcast_pipe_top', 'leapcast_skip_unit', 'leapcast_ray_setup',
                       'leapcast_position'];
@@ -79,6 +83,16 @@ function elaborate(unit) {
   return [`hierarchy -check -top ${unit}${chparam}`, `blackbox ${s.blackbox.join(' ')}`,
           'hierarchy'];
 }
+// Before `ltp`: a black box is a cell with every input feeding every output, so the paths of a
+// unit that feeds its own inputs back through one (the scheduler's issue into a datapath unit,
+// the result back to the write-back) would be loops. The units register their outputs, so their
+// cells are deleted: an output starts a path at level 0, and a path into an input ends there
+// (the unit's own input stage is in its row). The brick cache's lookup is combinational, so the
+// scheduler's depth then stops at the cache's ports (docs/synthesis.md).
+const cutBlackboxes = (unit) => {
+  const s = UNIT_SETUP[unit];
+  return s ? [`delete ${s.blackbox.map((b) => `t:${b}`).join(' ')}`] : [];
+};
 // The derived top keeps the `top` attribute, so synth needs no -top (its name carries the
 // parameters).
 const topArg = (unit) => (UNIT_SETUP[unit] ? '' : ` -top ${unit}`);
@@ -89,7 +103,7 @@ const setupText = (unit) => {
   const s = UNIT_SETUP[unit];
   if (!s) return undefined;
   return Object.entries(s.params).map(([k, v]) => `${k}=${v}`).join(' ') +
-         `; black boxes: ${s.blackbox.join(' ')}`;
+         `; black boxes: ${s.blackbox.join(' ')} (deleted before ltp)`;
 };
 
 const fmax = (depth) => 1e6 / (depth * TECH.gate_delay_ps + TECH.flop_overhead_ps);
@@ -104,7 +118,7 @@ function parseArgs(argv) {
   const opts = { units: [] };
   for (let i = 0; i < argv.length; i++) {
     const a = argv[i];
-    if (['--prefix', '--sources', '--results', '--keep', '--only'].includes(a)) {
+    if (['--prefix', '--sources', '--results', '--keep', '--only', '--trace'].includes(a)) {
       if (i + 1 >= argv.length) fail(2, `${a} needs a value`);
       opts[a.slice(2)] = argv[++i];
     } else if (a.startsWith('--')) {
@@ -165,7 +179,10 @@ if (opts.mode === 'merge') {
   for (const part of opts.units) {
     if (!fs.existsSync(part)) fail(2, `part file ${part} does not exist`);
     const other = JSON.parse(fs.readFileSync(part, 'utf8'));
-    if (other.tool !== results.tool || other.flow !== results.flow) {
+    // The files read may differ (the report reads the scheduler's two files as well); what
+    // must match is the tool and the passes after the read.
+    const passes = (flow) => flow.replace(/^read_verilog -sv [^;]*; /, '');
+    if (other.tool !== results.tool || passes(other.flow) !== passes(results.flow)) {
       fail(2, `${part} comes from another tool or flow than ${opts.results}`);
     }
     for (const [name, unit] of Object.entries(other.units ?? {})) {
@@ -182,9 +199,12 @@ if (opts.mode === 'merge') {
   process.exit(0);
 }
 
-const bundle = path.join(opts.prefix, 'node_modules', '@yowasp', 'yosys', 'gen', 'bundle.js');
-if (!fs.existsSync(bundle)) fail(2, `no @yowasp/yosys under ${opts.prefix} (rtl/synth/setup.sh)`);
-const { runYosys } = await import(pathToFileURL(bundle).href);
+let runYosys;
+try {
+  ({ runYosys } = await loadYosys(opts.prefix));
+} catch (e) {
+  fail(2, e.message);
+}
 
 // The sources, flat in the virtual file system, so `include "x.svh"` finds its file.
 const sources = opts.sources.split(/[;,]/).filter((s) => s.length > 0);
@@ -197,13 +217,36 @@ const svFiles = sources.map((s) => path.basename(s)).filter((n) => n.endsWith('.
 
 async function yosys(script, name) {
   let log = '';
-  const sink = (bytes) => { if (bytes) log += Buffer.from(bytes).toString(); };
+  let sink = (bytes) => { if (bytes) log += Buffer.from(bytes).toString(); };
+  let args = ['-q', '-l', 'run.log', '-s', 'run.ys'];
+  // The log file reaches the host only when Yosys exits; --trace streams the whole log, every
+  // line stamped with the wall and CPU seconds since Yosys started (Yosys's own -t would stamp
+  // the files `tee -o` writes too), so a long run shows the pass it is in and what each took.
+  let traceFd;
+  if (opts.trace) {
+    fs.mkdirSync(opts.trace, { recursive: true });
+    traceFd = fs.openSync(path.join(opts.trace, `${name}.trace`), 'w');
+    const t0 = process.hrtime.bigint();
+    const c0 = process.cpuUsage();
+    let partial = '';
+    sink = (bytes) => {
+      if (!bytes) return;
+      const lines = (partial + Buffer.from(bytes).toString()).split('\n');
+      partial = lines.pop();
+      const wall = (Number(process.hrtime.bigint() - t0) / 1e9).toFixed(1);
+      const c = process.cpuUsage(c0);
+      const cpu = ((c.user + c.system) / 1e6).toFixed(1);
+      for (const l of lines) fs.writeSync(traceFd, `[${wall} ${cpu}] ${l}\n`);
+    };
+    args = ['-l', 'run.log', '-s', 'run.ys'];
+  }
   const tree = { ...files, 'run.ys': script };
   let out;
   try {
-    out = await runYosys(['-q', '-l', 'run.log', '-s', 'run.ys'], tree,
-                         { stdout: sink, stderr: sink, decodeASCII: false });
+    out = await runYosys(args, tree, { stdout: sink, stderr: sink, decodeASCII: false });
+    if (traceFd !== undefined) fs.closeSync(traceFd);
   } catch (e) {
+    if (traceFd !== undefined) fs.closeSync(traceFd);
     const detail = e && e.files && e.files['run.log'] ? Buffer.from(e.files['run.log']).toString()
                                                        : log || String(e);
     if (opts.keep) {
@@ -216,6 +259,10 @@ async function yosys(script, name) {
   if (opts.keep) {
     fs.mkdirSync(opts.keep, { recursive: true });
     fs.writeFileSync(path.join(opts.keep, `${name}.log`), Buffer.from(out['run.log']));
+    // The reports too, so that a figure can be re-derived without running Yosys again.
+    for (const f of ['stat.json', 'legal.json', 'ltp.txt']) {
+      if (out[f]) fs.writeFileSync(path.join(opts.keep, `${name}.${f}`), Buffer.from(out[f]));
+    }
   }
   return out;
 }
@@ -231,6 +278,15 @@ function countCells(stat, match) {
 // `flatten` leaves $scopeinfo cells that record the hierarchy; they are no hardware.
 const cellsOnly = (byType) =>
     Object.fromEntries(Object.entries(byType).filter(([type]) => type !== '$scopeinfo'));
+
+// A unit's own cells: the instances of its black boxes (UNIT_SETUP) are other rows' logic.
+const glob = (pattern) =>
+    new RegExp('^' + pattern.replace(/[.+?^${}()|[\]\\]/g, '\\$&').replace(/\*/g, '.*') + '$');
+function unitCells(unit) {
+  const boxes = (UNIT_SETUP[unit]?.blackbox ?? []).map(glob);
+  return (byType) => Object.fromEntries(
+      Object.entries(byType).filter(([type]) => !boxes.some((b) => b.test(type))));
+}
 
 // `ltp -noff`: the longest path between flops or ports, in cells, with the net it starts from
 // (line 0) and the register or port it ends in (the `ff:` line, else the last net).
@@ -259,12 +315,14 @@ async function generic(unit) {
     // then counts as the gate level it is, and every cell has a transistor count.
     'dfflegalize -cell $_DFF_P_ 01 -cell $_DFF_PN0_ 01',
     'tee -q -o legal.json stat -json',
+    ...cutBlackboxes(unit),
     'tee -q -o ltp.txt ltp -noff',
   ].join('\n'), `${unit}.generic`);
   const seconds = Number(process.hrtime.bigint() - t0) / 1e9;
   const key = topKey(JSON.parse(text(out['stat.json'])).modules, unit);
-  const stat = cellsOnly(JSON.parse(text(out['stat.json'])).modules[key].num_cells_by_type);
-  const legal = cellsOnly(JSON.parse(text(out['legal.json'])).modules[key].num_cells_by_type);
+  const own = unitCells(unit);
+  const stat = own(cellsOnly(JSON.parse(text(out['stat.json'])).modules[key].num_cells_by_type));
+  const legal = own(cellsOnly(JSON.parse(text(out['legal.json'])).modules[key].num_cells_by_type));
   let transistors = 0;
   for (const [type, count] of Object.entries(legal)) {
     if (!(type in CMOS_TRANSISTORS)) fail(1, `${unit}: no transistor count for cell ${type}`);
