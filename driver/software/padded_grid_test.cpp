@@ -451,7 +451,13 @@ TEST(GridFileDeathTest, TruncatedUnderItsMappingExitsWithALineNamingIt) {
     ::raise(SIGBUS);
     std::_Exit(0);
   };
+#if defined(__SANITIZE_ADDRESS__)
+  // Under AddressSanitizer its own SIGBUS handler was there first: the signal goes on to it,
+  // which reports the fault and exits with its status 1.
+  EXPECT_EXIT(raise_elsewhere(), ::testing::ExitedWithCode(1), "AddressSanitizer: BUS");
+#else
   EXPECT_EXIT(raise_elsewhere(), ::testing::KilledBySignal(SIGBUS), "");
+#endif
 }
 
 // SIGTERM (and SIGINT) during a write removes the temporary, then kills as before.
