@@ -4,7 +4,7 @@
 # (e.g. --sizes 512 --rounds 7). LEAPCAST_BUILD picks the build folder (default build-lead).
 set -euo pipefail
 repo=$(cd "$(dirname "$0")/../.." && pwd)
-build=${LEAPCAST_BUILD:-$repo/build-lead}
+build=$(realpath -m "${LEAPCAST_BUILD:-$repo/build-lead}")  # absolute: the scenes it writes name files by it
 
 # Debian's VTK lives in /usr/bin/python3's dist-packages; `python3` on PATH may be another
 # interpreter (a pyenv shim here) that cannot import it.
