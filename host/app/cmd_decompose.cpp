@@ -171,6 +171,7 @@ int run_decompose(const AccuracyArgs& a) {
     const glm::dvec3 fine_h = vol->spacing_mm / 20.0;
     const auto bs_d = accuracy::central_gradient(bs, fine_h);
     const auto cr_d = accuracy::central_gradient(cr, fine_h);
+    const auto bs_c = accuracy::central_gradient(bs, vol->spacing_mm);
     std::vector<Rendering> rs = {
         {"continuous truth", "", truth_field, truth_gradient, a.truth_step_mm},
         {"voxels: trilinear + central (today, double)", "voxels", tri, tri_g, st},
@@ -182,8 +183,7 @@ int run_decompose(const AccuracyArgs& a) {
         {"catmull-rom + central", "catmull_rom", cr,
          accuracy::central_gradient(cr, vol->spacing_mm), st},
         {"catmull-rom + its derivative", "catmull_rom_d", cr, cr_d, st},
-        {"b-spline (prefiltered) + central", "bspline", bs,
-         accuracy::central_gradient(bs, vol->spacing_mm), st},
+        {"b-spline (prefiltered) + central", "bspline", bs, bs_c, st},
         {"b-spline (prefiltered) + its derivative", "bspline_d", bs, bs_d, st},
         {"trilinear, b-spline derivative normals", "tri_bspline_d", tri, bs_d, st},
         {"trilinear, catmull-rom derivative normals", "tri_catmull_rom_d", tri, cr_d, st},
@@ -217,7 +217,6 @@ int run_decompose(const AccuracyArgs& a) {
     constexpr auto kPreHalf = accuracy::Classification::kPreintegratedHalf;
     constexpr auto kPreLit = accuracy::Classification::kPreintegratedLit;
     size_t pi_row = 0;
-    const auto bs_c = accuracy::central_gradient(bs, vol->spacing_mm);
     for (Rendering r : std::vector<Rendering>{
              {"truth at today's step, pre-integrated", "truth_step_pi", truth_field, truth_gradient,
               st, kPre},
@@ -264,9 +263,7 @@ int run_decompose(const AccuracyArgs& a) {
                   st / 2});
 
     if (!a.decompose_rows.empty()) {
-      std::vector<std::string> keep;
-      std::stringstream ss(a.decompose_rows);
-      for (std::string t; std::getline(ss, t, ',');) keep.push_back(t);
+      const std::vector<std::string>& keep = a.decompose_rows;
       for (const std::string& k : keep) {
         if (std::none_of(rs.begin(), rs.end(), [&](const Rendering& r) { return r.stem == k; })) {
           throw InputError("accuracy --rows: no row '" + k + "'");

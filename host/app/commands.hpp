@@ -135,9 +135,9 @@ struct AccuracyArgs {
   // The decomposition on the paper-sized phantoms (the demo's default) instead of the half-size
   // ones; it leaves out the resampled grids and the 4x finer grid, which would not fit in memory.
   bool full_size = false;
-  // Decomposition: render only the rows with these file stems (comma-separated; the truth and
-  // today's double-precision voxels always), for long runs such as the full-size one.
-  std::string decompose_rows;
+  // Decomposition: render only the rows with these file stems (the truth and today's
+  // double-precision voxels always), for long runs such as the full-size one.
+  std::vector<std::string> decompose_rows;
 };
 int run_accuracy(const AccuracyArgs& a);
 int run_decompose(const AccuracyArgs& a);

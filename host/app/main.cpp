@@ -234,7 +234,8 @@ void add_study_commands(CLI::App& app, Commands& c) {
   ac->add_flag("--full-size", accuracy.full_size,
                "Decomposition: the paper-sized phantoms (the demo's default) instead of half-size");
   ac->add_option("--rows", accuracy.decompose_rows,
-                 "Decomposition: only these rows, by file stem, comma-separated (default: all)");
+                 "Decomposition: only these rows, by file stem, comma-separated (default: all)")
+      ->delimiter(',');
   ac->add_option("--noise", accuracy.noise_sigma_hu,
                  "Quality study: phantom noise sigma in HU (default: the phantom's)");
   ac->add_option("--truth-gradient-h", accuracy.truth_gradient_h_mm,
